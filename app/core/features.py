@@ -1,0 +1,124 @@
+"""The smallest set of capabilities a scene uses.
+
+`Features` is hashable: the gpu renderer compiles one program per value (a `#define` block
+generated from it), the cpu renderer skips the terms it leaves out, the viewer shows only
+the panels and formula terms it names. Colours and intensities are not features, so
+dragging a slider never changes it; only a term switching on (attenuation leaving (1,0,0),
+emission leaving black, a light changing type) selects another, cached, program.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from .model import Scene
+
+
+@dataclass(frozen=True)
+class Features:
+    shading: str = "gouraud"  # flat | gouraud | phong
+    specular: str = "blinn"  # blinn | phong
+    interpolation: str = "perspective"  # perspective | screen
+    lighting: bool = True
+    n_directional: int = 0
+    n_point: int = 0
+    n_spot: int = 0
+    attenuation: bool = False
+    fog: str | None = None  # linear | exp | exp2 | None
+    fog_radial: bool = False
+    blending: bool = False
+    two_side: bool = False
+    local_viewer: bool = False
+    color_material: bool = False
+    emission: bool = False
+    separate_specular: bool = False
+    lecture_form: frozenset[str] = frozenset()
+
+    @property
+    def n_lights(self) -> int:
+        return self.n_directional + self.n_point + self.n_spot
+
+    @classmethod
+    def from_scene(cls, scene: Scene) -> Features:
+        lights = scene.enabled_lights if scene.lighting else ()
+        objects = scene.objects
+        return cls(
+            shading=scene.shading.model,
+            specular=scene.shading.specular,
+            interpolation=scene.shading.interpolation,
+            lighting=scene.lighting,
+            n_directional=sum(light.type == "directional" for light in lights),
+            n_point=sum(light.type == "point" for light in lights),
+            n_spot=sum(light.type == "spot" for light in lights),
+            attenuation=any(light.has_attenuation for light in lights),
+            fog=scene.fog.mode if scene.fog is not None else None,
+            fog_radial=scene.fog is not None and scene.fog.distance == "radial",
+            blending=any(o.blend is not None for o in objects),
+            two_side=scene.lighting and scene.light_model.two_side,
+            local_viewer=scene.lighting and scene.light_model.local_viewer,
+            color_material=scene.lighting and any(o.color_material is not None for o in objects),
+            emission=scene.lighting
+            and any(o.material.has_emission or o.back.has_emission for o in objects),
+            separate_specular=scene.lighting and scene.light_model.separate_specular,
+            lecture_form=frozenset(scene.lecture_form) if scene.lighting or scene.fog else frozenset(),
+        )
+
+    @classmethod
+    def everything(cls, shading: str = "gouraud") -> Features:
+        """Every capability on, 8 lights of each kind: what an unspecialized program
+        carries, for comparing with the specialized one."""
+        return cls(
+            shading=shading,
+            n_directional=8,
+            n_point=8,
+            n_spot=8,
+            attenuation=True,
+            fog="exp2",
+            blending=True,
+            two_side=True,
+            local_viewer=True,
+            color_material=True,
+            emission=True,
+            separate_specular=True,
+        )
+
+    def defines(self) -> dict[str, int]:
+        """The preprocessor symbols for GLSL: only those that are on."""
+        d: dict[str, int] = {
+            f"SHADING_{self.shading.upper()}": 1,
+            f"SPECULAR_{self.specular.upper()}": 1,
+            "N_DIRECTIONAL": self.n_directional,
+            "N_POINT": self.n_point,
+            "N_SPOT": self.n_spot,
+        }
+        if self.interpolation == "screen":
+            d["INTERPOLATION_SCREEN"] = 1
+        for name in (
+            "lighting",
+            "attenuation",
+            "blending",
+            "two_side",
+            "local_viewer",
+            "color_material",
+            "emission",
+            "separate_specular",
+            "fog_radial",
+        ):
+            if getattr(self, name):
+                d[name.upper()] = 1
+        if self.fog is not None:
+            d["FOG"] = 1
+            d[f"FOG_{self.fog.upper()}"] = 1
+        for erratum in sorted(self.lecture_form):
+            d[f"LECTURE_{erratum}"] = 1
+        return d
+
+    def describe(self) -> str:
+        """One line for logs and the viewer: only what is on."""
+        parts = []
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if v in (False, 0, None, frozenset()):
+                continue
+            parts.append(f.name if v is True else f"{f.name}={v if not isinstance(v, frozenset) else ','.join(sorted(v))}")
+        return " ".join(parts)
