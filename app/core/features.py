@@ -60,7 +60,7 @@ class Features:
             emission=scene.lighting
             and any(o.material.has_emission or o.back.has_emission for o in objects),
             separate_specular=scene.lighting and scene.light_model.separate_specular,
-            lecture_form=frozenset(scene.lecture_form) if scene.lighting or scene.fog else frozenset(),
+            lecture_form=frozenset(scene.lecture_form),
         )
 
     @classmethod
@@ -120,5 +120,7 @@ class Features:
             v = getattr(self, f.name)
             if v in (False, 0, None, frozenset()):
                 continue
-            parts.append(f.name if v is True else f"{f.name}={v if not isinstance(v, frozenset) else ','.join(sorted(v))}")
+            if isinstance(v, frozenset):
+                v = ",".join(sorted(v))
+            parts.append(f.name if v is True else f"{f.name}={v}")
         return " ".join(parts)

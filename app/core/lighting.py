@@ -1,0 +1,308 @@
+r"""The lecture's lighting equation, term by term, vectorized over points (OpenGL 2.1, 2.14.1).
+
+    i_tot = a_glob (x) m_amb + m_emi + sum_i c_spot (i_amb + d (i_diff + i_spec))
+
+in the lecture's notation, which OpenGL computes as
+
+    c = e_cm + a_cm * a_cs + sum_i att_i spot_i (a_cm * a_cli + (n (.) VP_i) d_cm * d_cli
+                                                 + f_i (n (.) h_i)^s_rm s_cm * s_cli)
+
+Every vector is in eye space, points are arrays of shape (N, 3), colours (3,) or (N, 3)
+RGB; alpha comes from the diffuse material alone. Each function takes `lecture=True` where
+the lecture writes a different formula (SEMANTICS.md, E1..E8); the default is OpenGL's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import ColorMaterial, Light, LightModel, Material, Object, Scene
+from .spaces import normalize, view_from_world
+
+HALFWAY_EPS = 1e-12  # |l + v|^2 below this: l = -v, the halfway vector is undefined
+ATTENUATION_FLOOR = 1e-6  # k0 + k1 d + k2 d^2 is never taken below this (no inf)
+NORMAL_FLOOR = 1e-12  # an interpolated normal shorter than this is treated as zero
+
+
+def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """x . y along the last axis."""
+    return np.einsum("...k,...k->...", x, y)
+
+
+def dot_pos(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """GL's x (.) y = max(x . y, 0)."""
+    return np.maximum(dot(x, y), 0.0)
+
+
+def spec_pow(x: np.ndarray, m: float) -> np.ndarray:
+    """x^m for x >= 0 with GL's rule 0^0 = 1 (numpy agrees; llvmpipe's pow does not)."""
+    return np.power(x, m)
+
+
+# --- The terms, with the lecture's names ---------------------------------------------------
+
+
+def a_glob(a_cs, m_amb) -> np.ndarray:
+    """a_glob (x) m_amb: the light model's global ambient times the material's ambient."""
+    return np.asarray(a_cs[:3]) * np.asarray(m_amb)[..., :3]
+
+
+def m_emi(m) -> np.ndarray:
+    """m_emi: the light the material itself emits."""
+    return np.asarray(m)[..., :3]
+
+
+def i_amb(m_amb, s_amb) -> np.ndarray:
+    """i_amb = m_amb (x) s_amb."""
+    return np.asarray(m_amb)[..., :3] * np.asarray(s_amb)[..., :3]
+
+
+def i_diff(n, l, m_diff, s_diff, lecture: bool = False) -> np.ndarray:
+    """i_diff = (n . l) m_diff (x) s_diff, with n . l taken as max(n . l, 0) (GL).
+    lecture=True (E7): n . l as written, negative on the dark side."""
+    n_l = dot(n, l) if lecture else dot_pos(n, l)
+    return n_l[..., None] * (np.asarray(m_diff)[..., :3] * np.asarray(s_diff)[..., :3])
+
+
+def f_lit(n, l) -> np.ndarray:
+    """GL's f_i: 1 where n . l > 0, else 0 (no highlight on the dark side)."""
+    return (dot(n, l) > 0.0).astype(np.float64)
+
+
+def halfway(l, v) -> tuple[np.ndarray, np.ndarray]:
+    """h = (l + v) / |l + v| and where it is defined (not where l = -v)."""
+    s = l + v
+    s2 = dot(s, s)
+    ok = s2 >= HALFWAY_EPS
+    h = s / np.sqrt(np.where(ok, s2, 1.0))[..., None]
+    return np.where(ok[..., None], h, 0.0), ok
+
+
+def reflect(n, l) -> np.ndarray:
+    """r = 2 (n . l) n - l."""
+    return 2.0 * dot(n, l)[..., None] * n - l
+
+
+def i_spec_blinn(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarray:
+    """GL: i_spec = f (n (.) h)^m m_spec (x) s_spec, h = (l + v)/|l + v|.
+    lecture=True (E1): max(0, (h . v)^m), which does not depend on n."""
+    h, ok = halfway(l, v)
+    if lecture:
+        s = np.maximum(spec_pow(np.maximum(dot(h, v), 0.0), m), 0.0)
+    else:
+        s = f_lit(n, l) * spec_pow(dot_pos(n, h), m)
+    s = np.where(ok, s, 0.0)
+    return s[..., None] * (np.asarray(m_spec)[..., :3] * np.asarray(s_spec)[..., :3])
+
+
+def i_spec_phong(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarray:
+    """i_spec = f max(r . v, 0)^m m_spec (x) s_spec, r = 2 (n . l) n - l.
+    lecture=True (E2): max(0, (r . v)^m) as written: no f, and the power of a negative
+    number (a highlight on the back for even m, NaN for fractional m)."""
+    r = reflect(n, l)
+    if lecture:
+        with np.errstate(invalid="ignore"):  # NaN stays NaN here: the inspector shows it
+            s = np.maximum(spec_pow(dot(r, v), m), 0.0)
+    else:
+        s = f_lit(n, l) * spec_pow(np.maximum(dot(r, v), 0.0), m)
+    return s[..., None] * (np.asarray(m_spec)[..., :3] * np.asarray(s_spec)[..., :3])
+
+
+def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
+    """d = 1 / (s_c + s_l |s_pos - p| + s_q |s_pos - p|^2); the denominator is floored at
+    ATTENUATION_FLOOR so all-zero coefficients or d = 0 with s_c = 0 stay finite."""
+    return 1.0 / np.maximum(s_c + s_l * dist + s_q * dist * dist, ATTENUATION_FLOOR)
+
+
+def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False) -> np.ndarray:
+    """c_spot = max(-l . s_dir, 0)^s_exp inside the cone (-l . s_dir >= cos(cutoff)),
+    0 outside, 1 when cutoff = 180 (GL). lecture=True (E6): no cone at all."""
+    cos_dir = dot(-l, s_dir)
+    if cutoff_deg == 180.0 and not lecture:
+        return np.ones(cos_dir.shape)
+    c = spec_pow(np.maximum(cos_dir, 0.0), s_exp)
+    if lecture:
+        return c
+    return np.where(cos_dir >= math.cos(math.radians(cutoff_deg)), c, 0.0)
+
+
+def attenuation_gain_at_source(s_c: float, s_l: float, s_q: float) -> float:
+    """E4: the lecture's rule s_c + s_l + s_q <= 1 does not stop d > 1; at distance 0 the
+    light is multiplied by 1 / s_c (10x for s_c = 0.1)."""
+    return float(d(s_c, s_l, s_q, np.array(0.0)))
+
+
+# --- Materials after glColorMaterial -------------------------------------------------------
+
+_CM_CHANNELS = {
+    "ambient": ("ambient",),
+    "diffuse": ("diffuse",),
+    "specular": ("specular",),
+    "emission": ("emission",),
+    "ambient_and_diffuse": ("ambient", "diffuse"),
+}
+
+
+def _with_color(material: Material, cm: ColorMaterial, color) -> Material:
+    from dataclasses import replace  # noqa: PLC0415
+
+    return replace(material, **{ch: tuple(color) for ch in _CM_CHANNELS[cm.mode]})
+
+
+def resolve_materials(obj: Object) -> tuple[Material, Material]:
+    """The front and back materials an object is lit with, after glColorMaterial."""
+    front, back = obj.material, obj.back
+    cm = obj.color_material
+    if cm is not None:
+        if cm.face in ("front", "front_and_back"):
+            front = _with_color(front, cm, obj.color)
+        if cm.face in ("back", "front_and_back"):
+            back = _with_color(back, cm, obj.color)
+    return front, back
+
+
+# --- Lights in eye space -------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class EyeLight:
+    """A light as the shader sees it: position or direction and spot axis in eye space."""
+
+    light: Light
+    index: int  # GL_LIGHT<index>
+    position: np.ndarray  # (3,) eye space; for directional lights the unit VP
+    spot_direction: np.ndarray  # (3,) unit, eye space
+
+
+def eye_lights(scene: Scene) -> list[EyeLight]:
+    """The enabled lights, transformed by the camera's view matrix once per frame."""
+    view = view_from_world(scene.camera)
+    out = []
+    for i, light in enumerate(scene.lights):
+        if not light.enabled:
+            continue
+        if light.type == "directional":
+            p = normalize(view[:3, :3] @ np.asarray(light.direction, dtype=np.float64))
+        else:
+            p = view[:3, :3] @ np.asarray(light.position, dtype=np.float64) + view[:3, 3]
+        s = normalize(view[:3, :3] @ np.asarray(light.spot_direction, dtype=np.float64))
+        out.append(EyeLight(light, i, p, s))
+    return out
+
+
+# --- The whole equation ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LightingOptions:
+    specular: str = "blinn"  # blinn | phong
+    local_viewer: bool = False
+    separate_specular: bool = False
+    lecture_form: frozenset[str] = frozenset()
+
+    @classmethod
+    def from_scene(cls, scene: Scene) -> LightingOptions:
+        return cls(
+            specular=scene.shading.specular,
+            local_viewer=scene.light_model.local_viewer,
+            separate_specular=scene.light_model.separate_specular,
+            lecture_form=frozenset(scene.lecture_form),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Lit:
+    """The result of lighting N points: primary (emission, ambients, diffuse) and secondary
+    (specular) RGB, alpha, and, when asked for, every term per light for the inspector."""
+
+    primary: np.ndarray  # (N, 3)
+    secondary: np.ndarray  # (N, 3)
+    alpha: np.ndarray  # (N,)
+    terms: dict | None = None
+
+    @property
+    def rgb(self) -> np.ndarray:
+        return self.primary + self.secondary
+
+
+def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
+    """v: towards the eye, or (0, 0, 1) for GL's infinite viewer."""
+    if local_viewer:
+        return normalize(-p_eye)
+    return np.broadcast_to(np.array([0.0, 0.0, 1.0]), p_eye.shape)
+
+
+def light(
+    p_eye: np.ndarray,
+    n: np.ndarray,
+    material: Material,
+    lights: list[EyeLight],
+    light_model: LightModel,
+    options: LightingOptions,
+    breakdown: bool = False,
+) -> Lit:
+    """Light N eye-space points with unit normals n (zero normals light only the ambient,
+    emission and, in the lecture's forms, what does not depend on n)."""
+    lecture = options.lecture_form
+    count = len(p_eye)
+    m_amb, m_diff = np.asarray(material.ambient), np.asarray(material.diffuse)
+    m_spec, m_e = np.asarray(material.specular), np.asarray(material.emission)
+    m = material.shininess
+    v = view_vector(p_eye, options.local_viewer)
+    primary = np.broadcast_to(m_emi(m_e) + a_glob(light_model.ambient, m_amb), (count, 3)).copy()
+    secondary = np.zeros((count, 3))
+    terms: dict = {"m_emi": m_emi(m_e), "a_glob": a_glob(light_model.ambient, m_amb),
+                   "n": n, "v": v, "lights": []} if breakdown else None
+    i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
+    e_spec = "E2" if options.specular == "phong" else "E1"
+    for el in lights:
+        li = el.light
+        if li.type == "directional":
+            l_vec = np.broadcast_to(el.position, p_eye.shape)
+            att = np.ones(count)
+            dist = np.full(count, np.inf)
+        else:
+            to_light = el.position - p_eye
+            dist = np.sqrt(dot(to_light, to_light))
+            l_vec = to_light / np.maximum(dist, 1e-300)[:, None]
+            att = d(*li.attenuation, dist)
+        spot = (
+            c_spot(l_vec, el.spot_direction, li.spot_exponent, li.spot_cutoff, "E6" in lecture)
+            if li.type == "spot"
+            else np.ones(count)
+        )
+        amb = np.broadcast_to(i_amb(m_amb, li.ambient), (count, 3))
+        diff = i_diff(n, l_vec, m_diff, li.diffuse, "E7" in lecture)
+        spec = i_spec(n, l_vec, v, m, m_spec, li.specular, e_spec in lecture)
+        if "E5" in lecture:  # i_tot = c_spot (i_amb + d (i_diff + i_spec))
+            primary += spot[:, None] * (amb + att[:, None] * diff)
+            secondary += (spot * att)[:, None] * spec
+        else:  # GL: att spot (ambient + diffuse + specular)
+            k = (att * spot)[:, None]
+            primary += k * (amb + diff)
+            secondary += k * spec
+        if breakdown:
+            terms["lights"].append(
+                {"index": el.index, "type": li.type, "l": l_vec, "distance": dist, "d": att,
+                 "c_spot": spot, "n_dot_l": dot(n, l_vec), "i_amb": amb, "i_diff": diff,
+                 "i_spec": spec, **({"r": reflect(n, l_vec)} if options.specular == "phong"
+                                    else {"h": halfway(l_vec, v)[0]})}
+            )
+    alpha = np.full(count, float(m_diff[3]))
+    return Lit(primary, secondary, alpha, terms)
+
+
+def lit_color(lit: Lit, separate_specular: bool) -> np.ndarray:
+    """The (N, 4) colour GL hands to rasterization: clamped to [0, 1]; with
+    GL_SEPARATE_SPECULAR_COLOR the primary and the secondary colour are clamped apart and
+    summed later (after texturing, of which we have none) and clamped again."""
+    if separate_specular:
+        rgb = np.clip(lit.primary, 0.0, 1.0) + np.clip(lit.secondary, 0.0, 1.0)
+    else:
+        rgb = lit.rgb
+    with np.errstate(invalid="ignore"):
+        rgb = np.clip(rgb, 0.0, 1.0)
+    return np.concatenate([rgb, np.clip(lit.alpha, 0.0, 1.0)[:, None]], axis=1)
