@@ -1,0 +1,405 @@
+"""The cpu reference renderer: float64, GL 2.1's pipeline in numpy, every term inspectable.
+
+    vertices -> eye space -> (light per vertex: flat, Gouraud) -> clip (near and far planes)
+      -> window -> rasterize -> depth test LESS in draw order -> (light per pixel: Phong)
+      -> fog -> blend into an 8-bit buffer
+
+The work splits in two passes so that moving a light or changing a material does not redo
+geometry: `GeometryPass` (transforms, clipping, rasterization, depth tests: which fragment
+lands on which pixel in which order) depends only on meshes, transforms, camera, size and
+interpolation; `shade` lights the surviving fragments and composites them.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core import lighting as lt
+from ..core.blend import blend, quantize
+from ..core.features import Features
+from ..core.fog import apply_fog, fog_factor, phi_lecture
+from ..core.frame import Frame, to_unorm8
+from ..core.mesh import Mesh, build_mesh
+from ..core.model import Object, Scene
+from ..core.spaces import (
+    clip_from_view,
+    normal_matrix,
+    normalize,
+    view_from_world,
+    window_from_ndc,
+    world_from_object,
+)
+from .raster import rasterize_edges, rasterize_scanline, signed_area2
+
+# --- Geometry: everything that does not depend on lights, materials or fog -----------------
+
+
+@dataclass(frozen=True, eq=False)
+class ObjectGeometry:
+    obj: Object
+    mesh: Mesh
+    p_eye: np.ndarray  # (V, 3) vertex positions in eye space
+    n_eye: np.ndarray  # (V, 3) unit vertex normals in eye space
+
+
+@dataclass(frozen=True, eq=False)
+class Ops:
+    """The fragments that reach the colour buffer, in the order GL writes them: sorted by
+    pixel, then by draw order. Each has the weights of its triangle's three (original,
+    unclipped) vertices, already perspective-corrected when the scene asks for it."""
+
+    obj: np.ndarray  # (F,) object index
+    tri: np.ndarray  # (F,) triangle index within the object's mesh
+    pixel: np.ndarray  # (F,) y * width + x
+    w: np.ndarray  # (F, 3) interpolation weights over the triangle's vertices
+    front: np.ndarray  # (F,) bool: the triangle faces the viewer (GL_CCW)
+    depth: np.ndarray  # (F,) window z
+    layer: np.ndarray  # (F,) 0 for the first op at its pixel, then 1, 2, ...
+
+
+@dataclass(frozen=True, eq=False)
+class GeometryPass:
+    size: tuple[int, int]
+    objects: list[ObjectGeometry]
+    ops: Ops
+    depth: np.ndarray  # (H, W) final depth buffer
+    covered: int  # fragments rasterized before depth testing
+
+
+def geometry_key(scene: Scene, size: tuple[int, int], rasterizer: str) -> tuple:
+    """What the geometry pass depends on; equal keys let `shade` reuse a pass."""
+    objs = tuple(
+        (o.mesh, o.mesh_params, o.translate, o.rotate, o.scale, o.blend is None, o.depth_mask,
+         o.depth_test)
+        for o in scene.objects
+    )
+    return (scene.camera, objs, tuple(size), scene.shading.interpolation, rasterizer)
+
+
+def _clip_triangles(clip: np.ndarray, tris: np.ndarray):
+    """Clip against the near (z >= -w) and far (z <= w) planes. Returns, per output
+    triangle, the source triangle and its vertices as weights (3, 3) over the source's
+    vertices (clipping interpolates linearly in clip space, as GL does)."""
+    c = clip[tris]  # (T, 3, 4)
+    near = c[..., 2] + c[..., 3]
+    far = c[..., 3] - c[..., 2]
+    inside = (near >= 0) & (far >= 0)
+    all_in = inside.all(axis=1)
+    src = [np.flatnonzero(all_in)]
+    weights = [np.broadcast_to(np.identity(3), (len(src[0]), 3, 3))]
+    extra_src, extra_w = [], []
+    for t in np.flatnonzero(~all_in):
+        poly = [np.identity(3)[k] for k in range(3)]
+        for dist_fn in (lambda q: q[2] + q[3], lambda q: q[3] - q[2]):
+            out = []
+            for i in range(len(poly)):
+                a, b = poly[i], poly[(i + 1) % len(poly)]
+                da, db = dist_fn(a @ c[t]), dist_fn(b @ c[t])
+                if da >= 0:
+                    out.append(a)
+                if (da >= 0) != (db >= 0):
+                    s = da / (da - db)
+                    out.append(a + s * (b - a))
+            poly = out
+            if len(poly) < 3:
+                break
+        # Fan the clipped polygon from its first vertex (GL's order for a polygon).
+        for k in range(1, len(poly) - 1):
+            extra_src.append(t)
+            extra_w.append(np.stack([poly[0], poly[k], poly[k + 1]]))
+    if extra_src:
+        src.append(np.asarray(extra_src))
+        weights.append(np.asarray(extra_w))
+    return np.concatenate(src).astype(np.int64), np.concatenate(weights)
+
+
+def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge") -> GeometryPass:
+    width, height = size
+    view = view_from_world(scene.camera)
+    clip_view = clip_from_view(scene.camera, width / height)
+    window = window_from_ndc(width, height)
+    depth = np.ones(height * width)
+    perspective = scene.shading.interpolation == "perspective"
+    objects: list[ObjectGeometry] = []
+    parts: list[tuple] = []  # per object: (obj, tri, pixel, w, front, depth, seq, blended)
+    seq_base = 0
+    covered = 0
+    for oi, obj in enumerate(scene.objects):
+        mesh = build_mesh(obj.mesh, obj.mesh_params)
+        view_obj = view @ world_from_object(obj)
+        p_eye = mesh.positions @ view_obj[:3, :3].T + view_obj[:3, 3]
+        n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
+        objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
+        clip = np.concatenate([p_eye, np.ones((len(p_eye), 1))], axis=1) @ clip_view.T
+        src, wv = _clip_triangles(clip, mesh.triangles)
+        cv = np.einsum("tjk,tkc->tjc", wv, clip[mesh.triangles[src]])  # (T', 3, 4)
+        ndc = cv[..., :3] / cv[..., 3:4]
+        win = ndc @ window[:3, :3].T + window[:3, 3]
+        xy = win[..., :2]
+        if rasterizer == "scanline":
+            frags = rasterize_scanline(xy, width, height)
+        else:
+            frags = rasterize_edges(xy, width, height)
+        covered += len(frags)
+        t = frags.tri
+        lam = frags.lam
+        z = np.einsum("fk,fk->f", lam, win[t, :, 2])
+        if perspective:  # divide by each vertex's clip w, then renormalize
+            lam = lam / cv[t, :, 3]
+            lam = lam / lam.sum(axis=1, keepdims=True)
+        w = np.einsum("fj,fjk->fk", lam, wv[t])
+        front = signed_area2(xy)[t] < 0
+        pixel = frags.y * width + frags.x
+        seq = seq_base + t  # GL processes triangles in order, clipped pieces in place
+        seq_base += len(src)
+        passed = _depth_test(pixel, z, seq, depth, obj)
+        parts.append((np.full(passed.sum(), oi), src[t][passed], pixel[passed], w[passed],
+                      front[passed], z[passed], seq[passed], obj.blend is not None))
+    return GeometryPass(size, objects, _order_ops(parts), depth.reshape(height, width), covered)
+
+
+def _segment_min(keys_sorted_pixel: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Running minimum of `values` within runs of equal pixel (input sorted by pixel):
+    offset each run below the previous ones so one accumulate cannot leak across runs."""
+    _, start = np.unique(keys_sorted_pixel, return_index=True)
+    run = np.zeros(len(values), dtype=np.int64)
+    run[start[1:]] = 1
+    run = np.cumsum(run)
+    return np.minimum.accumulate(values - 4.0 * run) + 4.0 * run
+
+
+def _depth_test(pixel, z, seq, depth: np.ndarray, obj: Object) -> np.ndarray:
+    """GL_LESS against the buffer, fragment by fragment in draw order; updates `depth` where
+    the object writes depth. Returns which fragments pass."""
+    if not obj.depth_test:
+        return np.ones(len(z), dtype=bool)  # and, as in GL, the depth buffer is not written
+    order = np.lexsort((seq, pixel))
+    p, zs = pixel[order], z[order]
+    if obj.depth_mask:
+        # Each fragment meets the buffer as left by the earlier fragments of this object.
+        running = _segment_min(p, zs)
+        before = np.concatenate([[np.inf], running[:-1]])
+        first = np.concatenate([[True], p[1:] != p[:-1]])
+        before = np.where(first, np.inf, before)
+        ok = zs < np.minimum(depth[p], before)
+        np.minimum.at(depth, p[ok], zs[ok])
+    else:
+        ok = zs < depth[p]
+    passed = np.empty(len(z), dtype=bool)
+    passed[order] = ok
+    return passed
+
+
+def _order_ops(parts) -> Ops:
+    """Keep, per pixel, the last fragment that replaces the colour (no blending) and the
+    blended ones after it; everything earlier is overwritten."""
+    if not parts:
+        z = np.zeros(0, dtype=np.int64)
+        return Ops(z, z, z, np.zeros((0, 3)), z.astype(bool), np.zeros(0), z)
+    obj, tri, pixel, w, front, depth, seq, blended = (
+        np.concatenate([p[k] if k != 7 else np.full(len(p[0]), p[7]) for p in parts])
+        for k in range(8)
+    )
+    order = np.lexsort((seq, obj, pixel))
+    obj, tri, pixel, w, front, depth, blended = (
+        a[order] for a in (obj, tri, pixel, w, front, depth, blended)
+    )
+    # index of the last replacing op at or before each op, within its pixel
+    n = len(pixel)
+    idx = np.arange(n)
+    first = np.concatenate([[True], pixel[1:] != pixel[:-1]]) if n else np.zeros(0, bool)
+    run_start = np.maximum.accumulate(np.where(first, idx, 0))
+    # the last replacing op of each pixel run (-1: none, keep the whole run)
+    run_id = np.cumsum(first) - 1
+    run_last = np.zeros(run_id[-1] + 1 if n else 0, dtype=np.int64)
+    np.maximum.at(run_last, run_id, np.where(~blended, idx, -1))
+    keep_from = np.maximum(run_last[run_id], run_start) if n else idx
+    keep = idx >= keep_from
+    obj, tri, pixel, w, front, depth = (a[keep] for a in (obj, tri, pixel, w, front, depth))
+    first = np.concatenate([[True], pixel[1:] != pixel[:-1]]) if len(pixel) else first[:0]
+    idx = np.arange(len(pixel))
+    layer = idx - np.maximum.accumulate(np.where(first, idx, 0))
+    return Ops(obj, tri, pixel, w, front, depth, layer)
+
+
+# --- Shading: lights, materials, fog and blending -------------------------------------------
+
+
+def _light_vertices(g: ObjectGeometry, material, lights, scene, options, flip: bool):
+    n = -g.n_eye if flip else g.n_eye
+    lit = lt.light(g.p_eye, n, material, lights, scene.light_model, options)
+    return lt.lit_color(lit, options.separate_specular)
+
+
+def _fragment_colors(scene: Scene, g: ObjectGeometry, sel: np.ndarray, ops: Ops, lights,
+                     options) -> np.ndarray:
+    """(F, 4) colours of an object's fragments `sel`, before fog."""
+    obj = g.obj
+    tri = g.mesh.triangles[ops.tri[sel]]  # (F, 3) vertex indices
+    w = ops.w[sel]
+    front = ops.front[sel]
+    if not scene.lighting:
+        return np.tile(np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1), (len(tri), 1))
+    mat_front, mat_back = lt.resolve_materials(obj)
+    two_side = scene.light_model.two_side
+    model = scene.shading.model
+    out = np.empty((len(tri), 4))
+    for facing, material, flip in ((True, mat_front, False), (False, mat_back, True)):
+        part = front == facing if two_side else np.full(len(tri), facing)
+        if not part.any():
+            continue
+        if not two_side:
+            material, flip = mat_front, False
+        if model == "phong":
+            p = np.einsum("fk,fkc->fc", w[part], g.p_eye[tri[part]])
+            n = np.einsum("fk,fkc->fc", w[part], g.n_eye[tri[part]])
+            n = normalize(-n if flip else n, lt.NORMAL_FLOOR)
+            lit = lt.light(p, n, material, lights, scene.light_model, options)
+            out[part] = lt.lit_color(lit, options.separate_specular)
+        elif model == "flat" and scene.lecture("E8"):
+            # The lecture's flat shading: light the face normal at the triangle's centroid.
+            pts = g.p_eye[tri[part]]
+            fn = normalize(np.cross(pts[:, 1] - pts[:, 0], pts[:, 2] - pts[:, 0]))
+            lit = lt.light(pts.mean(axis=1), -fn if flip else fn, material, lights,
+                           scene.light_model, options)
+            out[part] = lt.lit_color(lit, options.separate_specular)
+        else:
+            colors = _light_vertices(g, material, lights, scene, options, flip)
+            if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
+                out[part] = colors[tri[part, 2]]
+            else:
+                out[part] = np.einsum("fk,fkc->fc", w[part], colors[tri[part]])
+        if not two_side:
+            break
+    return out
+
+
+def _fog_distance(scene: Scene, g: ObjectGeometry, sel, ops: Ops) -> np.ndarray:
+    p = np.einsum("fk,fkc->fc", ops.w[sel], g.p_eye[g.mesh.triangles[ops.tri[sel]]])
+    if scene.fog.distance == "radial":
+        return np.sqrt(np.sum(p * p, axis=1))
+    return np.abs(p[:, 2])
+
+
+def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
+    """The (H, W, 4) colour buffer, as float multiples of 1/255, for `scene` over `geo`."""
+    width, height = geo.size
+    ops = geo.ops
+    lights = lt.eye_lights(scene) if scene.lighting else []
+    options = lt.LightingOptions.from_scene(scene)
+    color = np.empty((len(ops.pixel), 4))
+    for oi, g in enumerate(geo.objects):
+        sel = np.flatnonzero(ops.obj == oi)
+        if not len(sel):
+            continue
+        c = _fragment_colors(scene, g, sel, ops, lights, options)
+        if scene.fog is not None:
+            z = _fog_distance(scene, g, sel, ops)
+            c = apply_fog(c, scene.fog, z, lecture=scene.lecture("E3"))
+        color[sel] = c
+    buffer = np.tile(quantize(np.asarray(scene.background, dtype=np.float64)),
+                     (height * width, 1))
+    blends = [o.blend for o in scene.objects]
+    for layer in range(int(ops.layer.max()) + 1 if len(ops.layer) else 0):
+        at = np.flatnonzero(ops.layer == layer)
+        px = ops.pixel[at]
+        src = color[at]
+        out = quantize(src)
+        for oi in np.unique(ops.obj[at]):
+            b = blends[oi]
+            if b is None:
+                continue
+            m = ops.obj[at] == oi
+            out[m] = quantize(blend(src[m], buffer[px[m]], b.src, b.dst))
+        buffer[px] = out
+    return buffer.reshape(height, width, 4)
+
+
+# --- The renderer --------------------------------------------------------------------------
+
+
+class CpuRenderer:
+    """Renders scenes, keeping the last geometry pass so a change of lights, materials or
+    fog only re-shades."""
+
+    def __init__(self, rasterizer: str = "edge"):
+        self.rasterizer = rasterizer
+        self._key: tuple | None = None
+        self._geometry: GeometryPass | None = None
+
+    def geometry(self, scene: Scene, size: tuple[int, int]) -> GeometryPass:
+        key = geometry_key(scene, size, self.rasterizer)
+        if key != self._key or self._geometry is None:
+            self._geometry = build_geometry(scene, size, self.rasterizer)
+            self._key = key
+        return self._geometry
+
+    def render(self, scene: Scene, size: tuple[int, int] = (512, 512)) -> Frame:
+        t0 = time.perf_counter()
+        geo = self.geometry(scene, size)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            rgba = shade(scene, geo)
+        seconds = time.perf_counter() - t0
+        return Frame(to_unorm8(rgba), geo.depth.copy(), seconds,
+                     {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
+                      "fragments": geo.covered})
+
+    def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> dict | None:
+        """Every term at pixel (x, y) (row 0 at the top) for each fragment that reaches the
+        colour buffer there, in order: what the pixel inspector shows."""
+        geo = self.geometry(scene, size)
+        width, height = size
+        if not (0 <= x < width and 0 <= y < height):
+            return None
+        ops = geo.ops
+        at = np.flatnonzero(ops.pixel == y * width + x)
+        lights = lt.eye_lights(scene) if scene.lighting else []
+        options = lt.LightingOptions.from_scene(scene)
+        dst = quantize(np.asarray(scene.background, dtype=np.float64))[None]
+        fragments = []
+        for i in at:
+            g = geo.objects[ops.obj[i]]
+            obj = g.obj
+            tri = g.mesh.triangles[ops.tri[i]]
+            w = ops.w[i]
+            p = w @ g.p_eye[tri]
+            n = normalize(w @ g.n_eye[tri], lt.NORMAL_FLOOR)
+            entry: dict = {"object": int(ops.obj[i]), "name": obj.name or obj.mesh,
+                           "triangle": int(ops.tri[i]), "weights": w, "depth": float(ops.depth[i]),
+                           "front": bool(ops.front[i]), "p_eye": p}
+            sel = np.array([i])
+            with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+                color = _fragment_colors(scene, g, sel, ops, lights, options)[0]
+                if scene.lighting:
+                    front_mat, back_mat = lt.resolve_materials(obj)
+                    flip = scene.light_model.two_side and not ops.front[i]
+                    lit = lt.light(p[None], -n[None] if flip else n[None],
+                                   back_mat if flip else front_mat, lights, scene.light_model,
+                                   options, breakdown=True)
+                    entry["terms"] = lit.terms
+                entry["color_before_fog"] = color
+                if scene.fog is not None:
+                    z = _fog_distance(scene, g, sel, ops)
+                    entry["fog_z"] = float(z[0])
+                    entry["fog_f"] = float(fog_factor(scene.fog, z)[0])
+                    if scene.lecture("E3"):
+                        entry["fog_phi"] = float(phi_lecture(scene.fog, z)[0])
+                    color = apply_fog(color[None], scene.fog, z, scene.lecture("E3"))[0]
+                entry["src"] = color
+                entry["dst"] = dst[0]
+                b = obj.blend
+                result = quantize(blend(color[None], dst, b.src, b.dst) if b else color[None])
+                entry["blend"] = (b.src, b.dst) if b else None
+                entry["result"] = result[0]
+                dst = result
+            fragments.append(entry)
+        return {"x": x, "y": y, "fragments": fragments,
+                "rgba8": to_unorm8(dst[0]) if len(at) else to_unorm8(dst[0])}
+
+
+def render(scene: Scene, size: tuple[int, int] = (512, 512), rasterizer: str = "edge") -> Frame:
+    """One-shot cpu render."""
+    return CpuRenderer(rasterizer).render(scene, size)
