@@ -1,0 +1,1200 @@
+"""Lesson files: TOML -> `Lesson` (a `Scene` plus its texts), strictly validated.
+
+    lesson = load_lesson("lessons/10-ahuldura.toml")
+    lesson.scene            # the Scene every renderer reads
+    lesson.title, lesson.text, lesson.formula, lesson.panels, lesson.size, lesson.exercise
+
+Every mistake in a lesson file is a `LessonError` whose str is one line naming the file, the
+key path, the value and the reason, e.g. (on one line)
+
+    lessons/10-ahuldura.toml: lights[1].spot_cutoff = 120:
+        must be in [0, 90] or exactly 180 (GL_SPOT_CUTOFF)
+
+and nothing is returned from a half-read file: the first error is raised, no partial Lesson.
+`LessonError` is the only exception that escapes for bad content.
+
+Schema (keys mirror the GL parameter names of the lecture; anything absent takes GL's
+default, i.e. the default of the `model` dataclass):
+
+    [lesson]        title (required), title_en, text, text_en (Markdown), formula = [...]
+                    (names from FORMULAS), panels = [...] (names from PANELS),
+                    size = [w, h] (default render size, default [512, 512])
+    background, lighting, lecture_form
+                    scene-wide values; each may be written at the top level of the file,
+                    in a [scene] table or in [lesson] (once). lecture_form lists ids of
+                    model.ERRATA ("E1" .. "E8").
+    [camera]        eye, target, up, fov_y in (0, 180), near > 0, far > near
+    [shading]       model = flat|gouraud|phong, specular = blinn|phong,
+                    interpolation = perspective|screen
+    [light_model]   ambient (>= 0), local_viewer, two_side, separate_specular
+    [[lights]]      at most 8 (GL_LIGHT0 .. 7); absent: the model's single default light;
+                    `lights = []`: no lights. Each one starts from model.default_light(i):
+                    LIGHT0 white, the others black (GL's defaults).
+                    type = directional (default) | point | spot
+                    direction (directional only, towards the light), position (point, spot)
+                    ambient, diffuse, specular (>= 0), enabled
+                    spot_direction, spot_exponent [0, 128], spot_cutoff [0, 90] or 180
+                    (spot only); constant/linear/quadratic_attenuation >= 0, not all 0
+                    (point and spot only). A key the light's type ignores is an error with
+                    a hint, as is an enabled GL_LIGHT1..7 left black by the defaults.
+    [[objects]]     at least one. mesh (a name from mesh.MESHES, or a path ending in .obj,
+                    relative to the lesson file, stored absolute, must exist),
+                    mesh_params = {...} (the mesh's parameters, plus smooth = bool),
+                    translate, rotate (degrees about x, y, z), scale (number or 3-vector,
+                    no component 0), material and back_material (a classic material name
+                    like "gold", or a table {base, name, ambient, diffuse, specular,
+                    emission, shininess} where base = "gold" starts from a named one),
+                    color, color_material = {face, mode}, blend = {src, dst} (GL factor
+                    names, GL_ prefix optional, any case; SRC_ALPHA_SATURATE as src only),
+                    depth_mask, depth_test, name
+    [fog]           absent: no fog. mode = linear|exp|exp2, color, density >= 0, start,
+                    end, distance = eye_z|radial
+    [exercise]      target_image = "file.png" (relative to the lesson) or [exercise.target]
+                    (a partial scene, see below); tolerance (in 1/255, default 3),
+                    hint, hint_en, answer, answer_en
+
+Colours are 3 or 4 numbers (alpha 1 added); material, fog, object and background colours
+lie in [0, 1]. Numbers are TOML integers or floats (a boolean is not a number), finite.
+
+[exercise.target] overrides the lesson's scene: tables merge key by key (recursively);
+`lights` and `objects` merge index by index (entries past the lesson's are added; a light
+whose `type` changes, and an object's mesh_params when its `mesh` changes, start afresh);
+`false` for fog, blend, back_material or color_material removes it; any other value
+replaces the lesson's.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import re
+import tomllib
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any, NoReturn
+
+from .mesh import MESHES, MeshError, build_mesh
+from .model import (
+    BLEND_FACTORS,
+    COLOR_MATERIAL_FACES,
+    COLOR_MATERIAL_MODES,
+    ERRATA,
+    FOG_DISTANCES,
+    FOG_MODES,
+    INTERPOLATIONS,
+    LIGHT_TYPES,
+    MAX_LIGHTS,
+    SHADING_MODELS,
+    SOURCE_ONLY_FACTORS,
+    SPECULAR_MODELS,
+    Blend,
+    Camera,
+    ColorMaterial,
+    Fog,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Scene,
+    Shading,
+    default_light,
+)
+
+# The viewer's panels (DESIGN.md, "The viewer") and the formula overlays a lesson can ask for.
+PANELS: tuple[str, ...] = (
+    "shading",
+    "lights",
+    "light_model",
+    "material",
+    "blend",
+    "fog",
+    "lesson",
+    "formula",
+    "inspector",
+    "glcode",
+)
+FORMULAS: tuple[str, ...] = (
+    "lighting",  # the whole GL lighting equation
+    "ambient",
+    "diffuse",
+    "specular",  # Phong's or Blinn's term, after [shading].specular
+    "emission",
+    "attenuation",
+    "spot",
+    "shading",  # flat / Gouraud / Phong interpolation
+    "scanline",  # the lecture's I_a, I_b, I_p and the incremental form
+    "fog",
+    "blend",
+)
+DEFAULT_SIZE: tuple[int, int] = (512, 512)
+MAX_SIZE = 8192
+DEFAULT_TOLERANCE = 3.0  # 1/255 units; piglit's 3 LSB
+
+
+class _Missing:
+    """No value at this key path (a missing key, or an error about a whole entry)."""
+
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+MISSING: Any = _Missing()
+
+
+class LessonError(ValueError):
+    """A bad lesson or scene: `path`, `key_path` (like ``lights[1].spot_cutoff``; "" for the
+    whole file), `value` (MISSING when there is none) and `reason`; `line`/`column` for a
+    TOML syntax error. str() is one line."""
+
+    def __init__(
+        self,
+        path: str | Path,
+        key_path: str,
+        value: Any = MISSING,
+        reason: str = "",
+        *,
+        line: int | None = None,
+        column: int | None = None,
+    ) -> None:
+        self.path = str(path)
+        self.key_path = key_path
+        self.value = value
+        self.reason = reason
+        self.line = line
+        self.column = column
+        super().__init__(self._message())
+
+    def _message(self) -> str:
+        parts = [self.path]
+        if self.line is not None:
+            parts.append(f"line {self.line}, column {self.column}")
+        if self.key_path:
+            if self.value is MISSING:
+                parts.append(self.key_path)
+            else:
+                parts.append(f"{self.key_path} = {short_value(self.value)}")
+        parts.append(self.reason)
+        return ": ".join(p.replace("\n", " ") for p in parts if p)
+
+    def __reduce__(self):
+        return (
+            _rebuild_error,
+            (self.path, self.key_path, self.value, self.reason, self.line, self.column),
+        )
+
+
+def _rebuild_error(path, key_path, value, reason, line, column) -> LessonError:
+    return LessonError(path, key_path, value, reason, line=line, column=column)
+
+
+@dataclass(frozen=True)
+class Exercise:
+    """What the student should reach: a target picture (`target_image`, absolute) or a
+    target scene (`target`, the lesson's scene with [exercise.target] applied), compared
+    within `tolerance` (in 1/255 per channel)."""
+
+    target_image: Path | None = None
+    target: Scene | None = None
+    tolerance: float = DEFAULT_TOLERANCE
+    hint: str = ""
+    hint_en: str = ""
+    answer: str = ""
+    answer_en: str = ""
+
+
+@dataclass(frozen=True)
+class Lesson:
+    path: Path
+    slug: str
+    title: str
+    scene: Scene
+    title_en: str = ""
+    text: str = ""
+    text_en: str = ""
+    formula: tuple[str, ...] = ()
+    panels: tuple[str, ...] = ()
+    size: tuple[int, int] = DEFAULT_SIZE
+    exercise: Exercise | None = None
+
+
+# --- TOML text of values (error messages; scene_io's emitter uses it too) -----------------
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
+_ESCAPES = {
+    '"': '\\"',
+    "\\": "\\\\",
+    "\b": "\\b",
+    "\t": "\\t",
+    "\n": "\\n",
+    "\f": "\\f",
+    "\r": "\\r",
+}
+
+
+def toml_string(s: str) -> str:
+    out = []
+    for ch in s:
+        if ch in _ESCAPES:
+            out.append(_ESCAPES[ch])
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def toml_key(key: str) -> str:
+    return key if _BARE_KEY.fullmatch(key) else toml_string(key)
+
+
+def toml_value(v: Any, strict: bool = True) -> str:
+    """A value as TOML text (inline tables for dicts). Floats go through repr, so they read
+    back exactly. With strict = False anything else is shown with repr (for messages)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return toml_string(v)
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(toml_value(x, strict) for x in v) + "]"
+    if isinstance(v, dict):
+        if not v:
+            return "{}"
+        items = (f"{toml_key(str(k))} = {toml_value(x, strict)}" for k, x in v.items())
+        return "{ " + ", ".join(items) + " }"
+    if strict:
+        raise TypeError(f"no TOML form for {type(v).__name__} {v!r}")
+    if hasattr(v, "isoformat"):
+        return v.isoformat()
+    return repr(v)
+
+
+def short_value(v: Any, limit: int = 80) -> str:
+    s = toml_value(v, strict=False)
+    return s if len(s) <= limit else s[: limit - 3] + "..."
+
+
+# --- reading TOML text --------------------------------------------------------------------
+
+_AT = re.compile(r"^(.*) \(at line (\d+), column (\d+)\)$", re.S)
+
+
+def parse_toml_text(text: str, source: str) -> dict:
+    """tomllib.loads, a syntax error becoming a LessonError with line and column."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        msg = str(e)
+        m = _AT.match(msg)
+        if m:
+            msg, line, column = m.group(1), int(m.group(2)), int(m.group(3))
+        else:  # "... (at end of document)"
+            msg = msg.replace(" (at end of document)", " at the end of the file")
+            lines = text.split("\n")
+            line, column = len(lines), len(lines[-1]) + 1
+        raise LessonError(
+            source, "", MISSING, f"invalid TOML: {msg}", line=line, column=column
+        ) from None
+
+
+def _display(path: Path) -> str:
+    if path.is_absolute():
+        try:
+            return path.relative_to(Path.cwd()).as_posix()
+        except ValueError:
+            pass
+    return path.as_posix()
+
+
+def load_lesson(path: str | Path) -> Lesson:
+    """Read and validate a lesson file; a LessonError names the file, key path and reason."""
+    p = Path(path)
+    source = _display(p)
+    try:
+        raw = p.read_bytes()
+    except OSError as e:
+        raise LessonError(source, "", MISSING, f"cannot read the file: {e.strerror or e}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        before = raw[: e.start]
+        line = before.count(b"\n") + 1
+        column = e.start - (before.rfind(b"\n") + 1) + 1
+        raise LessonError(source, "", MISSING, "not UTF-8 text", line=line, column=column) from None
+    data = parse_toml_text(text, source)
+    resolved = p.resolve()
+    return parse_lesson(data, source, resolved.parent, path=resolved)
+
+
+# --- the validating reader ----------------------------------------------------------------
+
+GLOBAL_KEYS = ("background", "lighting", "lecture_form")
+SCENE_SECTIONS = ("camera", "shading", "light_model", "lights", "objects", "fog")
+SCENE_KEYS = (*SCENE_SECTIONS, "scene", *GLOBAL_KEYS)
+FILE_KEYS = ("lesson", "exercise", *SCENE_KEYS)
+LESSON_KEYS = ("title", "title_en", "text", "text_en", "formula", "panels", "size", *GLOBAL_KEYS)
+EXERCISE_KEYS = (
+    "target_image",
+    "target",
+    "tolerance",
+    "hint",
+    "hint_en",
+    "answer",
+    "answer_en",
+)
+CAMERA_KEYS = ("eye", "target", "up", "fov_y", "near", "far")
+SHADING_KEYS = ("model", "specular", "interpolation")
+LIGHT_MODEL_KEYS = ("ambient", "local_viewer", "two_side", "separate_specular")
+SPOT_KEYS = ("spot_direction", "spot_exponent", "spot_cutoff")
+ATTENUATION_KEYS = ("constant_attenuation", "linear_attenuation", "quadratic_attenuation")
+LIGHT_KEYS = (
+    "type",
+    "position",
+    "direction",
+    "ambient",
+    "diffuse",
+    "specular",
+    *SPOT_KEYS,
+    *ATTENUATION_KEYS,
+    "enabled",
+)
+OBJECT_KEYS = (
+    "name",
+    "mesh",
+    "mesh_params",
+    "translate",
+    "rotate",
+    "scale",
+    "material",
+    "back_material",
+    "color",
+    "color_material",
+    "blend",
+    "depth_mask",
+    "depth_test",
+)
+MATERIAL_COLORS = ("ambient", "diffuse", "specular", "emission")
+MATERIAL_KEYS = ("base", "name", *MATERIAL_COLORS, "shininess")
+FOG_KEYS = ("mode", "color", "density", "start", "end", "distance")
+OPTIONAL_TABLES = ("fog", "blend", "back_material", "color_material")
+
+_GL_MATERIAL = {
+    "ambient": "GL_AMBIENT",
+    "diffuse": "GL_DIFFUSE",
+    "specular": "GL_SPECULAR",
+    "emission": "GL_EMISSION",
+}
+
+
+def _k(prefix: str, key: str) -> str:
+    return f"{prefix}.{key}" if prefix else key
+
+
+def _i(prefix: str, index: int) -> str:
+    return f"{prefix}[{index}]"
+
+
+def _type_name(v: Any) -> str:
+    if isinstance(v, bool):
+        return "a boolean"
+    if isinstance(v, int):
+        return "an integer"
+    if isinstance(v, float):
+        return "a float"
+    if isinstance(v, str):
+        return "a string"
+    if isinstance(v, list | tuple):
+        return "an array"
+    if isinstance(v, dict):
+        return "a table"
+    if v is None:
+        return "nothing"
+    if hasattr(v, "isoformat"):
+        return "a date/time"
+    return f"a {type(v).__name__}"
+
+
+def _quoted(names) -> str:
+    return ", ".join(f'"{n}"' for n in names)
+
+
+def _suggest(word: str, choices, extra: str = "") -> str:
+    """'; did you mean "x"?' for a near miss, else the list of known names."""
+    hint = _did_you_mean(word, choices)
+    return hint or f"; known: {_quoted(choices)}{extra}"
+
+
+def _num_text(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
+
+
+class _Ctx:
+    def __init__(self, source: str, base_dir: Path) -> None:
+        self.source = source
+        self.base_dir = base_dir
+
+    def fail(self, key_path: str, value: Any, reason: str) -> NoReturn:
+        raise LessonError(self.source, key_path, value, reason)
+
+    # -- shapes and types
+
+    def table(self, kp: str, v: Any, what: str = "a table") -> dict:
+        if not isinstance(v, dict):
+            self.fail(kp, v, f"must be {what}, not {_type_name(v)}")
+        for key in v:
+            if not isinstance(key, str):
+                self.fail(kp, key, "keys must be strings")
+        return v
+
+    def keys(self, kp: str, d: dict, allowed) -> None:
+        for key, value in d.items():
+            if key not in allowed:
+                where = f" in [{kp}]" if kp else ""
+                self.fail(_k(kp, key), value, f"unknown key{where}" + _suggest(key, allowed))
+
+    def array(self, kp: str, v: Any, what: str = "an array") -> list | tuple:
+        if not isinstance(v, list | tuple):
+            self.fail(kp, v, f"must be {what}, not {_type_name(v)}")
+        return v
+
+    def number(self, kp: str, v: Any) -> float:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            self.fail(kp, v, f"must be a number, not {_type_name(v)}")
+        try:
+            x = float(v)
+        except OverflowError:
+            self.fail(kp, v, "is too large to be a number GL can use")
+        if not math.isfinite(x):
+            self.fail(kp, v, "must be finite (NaN and Inf are not values GL can use)")
+        return x
+
+    def integer(self, kp: str, v: Any) -> int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.fail(kp, v, f"must be an integer, not {_type_name(v)}")
+        return int(v)
+
+    def boolean(self, kp: str, v: Any) -> bool:
+        if not isinstance(v, bool):
+            self.fail(kp, v, f"must be true or false, not {_type_name(v)}")
+        return v
+
+    def string(self, kp: str, v: Any) -> str:
+        if not isinstance(v, str):
+            self.fail(kp, v, f"must be a string, not {_type_name(v)}")
+        return v
+
+    def choice(self, kp: str, v: Any, choices, normalize=None) -> str:
+        s = self.string(kp, v)
+        key = normalize(s) if normalize else s
+        if key not in choices:
+            self.fail(kp, v, f"must be one of {_quoted(choices)}" + _did_you_mean(key, choices))
+        return key
+
+    def ranged(
+        self,
+        kp: str,
+        v: Any,
+        lo: float | None = None,
+        hi: float | None = None,
+        *,
+        lo_open: bool = False,
+        hi_open: bool = False,
+        gl: str = "",
+    ) -> float:
+        x = self.number(kp, v)
+        ok = (lo is None or (x > lo if lo_open else x >= lo)) and (
+            hi is None or (x < hi if hi_open else x <= hi)
+        )
+        if not ok:
+            if lo is not None and hi is not None:
+                left, right = "(" if lo_open else "[", ")" if hi_open else "]"
+                text = f"in {left}{_num_text(lo)}, {_num_text(hi)}{right}"
+            elif lo is not None:
+                text = f"{'>' if lo_open else '>='} {_num_text(lo)}"
+            else:
+                text = f"{'<' if hi_open else '<='} {_num_text(hi)}"
+            self.fail(kp, v, f"must be {text}" + (f" ({gl})" if gl else ""))
+        return x
+
+    def vec3(self, kp: str, v: Any) -> tuple[float, float, float]:
+        what = "a 3-vector [x, y, z]"
+        self.array(kp, v, what)
+        if len(v) != 3:
+            self.fail(kp, v, f"must be {what}, not {len(v)} numbers")
+        return tuple(self.number(_i(kp, j), x) for j, x in enumerate(v))
+
+    def nonzero_vec3(self, kp: str, v: Any, gl: str) -> tuple[float, float, float]:
+        vec = self.vec3(kp, v)
+        if not any(vec):
+            self.fail(kp, v, f"must not be the zero vector (GL normalizes {gl})")
+        return vec
+
+    def color(
+        self, kp: str, v: Any, lo: float = 0.0, hi: float | None = 1.0, gl: str = ""
+    ) -> tuple[float, float, float, float]:
+        what = "a colour of 3 or 4 numbers (RGB or RGBA)"
+        self.array(kp, v, what)
+        if len(v) not in (3, 4):
+            self.fail(kp, v, f"must be {what}, not {len(v)} numbers")
+        rgba = [self.ranged(_i(kp, j), x, lo, hi, gl=gl) for j, x in enumerate(v)]
+        if len(rgba) == 3:
+            rgba.append(1.0)
+        return tuple(rgba)
+
+    def names(self, kp: str, v: Any, choices) -> tuple[str, ...]:
+        self.array(kp, v, "an array of strings")
+        return tuple(self.choice(_i(kp, j), x, choices) for j, x in enumerate(v))
+
+
+def _did_you_mean(word: str, choices) -> str:
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    if not close:
+        low = {c.lower(): c for c in choices}
+        close = [
+            low[c] for c in difflib.get_close_matches(word.lower(), list(low), n=1, cutoff=0.6)
+        ]
+    return f'; did you mean "{close[0]}"?' if close else ""
+
+
+# --- scene parts --------------------------------------------------------------------------
+
+
+def _camera(ctx: _Ctx, kp: str, v: Any) -> Camera:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, CAMERA_KEYS)
+    c = Camera()
+    eye = ctx.vec3(_k(kp, "eye"), t["eye"]) if "eye" in t else c.eye
+    target = ctx.vec3(_k(kp, "target"), t["target"]) if "target" in t else c.target
+    up = ctx.vec3(_k(kp, "up"), t["up"]) if "up" in t else c.up
+    fov = c.fov_y
+    if "fov_y" in t:
+        fov = ctx.ranged(
+            _k(kp, "fov_y"),
+            t["fov_y"],
+            0,
+            180,
+            lo_open=True,
+            hi_open=True,
+            gl="gluPerspective fovy, in degrees",
+        )
+    near = c.near
+    if "near" in t:
+        near = ctx.ranged(_k(kp, "near"), t["near"], 0, lo_open=True, gl="gluPerspective zNear")
+    far = ctx.number(_k(kp, "far"), t["far"]) if "far" in t else c.far
+    if not far > near:
+        ctx.fail(_k(kp, "far"), t.get("far", far), f"must be > near ({_num_text(near)})")
+    f = tuple(a - b for a, b in zip(target, eye, strict=True))
+    if not all(math.isfinite(x) for x in f):
+        ctx.fail(_k(kp, "target"), list(target), "is too far from eye")
+    length = math.hypot(*f)
+    if length == 0.0:
+        ctx.fail(
+            _k(kp, "target"),
+            list(target),
+            "must differ from eye (gluLookAt looks from eye to target)",
+        )
+    up_length = math.hypot(*up)
+    if up_length == 0.0:
+        ctx.fail(_k(kp, "up"), list(up), "must not be the zero vector (gluLookAt)")
+    fn = [x / length for x in f]
+    un = [x / up_length for x in up]
+    cross = (
+        fn[1] * un[2] - fn[2] * un[1],
+        fn[2] * un[0] - fn[0] * un[2],
+        fn[0] * un[1] - fn[1] * un[0],
+    )
+    if math.hypot(*cross) < 1e-9:
+        ctx.fail(_k(kp, "up"), list(up), "must not be parallel to target - eye (gluLookAt)")
+    return Camera(eye=eye, target=target, up=up, fov_y=fov, near=near, far=far)
+
+
+def _shading(ctx: _Ctx, kp: str, v: Any) -> Shading:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, SHADING_KEYS)
+    s = Shading()
+    return Shading(
+        model=ctx.choice(_k(kp, "model"), t["model"], SHADING_MODELS) if "model" in t else s.model,
+        specular=ctx.choice(_k(kp, "specular"), t["specular"], SPECULAR_MODELS)
+        if "specular" in t
+        else s.specular,
+        interpolation=ctx.choice(_k(kp, "interpolation"), t["interpolation"], INTERPOLATIONS)
+        if "interpolation" in t
+        else s.interpolation,
+    )
+
+
+def _light_model(ctx: _Ctx, kp: str, v: Any) -> LightModel:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, LIGHT_MODEL_KEYS)
+    changes: dict[str, Any] = {}
+    if "ambient" in t:
+        changes["ambient"] = ctx.color(
+            _k(kp, "ambient"), t["ambient"], 0.0, None, gl="GL_LIGHT_MODEL_AMBIENT"
+        )
+    for key in ("local_viewer", "two_side", "separate_specular"):
+        if key in t:
+            changes[key] = ctx.boolean(_k(kp, key), t[key])
+    return replace(LightModel(), **changes)
+
+
+_SPOT_HINT = 'only spot lights use spot_direction, spot_exponent and spot_cutoff: set type = "spot"'
+
+
+def _light(ctx: _Ctx, kp: str, v: Any, index: int) -> Light:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, LIGHT_KEYS)
+    ltype = ctx.choice(_k(kp, "type"), t["type"], LIGHT_TYPES) if "type" in t else "directional"
+    if ltype == "directional":
+        if "position" in t:
+            ctx.fail(
+                _k(kp, "position"),
+                t["position"],
+                "a directional light has no position: give direction = [x, y, z] (towards the "
+                'light, GL\'s position with w = 0), or set type = "point" or "spot"',
+            )
+        for key in SPOT_KEYS:
+            if key in t:
+                ctx.fail(_k(kp, key), t[key], _SPOT_HINT + " (a spot light has a position)")
+        for key in ATTENUATION_KEYS:
+            if key in t:
+                ctx.fail(
+                    _k(kp, key),
+                    t[key],
+                    "a directional light is not attenuated (GL ignores attenuation when w = 0): "
+                    'set type = "point" or "spot"',
+                )
+    else:
+        if "direction" in t:
+            hint = (
+                "give spot_direction for where it shines"
+                if ltype == "spot"
+                else 'or set type = "directional"'
+            )
+            ctx.fail(
+                _k(kp, "direction"),
+                t["direction"],
+                f"a {ltype} light has a position, not a direction: give position = [x, y, z], "
+                + hint,
+            )
+        if ltype == "point":
+            for key in SPOT_KEYS:
+                if key in t:
+                    ctx.fail(_k(kp, key), t[key], _SPOT_HINT)
+    light = replace(default_light(index), type=ltype)
+    changes: dict[str, Any] = {}
+    if "position" in t:
+        changes["position"] = ctx.vec3(_k(kp, "position"), t["position"])
+    if "direction" in t:
+        changes["direction"] = ctx.nonzero_vec3(
+            _k(kp, "direction"), t["direction"], "a directional light's direction"
+        )
+    for key in ("ambient", "diffuse", "specular"):
+        if key in t:
+            changes[key] = ctx.color(_k(kp, key), t[key], 0.0, None, gl=f"GL_{key.upper()}")
+    if "spot_direction" in t:
+        changes["spot_direction"] = ctx.nonzero_vec3(
+            _k(kp, "spot_direction"), t["spot_direction"], "GL_SPOT_DIRECTION"
+        )
+    if "spot_exponent" in t:
+        changes["spot_exponent"] = ctx.ranged(
+            _k(kp, "spot_exponent"), t["spot_exponent"], 0, 128, gl="GL_SPOT_EXPONENT"
+        )
+    if "spot_cutoff" in t:
+        c = ctx.number(_k(kp, "spot_cutoff"), t["spot_cutoff"])
+        if not (0.0 <= c <= 90.0 or c == 180.0):
+            ctx.fail(
+                _k(kp, "spot_cutoff"),
+                t["spot_cutoff"],
+                "must be in [0, 90] or exactly 180 (GL_SPOT_CUTOFF)",
+            )
+        changes["spot_cutoff"] = c
+    for key in ATTENUATION_KEYS:
+        if key in t:
+            changes[key] = ctx.ranged(_k(kp, key), t[key], 0, gl=f"GL_{key.upper()}")
+    if "enabled" in t:
+        changes["enabled"] = ctx.boolean(_k(kp, "enabled"), t["enabled"])
+    light = replace(light, **changes)
+    if light.is_positional and light.attenuation == (0.0, 0.0, 0.0):
+        ctx.fail(
+            _k(kp, "constant_attenuation"),
+            t.get("constant_attenuation", MISSING),
+            "constant, linear and quadratic attenuation are all 0: 1 / (k0 + k1 d + k2 d^2) "
+            "divides by zero",
+        )
+    black = all(
+        c == 0.0 for color in (light.ambient, light.diffuse, light.specular) for c in color[:3]
+    )
+    if black and light.enabled and index > 0 and "diffuse" not in t and "specular" not in t:
+        ctx.fail(
+            kp,
+            MISSING,
+            f"GL_LIGHT{index} is black and lights nothing: only GL_LIGHT0 defaults to white "
+            "(diffuse = specular = [1, 1, 1, 1]), GL_LIGHT1..7 default to black; give this "
+            "light diffuse = [...] and specular = [...], or enabled = false",
+        )
+    return light
+
+
+def _lights(ctx: _Ctx, kp: str, v: Any) -> tuple[Light, ...]:
+    items = ctx.array(kp, v, "an array of tables ([[lights]])")
+    if len(items) > MAX_LIGHTS:
+        ctx.fail(kp, MISSING, f"{len(items)} lights: at most {MAX_LIGHTS} (GL_LIGHT0 .. GL_LIGHT7)")
+    return tuple(_light(ctx, _i(kp, i), item, i) for i, item in enumerate(items))
+
+
+def _classic_material(ctx: _Ctx, kp: str, v: Any) -> Material:
+    name = ctx.string(kp, v)
+    from .materials import (  # noqa: PLC0415  (reads assets/materials.toml on first use)
+        MaterialTableError,
+        classic_materials,
+        material_names_en,
+        material_names_eu,
+    )
+
+    try:
+        table = classic_materials()
+        if name in table:
+            return table[name]
+        by_display = {}
+        for names in (material_names_eu(), material_names_en()):
+            by_display.update({shown: key for key, shown in names.items()})
+    except MaterialTableError as e:
+        ctx.fail(kp, v, f"the classic material table cannot be read: {e}")
+    if name in by_display:
+        ctx.fail(
+            kp,
+            v,
+            f'unknown material; "{name}" is a display name, write its key "{by_display[name]}"',
+        )
+    ctx.fail(kp, v, "unknown material" + _suggest(name, table))
+
+
+def _material(ctx: _Ctx, kp: str, v: Any) -> Material:
+    if isinstance(v, str):
+        return _classic_material(ctx, kp, v)
+    t = ctx.table(kp, v, 'a material name (like "gold") or a table {ambient, diffuse, ...}')
+    ctx.keys(kp, t, MATERIAL_KEYS)
+    base = _classic_material(ctx, _k(kp, "base"), t["base"]) if "base" in t else Material()
+    changes: dict[str, Any] = {}
+    for key in MATERIAL_COLORS:
+        if key in t:
+            changes[key] = ctx.color(_k(kp, key), t[key], 0.0, 1.0, gl=_GL_MATERIAL[key])
+    if "shininess" in t:
+        changes["shininess"] = ctx.ranged(
+            _k(kp, "shininess"), t["shininess"], 0, 128, gl="GL_SHININESS"
+        )
+    if "name" in t:
+        name = ctx.string(_k(kp, "name"), t["name"])
+    else:
+        name = "" if changes else base.name
+    return replace(base, **changes, name=name)
+
+
+def _gl_enum(s: str) -> str:
+    s = s.strip()
+    return s[3:] if s.upper().startswith("GL_") else s
+
+
+def _blend(ctx: _Ctx, kp: str, v: Any) -> Blend:
+    t = ctx.table(kp, v, "a table {src, dst}")
+    ctx.keys(kp, t, ("src", "dst"))
+    b = Blend()
+
+    def factor(key: str, default: str) -> str:
+        if key not in t:
+            return default
+        return ctx.choice(_k(kp, key), t[key], BLEND_FACTORS, lambda s: _gl_enum(s).upper())
+
+    dst = factor("dst", b.dst)
+    if dst in SOURCE_ONLY_FACTORS:
+        ctx.fail(
+            _k(kp, "dst"), t["dst"], f"{dst} is a source factor only (glBlendFunc sfactor, GL 2.1)"
+        )
+    return Blend(src=factor("src", b.src), dst=dst)
+
+
+def _color_material(ctx: _Ctx, kp: str, v: Any) -> ColorMaterial:
+    t = ctx.table(kp, v, "a table {face, mode}")
+    ctx.keys(kp, t, ("face", "mode"))
+    c = ColorMaterial()
+
+    def enum(s: str) -> str:
+        return _gl_enum(s).lower()
+
+    face = (
+        ctx.choice(_k(kp, "face"), t["face"], COLOR_MATERIAL_FACES, enum) if "face" in t else c.face
+    )
+    mode = (
+        ctx.choice(_k(kp, "mode"), t["mode"], COLOR_MATERIAL_MODES, enum) if "mode" in t else c.mode
+    )
+    return ColorMaterial(face=face, mode=mode)
+
+
+def _mesh_param(ctx: _Ctx, kp: str, v: Any, kind: type) -> Any:
+    if kind is bool:
+        return ctx.boolean(kp, v)
+    if kind is int:
+        return ctx.integer(kp, v)
+    if kind is float:
+        return ctx.number(kp, v)
+    if kind is str:
+        return ctx.string(kp, v)
+    if isinstance(kind, type) and not isinstance(v, kind):
+        ctx.fail(kp, v, f"must be {kind.__name__}, not {_type_name(v)}")
+    return v
+
+
+def _mesh(ctx: _Ctx, kp: str, t: dict) -> tuple[str, tuple]:
+    mkp = _k(kp, "mesh")
+    name = ctx.string(mkp, t["mesh"]) if "mesh" in t else Object().mesh
+    is_obj = name not in MESHES and name.lower().endswith(".obj")
+    if name not in MESHES and not is_obj:
+        ctx.fail(
+            mkp, name, "unknown mesh" + _suggest(name, MESHES, extra=", or a path ending in .obj")
+        )
+    if is_obj:
+        p = Path(name).expanduser()
+        try:
+            p = (p if p.is_absolute() else ctx.base_dir / p).resolve()
+            ok = p.is_file()
+        except (OSError, RuntimeError, ValueError):
+            ok = False
+        if not ok:
+            ctx.fail(mkp, name, f"no such OBJ file: {p.as_posix()}")
+        name = p.as_posix()
+        kinds: dict[str, type] = {"smooth": bool}
+    else:
+        kinds = {**MESHES[name][1], "smooth": bool}
+    pkp = _k(kp, "mesh_params")
+    raw = ctx.table(pkp, t["mesh_params"]) if "mesh_params" in t else {}
+    shown = "an OBJ mesh" if is_obj else f'mesh "{name}"'
+    params = {}
+    for key, value in raw.items():
+        if key not in kinds:
+            ctx.fail(_k(pkp, key), value, f"unknown parameter of {shown}" + _suggest(key, kinds))
+        params[key] = _mesh_param(ctx, _k(pkp, key), value, kinds[key])
+    params_t = tuple(sorted(params.items()))
+    if not is_obj:
+        try:
+            build_mesh(name, params_t)
+        except (MeshError, TypeError, ValueError, ArithmeticError, IndexError, MemoryError) as e:
+            ctx.fail(pkp, raw if raw else MISSING, f'mesh "{name}" cannot be built: {e}')
+    return name, params_t
+
+
+def _scale(ctx: _Ctx, kp: str, v: Any) -> tuple[float, float, float]:
+    if isinstance(v, list | tuple):
+        s = ctx.vec3(kp, v)
+    else:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            ctx.fail(kp, v, f"must be a number or a 3-vector [x, y, z], not {_type_name(v)}")
+        x = ctx.number(kp, v)
+        s = (x, x, x)
+    if any(c == 0.0 for c in s):
+        ctx.fail(kp, v, "must not be 0 (glScale by 0 makes the normal matrix singular)")
+    return s
+
+
+def _object(ctx: _Ctx, kp: str, v: Any) -> Object:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, OBJECT_KEYS)
+    mesh, params = _mesh(ctx, kp, t)
+    changes: dict[str, Any] = {"mesh": mesh, "mesh_params": params}
+    if "name" in t:
+        changes["name"] = ctx.string(_k(kp, "name"), t["name"])
+    for key in ("translate", "rotate"):
+        if key in t:
+            changes[key] = ctx.vec3(_k(kp, key), t[key])
+    if "scale" in t:
+        changes["scale"] = _scale(ctx, _k(kp, "scale"), t["scale"])
+    if "material" in t:
+        changes["material"] = _material(ctx, _k(kp, "material"), t["material"])
+    if "back_material" in t:
+        changes["back_material"] = _material(ctx, _k(kp, "back_material"), t["back_material"])
+    if "color" in t:
+        changes["color"] = ctx.color(_k(kp, "color"), t["color"], 0.0, 1.0, gl="glColor")
+    if "color_material" in t:
+        changes["color_material"] = _color_material(
+            ctx, _k(kp, "color_material"), t["color_material"]
+        )
+    if "blend" in t:
+        changes["blend"] = _blend(ctx, _k(kp, "blend"), t["blend"])
+    for key in ("depth_mask", "depth_test"):
+        if key in t:
+            changes[key] = ctx.boolean(_k(kp, key), t[key])
+    return replace(Object(), **changes)
+
+
+def _objects(ctx: _Ctx, kp: str, v: Any) -> tuple[Object, ...]:
+    items = ctx.array(kp, v, "an array of tables ([[objects]])")
+    if not items:
+        ctx.fail(kp, v, "needs at least one object")
+    return tuple(_object(ctx, _i(kp, i), item) for i, item in enumerate(items))
+
+
+def _fog(ctx: _Ctx, kp: str, v: Any) -> Fog:
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, FOG_KEYS)
+    changes: dict[str, Any] = {}
+    if "mode" in t:
+        changes["mode"] = ctx.choice(_k(kp, "mode"), t["mode"], FOG_MODES)
+    if "color" in t:
+        changes["color"] = ctx.color(_k(kp, "color"), t["color"], 0.0, 1.0, gl="GL_FOG_COLOR")
+    if "density" in t:
+        changes["density"] = ctx.ranged(_k(kp, "density"), t["density"], 0, gl="GL_FOG_DENSITY")
+    for key in ("start", "end"):
+        if key in t:
+            changes[key] = ctx.number(_k(kp, key), t[key])
+    if "distance" in t:
+        changes["distance"] = ctx.choice(_k(kp, "distance"), t["distance"], FOG_DISTANCES)
+    return replace(Fog(), **changes)
+
+
+def _scene_data(
+    ctx: _Ctx, d: dict, prefix: str, holders: tuple[tuple[str, dict], ...] = ()
+) -> tuple[dict, dict[str, str]]:
+    """The scene part of a (checked) table: its sections, plus background / lighting /
+    lecture_form lifted from the top level, [scene] or `holders`, with where each was."""
+    out = {k: d[k] for k in SCENE_SECTIONS if k in d}
+    where: dict[str, str] = {}
+    places = [(prefix, d)]
+    if "scene" in d:
+        skp = _k(prefix, "scene")
+        st = ctx.table(skp, d["scene"])
+        ctx.keys(skp, st, GLOBAL_KEYS)
+        places.append((skp, st))
+    places.extend(holders)
+    for key in GLOBAL_KEYS:
+        for place, table in places:
+            if key in table:
+                kp = _k(place, key)
+                if key in where:
+                    ctx.fail(kp, table[key], f"given twice: also as {where[key]}")
+                out[key] = table[key]
+                where[key] = kp
+    return out, where
+
+
+def _scene(ctx: _Ctx, sd: dict, prefix: str, where: dict[str, str]) -> Scene:
+    s = Scene()
+    camera = _camera(ctx, _k(prefix, "camera"), sd["camera"]) if "camera" in sd else s.camera
+    shading = _shading(ctx, _k(prefix, "shading"), sd["shading"]) if "shading" in sd else s.shading
+    light_model = (
+        _light_model(ctx, _k(prefix, "light_model"), sd["light_model"])
+        if "light_model" in sd
+        else s.light_model
+    )
+    lights = _lights(ctx, _k(prefix, "lights"), sd["lights"]) if "lights" in sd else s.lights
+    if "objects" not in sd:
+        ctx.fail(_k(prefix, "objects"), MISSING, "missing: a scene needs at least one [[objects]]")
+    objects = _objects(ctx, _k(prefix, "objects"), sd["objects"])
+    fog = _fog(ctx, _k(prefix, "fog"), sd["fog"]) if "fog" in sd else None
+
+    def kp(key: str) -> str:
+        return where.get(key, _k(prefix, key))
+
+    background = (
+        ctx.color(kp("background"), sd["background"], 0.0, 1.0, gl="glClearColor")
+        if "background" in sd
+        else s.background
+    )
+    lighting = ctx.boolean(kp("lighting"), sd["lighting"]) if "lighting" in sd else s.lighting
+    lecture_form = (
+        frozenset(ctx.names(kp("lecture_form"), sd["lecture_form"], tuple(ERRATA)))
+        if "lecture_form" in sd
+        else s.lecture_form
+    )
+    return Scene(
+        camera=camera,
+        shading=shading,
+        light_model=light_model,
+        lights=lights,
+        objects=objects,
+        fog=fog,
+        background=background,
+        lighting=lighting,
+        lecture_form=lecture_form,
+    )
+
+
+def parse_scene(data: Any, source: str = "<embedded>", base_dir: str | Path | None = None) -> Scene:
+    """A Scene from a dict in the lesson file's scene schema (the scene sections and
+    background / lighting / lecture_form at the top level or in [scene]), validated like a
+    lesson. Relative .obj paths are resolved against `base_dir` (default: the working
+    directory)."""
+    ctx = _Ctx(source, Path(base_dir) if base_dir is not None else Path.cwd())
+    d = ctx.table("", data)
+    ctx.keys("", d, SCENE_KEYS)
+    sd, where = _scene_data(ctx, d, "")
+    return _scene(ctx, sd, "", where)
+
+
+# --- exercises ----------------------------------------------------------------------------
+
+
+def _merge_table(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        if value is False and key in OPTIONAL_TABLES:
+            out.pop(key, None)
+        elif isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge_table(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _merge_entries(kind: str, base: list | tuple, over: list | tuple) -> list:
+    out = list(base)
+    for i, item in enumerate(over):
+        if i >= len(out):
+            out.append(item)
+        elif not (isinstance(item, dict) and isinstance(out[i], dict)):
+            out[i] = item
+        elif (
+            kind == "lights"
+            and "type" in item
+            and item["type"] != out[i].get("type", "directional")
+        ):
+            out[i] = item
+        else:
+            old = out[i]
+            if kind == "objects" and "mesh" in item and item["mesh"] != old.get("mesh"):
+                old = {k: x for k, x in old.items() if k != "mesh_params"}
+            out[i] = _merge_table(old, item)
+    return out
+
+
+def _merge_scene(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for key, value in over.items():
+        if value is False and key in OPTIONAL_TABLES:
+            out.pop(key, None)
+        elif (
+            key in ("lights", "objects")
+            and isinstance(value, list | tuple)
+            and isinstance(out.get(key), list | tuple)
+        ):
+            out[key] = _merge_entries(key, out[key], value)
+        elif isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge_table(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exercise:
+    kp = "exercise"
+    t = ctx.table(kp, v)
+    ctx.keys(kp, t, EXERCISE_KEYS)
+    if "target_image" in t and "target" in t:
+        ctx.fail(_k(kp, "target"), MISSING, "give target_image or [exercise.target], not both")
+    if "target_image" not in t and "target" not in t:
+        ctx.fail(kp, MISSING, 'needs target_image = "file.png" or an [exercise.target] table')
+    changes: dict[str, Any] = {}
+    if "target_image" in t:
+        ikp = _k(kp, "target_image")
+        s = ctx.string(ikp, t["target_image"])
+        p = Path(s).expanduser()
+        try:
+            p = (p if p.is_absolute() else ctx.base_dir / p).resolve()
+            ok = p.is_file()
+        except (OSError, RuntimeError, ValueError):
+            ok = False
+        if not ok:
+            ctx.fail(ikp, s, f"no such image file: {p.as_posix()}")
+        changes["target_image"] = p
+    else:
+        tkp = _k(kp, "target")
+        tt = ctx.table(tkp, t["target"], "a table of scene sections")
+        ctx.keys(tkp, tt, SCENE_KEYS)
+        over, over_where = _scene_data(ctx, tt, tkp)
+        merged = _merge_scene(base, over)
+        where = {**base_where, **over_where}
+        changes["target"] = _scene(ctx, merged, tkp, where)
+    if "tolerance" in t:
+        changes["tolerance"] = ctx.ranged(
+            _k(kp, "tolerance"), t["tolerance"], 0, 255, gl="in 1/255 per channel"
+        )
+    for key in ("hint", "hint_en", "answer", "answer_en"):
+        if key in t:
+            changes[key] = ctx.string(_k(kp, key), t[key])
+    return Exercise(**changes)
+
+
+# --- lessons ------------------------------------------------------------------------------
+
+
+def parse_lesson(
+    data: dict, source: str, base_dir: str | Path, path: str | Path | None = None
+) -> Lesson:
+    """A Lesson from the dict tomllib read. `source` names the file in errors (and gives
+    the slug), `base_dir` resolves relative paths (.obj meshes, target images); `path`
+    is stored as Lesson.path (default: Path(source))."""
+    ctx = _Ctx(source, Path(base_dir))
+    d = ctx.table("", data)
+    ctx.keys("", d, FILE_KEYS)
+    if "lesson" not in d:
+        ctx.fail(
+            "lesson", MISSING, "missing: a lesson file starts with a [lesson] table (title, text)"
+        )
+    meta = ctx.table("lesson", d["lesson"])
+    ctx.keys("lesson", meta, LESSON_KEYS)
+    if "title" not in meta:
+        ctx.fail("lesson.title", MISSING, "missing: every lesson needs a title")
+    title = ctx.string("lesson.title", meta["title"])
+    if not title.strip():
+        ctx.fail("lesson.title", title, "must not be empty")
+    texts = {}
+    for key in ("title_en", "text", "text_en"):
+        texts[key] = ctx.string(_k("lesson", key), meta[key]) if key in meta else ""
+    formula = ctx.names("lesson.formula", meta["formula"], FORMULAS) if "formula" in meta else ()
+    panels = ctx.names("lesson.panels", meta["panels"], PANELS) if "panels" in meta else ()
+    size = DEFAULT_SIZE
+    if "size" in meta:
+        v = ctx.array("lesson.size", meta["size"], "[width, height]")
+        if len(v) != 2:
+            ctx.fail("lesson.size", v, f"must be [width, height], not {len(v)} numbers")
+        for j, x in enumerate(v):
+            n = ctx.integer(_i("lesson.size", j), x)
+            if not 1 <= n <= MAX_SIZE:
+                ctx.fail(_i("lesson.size", j), x, f"must be in [1, {MAX_SIZE}] pixels")
+        size = (int(v[0]), int(v[1]))
+    sd, where = _scene_data(ctx, d, "", (("lesson", meta),))
+    scene = _scene(ctx, sd, "", where)
+    exercise = _exercise(ctx, d["exercise"], sd, where) if "exercise" in d else None
+    p = Path(path) if path is not None else Path(source)
+    return Lesson(
+        path=p,
+        slug=Path(source).stem,
+        title=title,
+        scene=scene,
+        formula=formula,
+        panels=panels,
+        size=size,
+        exercise=exercise,
+        **texts,
+    )
+
+
+__all__ = [
+    "DEFAULT_SIZE",
+    "FORMULAS",
+    "MISSING",
+    "PANELS",
+    "Exercise",
+    "Lesson",
+    "LessonError",
+    "load_lesson",
+    "parse_lesson",
+    "parse_scene",
+    "parse_toml_text",
+    "toml_value",
+]
