@@ -1,0 +1,261 @@
+"""The outside oracle: a Scene drawn by Mesa's own OpenGL fixed-function pipeline.
+
+    FixedRenderer().render(scene, size=(w, h)) -> Frame
+    FixedRenderer().time_frame(scene, size, repeats) -> median seconds of draw + glFinish
+
+The calls come from `glcode.build_calls`, the list the GL code panel prints: this module
+executes it with PyOpenGL on a compatibility-profile EGL context (`egl.py`), drawing each
+mesh with vertex arrays and glDrawElements, and reads back colour and depth.
+
+Where the GL work runs (`isolate`):
+- False: in this process. `egl.FixedContext.current()` makes our context current around each
+  render and puts the previous one back, so a moderngl (or headless pyglet) EGL context in
+  the same process keeps working.
+- True: in a `multiprocessing` spawn worker that keeps one context for its lifetime (a Scene
+  and a Frame pickle: frozen dataclasses and numpy arrays).
+- None (default): in this process when it can be, else in the worker: when PyOpenGL is
+  already loaded for another platform (GLX under a window), PYOPENGL_PLATFORM names another
+  one, or our context cannot be made current (glvnd refuses EGL while a GLX context is
+  current on the thread).
+
+Importing this module loads no OpenGL; the viewer can import it freely.
+"""
+
+from __future__ import annotations
+
+import atexit
+import concurrent.futures
+import multiprocessing
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from ..core.frame import Frame
+from ..core.mesh import build_mesh
+from ..core.model import Scene
+from .glcode import E, MeshRef, build_calls
+
+Size = tuple[int, int]
+
+
+def _in_process_possible() -> bool:
+    """Whether PyOpenGL can be (or already is) bound to EGL in this process."""
+    if "OpenGL" in sys.modules:
+        import OpenGL.platform  # noqa: PLC0415
+
+        return type(OpenGL.platform.PLATFORM).__module__.endswith(".egl")
+    return os.environ.get("PYOPENGL_PLATFORM", "egl") == "egl"
+
+
+# Enums of extensions PyOpenGL keeps out of OpenGL.GL (GL_NV_fog_distance)
+_EXTENSION_ENUMS = {
+    "GL_FOG_DISTANCE_MODE_NV": 0x855A,
+    "GL_EYE_RADIAL_NV": 0x855B,
+    "GL_EYE_PLANE_ABSOLUTE_NV": 0x855C,
+}
+
+
+class _Local:
+    """The GL work itself, in whichever process runs it."""
+
+    def __init__(self) -> None:
+        from . import egl  # noqa: PLC0415  (sets PYOPENGL_PLATFORM before OpenGL loads)
+
+        self.GL = egl.GL
+        self.ctx = egl.shared_context()
+        self.radial_fog = "GL_NV_fog_distance" in self.ctx.extensions
+        self._arrays: dict[MeshRef, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+    # -- executing the call list --
+
+    def _enum(self, name: str) -> int:
+        value = 0
+        for part in name.split("|"):
+            value |= int(getattr(self.GL, part, None) or _EXTENSION_ENUMS[part])
+        return value
+
+    def _arg(self, arg):
+        if isinstance(arg, E):
+            return self._enum(arg)
+        if isinstance(arg, bool):
+            return self.GL.GL_TRUE if arg else self.GL.GL_FALSE
+        if isinstance(arg, tuple):
+            return np.asarray(arg, dtype=np.float32)
+        if isinstance(arg, np.ndarray):  # a 4x4 matrix; GL reads it column by column
+            return np.ascontiguousarray(arg.T, dtype=np.float64).reshape(16)
+        return arg
+
+    def _mesh_arrays(self, ref: MeshRef):
+        arrays = self._arrays.get(ref)
+        if arrays is None:
+            mesh = build_mesh(ref.name, ref.params, smooth=ref.smooth)
+            arrays = (
+                np.ascontiguousarray(mesh.positions, dtype=np.float32),
+                np.ascontiguousarray(mesh.normals, dtype=np.float32),
+                np.ascontiguousarray(mesh.triangles, dtype=np.uint32).reshape(-1),
+            )
+            if len(self._arrays) > 32:
+                self._arrays.clear()
+            self._arrays[ref] = arrays
+        return arrays
+
+    def _draw(self, ref: MeshRef) -> None:
+        GL = self.GL
+        positions, normals, indices = self._mesh_arrays(ref)
+        GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
+        GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
+        GL.glVertexPointer(3, GL.GL_FLOAT, 0, positions)
+        GL.glNormalPointer(GL.GL_FLOAT, 0, normals)
+        GL.glDrawElements(GL.GL_TRIANGLES, len(indices), GL.GL_UNSIGNED_INT, indices)
+        GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
+        GL.glDisableClientState(GL.GL_VERTEX_ARRAY)
+
+    def _execute(self, calls) -> None:
+        GL = self.GL
+        for call in calls:
+            if not call.run:
+                continue
+            if call.name == "glDrawElements":
+                self._draw(call.args[-1])
+                continue
+            getattr(GL, call.name)(*(self._arg(a) for a in call.args))
+
+    # -- one frame --
+
+    def _draw_frame(self, calls) -> float:
+        start = time.perf_counter()
+        self._execute(calls)
+        self.GL.glFinish()
+        return time.perf_counter() - start
+
+    def render(self, scene: Scene, size: Size) -> Frame:
+        GL = self.GL
+        w, h = size
+        call_list = build_calls(scene, size, radial_fog=self.radial_fog)
+        with self.ctx.current():
+            self.ctx.framebuffer((w, h))
+            seconds = self._draw_frame(call_list.calls)
+            GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+            rgba = GL.glReadPixels(0, 0, w, h, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
+            depth = GL.glReadPixels(0, 0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
+        rgba8 = np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4)[::-1].copy()
+        depth = np.asarray(depth, dtype=np.float32).reshape(h, w)[::-1].copy()
+        info = dict(call_list.info)
+        info.update(
+            renderer="fixed",
+            gl_version=self.ctx.version,
+            gl_renderer=self.ctx.renderer,
+            pid=os.getpid(),
+        )
+        return Frame(rgba8=rgba8, depth=depth, seconds=seconds, info=info)
+
+    def time_frame(self, scene: Scene, size: Size, repeats: int) -> float:
+        call_list = build_calls(scene, size, radial_fog=self.radial_fog)
+        with self.ctx.current():
+            self.ctx.framebuffer(tuple(size))
+            self._draw_frame(call_list.calls)  # warm-up: Mesa builds the shader for this state
+            times = [self._draw_frame(call_list.calls) for _ in range(max(1, repeats))]
+        return statistics.median(times)
+
+
+# --- the spawn worker ---
+
+_worker_local: _Local | None = None
+
+
+def _worker_init() -> None:
+    os.environ["PYOPENGL_PLATFORM"] = "egl"
+
+
+def _worker_call(method: str, *args):
+    global _worker_local
+    if _worker_local is None:
+        _worker_local = _Local()
+    return getattr(_worker_local, method)(*args)
+
+
+class _Worker:
+    def __init__(self) -> None:
+        self.pool = concurrent.futures.ProcessPoolExecutor(
+            max_workers=1,
+            mp_context=multiprocessing.get_context("spawn"),
+            initializer=_worker_init,
+        )
+        atexit.register(self.close)
+
+    def call(self, method: str, *args):
+        return self.pool.submit(_worker_call, method, *args).result()
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+class FixedRenderer:
+    """Mesa's fixed-function pipeline on a Scene. See the module docstring for `isolate`."""
+
+    def __init__(self, isolate: bool | None = None) -> None:
+        self.isolate = isolate
+        self._local: _Local | None = None
+        self._worker: _Worker | None = None
+
+    @property
+    def mode(self) -> str:
+        """ "process" or "worker": where the GL work ran last (or will run)."""
+        return "worker" if self._worker is not None or self.isolate else "process"
+
+    def _run(self, method: str, *args):
+        if (
+            self._worker is None
+            and self.isolate is not True
+            and (self.isolate is False or _in_process_possible())
+        ):
+            try:
+                if self._local is None:
+                    self._local = _Local()
+                return getattr(self._local, method)(*args)
+            except Exception as error:
+                from .egl import ContextError, PlatformError  # noqa: PLC0415
+
+                if self.isolate is False or not isinstance(error, ContextError | PlatformError):
+                    raise
+                self._local = None  # fall back to a process of its own
+        if self._worker is None:
+            self._worker = _Worker()
+        return self._worker.call(method, *args)
+
+    def render(self, scene: Scene, size: Size = (64, 64)) -> Frame:
+        w, h = (int(v) for v in size)
+        if w < 1 or h < 1:
+            raise ValueError(f"size must be positive, not {size}")
+        frame = self._run("render", scene, (w, h))
+        frame.info["fixed_mode"] = self.mode
+        return frame
+
+    def time_frame(self, scene: Scene, size: Size = (512, 512), repeats: int = 10) -> float:
+        """Median wall time of one draw + glFinish, after a warm-up draw (readback excluded)."""
+        return self._run("time_frame", scene, (int(size[0]), int(size[1])), int(repeats))
+
+    def close(self) -> None:
+        if self._worker is not None:
+            self._worker.close()
+            self._worker = None
+
+
+def render(scene: Scene, size: Size = (64, 64)) -> Frame:
+    """One-off render with a renderer made for the call."""
+    return FixedRenderer().render(scene, size)
+
+
+def render_in_subprocess(scene: Scene, size: Size = (64, 64)) -> Frame:
+    """Render in a spawn worker, whatever this process's GL state (a worker per call)."""
+    renderer = FixedRenderer(isolate=True)
+    try:
+        return renderer.render(scene, size)
+    finally:
+        renderer.close()
+
+
+__all__ = ["FixedRenderer", "render", "render_in_subprocess"]
