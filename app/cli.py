@@ -1,0 +1,182 @@
+"""The one entry point: `argitasuna` (also `python -m app`).
+
+    argitasuna [LESSON | SHOT.png]          the viewer (first lesson by default)
+    argitasuna render LESSON -o out.png     one image, no window needed
+    argitasuna compare LESSON [-o DIR]      all renderers, a metrics table, difference images
+    argitasuna report [-o DIR]              error against run time
+    argitasuna stability [-o DIR]           the stiff and extreme cases
+    argitasuna lessons                      the lessons, in order
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+LESSONS_DIR = PROJECT_ROOT / "lessons"
+RENDERERS = ("cpu", "gpu", "fixed")
+COMMANDS = ("render", "compare", "report", "stability", "lessons", "view")
+
+
+class UsageError(Exception):
+    """Bad input from the command line: printed as one line, exit status 2."""
+
+
+def lesson_paths() -> list[Path]:
+    return sorted(LESSONS_DIR.glob("*.toml"))
+
+
+def resolve_lesson(name: str) -> Path:
+    """A path, a file stem ('02-itzaldura') or its number ('02', '2')."""
+    p = Path(name)
+    if p.suffix in (".toml", ".png") or os.sep in name:
+        if not p.exists():
+            raise UsageError(f"{name}: no such file")
+        return p
+    for path in lesson_paths():
+        number = path.stem.split("-", 1)[0]
+        if name in (path.stem, number) or (name.isdigit() and number.isdigit()
+                                          and int(name) == int(number)):
+            return path
+    known = ", ".join(p.stem for p in lesson_paths())
+    raise UsageError(f"{name}: no such lesson (known: {known})")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected WIDTHxHEIGHT, e.g. 512x512") from None
+    if not (1 <= w <= 8192 and 1 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"{text!r}: width and height must be in 1..8192")
+    return w, h
+
+
+def load_target(path: Path):
+    """A lesson file, or a screenshot PNG with its embedded scene: (scene, lesson or None)."""
+    from .core.lesson import load_lesson  # noqa: PLC0415
+
+    if path.suffix.lower() == ".png":
+        from .core.frame import read_png  # noqa: PLC0415
+        from .core.scene_io import scene_from_toml  # noqa: PLC0415
+
+        _, text = read_png(path)
+        if "argitasuna-scene" not in text:
+            raise UsageError(f"{path}: this PNG holds no Argitasuna scene (no 'argitasuna-scene'"
+                             " text chunk); only screenshots exported by Argitasuna do")
+        return scene_from_toml(text["argitasuna-scene"]), None
+    lesson = load_lesson(path)
+    return lesson.scene, lesson
+
+
+def make_renderer(kind: str):
+    if kind == "cpu":
+        from .cpu.pipeline import CpuRenderer  # noqa: PLC0415
+
+        return CpuRenderer()
+    if kind == "gpu":
+        from .gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+        return GpuRenderer()
+    from .fixed.renderer import FixedRenderer  # noqa: PLC0415
+
+    return FixedRenderer()
+
+
+def cmd_render(args) -> int:
+    from .core.frame import write_png_atomic  # noqa: PLC0415
+    from .core.scene_io import scene_to_toml  # noqa: PLC0415
+
+    path = resolve_lesson(args.lesson)
+    scene, lesson = load_target(path)
+    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    frame = make_renderer(args.renderer).render(scene, size)
+    out = Path(args.output)
+    if out.suffix.lower() != ".png":
+        raise UsageError(f"{out}: the output must be a .png file")
+    write_png_atomic(out, frame.rgba8, {"argitasuna-scene": scene_to_toml(scene),
+                                        "argitasuna-renderer": args.renderer},
+                     overwrite=args.force)
+    w, h = size
+    print(f"{out}: {w}x{h}, {args.renderer}, {frame.seconds * 1000:.1f} ms")
+    return 0
+
+
+def cmd_lessons(args) -> int:
+    from .core.lesson import load_lesson  # noqa: PLC0415
+
+    for path in lesson_paths():
+        lesson = load_lesson(path)
+        print(f"{path.stem:28s} {lesson.title}")
+    return 0
+
+
+def cmd_view(args) -> int:
+    from .ui.app import run_viewer  # noqa: PLC0415
+
+    target = None
+    if args.target:
+        target = str(resolve_lesson(args.target))
+    return run_viewer(target, presentation=args.presentation)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="argitasuna", description="Argitasuna: OpenGL-ren "
+                                     "argiztatze klasikoa ikasteko / learning classic lighting")
+    sub = parser.add_subparsers(dest="command")
+
+    view = sub.add_parser("view", help="the viewer (the default command)")
+    view.add_argument("target", nargs="?", help="lesson (path, name or number) or SHOT.png")
+    view.add_argument("--presentation", action="store_true", help="large fonts for a projector")
+    view.set_defaults(func=cmd_view)
+
+    render = sub.add_parser("render", help="render a lesson to PNG without a window")
+    render.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    render.add_argument("-o", "--output", required=True, help="output .png")
+    render.add_argument("--renderer", choices=RENDERERS, default="cpu")
+    render.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
+    render.add_argument("--force", action="store_true", help="overwrite an existing file")
+    render.set_defaults(func=cmd_render)
+
+    lessons = sub.add_parser("lessons", help="list the lessons")
+    lessons.set_defaults(func=cmd_lessons)
+    _add_optional_commands(sub)
+    return parser
+
+
+def _add_optional_commands(sub) -> None:
+    """compare / report / stability live in app.analysis; each registers its own arguments."""
+    for name in ("compare", "report", "stability"):
+        try:
+            module = __import__(f"app.analysis.{name}_cmd", fromlist=["register"])
+        except ImportError:
+            continue
+        module.register(sub)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or (argv[0] not in COMMANDS and argv[0] not in ("-h", "--help")):
+        argv = ["view", *argv]
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from .core.lesson import LessonError  # noqa: PLC0415
+    from .core.mesh import MeshError  # noqa: PLC0415
+
+    try:
+        return int(args.func(args) or 0)
+    except (UsageError, LessonError, MeshError, FileExistsError) as e:
+        print(f"argitasuna: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"argitasuna: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,64 @@
+"""Depth test LESS in draw order, the depth mask, and transparent objects in both orders."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from app.core.model import Blend, Camera, LightModel, Material, Object, Scene
+from app.cpu.pipeline import CpuRenderer
+
+BLACK = (0.0, 0.0, 0.0, 1.0)
+
+
+def emissive(rgb, alpha=1.0):
+    return Material(ambient=BLACK, diffuse=(0, 0, 0, alpha), specular=BLACK, emission=(*rgb, 1))
+
+
+def quad(z, rgb, alpha=1.0, blend=None, depth_mask=True):
+    return Object(mesh="triangle", mesh_params=(("size", 3.0),), translate=(0, 0, z),
+                  material=emissive(rgb, alpha), blend=blend, depth_mask=depth_mask)
+
+
+def scene(*objects):
+    return Scene(camera=Camera(eye=(0, 0, 3)), light_model=LightModel(ambient=BLACK), lights=(),
+                 objects=objects, background=BLACK)
+
+
+def centre(s):
+    return CpuRenderer().render(s, (9, 9)).rgba8[4, 4, :3].tolist()
+
+
+def test_nearer_object_wins_whatever_the_draw_order():
+    near, far = quad(0.5, (1, 0, 0)), quad(-0.5, (0, 0, 1))
+    assert centre(scene(near, far)) == [255, 0, 0]
+    assert centre(scene(far, near)) == [255, 0, 0]
+
+
+def test_equal_depth_keeps_the_first_drawn_under_less():
+    assert centre(scene(quad(0, (1, 0, 0)), quad(0, (0, 1, 0)))) == [255, 0, 0]
+
+
+def test_without_depth_writes_a_later_far_object_paints_over():
+    near = quad(0.5, (1, 0, 0), depth_mask=False)
+    assert centre(scene(near, quad(-0.5, (0, 0, 1)))) == [0, 0, 255]
+
+
+ALPHA = Blend("SRC_ALPHA", "ONE_MINUS_SRC_ALPHA")
+
+
+def test_transparent_back_to_front_blends_both_layers():
+    opaque = quad(-1.0, (0, 0, 1))
+    a = quad(0.0, (1, 0, 0), 0.5, ALPHA, depth_mask=False)
+    b = quad(0.5, (0, 1, 0), 0.5, ALPHA, depth_mask=False)
+    got = np.array(centre(scene(opaque, a, b)))
+    # blue, then red at 50 %, then green at 50 %: (0.25, 0.5, 0.25)
+    assert np.abs(got - [64, 128, 64]).max() <= 1
+
+
+def test_transparent_drawn_front_to_back_with_depth_writes_hides_the_farther_one():
+    opaque = quad(-1.0, (0, 0, 1))
+    near = quad(0.5, (0, 1, 0), 0.5, ALPHA, depth_mask=True)
+    far = quad(0.0, (1, 0, 0), 0.5, ALPHA, depth_mask=True)
+    got = np.array(centre(scene(opaque, near, far)))
+    # the wrong order of the lecture's slide: the red layer fails the depth test
+    assert np.abs(got - [0, 128, 128]).max() <= 1
