@@ -1,0 +1,411 @@
+// lighting.glsl: the lecture's lighting equation, term by term (OpenGL 2.1, 2.14.1).
+//
+//     i_tot = m_emi + a_glob (x) m_amb + sum_i c_spot (d (i_amb + i_diff + i_spec))
+//
+// Function for function the mirror of app/core/lighting.py and app/core/fog.py; see
+// SEMANTICS.md for the exact rules. Everything is in eye space; the renderer transforms the
+// lights there once per frame. Included by lit.glsl and unlit.glsl (programs.py pastes it
+// in); which parts exist is decided by the #define block programs.py writes from Features.
+
+// ---- Interpolation qualifiers --------------------------------------------------------------
+
+#if defined VERTEX_SHADER
+#define VARYING out
+#else
+#define VARYING in
+#endif
+
+// Perspective-correct (GL's default) or screen-space (the lecture's scanline formulas).
+#if defined INTERPOLATION_SCREEN
+#define SMOOTH noperspective
+#else
+#define SMOOTH smooth
+#endif
+
+// GL_FLAT: the whole triangle takes its provoking (last) vertex's colour.
+#if defined SHADING_FLAT
+#define COLOR_QUALIFIER flat
+#else
+#define COLOR_QUALIFIER SMOOTH
+#endif
+
+#define N_LIGHTS (N_DIRECTIONAL + N_POINT + N_SPOT)
+
+// ---- Uniform blocks (layouts: app/gpu/layout.py, one numpy dtype each) --------------------
+
+struct MaterialParams {
+    vec4 ambient;      // m_amb  (GL's a_cm)
+    vec4 diffuse;      // m_diff (d_cm); its alpha is the lit colour's alpha
+    vec4 specular;     // m_spec (s_cm)
+    vec4 emission;     // m_emi  (e_cm)
+    vec4 color_mask;   // glColorMaterial: 1 where the object's colour replaces
+                       // (ambient, diffuse, specular, emission)
+    float shininess;   // m (s_rm)
+};
+
+layout(std140) uniform MaterialBlock {
+    MaterialParams front;
+    MaterialParams back;   // two-sided lighting's back material
+    vec4 color;            // glColor: the unlit colour, and what colour material tracks
+} u_material;
+
+#if defined LIGHTING
+
+#if N_DIRECTIONAL > 0
+struct DirectionalLight {
+    vec4 ambient;      // s_amb (a_cli)
+    vec4 diffuse;      // s_diff (d_cli)
+    vec4 specular;     // s_spec (s_cli)
+    vec3 direction;    // l: unit vector towards the light
+};
+#endif
+
+#if N_POINT > 0
+struct PointLight {
+    vec4 ambient;
+    vec4 diffuse;
+    vec4 specular;
+    vec3 position;     // s_pos
+    vec3 attenuation;  // (s_c, s_l, s_q)
+};
+#endif
+
+#if N_SPOT > 0
+struct SpotLight {
+    vec4 ambient;
+    vec4 diffuse;
+    vec4 specular;
+    vec3 position;
+    float spot_exponent;     // s_exp
+    vec3 attenuation;
+    float spot_cos_cutoff;   // cos(cutoff); -1 for cutoff = 180
+    vec3 spot_direction;     // s_dir, unit
+};
+#endif
+
+#if N_LIGHTS > 0
+layout(std140) uniform LightsBlock {
+#if N_DIRECTIONAL > 0
+    DirectionalLight directional[N_DIRECTIONAL];
+#endif
+#if N_POINT > 0
+    PointLight point[N_POINT];
+#endif
+#if N_SPOT > 0
+    SpotLight spot[N_SPOT];
+#endif
+} u_lights;
+#endif
+
+layout(std140) uniform LightModelBlock {
+    vec4 ambient;      // a_glob (a_cs): the light model's global ambient
+} u_light_model;
+
+#endif // LIGHTING
+
+#if defined FOG
+layout(std140) uniform FogBlock {
+    vec4 color;        // c_fog
+    float density;     // lambda
+    float start;       // z0
+    float end;         // z1
+} u_fog;
+#endif
+
+// ---- Small helpers ---------------------------------------------------------------------------
+
+// v / |v|, with the length floored so a zero vector stays zero (normalize(vec3(0)) is NaN).
+vec3 normalize_floor(vec3 v, float floor_length) {
+    return v / max(length(v), floor_length);
+}
+
+#if defined LIGHTING
+
+// x (.) y = max(x . y, 0)
+float dot_pos(vec3 x, vec3 y) {
+    return max(dot(x, y), 0.0);
+}
+
+// x^m for GL: the base clamped to >= 0 first (pow of a negative number is NaN on the GPU)
+// and 0^0 = 1, as GL's rule says (llvmpipe's pow(0, 0) gives 0).
+float spec_pow(float x, float m) {
+    return m == 0.0 ? 1.0 : pow(max(x, 0.0), m);
+}
+
+#if defined LECTURE_E1 || defined LECTURE_E2
+// x^m as the lecture writes it, with x possibly negative: for a whole m the real power
+// ((-x)^2 = x^2, (-x)^3 = -x^3, as numpy computes it); for a fractional m it is undefined
+// (NaN on llvmpipe, whose max() then drops it: here CPU and GPU disagree, SEMANTICS.md E2).
+float lecture_pow(float x, float m) {
+    if (m == 0.0) return 1.0;
+    if (x >= 0.0) return pow(x, m);
+    if (m == floor(m)) return (mod(m, 2.0) == 0.0 ? 1.0 : -1.0) * pow(-x, m);
+    return pow(x, m);
+}
+#endif
+
+// ---- The terms, with the lecture's names -------------------------------------------------------
+
+// m_emi: the light the material itself emits.
+vec3 m_emi(vec3 m_e) {
+    return m_e;
+}
+
+// a_glob (x) m_amb: the light model's global ambient times the material's ambient.
+vec3 a_glob(vec3 m_amb) {
+    return u_light_model.ambient.rgb * m_amb;
+}
+
+// i_amb = m_amb (x) s_amb
+vec3 i_amb(vec3 m_amb, vec3 s_amb) {
+    return m_amb * s_amb;
+}
+
+// i_diff = (n . l) m_diff (x) s_diff with n . l taken as max(n . l, 0) (GL).
+// LECTURE_E7: n . l as written, negative on the dark side.
+vec3 i_diff(vec3 n, vec3 l, vec3 m_diff, vec3 s_diff) {
+#if defined LECTURE_E7
+    float n_l = dot(n, l);
+#else
+    float n_l = dot_pos(n, l);
+#endif
+    return n_l * m_diff * s_diff;
+}
+
+// GL's f_i: 1 where n . l > 0, else 0 (no highlight on the dark side).
+float f_lit(vec3 n, vec3 l) {
+    return dot(n, l) > 0.0 ? 1.0 : 0.0;
+}
+
+#if defined SPECULAR_BLINN
+// i_spec = f (n (.) h)^m m_spec (x) s_spec, h = (l + v) / |l + v|; 0 where l = -v.
+// LECTURE_E1: max(0, (h . v)^m), which does not depend on n.
+vec3 i_spec_blinn(vec3 n, vec3 l, vec3 v, float m, vec3 m_spec, vec3 s_spec) {
+    vec3 s = l + v;
+    float s2 = dot(s, s);
+    if (s2 < 1e-12) return vec3(0.0);
+    vec3 h = s * inversesqrt(s2);
+#if defined LECTURE_E1
+    float k = max(0.0, lecture_pow(max(dot(h, v), 0.0), m));
+#else
+    float k = f_lit(n, l) * spec_pow(dot_pos(n, h), m);
+#endif
+    return k * m_spec * s_spec;
+}
+#endif
+
+#if defined SPECULAR_PHONG
+// i_spec = f max(r . v, 0)^m m_spec (x) s_spec, r = 2 (n . l) n - l.
+// LECTURE_E2: max(0, (r . v)^m) as written: no f, the power of a possibly negative number.
+vec3 i_spec_phong(vec3 n, vec3 l, vec3 v, float m, vec3 m_spec, vec3 s_spec) {
+    vec3 r = 2.0 * dot(n, l) * n - l;
+#if defined LECTURE_E2
+    float k = max(0.0, lecture_pow(dot(r, v), m));
+#else
+    float k = f_lit(n, l) * spec_pow(max(dot(r, v), 0.0), m);
+#endif
+    return k * m_spec * s_spec;
+}
+#endif
+
+#if defined ATTENUATION && (N_POINT + N_SPOT) > 0
+// d = 1 / (s_c + s_l |s_pos - p| + s_q |s_pos - p|^2), the denominator floored at 1e-6 so
+// all-zero coefficients, or distance 0 with s_c = 0, stay finite.
+float d(vec3 s_att, float dist) {
+    return 1.0 / max(s_att.x + s_att.y * dist + s_att.z * dist * dist, 1e-6);
+}
+#endif
+
+#if N_SPOT > 0
+// c_spot = max(-l . s_dir, 0)^s_exp inside the cone (-l . s_dir >= cos(cutoff)), 0 outside,
+// 1 for cutoff = 180 (GL). LECTURE_E6: no cone at all.
+float c_spot(vec3 l, vec3 s_dir, float s_exp, float cos_cutoff) {
+    float cos_dir = dot(-l, s_dir);
+#if defined LECTURE_E6
+    return spec_pow(cos_dir, s_exp);
+#else
+    if (cos_cutoff <= -1.0) return 1.0;
+    return cos_dir >= cos_cutoff ? spec_pow(cos_dir, s_exp) : 0.0;
+#endif
+}
+#endif
+
+// ---- The whole equation ------------------------------------------------------------------------
+
+// The material a face is lit with, after glColorMaterial.
+struct Surface {
+    vec3 m_amb;
+    vec4 m_diff;
+    vec3 m_spec;
+    vec3 m_emi;
+    float m;
+};
+
+Surface surface(MaterialParams mp) {
+    Surface s;
+    s.m_amb = mp.ambient.rgb;
+    s.m_diff = mp.diffuse;
+    s.m_spec = mp.specular.rgb;
+    s.m_emi = mp.emission.rgb;
+    s.m = mp.shininess;
+#if defined COLOR_MATERIAL
+    vec4 c = u_material.color;
+    s.m_amb = mix(s.m_amb, c.rgb, mp.color_mask.x);
+    s.m_diff = mix(s.m_diff, c, mp.color_mask.y);
+    s.m_spec = mix(s.m_spec, c.rgb, mp.color_mask.z);
+    s.m_emi = mix(s.m_emi, c.rgb, mp.color_mask.w);
+#endif
+    return s;
+}
+
+// v: towards the eye, or (0, 0, 1) for GL's infinite viewer.
+vec3 view_vector(vec3 p) {
+#if defined LOCAL_VIEWER
+    return normalize_floor(-p, 1e-30);
+#else
+    return vec3(0.0, 0.0, 1.0);
+#endif
+}
+
+#if defined SPECULAR_PHONG
+#define I_SPEC i_spec_phong
+#else
+#define I_SPEC i_spec_blinn
+#endif
+
+// Light the eye-space point p with unit normal n. `primary` gets emission, ambients and
+// diffuse, `secondary` the specular; the caller clamps (lit_color).
+void light(vec3 p, vec3 n, Surface s, out vec3 primary, out vec3 secondary) {
+    vec3 v = view_vector(p);
+    primary = a_glob(s.m_amb);
+#if defined EMISSION || defined COLOR_MATERIAL
+    primary += m_emi(s.m_emi);
+#endif
+    secondary = vec3(0.0);
+#if N_DIRECTIONAL > 0
+    for (int i = 0; i < N_DIRECTIONAL; ++i) {
+        DirectionalLight li = u_lights.directional[i];
+        vec3 l = li.direction;
+        primary += i_amb(s.m_amb, li.ambient.rgb) + i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
+        secondary += I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+    }
+#endif
+#if N_POINT > 0
+    for (int i = 0; i < N_POINT; ++i) {
+        PointLight li = u_lights.point[i];
+        vec3 to_light = li.position - p;
+        float dist = length(to_light);
+        vec3 l = to_light / max(dist, 1e-30);
+        vec3 amb = i_amb(s.m_amb, li.ambient.rgb);
+        vec3 diff = i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
+        vec3 spec = I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+#if defined ATTENUATION
+        float att = d(li.attenuation, dist);
+#if defined LECTURE_E5
+        primary += amb + att * diff;        // i_amb + d (i_diff + i_spec)
+#else
+        primary += att * (amb + diff);      // GL: d (i_amb + i_diff + i_spec)
+#endif
+        secondary += att * spec;
+#else
+        primary += amb + diff;
+        secondary += spec;
+#endif
+    }
+#endif
+#if N_SPOT > 0
+    for (int i = 0; i < N_SPOT; ++i) {
+        SpotLight li = u_lights.spot[i];
+        vec3 to_light = li.position - p;
+        float dist = length(to_light);
+        vec3 l = to_light / max(dist, 1e-30);
+        float spot = c_spot(l, li.spot_direction, li.spot_exponent, li.spot_cos_cutoff);
+        vec3 amb = i_amb(s.m_amb, li.ambient.rgb);
+        vec3 diff = i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
+        vec3 spec = I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+#if defined ATTENUATION
+        float att = d(li.attenuation, dist);
+#if defined LECTURE_E5
+        primary += spot * (amb + att * diff);   // c_spot (i_amb + d (i_diff + i_spec))
+#else
+        primary += spot * att * (amb + diff);
+#endif
+        secondary += spot * att * spec;
+#else
+        primary += spot * (amb + diff);
+        secondary += spot * spec;
+#endif
+    }
+#endif
+}
+
+// The colour GL hands to rasterization: clamped to [0, 1]. With GL_SEPARATE_SPECULAR_COLOR
+// the primary and the secondary colour are clamped apart (and summed after texturing: in
+// color_sum). Alpha is the diffuse material's.
+void lit_color(vec3 p, vec3 n, Surface s, out vec4 primary, out vec3 secondary) {
+    vec3 c_primary, c_secondary;
+    light(p, n, s, c_primary, c_secondary);
+#if defined SEPARATE_SPECULAR
+    primary = vec4(clamp(c_primary, 0.0, 1.0), clamp(s.m_diff.a, 0.0, 1.0));
+    secondary = clamp(c_secondary, 0.0, 1.0);
+#else
+    primary = vec4(clamp(c_primary + c_secondary, 0.0, 1.0), clamp(s.m_diff.a, 0.0, 1.0));
+    secondary = vec3(0.0);
+#endif
+}
+
+#endif // LIGHTING
+
+// primary + secondary, clamped again (GL 2.1, 3.9 colour sum).
+vec4 color_sum(vec4 primary, vec3 secondary) {
+    return vec4(clamp(primary.rgb + secondary, 0.0, 1.0), primary.a);
+}
+
+// ---- Fog (OpenGL 2.1, 3.10) -----------------------------------------------------------------------
+
+#if defined FOG
+// The eye distance z: |z_eye| (Mesa) or the radial distance |p|.
+float fog_distance(vec3 p) {
+#if defined FOG_RADIAL
+    return length(p);
+#else
+    return abs(p.z);
+#endif
+}
+
+// GL's f, clamped to [0, 1]: 1 means no fog, 0 only fog.
+//   LINEAR f = (end - z) / (end - start)   EXP f = e^{-density z}   EXP2 f = e^{-(density z)^2}
+float fog_factor(float z) {
+#if defined FOG_LINEAR
+    // start == end: GL leaves it undefined; Mesa computes (end - z) * inf: 1 before end, 0 from it.
+    if (u_fog.end == u_fog.start) return z < u_fog.end ? 1.0 : 0.0;
+    float f = (u_fog.end - z) / (u_fog.end - u_fog.start);
+#else
+    // density 0 is no fog even at z = inf (0 * inf would be NaN); the cap keeps exp finite.
+    float density_z = u_fog.density == 0.0 ? 0.0 : min(u_fog.density * z, 700.0);
+#if defined FOG_EXP
+    float f = exp(-density_z);
+#else
+    float f = exp(-density_z * density_z);
+#endif
+#endif
+    return clamp(f, 0.0, 1.0);
+}
+
+// C' = f C + (1 - f) C_fog, alpha unchanged.
+// LECTURE_E3: c' = (1 - phi) c + phi c_fog with phi = e^{-lambda z} for EXP and EXP2 (the
+// fragment is the one fogged away nearby), and phi = (z - z0) / (z1 - z0) = 1 - f for LINEAR.
+vec4 apply_fog(vec4 c, float z) {
+    float f = fog_factor(z);
+#if defined LECTURE_E3
+#if defined FOG_LINEAR
+    float phi = 1.0 - f;
+#else
+    float phi = f;
+#endif
+    return vec4((1.0 - phi) * c.rgb + phi * u_fog.color.rgb, c.a);
+#else
+    return vec4(f * c.rgb + (1.0 - f) * u_fog.color.rgb, c.a);
+#endif
+}
+#endif // FOG

@@ -1,0 +1,111 @@
+#version 330 core
+// lit.glsl: a lit object, shaded flat, Gouraud or Phong (glShadeModel plus the lecture's
+// per-pixel Phong shading). Flat and Gouraud light the vertices, as fixed-function GL does;
+// Phong interpolates the normal, renormalizes it per pixel and lights there.
+
+#include "lighting.glsl"
+
+SMOOTH VARYING vec3 v_position_eye;   // for Phong shading and for the fog distance
+#if defined SHADING_PHONG
+SMOOTH VARYING vec3 v_normal_eye;
+#else
+// The colours lit at the vertices, already clamped (GL clamps before interpolating). Two-
+// sided lighting lights every vertex twice, as GL does, and the fragment picks the side.
+COLOR_QUALIFIER VARYING vec4 v_front_primary;
+#if defined SEPARATE_SPECULAR
+COLOR_QUALIFIER VARYING vec3 v_front_secondary;
+#endif
+#if defined TWO_SIDE
+COLOR_QUALIFIER VARYING vec4 v_back_primary;
+#if defined SEPARATE_SPECULAR
+COLOR_QUALIFIER VARYING vec3 v_back_secondary;
+#endif
+#endif
+#endif
+
+#if defined VERTEX_SHADER
+
+uniform mat4 u_clip_from_object;
+uniform mat4 u_view_from_object;
+uniform mat3 u_normal_from_object;   // inverse transpose of view_from_object's 3x3
+
+in vec3 in_position;
+in vec3 in_normal;
+#if defined SHADING_FLAT && defined LECTURE_E8
+// The lecture's flat shading (E8): light the face normal at the triangle's centroid.
+in vec3 in_centroid;
+in vec3 in_face_normal;
+uniform float u_face_normal_sign;   // -1 when view_from_object mirrors (det < 0)
+#endif
+
+void main() {
+    vec4 p_eye = u_view_from_object * vec4(in_position, 1.0);
+    v_position_eye = p_eye.xyz;
+    gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+#if defined SHADING_PHONG
+    v_normal_eye = u_normal_from_object * in_normal;
+#else
+#if defined SHADING_FLAT && defined LECTURE_E8
+    vec3 p = (u_view_from_object * vec4(in_centroid, 1.0)).xyz;
+    vec3 n = u_face_normal_sign * normalize_floor(u_normal_from_object * in_face_normal, 1e-30);
+#else
+    vec3 p = p_eye.xyz;
+    vec3 n = normalize_floor(u_normal_from_object * in_normal, 1e-30);
+#endif
+    vec4 primary;
+    vec3 secondary;
+    lit_color(p, n, surface(u_material.front), primary, secondary);
+    v_front_primary = primary;
+#if defined SEPARATE_SPECULAR
+    v_front_secondary = secondary;
+#endif
+#if defined TWO_SIDE
+    lit_color(p, -n, surface(u_material.back), primary, secondary);
+    v_back_primary = primary;
+#if defined SEPARATE_SPECULAR
+    v_back_secondary = secondary;
+#endif
+#endif
+#endif
+}
+
+#elif defined FRAGMENT_SHADER
+
+out vec4 f_color;
+
+void main() {
+    vec4 primary;
+    vec3 secondary = vec3(0.0);
+#if defined SHADING_PHONG
+    vec3 n = normalize_floor(v_normal_eye, 1e-12);
+#if defined TWO_SIDE
+    if (gl_FrontFacing) {
+        lit_color(v_position_eye, n, surface(u_material.front), primary, secondary);
+    } else {
+        lit_color(v_position_eye, -n, surface(u_material.back), primary, secondary);
+    }
+#else
+    lit_color(v_position_eye, n, surface(u_material.front), primary, secondary);
+#endif
+#else
+    primary = v_front_primary;
+#if defined SEPARATE_SPECULAR
+    secondary = v_front_secondary;
+#endif
+#if defined TWO_SIDE
+    if (!gl_FrontFacing) {
+        primary = v_back_primary;
+#if defined SEPARATE_SPECULAR
+        secondary = v_back_secondary;
+#endif
+    }
+#endif
+#endif
+    vec4 c = color_sum(primary, secondary);
+#if defined FOG
+    c = apply_fog(c, fog_distance(v_position_eye));
+#endif
+    f_color = c;
+}
+
+#endif

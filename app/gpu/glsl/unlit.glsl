@@ -1,0 +1,37 @@
+#version 330 core
+// unlit.glsl: glDisable(GL_LIGHTING): every fragment takes the object's colour (glColor,
+// clamped to [0, 1]); fog still applies.
+
+#include "lighting.glsl"
+
+#if defined FOG
+SMOOTH VARYING vec3 v_position_eye;
+#endif
+
+#if defined VERTEX_SHADER
+
+uniform mat4 u_clip_from_object;
+uniform mat4 u_view_from_object;
+
+in vec3 in_position;
+
+void main() {
+#if defined FOG
+    v_position_eye = (u_view_from_object * vec4(in_position, 1.0)).xyz;
+#endif
+    gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+}
+
+#elif defined FRAGMENT_SHADER
+
+out vec4 f_color;
+
+void main() {
+    vec4 c = clamp(u_material.color, 0.0, 1.0);
+#if defined FOG
+    c = apply_fog(c, fog_distance(v_position_eye));
+#endif
+    f_color = c;
+}
+
+#endif

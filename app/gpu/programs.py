@@ -1,0 +1,185 @@
+"""Features -> a `#define` block -> a moderngl.Program, compiled once per Features.
+
+Each program is one .glsl file in app/gpu/glsl with `#if defined VERTEX_SHADER ...
+#elif defined FRAGMENT_SHADER ...` sections. `#include "x.glsl"` lines are replaced by the
+file's text (plain text inclusion, recursively), and right after the `#version` line comes
+the block generated from `Features.defines()` plus the stage's symbol:
+
+    #version 330 core
+    #define SHADING_GOURAUD 1
+    #define SPECULAR_BLINN 1
+    #define N_DIRECTIONAL 1
+    ...
+    #define VERTEX_SHADER 1
+
+so a scene compiles only the terms it uses. `preprocess` resolves the `#if`s the way the
+GLSL compiler does, for tests and for showing students the code their scene runs.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import moderngl
+
+from ..core.features import Features
+from .layout import BINDINGS
+
+GLSL_DIR = Path(__file__).resolve().parent / "glsl"
+STAGES = ("VERTEX_SHADER", "FRAGMENT_SHADER")
+
+_INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"\s*$')
+
+
+def program_file(features: Features) -> str:
+    """Which .glsl file draws a scene with these features."""
+    return "lit.glsl" if features.lighting else "unlit.glsl"
+
+
+def load(name: str, _seen: tuple[str, ...] = ()) -> str:
+    """A .glsl file with its #include lines replaced by the included files' text."""
+    if name in _seen:
+        raise ValueError(f"#include cycle: {' -> '.join((*_seen, name))}")
+    lines = []
+    for line in (GLSL_DIR / name).read_text(encoding="utf-8").splitlines():
+        m = _INCLUDE.match(line)
+        if m:
+            lines.append(f"// ---- begin {m.group(1)}")
+            lines.append(load(m.group(1), (*_seen, name)))
+            lines.append(f"// ---- end {m.group(1)}")
+        else:
+            lines.append(line)
+    return "\n".join(lines)
+
+
+def define_block(features: Features, stage: str) -> str:
+    """The generated `#define` lines for one stage."""
+    defines = {**features.defines(), stage: 1}
+    return "\n".join(f"#define {name} {value}" for name, value in defines.items())
+
+
+def stage_source(features: Features, stage: str) -> str:
+    """The full text the GLSL compiler gets for one stage of a program."""
+    if stage not in STAGES:
+        raise ValueError(f"unknown stage {stage!r}")
+    text = load(program_file(features))
+    first, sep, rest = text.partition("\n")
+    if not first.startswith("#version"):
+        raise ValueError(f"{program_file(features)} must start with its #version line")
+    return f"{first}\n{define_block(features, stage)}\n{rest}"
+
+
+class ProgramCache:
+    """One compiled program per Features value; `compiles` counts the compilations, so a
+    test can check that dragging a slider never compiles anything."""
+
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self._programs: dict[Features, moderngl.Program] = {}
+        self.compiles = 0
+
+    def __len__(self) -> int:
+        return len(self._programs)
+
+    def __contains__(self, features: Features) -> bool:
+        return features in self._programs
+
+    def get(self, features: Features) -> moderngl.Program:
+        program = self._programs.get(features)
+        if program is None:
+            program = compile_program(self.ctx, features)
+            self._programs[features] = program
+            self.compiles += 1
+        return program
+
+    def release(self) -> None:
+        for program in self._programs.values():
+            program.release()
+        self._programs.clear()
+
+
+def compile_program(ctx: moderngl.Context, features: Features) -> moderngl.Program:
+    """Compile and link one program, with its uniform blocks bound to BINDINGS."""
+    program = ctx.program(
+        vertex_shader=stage_source(features, "VERTEX_SHADER"),
+        fragment_shader=stage_source(features, "FRAGMENT_SHADER"),
+    )
+    for block, binding in BINDINGS.items():
+        if block in program:
+            program[block].binding = binding
+    return program
+
+
+# --- A small C preprocessor, for reading what a program really contains ---------------------
+
+_DEFINE = re.compile(r"^\s*#\s*define\s+(\w+)(?:\s+(.*?))?\s*$")
+_DIRECTIVE = re.compile(r"^\s*#\s*(if|ifdef|ifndef|elif|else|endif|undef)\b\s*(.*?)\s*$")
+_DEFINED = re.compile(r"\bdefined\s*(?:\(\s*(\w+)\s*\)|(\w+))")
+_WORD = re.compile(r"\b[A-Za-z_]\w*\b")
+
+
+def _eval_condition(expr: str, macros: dict[str, str]) -> bool:
+    expr = expr.split("//", 1)[0]
+    expr = _DEFINED.sub(lambda m: "1" if (m.group(1) or m.group(2)) in macros else "0", expr)
+    for _ in range(16):  # expand object-like macros (N_LIGHTS -> (N_DIRECTIONAL + ...))
+        new = _WORD.sub(lambda m: f"({macros[m.group(0)]})" if m.group(0) in macros else m.group(0),
+                        expr)
+        if new == expr:
+            break
+        expr = new
+    expr = _WORD.sub("0", expr)  # undefined identifiers are 0
+    expr = expr.replace("&&", " and ").replace("||", " or ")
+    expr = re.sub(r"!(?!=)", " not ", expr)
+    return bool(eval(expr, {"__builtins__": {}}, {}))  # noqa: S307  (our own GLSL only)
+
+
+def preprocess(source: str) -> str:
+    """`source` with its conditional blocks resolved and its #define lines removed (macros
+    are not substituted in code lines): the code a compiler sees."""
+    macros: dict[str, str] = {}
+    out: list[str] = []
+    # each level: (this branch is active, some branch of this #if was taken, parent active)
+    stack: list[tuple[bool, bool, bool]] = []
+    active = True
+    for line in source.splitlines():
+        m = _DIRECTIVE.match(line)
+        if m:
+            kind, arg = m.groups()
+            if kind in ("if", "ifdef", "ifndef"):
+                if kind == "if":
+                    cond = active and _eval_condition(arg, macros)
+                else:
+                    cond = active and ((arg.split()[0] in macros) == (kind == "ifdef"))
+                stack.append((cond, cond, active))
+                active = cond
+            elif kind == "elif":
+                _, taken, parent = stack.pop()
+                cond = parent and not taken and _eval_condition(arg, macros)
+                stack.append((cond, taken or cond, parent))
+                active = cond
+            elif kind == "else":
+                _, taken, parent = stack.pop()
+                cond = parent and not taken
+                stack.append((cond, True, parent))
+                active = cond
+            elif kind == "endif":
+                _, _, active = stack.pop()
+            elif kind == "undef" and active:
+                macros.pop(arg.split()[0], None)
+            continue
+        if not active:
+            continue
+        d = _DEFINE.match(line)
+        if d:
+            macros[d.group(1)] = (d.group(2) or "1").split("//", 1)[0].strip() or "1"
+            continue
+        out.append(line)
+    if stack:
+        raise ValueError("unterminated #if")
+    return "\n".join(out)
+
+
+def preprocessed_source(features: Features, stage: str) -> str:
+    """What the compiler of one stage sees once the #define block has done its work."""
+    return preprocess(stage_source(features, stage))
