@@ -456,8 +456,7 @@ class _Ctx:
     def keys(self, kp: str, d: dict, allowed) -> None:
         for key, value in d.items():
             if key not in allowed:
-                where = f" in [{kp}]" if kp else ""
-                self.fail(_k(kp, key), value, f"unknown key{where}" + _suggest(key, allowed))
+                self.fail(_k(kp, key), value, "unknown key" + _suggest(key, allowed))
 
     def array(self, kp: str, v: Any, what: str = "an array") -> list | tuple:
         if not isinstance(v, list | tuple):
@@ -881,11 +880,20 @@ def _mesh(ctx: _Ctx, kp: str, t: dict) -> tuple[str, tuple]:
             ctx.fail(_k(pkp, key), value, f"unknown parameter of {shown}" + _suggest(key, kinds))
         params[key] = _mesh_param(ctx, _k(pkp, key), value, kinds[key])
     params_t = tuple(sorted(params.items()))
-    if not is_obj:
-        try:
-            build_mesh(name, params_t)
-        except (MeshError, TypeError, ValueError, ArithmeticError, IndexError, MemoryError) as e:
-            ctx.fail(pkp, raw if raw else MISSING, f'mesh "{name}" cannot be built: {e}')
+    try:  # the mesh itself must come out: builders check their ranges, OBJ files their lines
+        build_mesh(name, params_t)
+    except (
+        MeshError,
+        OSError,
+        TypeError,
+        ValueError,
+        ArithmeticError,
+        IndexError,
+        MemoryError,
+    ) as e:
+        if is_obj:
+            ctx.fail(mkp, t["mesh"], f"the OBJ file cannot be read: {e}")
+        ctx.fail(pkp, raw if raw else MISSING, f'mesh "{name}" cannot be built: {e}')
     return name, params_t
 
 
