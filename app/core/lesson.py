@@ -69,7 +69,7 @@ import difflib
 import math
 import re
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -204,16 +204,19 @@ class Exercise:
 
 @dataclass(frozen=True)
 class Lesson:
+    """One lesson file: its texts (Markdown; Basque, and English where given), the formula
+    overlays and panels it shows, its default render size, its scene and its exercise."""
+
     path: Path
-    slug: str
+    slug: str  # the file's stem, e.g. "10-ahuldura"
     title: str
-    scene: Scene
     title_en: str = ""
     text: str = ""
     text_en: str = ""
     formula: tuple[str, ...] = ()
     panels: tuple[str, ...] = ()
-    size: tuple[int, int] = DEFAULT_SIZE
+    size: tuple[int, int] = DEFAULT_SIZE  # (width, height)
+    scene: Scene = field(default_factory=Scene)
     exercise: Exercise | None = None
 
 
