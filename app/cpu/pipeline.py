@@ -61,10 +61,43 @@ class Ops:
 
 
 @dataclass(frozen=True, eq=False)
+class ObjectFragments:
+    """One object's ops with what lighting needs of them that does not depend on lights or
+    materials: computed once per geometry pass, reused by every re-shade."""
+
+    sel: np.ndarray  # (F,) indices into Ops
+    vidx: np.ndarray  # (F, 3) the triangle's vertex indices
+    w: np.ndarray  # (F, 3) interpolation weights
+    front: np.ndarray  # (F,) bool
+    p_eye: np.ndarray  # (F, 3) interpolated eye-space position
+    n_eye: np.ndarray  # (F, 3) interpolated normal, renormalized (floored length)
+
+
+def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray:
+    """sum_k w_k attr[vidx_k]: one attribute at every fragment."""
+    out = w[:, 0, None] * np.take(attr, vidx[:, 0], axis=0)
+    out += w[:, 1, None] * np.take(attr, vidx[:, 1], axis=0)
+    out += w[:, 2, None] * np.take(attr, vidx[:, 2], axis=0)
+    return out
+
+
+def object_fragments(ops: Ops, objects: list[ObjectGeometry]) -> list[ObjectFragments]:
+    out = []
+    for oi, g in enumerate(objects):
+        sel = np.flatnonzero(ops.obj == oi)
+        vidx = g.mesh.triangles[ops.tri[sel]]
+        w = ops.w[sel]
+        out.append(ObjectFragments(sel, vidx, w, ops.front[sel], interpolate(w, vidx, g.p_eye),
+                                   normalize(interpolate(w, vidx, g.n_eye), lt.NORMAL_FLOOR)))
+    return out
+
+
+@dataclass(frozen=True, eq=False)
 class GeometryPass:
     size: tuple[int, int]
     objects: list[ObjectGeometry]
     ops: Ops
+    fragments: list[ObjectFragments]  # per object
     depth: np.ndarray  # (H, W) final depth buffer
     covered: int  # fragments rasterized before depth testing
 
@@ -158,7 +191,9 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         passed = _depth_test(pixel, z, seq, depth, obj)
         parts.append((np.full(passed.sum(), oi), src[t][passed], pixel[passed], w[passed],
                       front[passed], z[passed], seq[passed], obj.blend is not None))
-    return GeometryPass(size, objects, _order_ops(parts), depth.reshape(height, width), covered)
+    ops = _order_ops(parts)
+    return GeometryPass(size, objects, ops, object_fragments(ops, objects),
+                        depth.reshape(height, width), covered)
 
 
 def _segment_min(keys_sorted_pixel: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -234,51 +269,52 @@ def _light_vertices(g: ObjectGeometry, material, lights, scene, options, flip: b
     return lt.lit_color(lit, options.separate_specular)
 
 
-def _fragment_colors(scene: Scene, g: ObjectGeometry, sel: np.ndarray, ops: Ops, lights,
-                     options) -> np.ndarray:
-    """(F, 4) colours of an object's fragments `sel`, before fog."""
+def _fragment_colors(scene: Scene, g: ObjectGeometry, fr: ObjectFragments, lights,
+                     options, part: np.ndarray | None = None) -> np.ndarray:
+    """(F, 4) colours of an object's fragments (or of the subset `part`), before fog."""
     obj = g.obj
-    tri = g.mesh.triangles[ops.tri[sel]]  # (F, 3) vertex indices
-    w = ops.w[sel]
-    front = ops.front[sel]
+    vidx, w, front = fr.vidx, fr.w, fr.front
+    p_eye, n_eye = fr.p_eye, fr.n_eye
+    if part is not None:
+        vidx, w, front, p_eye, n_eye = vidx[part], w[part], front[part], p_eye[part], n_eye[part]
+    count = len(vidx)
     if not scene.lighting:
-        return np.tile(np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1), (len(tri), 1))
+        return np.tile(np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1), (count, 1))
     mat_front, mat_back = lt.resolve_materials(obj)
-    two_side = scene.light_model.two_side
     model = scene.shading.model
-    out = np.empty((len(tri), 4))
-    for facing, material, flip in ((True, mat_front, False), (False, mat_back, True)):
-        part = front == facing if two_side else np.full(len(tri), facing)
-        if not part.any():
+    if scene.light_model.two_side:  # back faces: the back material and -n
+        sides = ((front, mat_front, False), (~front, mat_back, True))
+    else:
+        sides = ((None, mat_front, False),)
+    out = np.empty((count, 4))
+    for side, material, flip in sides:
+        if side is not None and not side.any():
             continue
-        if not two_side:
-            material, flip = mat_front, False
+        sl = slice(None) if side is None else side
         if model == "phong":
-            p = np.einsum("fk,fkc->fc", w[part], g.p_eye[tri[part]])
-            n = np.einsum("fk,fkc->fc", w[part], g.n_eye[tri[part]])
-            n = normalize(-n if flip else n, lt.NORMAL_FLOOR)
-            lit = lt.light(p, n, material, lights, scene.light_model, options)
-            out[part] = lt.lit_color(lit, options.separate_specular)
+            n = -n_eye[sl] if flip else n_eye[sl]
+            lit = lt.light(p_eye[sl], n, material, lights, scene.light_model, options)
+            out[sl] = lt.lit_color(lit, options.separate_specular)
         elif model == "flat" and scene.lecture("E8"):
             # The lecture's flat shading: light the face normal at the triangle's centroid.
-            pts = g.p_eye[tri[part]]
+            pts = g.p_eye[vidx[sl]]
             fn = normalize(np.cross(pts[:, 1] - pts[:, 0], pts[:, 2] - pts[:, 0]))
             lit = lt.light(pts.mean(axis=1), -fn if flip else fn, material, lights,
                            scene.light_model, options)
-            out[part] = lt.lit_color(lit, options.separate_specular)
+            out[sl] = lt.lit_color(lit, options.separate_specular)
         else:
-            colors = _light_vertices(g, material, lights, scene, options, flip)
+            n = -g.n_eye if flip else g.n_eye
+            lit = lt.light(g.p_eye, n, material, lights, scene.light_model, options)
+            colors = lt.lit_color(lit, options.separate_specular)  # clamped per vertex
             if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
-                out[part] = colors[tri[part, 2]]
+                out[sl] = colors[vidx[sl, 2]]
             else:
-                out[part] = np.einsum("fk,fkc->fc", w[part], colors[tri[part]])
-        if not two_side:
-            break
+                out[sl] = interpolate(w[sl], vidx[sl], colors)
     return out
 
 
-def _fog_distance(scene: Scene, g: ObjectGeometry, sel, ops: Ops) -> np.ndarray:
-    p = np.einsum("fk,fkc->fc", ops.w[sel], g.p_eye[g.mesh.triangles[ops.tri[sel]]])
+def _fog_distance(scene: Scene, fr: ObjectFragments, part=None) -> np.ndarray:
+    p = fr.p_eye if part is None else fr.p_eye[part]
     if scene.fog.distance == "radial":
         return np.sqrt(np.sum(p * p, axis=1))
     return np.abs(p[:, 2])
@@ -291,15 +327,13 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
     lights = lt.eye_lights(scene) if scene.lighting else []
     options = lt.LightingOptions.from_scene(scene)
     color = np.empty((len(ops.pixel), 4))
-    for oi, g in enumerate(geo.objects):
-        sel = np.flatnonzero(ops.obj == oi)
-        if not len(sel):
+    for g, fr in zip(geo.objects, geo.fragments, strict=True):
+        if not len(fr.sel):
             continue
-        c = _fragment_colors(scene, g, sel, ops, lights, options)
+        c = _fragment_colors(scene, g, fr, lights, options)
         if scene.fog is not None:
-            z = _fog_distance(scene, g, sel, ops)
-            c = apply_fog(c, scene.fog, z, lecture=scene.lecture("E3"))
-        color[sel] = c
+            c = apply_fog(c, scene.fog, _fog_distance(scene, fr), lecture=scene.lecture("E3"))
+        color[fr.sel] = c
     buffer = np.tile(quantize(np.asarray(scene.background, dtype=np.float64)),
                      (height * width, 1))
     blends = [o.blend for o in scene.objects]
@@ -362,17 +396,16 @@ class CpuRenderer:
         fragments = []
         for i in at:
             g = geo.objects[ops.obj[i]]
+            fr = geo.fragments[ops.obj[i]]
             obj = g.obj
-            tri = g.mesh.triangles[ops.tri[i]]
+            part = np.flatnonzero(fr.sel == i)
             w = ops.w[i]
-            p = w @ g.p_eye[tri]
-            n = normalize(w @ g.n_eye[tri], lt.NORMAL_FLOOR)
+            p, n = fr.p_eye[part[0]], fr.n_eye[part[0]]
             entry: dict = {"object": int(ops.obj[i]), "name": obj.name or obj.mesh,
                            "triangle": int(ops.tri[i]), "weights": w, "depth": float(ops.depth[i]),
                            "front": bool(ops.front[i]), "p_eye": p}
-            sel = np.array([i])
             with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-                color = _fragment_colors(scene, g, sel, ops, lights, options)[0]
+                color = _fragment_colors(scene, g, fr, lights, options, part)[0]
                 if scene.lighting:
                     front_mat, back_mat = lt.resolve_materials(obj)
                     flip = scene.light_model.two_side and not ops.front[i]
@@ -382,7 +415,7 @@ class CpuRenderer:
                     entry["terms"] = lit.terms
                 entry["color_before_fog"] = color
                 if scene.fog is not None:
-                    z = _fog_distance(scene, g, sel, ops)
+                    z = _fog_distance(scene, fr, part)
                     entry["fog_z"] = float(z[0])
                     entry["fog_f"] = float(fog_factor(scene.fog, z)[0])
                     if scene.lecture("E3"):

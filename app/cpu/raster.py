@@ -64,53 +64,63 @@ def _pixel_range(lo: np.ndarray, hi: np.ndarray, limit: int) -> tuple[np.ndarray
     return first.astype(np.int64), last.astype(np.int64)
 
 
-def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 21) -> Fragments:
-    """All pixels covered by (T, 3, 2) triangles, in triangle order. Zero-area triangles
+def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20) -> Fragments:
+    """All pixels covered by (T, 3, 2) triangles, sorted by triangle. Zero-area triangles
     cover nothing."""
     xy = np.asarray(xy, dtype=np.float64)
     area = signed_area2(xy)
     keep = np.flatnonzero(np.isfinite(area) & (area != 0.0))
     x0, x1 = _pixel_range(xy[keep, :, 0].min(axis=1), xy[keep, :, 0].max(axis=1), width)
     y0, y1 = _pixel_range(xy[keep, :, 1].min(axis=1), xy[keep, :, 1].max(axis=1), height)
-    bw = np.maximum(x1 - x0 + 1, 0)
-    count = bw * np.maximum(y1 - y0 + 1, 0)
+    bw, bh = x1 - x0 + 1, y1 - y0 + 1
+    visible = (bw > 0) & (bh > 0)
+    keep, x0, y0, bw, bh = keep[visible], x0[visible], y0[visible], bw[visible], bh[visible]
+    # Triangles are grouped by the power-of-two size of their bounding boxes, so that each
+    # group is one dense (triangles, rows, columns) array: broadcasting instead of gathers.
     parts: list[Fragments] = []
-    # Chunks of triangles whose bounding boxes together hold at most `chunk` candidates.
-    bounds = np.cumsum(count)
-    start = 0
-    while start < len(keep):
-        base = bounds[start - 1] if start else 0
-        stop = max(int(np.searchsorted(bounds, base + chunk, side="right")), start + 1)
-        sel = slice(start, stop)
-        parts.append(_cover(xy[keep[sel]], keep[sel], area[keep[sel]], x0[sel], y0[sel],
-                            bw[sel], count[sel]))
-        start = stop
+    gw = _ceil_pow2(bw)
+    gh = _ceil_pow2(bh)
+    for key in np.unique(gw * 65536 + gh):
+        members = np.flatnonzero(gw * 65536 + gh == key)
+        kw, kh = int(key // 65536), int(key % 65536)
+        per_chunk = max(chunk // (kw * kh), 1)
+        for start in range(0, len(members), per_chunk):
+            m = members[start:start + per_chunk]
+            parts.append(_cover_dense(xy[keep[m]], keep[m], area[keep[m]], x0[m], y0[m],
+                                      bw[m], bh[m], kw, kh))
     if not parts:
         z = np.zeros(0, dtype=np.int64)
         return Fragments(z, z, z, np.zeros((0, 3)))
-    return Fragments(*(np.concatenate([getattr(p, f) for p in parts])
-                       for f in ("tri", "x", "y", "lam")))
+    f = Fragments(*(np.concatenate([getattr(p, n) for p in parts])
+                    for n in ("tri", "x", "y", "lam")))
+    order = np.argsort(f.tri, kind="stable")
+    return Fragments(f.tri[order], f.x[order], f.y[order], f.lam[order])
 
 
-def _cover(xy, tri_ids, area, x0, y0, bw, count) -> Fragments:
-    """Evaluate the three edge functions at every candidate centre of the bounding boxes."""
-    total = int(count.sum())
-    t = np.repeat(np.arange(len(tri_ids)), count)
-    offset = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
-    px = x0[t] + offset % bw[t]
-    py = y0[t] + offset // bw[t]
+def _ceil_pow2(n: np.ndarray) -> np.ndarray:
+    return np.left_shift(1, np.ceil(np.log2(np.maximum(n, 1))).astype(np.int64))
+
+
+def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int) -> Fragments:
+    """Evaluate the three edge functions at every centre of (T, kh, kw) padded boxes."""
+    cols = np.arange(kw)[None, None, :]
+    rows = np.arange(kh)[None, :, None]
+    px = x0[:, None, None] + cols
+    py = y0[:, None, None] + rows
+    inside = (cols < bw[:, None, None]) & (rows < bh[:, None, None])
     cx, cy = px + 0.5, py + 0.5
-    a, b, c = xy[:, 0], xy[:, 1], xy[:, 2]
     sign = np.sign(area)
-    inside = np.ones(total, dtype=bool)
-    lam = np.empty((total, 3))
+    lam = []
     # E_ab(p) = (b - a) x (p - a); the weight of a vertex is the edge opposite to it.
-    for k, (p, q) in enumerate(((b, c), (c, a), (a, b))):
-        e = (q[t, 0] - p[t, 0]) * (cy - p[t, 1]) - (q[t, 1] - p[t, 1]) * (cx - p[t, 0])
-        se = e * sign[t]
-        inside &= (se > 0) | ((se == 0) & _top_left(p, q, sign)[t])
-        lam[:, k] = e / area[t]
-    return Fragments(tri_ids[t][inside], px[inside], py[inside], lam[inside])
+    for p, q in ((xy[:, 1], xy[:, 2]), (xy[:, 2], xy[:, 0]), (xy[:, 0], xy[:, 1])):
+        ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
+        e = ex * (cy - p[:, 1, None, None]) - ey * (cx - p[:, 0, None, None])
+        se = e * sign[:, None, None]
+        inside &= (se > 0) | ((se == 0) & _top_left(p, q, sign)[:, None, None])
+        lam.append(e)
+    t, r, c = np.nonzero(inside)
+    weights = np.stack([e[t, r, c] for e in lam], axis=1) / area[t, None]
+    return Fragments(tri_ids[t], px[t, 0, c], py[t, r, 0], weights)
 
 
 def rasterize_scanline(

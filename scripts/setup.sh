@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Everything Argitasuna needs on a fresh machine: a virtual environment with the package,
+# and with --test what the tests need besides (pytest, hypothesis; Xvfb for the one test
+# that opens a real window). Safe to run again: it only adds what is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+want_tests=0
+[[ "${1:-}" == "--test" ]] && want_tests=1
+
+python=${PYTHON:-python3}
+if [[ ! -x .venv/bin/python ]]; then
+    "$python" -m venv .venv
+fi
+extras="report"
+[[ $want_tests == 1 ]] && extras="test,report"
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".[${extras}]"
+
+if [[ $want_tests == 1 ]] && ! command -v Xvfb >/dev/null 2>&1; then
+    if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
+        echo "setup: installing Xvfb (for the real-window test)"
+        apt-get update -qq >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb >/dev/null
+    else
+        echo "setup: Xvfb is missing and cannot be installed here; the real-window test will be skipped" >&2
+    fi
+fi
