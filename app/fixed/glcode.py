@@ -258,11 +258,21 @@ def _light_calls(
 
 
 def _material_calls(calls: CallList, state: _State, scene: Scene, index: int, obj: Object) -> None:
+    """glMaterial for the object's front (and back, with two-sided lighting) material.
+
+    Parameters that colour material tracks are left out: glColor sets them. Setting them
+    anyway is not harmless on Mesa 22.3: a glMaterial still pending when GL_COLOR_MATERIAL is
+    enabled wins over the colour unless the colour then changes (tests/fixed pin this).
+    """
     front, back = obj.material, obj.back
     two_side = scene.light_model.two_side
+    tracked: set[tuple[str, str]] = set()
+    if obj.color_material is not None:
+        cm = obj.color_material
+        tracked = {(f, p) for f in _FACES[cm.face] for p in _COLOR_MATERIAL_MODES[cm.mode]}
     if not two_side:
         faces = [("GL_FRONT", front)]  # without two-sided lighting back faces use the front
-    elif front == back:
+    elif front == back and not tracked:
         faces = [("GL_FRONT_AND_BACK", front)]
     else:
         faces = [("GL_FRONT", front), ("GL_BACK", back)]
@@ -278,6 +288,8 @@ def _material_calls(calls: CallList, state: _State, scene: Scene, index: int, ob
             ),
         }
         for pname, value in values.items():
+            if (face, pname) in tracked:
+                continue
             changed = [state.changes((s, pname), value) for s in singles]
             fn = "glMaterialf" if pname == "GL_SHININESS" else "glMaterialfv"
             calls.add(fn, E(face), E(pname), value, shown=any(changed))
@@ -418,6 +430,8 @@ def build_calls(
                 E("GL_EYE_RADIAL_NV" if radial else "GL_EYE_PLANE_ABSOLUTE_NV"),
                 shown=radial,
             )
+            if radial:  # Mesa's ffvertex_prog: the length at each vertex, interpolated
+                calls.note("radial_fog_per_vertex", True)
         elif fog.distance == "radial":
             calls.note("radial_fog_unavailable", True)
     else:
@@ -431,11 +445,6 @@ def build_calls(
             calls.add("glEnable", E("GL_DEPTH_TEST"), shown=state.changes("GL_DEPTH_TEST", True))
         else:
             calls.add("glDisable", E("GL_DEPTH_TEST"), shown=state.changes("GL_DEPTH_TEST", False))
-        calls.add(
-            "glDepthMask",
-            bool(obj.depth_mask),
-            shown=state.changes("glDepthMask", bool(obj.depth_mask)),
-        )
         if obj.blend is None:
             calls.add("glDisable", E("GL_BLEND"), shown=state.changes("GL_BLEND", False))
         else:
@@ -444,6 +453,12 @@ def build_calls(
             calls.add(
                 "glBlendFunc", *(E(f) for f in factors), shown=state.changes("glBlendFunc", factors)
             )
+        # the lecture's order: blending on, then depth writes off for the transparent ones
+        calls.add(
+            "glDepthMask",
+            bool(obj.depth_mask),
+            shown=state.changes("glDepthMask", bool(obj.depth_mask)),
+        )
         color = _fs(obj.color)
         if lighting:
             if obj.color_material is None:
@@ -512,8 +527,11 @@ def _c_float(x: float, suffix: str) -> str:
     return text + suffix
 
 
+_FLOAT_ARGS = ("glClearColor",)  # GLclampf arguments without an f in the name
+
+
 def _c_arg(arg, fn: str) -> str:
-    single = fn.endswith(("f", "fv")) and not fn.startswith("glu")
+    single = (fn.endswith(("f", "fv")) and not fn.startswith("glu")) or fn in _FLOAT_ARGS
     suffix = "f" if single else ""
     if isinstance(arg, Raw):
         return str(arg)

@@ -1,0 +1,84 @@
+"""The renderer as a component: frame layout, timing, and living beside other GL contexts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.core.model import Light, Material, Object, Scene
+from app.fixed.renderer import FixedRenderer
+
+from .conftest import CENTRE, triangle_scene
+
+GOLD = Material(diffuse=(0.780392, 0.568627, 0.113725, 1.0))
+
+
+def gold_scene() -> Scene:
+    return triangle_scene(GOLD, (Light(),), ambient=(0.2, 0.2, 0.2, 1.0))
+
+
+def test_frame_is_top_row_first_and_sized_width_by_height(renderer):
+    high = triangle_scene(
+        lighting=False, object={"translate": (0.0, 0.8, 0.0), "scale": (0.3, 0.3, 0.3)}
+    )
+    frame = renderer.render(high, (80, 40))
+    assert frame.rgba8.shape == (40, 80, 4) and frame.rgba8.dtype == np.uint8
+    assert frame.depth.shape == (40, 80) and frame.size == (80, 40)
+    rows = np.nonzero(frame.rgba8[:, :, 0].max(axis=1))[0]
+    assert rows.max() < 20, f"drawn rows {rows.min()}..{rows.max()} should be in the top half"
+
+
+def test_seconds_and_time_frame_are_measured(renderer):
+    frame = renderer.render(gold_scene(), (64, 64))
+    assert 0.0 < frame.seconds < 5.0
+    median = renderer.time_frame(gold_scene(), (64, 64), repeats=3)
+    assert 0.0 < median < 5.0
+
+
+def test_renders_are_independent_of_the_one_before(renderer):
+    first = renderer.render(gold_scene(), (64, 64))
+    cluttered = Scene(
+        lights=(Light(type="spot", position=(0, 0, 2), spot_cutoff=10),),
+        objects=(Object(depth_mask=False, color=(1, 0, 0, 0.5)),),
+    )
+    renderer.render(cluttered, (32, 32))
+    again = renderer.render(gold_scene(), (64, 64))
+    assert np.array_equal(first.rgba8, again.rgba8)
+    assert np.array_equal(first.depth, again.depth)
+
+
+def test_a_moderngl_context_in_the_same_process_keeps_working(renderer):
+    moderngl = pytest.importorskip("moderngl")
+    try:
+        ctx = moderngl.create_context(standalone=True, backend="egl")
+    except Exception as error:  # no EGL for moderngl here: nothing to share
+        pytest.skip(f"no moderngl EGL context: {error}")
+    try:
+        fbo = ctx.simple_framebuffer((4, 4))
+        fbo.use()
+        ctx.clear(0.2, 0.4, 0.6, 1.0)
+        before = fbo.read(components=4)
+        frame = renderer.render(gold_scene(), (64, 64))
+        assert frame.rgba8[CENTRE].tolist() == [209, 155, 39, 255]
+        assert frame.info["fixed_mode"] == "process"
+        ctx.clear(0.2, 0.4, 0.6, 1.0)  # still moderngl's context, current as before
+        assert fbo.read(components=4) == before
+        assert ctx.error == "GL_NO_ERROR"
+    finally:
+        ctx.release()
+    assert renderer.render(gold_scene(), (64, 64)).rgba8[CENTRE].tolist() == [209, 155, 39, 255]
+
+
+@pytest.mark.slow
+def test_the_spawn_worker_gives_the_same_frame(renderer):
+    local = renderer.render(gold_scene(), (64, 64))
+    worker = FixedRenderer(isolate=True)
+    try:
+        remote = worker.render(gold_scene(), (64, 64))
+        assert remote.info["fixed_mode"] == "worker"
+        assert remote.info["pid"] != local.info["pid"]
+        assert np.array_equal(remote.rgba8, local.rgba8)
+        assert np.array_equal(remote.depth, local.depth)
+        assert worker.time_frame(gold_scene(), (64, 64), repeats=2) > 0.0
+    finally:
+        worker.close()
