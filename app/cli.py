@@ -67,7 +67,7 @@ def load_target(path: Path):
         if "argitasuna-scene" not in text:
             raise UsageError(f"{path}: this PNG holds no Argitasuna scene (no 'argitasuna-scene'"
                              " text chunk); only screenshots exported by Argitasuna do")
-        return scene_from_toml(text["argitasuna-scene"]), None
+        return scene_from_toml(text["argitasuna-scene"], source=str(path)), None
     lesson = load_lesson(path)
     return lesson.scene, lesson
 

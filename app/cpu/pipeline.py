@@ -168,7 +168,10 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
         clip = np.concatenate([p_eye, np.ones((len(p_eye), 1))], axis=1) @ clip_view.T
         src, wv = _clip_triangles(clip, mesh.triangles)
-        cv = np.einsum("tjk,tkc->tjc", wv, clip[mesh.triangles[src]])  # (T', 3, 4)
+        clipped = len(src) != len(mesh.triangles) or not np.array_equal(src, np.arange(len(src)))
+        cv = clip[mesh.triangles[src]]  # (T', 3, 4)
+        if clipped:
+            cv = np.einsum("tjk,tkc->tjc", wv, cv)
         ndc = cv[..., :3] / cv[..., 3:4]
         win = ndc @ window[:3, :3].T + window[:3, 3]
         xy = win[..., :2]
@@ -183,7 +186,7 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         if perspective:  # divide by each vertex's clip w, then renormalize
             lam = lam / cv[t, :, 3]
             lam = lam / lam.sum(axis=1, keepdims=True)
-        w = np.einsum("fj,fjk->fk", lam, wv[t])
+        w = np.einsum("fj,fjk->fk", lam, wv[t]) if clipped else lam
         front = signed_area2(xy)[t] < 0
         pixel = frags.y * width + frags.x
         seq = seq_base + t  # GL processes triangles in order, clipped pieces in place

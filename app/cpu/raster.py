@@ -65,8 +65,8 @@ def _pixel_range(lo: np.ndarray, hi: np.ndarray, limit: int) -> tuple[np.ndarray
 
 
 def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20) -> Fragments:
-    """All pixels covered by (T, 3, 2) triangles, sorted by triangle. Zero-area triangles
-    cover nothing."""
+    """All pixels covered by (T, 3, 2) triangles, grouped by bounding-box size (use
+    `.sorted()` for triangle order). Zero-area triangles cover nothing."""
     xy = np.asarray(xy, dtype=np.float64)
     area = signed_area2(xy)
     keep = np.flatnonzero(np.isfinite(area) & (area != 0.0))
@@ -91,10 +91,8 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     if not parts:
         z = np.zeros(0, dtype=np.int64)
         return Fragments(z, z, z, np.zeros((0, 3)))
-    f = Fragments(*(np.concatenate([getattr(p, n) for p in parts])
-                    for n in ("tri", "x", "y", "lam")))
-    order = np.argsort(f.tri, kind="stable")
-    return Fragments(f.tri[order], f.x[order], f.y[order], f.lam[order])
+    return Fragments(*(np.concatenate([getattr(p, n) for p in parts])
+                       for n in ("tri", "x", "y", "lam")))
 
 
 def _ceil_pow2(n: np.ndarray) -> np.ndarray:
