@@ -79,7 +79,8 @@ def main() -> int:
     for shading in ("gouraud", "phong"):
         cases.append((f"sphere lesson ({shading})",
                       replace(sphere, shading=replace(sphere.shading, model=shading))))
-        cases.append((f"teapot {len(build_mesh('teapot', (('tessellation', TEAPOT_TESSELLATION),)).triangles)}"
+        teapot_tris = len(build_mesh("teapot", (("tessellation", TEAPOT_TESSELLATION),)).triangles)
+        cases.append((f"teapot {teapot_tris}"
                       f" tris ({shading})", teapot_scene(shading)))
     print(f"cpu renderer, {size[0]}x{size[1]}, median of {args.repeats} (ms)")
     print(f"{'scene':34s} {'lights':>6s} {'full':>8s} {'geometry':>9s} {'re-shade':>9s}")

@@ -355,6 +355,17 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
     return buffer.reshape(height, width, 4)
 
 
+def object_ids(geo: GeometryPass) -> np.ndarray:
+    """(H, W) index of the object whose fragment was written last at each pixel, -1 where
+    only the background is."""
+    width, height = geo.size
+    ids = np.full(width * height, -1, dtype=np.int64)
+    px = geo.ops.pixel
+    last = np.concatenate([px[1:] != px[:-1], [True]]) if len(px) else px.astype(bool)
+    ids[px[last]] = geo.ops.obj[last]  # ops are sorted by pixel, then in write order
+    return ids.reshape(height, width)
+
+
 # --- The renderer --------------------------------------------------------------------------
 
 
@@ -382,7 +393,7 @@ class CpuRenderer:
         seconds = time.perf_counter() - t0
         return Frame(to_unorm8(rgba), geo.depth.copy(), seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
-                      "fragments": geo.covered})
+                      "fragments": geo.covered, "object_ids": object_ids(geo)})
 
     def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> dict | None:
         """Every term at pixel (x, y) (row 0 at the top) for each fragment that reaches the

@@ -1,0 +1,94 @@
+"""`argitasuna compare LESSON [-o DIR]`: one scene through every renderer, measured against
+the cpu reference, with the images and difference heat maps written to DIR."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+# Lecture forms that Mesa's fixed function cannot express (it computes GL's equation).
+FIXED_CANNOT = frozenset({"E1", "E2", "E3", "E5", "E6", "E7", "E8"})
+HEAT_FULL_SCALE = 8.0  # 1/255 units at the top of the heat map's scale
+
+
+def fixed_applies(scene) -> tuple[bool, str]:
+    """Whether Mesa's fixed function draws this scene as specified, and if not, why."""
+    if scene.shading.model == "phong":
+        return False, "fixed function has no per-pixel (Phong) shading"
+    if scene.shading.interpolation == "screen":
+        return False, "fixed function always interpolates perspective-correctly"
+    lecture = sorted(set(scene.lecture_form) & FIXED_CANNOT)
+    if lecture:
+        names = ", ".join(lecture)
+        return False, f"fixed function computes OpenGL's form, not the lecture's ({names})"
+    if scene.fog is not None and scene.fog.distance == "radial":
+        return False, "Mesa's fixed-function fog uses |z_eye|, not the radial distance"
+    return True, ""
+
+
+def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
+    """Render with each renderer that applies; metrics of each against cpu."""
+    from ..cli import make_renderer  # noqa: PLC0415
+    from .metrics import compare, silhouette_band  # noqa: PLC0415
+
+    frames = {"cpu": make_renderer("cpu").render(scene, size)}
+    skipped = {}
+    for name in renderers:
+        if name == "cpu":
+            continue
+        if name == "fixed":
+            ok, why = fixed_applies(scene)
+            if not ok:
+                skipped[name] = why
+                continue
+        frames[name] = make_renderer(name).render(scene, size)
+    ref = frames["cpu"]
+    band = silhouette_band(ref.info["object_ids"], ref.depth)
+    metrics = {name: compare(ref.rgba8, f.rgba8, band) for name, f in frames.items()
+               if name != "cpu"}
+    return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}
+
+
+def cmd_compare(args) -> int:
+    from ..cli import load_target, resolve_lesson  # noqa: PLC0415
+    from ..core.frame import write_png_atomic  # noqa: PLC0415
+    from .metrics import Metrics, heat_map  # noqa: PLC0415
+
+    path = resolve_lesson(args.lesson)
+    scene, lesson = load_target(path)
+    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    result = run_compare(scene, size)
+    print(f"{path.name} at {size[0]}x{size[1]}: against the cpu reference, in 1/255 units "
+          f"(silhouette band of {result['band'].sum()} px masked)")
+    print(f"{'renderer':10s} {Metrics.HEADER} {'ms':>7s}")
+    print(f"{'cpu':10s} {'(reference)':>49s} {1000 * result['frames']['cpu'].seconds:7.1f}")
+    for name, m in result["metrics"].items():
+        print(f"{name:10s} {m.row()} {1000 * result['frames'][name].seconds:7.1f}")
+    for name, why in result["skipped"].items():
+        print(f"{name:10s} not compared: {why}")
+    if args.output:
+        out = Path(args.output)
+        stem = path.stem
+        ref = result["frames"]["cpu"].rgba8
+        for name, frame in result["frames"].items():
+            write_png_atomic(out / f"{stem}-{name}.png", frame.rgba8)
+            if name != "cpu":
+                heat = heat_map(ref, frame.rgba8, HEAT_FULL_SCALE)
+                write_png_atomic(out / f"{stem}-diff-{name}.png", heat,
+                                 {"scale": f"black 0 .. yellow {HEAT_FULL_SCALE:.0f}/255"})
+        band = np.repeat(result["band"][..., None].astype(np.uint8) * 255, 4, axis=2)
+        band[..., 3] = 255
+        write_png_atomic(out / f"{stem}-band.png", band)
+        print(f"images in {out}/ (heat maps: black 0, yellow >= {HEAT_FULL_SCALE:.0f}/255)")
+    return 0
+
+
+def register(sub) -> None:
+    from ..cli import parse_size  # noqa: PLC0415
+
+    p = sub.add_parser("compare", help="all renderers against the cpu reference")
+    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    p.add_argument("-o", "--output", help="folder for the images and heat maps")
+    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
+    p.set_defaults(func=cmd_compare)
