@@ -18,6 +18,7 @@ This module needs no OpenGL: enums are kept by name (`E("GL_LIGHT0")`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -51,6 +52,11 @@ class MeshRef:
         p = "_".join(f"{v}" for _, v in sorted(self.params) if not isinstance(v, bool))
         base = self.name.rsplit("/", 1)[-1].split(".")[0]
         return "_".join(x for x in (base, p, "" if self.smooth else "faceted") if x)
+
+
+@functools.lru_cache(maxsize=128)
+def _triangle_count(ref: MeshRef) -> int:
+    return len(build_mesh(ref.name, ref.params, smooth=ref.smooth).triangles)
 
 
 @dataclass(frozen=True)
@@ -501,7 +507,7 @@ def build_calls(
         calls.add("glLoadMatrixd", view_from_world @ world_from_object, shown=False)
         smooth = not (lecture["E8"] and shading.model == "flat")
         ref = MeshRef(obj.mesh, tuple(sorted(obj.mesh_params)), smooth)
-        count = 3 * len(build_mesh(ref.name, ref.params, smooth=ref.smooth).triangles)
+        count = 3 * _triangle_count(ref)
         calls.add("glDrawElements", E("GL_TRIANGLES"), count, E("GL_UNSIGNED_INT"), ref)
         calls.add("glPopMatrix")
 

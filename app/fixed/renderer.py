@@ -184,6 +184,20 @@ class _Worker:
             mp_context=multiprocessing.get_context("spawn"),
             initializer=_worker_init,
         )
+        # The child inherits the environment when it starts, and re-imports this process's
+        # main module before anything else: with PYOPENGL_PLATFORM=egl already set, even a
+        # main module that imports OpenGL binds it to EGL there. The pool starts its process
+        # inside this first submit.
+        saved = os.environ.get("PYOPENGL_PLATFORM")
+        os.environ["PYOPENGL_PLATFORM"] = "egl"
+        try:
+            started = self.pool.submit(os.getpid)
+        finally:
+            if saved is None:
+                del os.environ["PYOPENGL_PLATFORM"]
+            else:
+                os.environ["PYOPENGL_PLATFORM"] = saved
+        self.pid = started.result()
         atexit.register(self.close)
 
     def call(self, method: str, *args):
@@ -249,6 +263,15 @@ def render(scene: Scene, size: Size = (64, 64)) -> Frame:
     return FixedRenderer().render(scene, size)
 
 
+def time_frame(scene: Scene, size: Size = (512, 512), repeats: int = 10) -> float:
+    """Median seconds of one draw + glFinish after a warm-up, for benchmarks."""
+    renderer = FixedRenderer()
+    try:
+        return renderer.time_frame(scene, size, repeats)
+    finally:
+        renderer.close()
+
+
 def render_in_subprocess(scene: Scene, size: Size = (64, 64)) -> Frame:
     """Render in a spawn worker, whatever this process's GL state (a worker per call)."""
     renderer = FixedRenderer(isolate=True)
@@ -258,4 +281,4 @@ def render_in_subprocess(scene: Scene, size: Size = (64, 64)) -> Frame:
         renderer.close()
 
 
-__all__ = ["FixedRenderer", "render", "render_in_subprocess"]
+__all__ = ["FixedRenderer", "render", "render_in_subprocess", "time_frame"]

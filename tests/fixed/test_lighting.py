@@ -307,3 +307,41 @@ def test_colour_material_holds_when_the_colour_does_not_change(renderer):
         for column, tracked in zip(COLUMNS, flags, strict=False):
             expected = color[:3] if tracked else (0.0, 0.0, 1.0)
             assert_pixel(frame, expected, at=(33, column), what=f"{flags}, triangle at {column}")
+
+
+def test_lecture_flat_with_the_face_normal_for_directional_lights(renderer):
+    # E8: the face normal, not the last vertex's: exact for directional lights.
+    light = white_light(direction=tuple(unit((0.3, 0.5, 1.0))))
+    sphere = {"mesh": "sphere", "mesh_params": (("rings", 6), ("segments", 8))}
+    material = Material(ambient=BLACK, diffuse=WHITE)
+
+    def sphere_scene(lecture):
+        scene = triangle_scene(material, (light,), shading="flat", lecture_form=lecture)
+        obj = Object(material=material, **sphere)
+        return scene.__class__(**{**scene.__dict__, "objects": (obj,)})
+
+    gl_form = renderer.render(sphere_scene(frozenset()), (64, 64))
+    lecture = renderer.render(sphere_scene(frozenset({"E8"})), (64, 64))
+    assert "lecture_form_unsupported" not in lecture.info
+    assert np.abs(gl_form.rgba8.astype(int) - lecture.rgba8).max() > 10
+    point = triangle_scene(
+        material,
+        (white_light(type="point", position=(0, 0, 2)),),
+        shading="flat",
+        lecture_form=frozenset({"E8"}),
+    )
+    assert renderer.render(point, (64, 64)).info["lecture_form_unsupported"] == ["E8"]
+
+
+def test_separate_specular_colour_draws_the_same_sum_without_textures(renderer):
+    theta = math.radians(40.0)
+    light = white_light(direction=(0.0, math.sin(theta), math.cos(theta)))
+    material = Material(ambient=BLACK, diffuse=(0.3, 0.2, 0.1, 1.0), specular=WHITE, shininess=8)
+    single = renderer.render(triangle_scene(material, (light,)), (64, 64))
+    separate = renderer.render(
+        triangle_scene(
+            material, (light,), light_model=LightModel(ambient=BLACK, separate_specular=True)
+        ),
+        (64, 64),
+    )
+    assert np.abs(single.rgba8.astype(int) - separate.rgba8).max() <= 1

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -82,3 +87,38 @@ def test_the_spawn_worker_gives_the_same_frame(renderer):
         assert worker.time_frame(gold_scene(), (64, 64), repeats=2) > 0.0
     finally:
         worker.close()
+
+
+GLX_HOST = """
+import OpenGL.GL  # the host's own PyOpenGL, bound to GLX as under a real window
+from app.core.model import Camera, Light, Material, Object, Scene
+from app.fixed.renderer import FixedRenderer
+
+if __name__ == "__main__":
+    scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.0)), lights=(Light(),), objects=(
+        Object(mesh="triangle", material=Material(diffuse=(0.780392, 0.568627, 0.113725, 1.0))),))
+    renderer = FixedRenderer()
+    frame = renderer.render(scene, (32, 32))
+    print(frame.info["fixed_mode"], frame.rgba8[16, 16].tolist())
+    renderer.close()
+"""
+
+
+@pytest.mark.slow
+def test_a_process_whose_pyopengl_is_bound_to_glx_renders_in_the_worker(tmp_path):
+    script = tmp_path / "host.py"
+    script.write_text(GLX_HOST)
+    root = Path(__file__).resolve().parents[2]
+    env = {**os.environ, "PYOPENGL_PLATFORM": "glx", "PYTHONPATH": str(root)}
+    result = subprocess.run(
+        [sys.executable, str(script)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=root,
+    )
+    if "GLXPlatform" in result.stderr and result.returncode:
+        pytest.skip("PyOpenGL cannot load GLX here")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split("\n")[-2] == "worker [209, 155, 39, 255]", result.stdout
