@@ -180,6 +180,17 @@ def preprocess(source: str) -> str:
     return "\n".join(out)
 
 
-def preprocessed_source(features: Features, stage: str) -> str:
-    """What the compiler of one stage sees once the #define block has done its work."""
-    return preprocess(stage_source(features, stage))
+_COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
+
+
+def strip_comments(source: str) -> str:
+    """`source` without comments and blank lines."""
+    lines = (line.rstrip() for line in _COMMENT.sub("", source).splitlines())
+    return "\n".join(line for line in lines if line)
+
+
+def preprocessed_source(features: Features, stage: str, comments: bool = False) -> str:
+    """What the compiler of one stage sees once the #define block has done its work
+    (without the comments, unless asked for)."""
+    code = preprocess(stage_source(features, stage))
+    return code if comments else strip_comments(code)

@@ -1,0 +1,26 @@
+"""One headless EGL context (moderngl on Mesa llvmpipe) for the whole gpu test session."""
+
+from __future__ import annotations
+
+import pytest
+
+pytest.importorskip("moderngl")
+
+
+@pytest.fixture(scope="session")
+def gpu():
+    """The session's GpuRenderer, on a standalone EGL context of its own."""
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    try:
+        renderer = GpuRenderer()
+    except Exception as exc:  # no EGL / no Mesa on this machine
+        pytest.skip(f"no headless OpenGL context: {exc}")
+    yield renderer
+    renderer.release()
+
+
+@pytest.fixture(scope="session")
+def ctx(gpu):
+    """The session's moderngl context (core 4.5 on llvmpipe)."""
+    return gpu.ctx

@@ -1,0 +1,302 @@
+"""Programs: every Features a scene can produce compiles; a scene compiles only the code it
+uses; the cache compiles each Features once and a slider never recompiles."""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import replace
+
+import pytest
+
+from app.core.features import Features
+from app.core.model import (
+    ERRATA,
+    INTERPOLATIONS,
+    SHADING_MODELS,
+    SPECULAR_MODELS,
+    Blend,
+    ColorMaterial,
+    Fog,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Scene,
+    Shading,
+)
+from app.gpu.layout import lights_block
+from app.gpu.programs import (
+    ProgramCache,
+    define_block,
+    preprocess,
+    preprocessed_source,
+    stage_source,
+)
+
+from .scenes import SPHERE
+
+
+def make_scene(shading="gouraud", specular="blinn", interpolation="perspective",
+               lights=(1, 0, 0), attenuation=False, fog=None, fog_radial=False, blending=False,
+               two_side=False, local_viewer=False, color_material=False, emission=False,
+               separate_specular=False, lighting=True, lecture=()) -> Scene:
+    """A scene that uses exactly the capabilities named: what Features.from_scene sees."""
+    n_dir, n_point, n_spot = lights
+    att = {"linear_attenuation": 0.1} if attenuation else {}
+    ls = (
+        [Light(direction=(0.3, 0.4, 1.0))] * n_dir
+        + [Light(type="point", position=(1.0, 2.0, 3.0), **att)] * n_point
+        + [Light(type="spot", position=(0.0, 0.0, 3.0), spot_cutoff=30.0, spot_exponent=4.0,
+                 **att)] * n_spot
+    )
+    material = Material(specular=(1.0, 1.0, 1.0, 1.0), shininess=20.0,
+                        emission=(0.1, 0.0, 0.0, 1.0) if emission else (0.0, 0.0, 0.0, 1.0))
+    obj = Object(mesh="sphere", mesh_params=SPHERE, material=material,
+                 color=(0.2, 0.6, 0.3, 0.7),
+                 color_material=ColorMaterial() if color_material else None,
+                 blend=Blend("SRC_ALPHA", "ONE_MINUS_SRC_ALPHA") if blending else None)
+    return Scene(
+        shading=Shading(model=shading, specular=specular, interpolation=interpolation),
+        light_model=LightModel(two_side=two_side, local_viewer=local_viewer,
+                               separate_specular=separate_specular),
+        lights=tuple(ls),
+        objects=(obj,),
+        fog=Fog(mode=fog, distance="radial" if fog_radial else "eye_z", start=2.0, end=6.0,
+                density=0.2) if fog else None,
+        lighting=lighting,
+        lecture_form=frozenset(lecture),
+    )
+
+
+BASES = list(itertools.product(SHADING_MODELS, SPECULAR_MODELS, INTERPOLATIONS))
+LIGHT_PATTERNS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 3, 3), (8, 0, 0)]
+FLAGS = [
+    {"lights": (1, 1, 1), "attenuation": True},
+    {"fog": "linear"},
+    {"fog": "exp"},
+    {"fog": "exp2"},
+    {"fog": "exp", "fog_radial": True},
+    {"blending": True},
+    {"two_side": True},
+    {"local_viewer": True},
+    {"color_material": True},
+    {"emission": True},
+    {"separate_specular": True},
+    {"lighting": False},
+    {"lighting": False, "fog": "linear", "fog_radial": True},
+]
+ERRATUM_SETUP = {"lights": (1, 1, 1), "attenuation": True, "fog": "exp"}
+EVERYTHING = {"lights": (1, 1, 1), "attenuation": True, "fog": "exp2", "fog_radial": True,
+              "blending": True, "two_side": True, "local_viewer": True, "color_material": True,
+              "emission": True, "separate_specular": True}
+
+
+def _check_all(gpu, cases) -> int:
+    """Compile and draw (8x8) each case; report every failure at once."""
+    failures = []
+    for kw in cases:
+        scene = make_scene(**kw)
+        features = Features.from_scene(scene)
+        try:
+            program = gpu.programs.get(features)
+            gpu.render(scene, (8, 8))
+        except Exception as exc:  # noqa: BLE001  (collect, then fail with all of them)
+            failures.append(f"{features.describe()}: {str(exc).strip()[:400]}")
+            continue
+        if ("FogBlock" in program) != (features.fog is not None):
+            failures.append(f"{features.describe()}: FogBlock present = {'FogBlock' in program}")
+        if ("LightsBlock" in program) != (features.n_lights > 0):
+            failures.append(f"{features.describe()}: LightsBlock present = "
+                            f"{'LightsBlock' in program}")
+    assert not failures, "\n".join(failures)
+    return len(cases)
+
+
+@pytest.mark.slow
+def test_every_light_pattern_compiles(gpu):
+    cases = [dict(shading=s, specular=sp, lights=pattern)
+             for s, sp, pattern in itertools.product(SHADING_MODELS, SPECULAR_MODELS,
+                                                     LIGHT_PATTERNS)]
+    # interpolation changes only the varyings' qualifiers
+    cases += [dict(shading=s, specular=sp, interpolation="screen", lights=pattern)
+              for s, sp in itertools.product(SHADING_MODELS, SPECULAR_MODELS)
+              for pattern in ((1, 0, 0), (0, 0, 0))]
+    assert _check_all(gpu, cases) == 48
+
+
+@pytest.mark.slow
+def test_each_flag_alone_compiles(gpu):
+    cases = [dict(shading=s, specular=sp, **flag)
+             for s, sp in itertools.product(SHADING_MODELS, SPECULAR_MODELS) for flag in FLAGS]
+    _check_all(gpu, cases)
+
+
+# Where each erratum changes code: (shading models, specular models) to compile it with.
+ERRATUM_USE = {
+    "E1": (SHADING_MODELS, ("blinn",)),
+    "E2": (SHADING_MODELS, ("phong",)),
+    "E3": (("gouraud",), SPECULAR_MODELS),
+    "E4": (("gouraud",), ("blinn",)),
+    "E5": (SHADING_MODELS, ("blinn",)),
+    "E6": (SHADING_MODELS, ("phong",)),
+    "E7": (SHADING_MODELS, ("blinn",)),
+    "E8": (("flat",), SPECULAR_MODELS),
+}
+
+
+@pytest.mark.slow
+def test_each_erratum_compiles(gpu):
+    assert set(ERRATUM_USE) == set(ERRATA)
+    cases = [dict(shading=s, specular=sp, lecture=(e,), **ERRATUM_SETUP)
+             for e, (shadings, speculars) in ERRATUM_USE.items()
+             for s, sp in itertools.product(shadings, speculars)]
+    cases += [dict(lecture=(e,), lighting=False, fog=mode) for e in ERRATA
+              for mode in ("linear", "exp")]
+    _check_all(gpu, cases)
+
+
+@pytest.mark.slow
+def test_combinations_compile(gpu):
+    cases = [dict(shading=s, specular=sp, interpolation=i, **EVERYTHING) for s, sp, i in BASES]
+    cases += [dict(shading=s, specular=sp, interpolation=i, lecture=tuple(ERRATA), **EVERYTHING)
+              for s, sp, i in BASES]
+    cases += [dict(shading="flat", lecture=("E8", "E3"), lights=(0, 0, 3), attenuation=True,
+                   fog="linear", two_side=True, separate_specular=True)]
+    _check_all(gpu, cases)
+
+
+def test_everything_features_compile(gpu):
+    for shading in SHADING_MODELS:
+        program = gpu.programs.get(Features.everything(shading))
+        assert program["LightsBlock"].size == lights_block(8, 8, 8).itemsize
+
+
+def test_feature_sets_are_reachable():
+    """The combinations above are what from_scene makes of those scenes, not hand-made
+    Features: e.g. asking for fog on an unlit scene keeps the fog, drops the lights."""
+    f = Features.from_scene(make_scene(lighting=False, fog="linear", fog_radial=True))
+    assert (f.lighting, f.n_lights, f.fog, f.fog_radial) == (False, 0, "linear", True)
+    f = Features.from_scene(make_scene(**EVERYTHING))
+    assert f.n_spot == 1 and f.attenuation and f.two_side and f.color_material
+
+
+# --- Specialization -------------------------------------------------------------------------
+
+# Calls and declarations that only spotlights, attenuation and fog need.
+_SPOT_ATT_FOG = re.compile(
+    r"\b(c_spot|d|fog_factor|apply_fog|fog_distance)\s*\(|\b(SpotLight|PointLight|FogBlock|"
+    r"u_fog|spot_exponent|attenuation)\b"
+)
+
+
+def test_one_directional_light_compiles_no_spot_attenuation_or_fog(gpu):
+    scene = make_scene(lights=(1, 0, 0))
+    features = Features.from_scene(scene)
+    assert features.n_lights == 1 and features.fog is None and not features.attenuation
+    for stage in ("VERTEX_SHADER", "FRAGMENT_SHADER"):
+        code = preprocessed_source(features, stage)
+        found = sorted({m.group(0) for m in _SPOT_ATT_FOG.finditer(code)})
+        assert not found, f"{stage} of a one-directional-light scene contains {found}"
+        assert "i_diff(" in code and "DirectionalLight" in code
+    # ... and the linked program agrees: no fog block, a lights block of one directional light
+    program = gpu.programs.get(features)
+    assert "FogBlock" not in program
+    assert program["LightsBlock"].size == lights_block(1, 0, 0).itemsize == 64
+
+
+def test_the_everything_program_contains_what_the_specialized_one_leaves_out():
+    code = preprocessed_source(Features.everything(), "FRAGMENT_SHADER")
+    found = {m.group(1) or m.group(2) for m in _SPOT_ATT_FOG.finditer(code)}
+    assert {"c_spot", "d", "fog_factor", "apply_fog", "SpotLight", "FogBlock"} <= found
+
+
+def test_phong_shading_lights_in_the_fragment_stage_only():
+    f = Features.from_scene(make_scene(shading="phong"))
+    assert "lit_color(" in preprocessed_source(f, "FRAGMENT_SHADER")
+    assert "lit_color(" not in preprocessed_source(f, "VERTEX_SHADER").split("void main")[-1]
+    g = Features.from_scene(make_scene(shading="gouraud"))
+    assert "lit_color(" not in preprocessed_source(g, "FRAGMENT_SHADER").split("void main")[-1]
+
+
+def test_unlit_scene_has_no_lighting_code():
+    f = Features.from_scene(make_scene(lighting=False))
+    code = preprocessed_source(f, "FRAGMENT_SHADER") + preprocessed_source(f, "VERTEX_SHADER")
+    for name in ("i_diff", "i_amb", "i_spec_blinn", "a_glob", "LightsBlock", "lit_color"):
+        assert name not in code
+
+
+def test_defines_follow_the_version_line():
+    f = Features(n_directional=1)
+    src = stage_source(f, "VERTEX_SHADER")
+    lines = src.splitlines()
+    assert lines[0] == "#version 330 core"
+    block = define_block(f, "VERTEX_SHADER").splitlines()
+    assert lines[1 : 1 + len(block)] == block
+    assert "#define N_DIRECTIONAL 1" in block and "#define VERTEX_SHADER 1" in block
+    assert "#include" not in src
+
+
+def test_preprocess_resolves_conditions():
+    src = "\n".join([
+        "#define A 2", "#define B (A + 1)",
+        "#if B > 2 && defined A", "yes1", "#else", "no1", "#endif",
+        "#ifdef C", "no2", "#elif !defined(C) || 0", "yes2", "#else", "no3", "#endif",
+        "#if 0", "#if 1", "no4", "#endif", "#else", "yes3", "#endif",
+    ])
+    assert preprocess(src).split() == ["yes1", "yes2", "yes3"]
+
+
+# --- The cache ---------------------------------------------------------------------------------
+
+
+def test_cache_compiles_each_features_once(ctx):
+    cache = ProgramCache(ctx)
+    f = Features(n_directional=1)
+    p1 = cache.get(f)
+    p2 = cache.get(Features(n_directional=1))
+    assert p1 is p2 and cache.compiles == 1 and len(cache) == 1
+    cache.get(replace(f, n_point=1))
+    assert cache.compiles == 2
+    cache.release()
+
+
+def test_slider_changes_do_not_recompile_or_reupload_meshes(ctx):
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    renderer = GpuRenderer(ctx)
+    scene = make_scene(lights=(1, 1, 1), attenuation=True, fog="linear")
+    before = renderer.render(scene, (16, 16))
+    compiles, uploads = renderer.programs.compiles, renderer.mesh_uploads
+    assert (compiles, uploads) == (1, 1)
+    obj = scene.objects[0]
+    moved = replace(
+        scene,
+        lights=tuple(replace(li, diffuse=(0.3, 0.9, 0.1, 1.0), linear_attenuation=0.4)
+                     for li in scene.lights),
+        objects=(replace(obj, material=replace(obj.material, diffuse=(0.1, 0.2, 0.9, 1.0),
+                                               shininess=80.0)),),
+        light_model=replace(scene.light_model, ambient=(0.5, 0.1, 0.1, 1.0)),
+        fog=replace(scene.fog, color=(0.5, 0.5, 0.5, 1.0), end=9.0),
+    )
+    after = renderer.render(moved, (16, 16))
+    assert renderer.programs.compiles == compiles, "a colour change recompiled"
+    assert renderer.mesh_uploads == uploads, "a colour change re-uploaded the mesh"
+    assert (before.rgba8 != after.rgba8).any(), "the new uniforms did not reach the shaders"
+    # A term switching on is a new Features: one more program, still the same mesh.
+    renderer.render(replace(moved, fog=None), (16, 16))
+    assert renderer.programs.compiles == compiles + 1 and renderer.mesh_uploads == uploads
+    renderer.render(moved, (16, 16))
+    assert renderer.programs.compiles == compiles + 1  # back to a cached one
+    renderer.release()
+
+
+@pytest.mark.parametrize("shading", SHADING_MODELS)
+def test_everything_program_draws_the_same_scene(gpu, shading):
+    """Features.everything on a one-light scene (the extra slots black, fog neutral) gives
+    the specialized program's picture when the scene has the booleans everything turns on."""
+    scene = make_scene(shading=shading, lights=(1, 0, 0), two_side=True, local_viewer=True,
+                       separate_specular=True)
+    a = gpu.render(scene, (32, 32)).rgba8.astype(int)
+    b = gpu.render(scene, (32, 32), features=Features.everything(shading)).rgba8.astype(int)
+    assert abs(a - b).max() <= 1
