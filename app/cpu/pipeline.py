@@ -426,7 +426,20 @@ class CpuRenderer:
                     lit = lt.light(p[None], -n[None] if flip else n[None],
                                    back_mat if flip else front_mat, lights, scene.light_model,
                                    options, breakdown=True)
+                    # The equation evaluated at this pixel: the colour itself under Phong
+                    # shading; under flat and Gouraud, what per-pixel lighting would give.
                     entry["terms"] = lit.terms
+                    entry["terms_give_color"] = scene.shading.model == "phong"
+                    if scene.shading.model != "phong":
+                        # What the colour is made of: the lit colours of the triangle's
+                        # vertices (clamped), and the weights (or the provoking vertex).
+                        vidx = fr.vidx[part[0]]
+                        vn = -g.n_eye[vidx] if flip else g.n_eye[vidx]
+                        vlit = lt.light(g.p_eye[vidx], vn, back_mat if flip else front_mat,
+                                        lights, scene.light_model, options, breakdown=True)
+                        entry["vertex_terms"] = vlit.terms
+                        entry["vertex_colors"] = lt.lit_color(vlit, options.separate_specular)
+                        entry["provoking_vertex"] = 2 if scene.shading.model == "flat" else None
                 entry["color_before_fog"] = color
                 if scene.fog is not None:
                     z = _fog_distance(scene, fr, part)
