@@ -184,7 +184,7 @@ class GpuRenderer:
         self._meshes: dict[tuple, _Mesh] = {}
         self._vaos: dict[tuple, moderngl.VertexArray] = {}
         self._ubos: dict[str, moderngl.Buffer] = {}
-        self._fbo: tuple[tuple, moderngl.Framebuffer] | None = None
+        self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
 
     # -- resources --
@@ -242,18 +242,24 @@ class GpuRenderer:
     def _framebuffer(self, size: tuple[int, int], dtype: str) -> moderngl.Framebuffer:
         key = (tuple(size), dtype)
         if self._fbo is not None and self._fbo[0] == key:
-            return self._fbo[1]
-        if self._fbo is not None:
-            fbo = self._fbo[1]
-            for a in (*fbo.color_attachments, fbo.depth_attachment):
-                a.release()
-            fbo.release()
-        fbo = self.ctx.framebuffer(
-            color_attachments=[self.ctx.renderbuffer(size, 4, dtype=dtype)],
-            depth_attachment=self.ctx.depth_renderbuffer(size),
-        )
-        self._fbo = (key, fbo)
+            return self._fbo[1][0]
+        color = self.ctx.renderbuffer(size, 4, dtype=dtype)
+        depth = self.ctx.depth_renderbuffer(size)
+        fbo = self.ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+        # Bind the new one before deleting the old: moderngl re-binds the framebuffer that
+        # was bound when it creates one, and binding a deleted name is GL_INVALID_OPERATION.
+        fbo.use()
+        self._release_framebuffer()
+        self._fbo = (key, (fbo, color, depth))
         return fbo
+
+    def _release_framebuffer(self, unbind: bool = False) -> None:
+        if self._fbo is not None:
+            if unbind:  # ours may be the bound one: bind the default framebuffer first
+                self.ctx.detect_framebuffer(0).use()
+            for obj in self._fbo[1]:
+                obj.release()
+            self._fbo = None
 
     # -- drawing --
 
@@ -371,12 +377,7 @@ class GpuRenderer:
         self._vaos.clear()
         self._meshes.clear()
         self._ubos.clear()
-        if self._fbo is not None:
-            fbo = self._fbo[1]
-            for a in (*fbo.color_attachments, fbo.depth_attachment):
-                a.release()
-            fbo.release()
-            self._fbo = None
+        self._release_framebuffer(unbind=True)
         self.programs.release()
         if self._own_ctx:
             self.ctx.release()

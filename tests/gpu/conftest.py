@@ -24,3 +24,14 @@ def gpu():
 def ctx(gpu):
     """The session's moderngl context (core 4.5 on llvmpipe)."""
     return gpu.ctx
+
+
+@pytest.fixture(autouse=True)
+def _no_gl_errors_left(request):
+    """Every test that draws leaves the context without a pending GL error."""
+    uses_gl = "gpu" in request.fixturenames or "ctx" in request.fixturenames
+    ctx = request.getfixturevalue("ctx") if uses_gl else None
+    yield
+    if ctx is not None:
+        error = ctx.error
+        assert error == "GL_NO_ERROR", f"{request.node.name} left {error}"

@@ -41,18 +41,30 @@ def probe(ctx, expr: str, defines: dict[str, int] | None = None, blocks=None,
     for name, value in uniforms.items():
         if f"u_{name}" in program:
             program[f"u_{name}"].value = value if np.ndim(value) == 0 else tuple(value)
+    buffers = []
     for name, (binding, data) in (blocks or {}).items():
         buf = ctx.buffer(data)
+        buffers.append(buf)
         buf.bind_to_uniform_block(binding)
         if name in program:
             program[name].binding = binding
-    fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1), 4, dtype="f4")])
+    fbo = _target(ctx)
     fbo.use()
     fbo.clear(0.0, 0.0, 0.0, 0.0)
     vao = ctx.vertex_array(program, [])
     vao.render(vertices=3)
     out = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype=np.float32).copy()
     vao.release()
-    fbo.color_attachments[0].release()
-    fbo.release()
+    for buf in buffers:
+        buf.release()
     return out
+
+
+def _target(ctx):
+    """One 1x1 RGBA32F framebuffer per context, kept (deleting a bound framebuffer makes
+    moderngl's next framebuffer creation re-bind a dead name)."""
+    fbo = _cache.get(("target", id(ctx)))
+    if fbo is None:
+        fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer((1, 1), 4, dtype="f4")])
+        _cache[("target", id(ctx))] = fbo
+    return fbo
