@@ -12,6 +12,8 @@ is 1 - f and agrees with GL.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .model import Fog
@@ -22,17 +24,19 @@ _EXPONENT_CAP = 700.0
 
 
 def fog_factor(fog: Fog, z: np.ndarray) -> np.ndarray:
-    """GL's f: 1 means no fog, 0 means only fog."""
-    z = np.asarray(z, dtype=np.float64)
+    """GL's f: 1 means no fog, 0 means only fog. A float32 or float16 z keeps its type."""
+    z = np.asarray(z)
+    if z.dtype.kind != "f":
+        z = z.astype(np.float64)
     if fog.mode == "linear":
         if fog.end == fog.start:
             # GL leaves it undefined; Mesa computes (end - z) * inf: 1 before end, 0 from it.
-            return np.where(z < fog.end, 1.0, 0.0)
+            return np.where(z < fog.end, 1.0, 0.0).astype(z.dtype)
         f = (fog.end - z) / (fog.end - fog.start)
     elif fog.mode == "exp":
         f = np.exp(-_density_z(fog.density, z))
     else:  # exp2
-        f = np.exp(-np.minimum(_density_z(fog.density, z), np.sqrt(_EXPONENT_CAP)) ** 2)
+        f = np.exp(-np.minimum(_density_z(fog.density, z), math.sqrt(_EXPONENT_CAP)) ** 2)
     return np.clip(f, 0.0, 1.0)
 
 
@@ -52,7 +56,8 @@ def phi_lecture(fog: Fog, z: np.ndarray) -> np.ndarray:
 
 def apply_fog(rgba: np.ndarray, fog: Fog, z: np.ndarray, lecture: bool = False) -> np.ndarray:
     """Blend (N, 4) fragment colours towards the fog colour; alpha is left as it is."""
-    c_fog = np.asarray(fog.color[:3], dtype=np.float64)
+    rgba = np.asarray(rgba)
+    c_fog = np.asarray(fog.color[:3], dtype=rgba.dtype if rgba.dtype.kind == "f" else np.float64)
     if lecture:  # c' = (1 - phi) c_p + phi c_fog
         phi = phi_lecture(fog, z)[:, None]
         rgb = (1.0 - phi) * rgba[:, :3] + phi * c_fog

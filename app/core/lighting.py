@@ -26,6 +26,32 @@ HALFWAY_EPS = 1e-12  # |l + v|^2 below this: l = -v, the halfway vector is undef
 ATTENUATION_FLOOR = 1e-6  # k0 + k1 d + k2 d^2 is never taken below this (no inf)
 NORMAL_FLOOR = 1e-12  # an interpolated normal shorter than this is treated as zero
 
+# Every function keeps the float type of its vector inputs (float64, float32 or float16), so
+# the report can measure what the same equation gives in each; colours given as tuples are
+# cast to that type. In float64 nothing changes.
+
+
+def _float_type(*xs) -> np.dtype:
+    """The float type the arrays among `xs` share (float64 when none is a float array)."""
+    arrays = [x for x in xs if isinstance(x, np.ndarray) and x.dtype.kind == "f"]
+    return np.result_type(*arrays) if arrays else np.dtype(np.float64)
+
+
+def _rgb(c, dtype) -> np.ndarray:
+    """The RGB of a colour (or of (N, 3|4) colours) in `dtype`."""
+    return np.asarray(c, dtype=dtype)[..., :3]
+
+
+def _floor(value: float, dtype) -> float:
+    """A positive floor that does not round to 0 in `dtype` (1e-300 is 0 in float32)."""
+    return max(value, float(np.finfo(dtype).tiny))
+
+
+def _normalize(v: np.ndarray, floor: float = 1e-30) -> np.ndarray:
+    """spaces.normalize in v's own float type: a zero vector stays zero instead of NaN."""
+    length = np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
+    return v / np.maximum(length, _floor(floor, v.dtype))
+
 
 def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """x . y along the last axis."""
@@ -39,7 +65,8 @@ def dot_pos(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def spec_pow(x: np.ndarray, m: float) -> np.ndarray:
     """x^m for x >= 0 with GL's rule 0^0 = 1 (numpy agrees; llvmpipe's pow does not)."""
-    return np.power(x, m)
+    x = np.asarray(x)
+    return np.power(x, np.asarray(m, dtype=_float_type(x)))
 
 
 # --- The terms, with the lecture's names ---------------------------------------------------
@@ -47,36 +74,40 @@ def spec_pow(x: np.ndarray, m: float) -> np.ndarray:
 
 def a_glob(a_cs, m_amb) -> np.ndarray:
     """a_glob (x) m_amb: the light model's global ambient times the material's ambient."""
-    return np.asarray(a_cs[:3]) * np.asarray(m_amb)[..., :3]
+    t = _float_type(m_amb)
+    return _rgb(a_cs, t) * _rgb(m_amb, t)
 
 
 def m_emi(m) -> np.ndarray:
     """m_emi: the light the material itself emits."""
-    return np.asarray(m)[..., :3]
+    return _rgb(m, _float_type(m))
 
 
 def i_amb(m_amb, s_amb) -> np.ndarray:
     """i_amb = m_amb (x) s_amb."""
-    return np.asarray(m_amb)[..., :3] * np.asarray(s_amb)[..., :3]
+    t = _float_type(m_amb, s_amb)
+    return _rgb(m_amb, t) * _rgb(s_amb, t)
 
 
 def i_diff(n, l, m_diff, s_diff, lecture: bool = False) -> np.ndarray:
     """i_diff = (n . l) m_diff (x) s_diff, with n . l taken as max(n . l, 0) (GL).
     lecture=True (E7): n . l as written, negative on the dark side."""
     n_l = dot(n, l) if lecture else dot_pos(n, l)
-    return n_l[..., None] * (np.asarray(m_diff)[..., :3] * np.asarray(s_diff)[..., :3])
+    t = n_l.dtype
+    return n_l[..., None] * (_rgb(m_diff, t) * _rgb(s_diff, t))
 
 
 def f_lit(n, l) -> np.ndarray:
     """GL's f_i: 1 where n . l > 0, else 0 (no highlight on the dark side)."""
-    return (dot(n, l) > 0.0).astype(np.float64)
+    n_l = dot(n, l)
+    return (n_l > 0.0).astype(n_l.dtype)
 
 
 def halfway(l, v) -> tuple[np.ndarray, np.ndarray]:
     """h = (l + v) / |l + v| and where it is defined (not where l = -v)."""
     s = l + v
     s2 = dot(s, s)
-    ok = s2 >= HALFWAY_EPS
+    ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
     h = s / np.sqrt(np.where(ok, s2, 1.0))[..., None]
     return np.where(ok[..., None], h, 0.0), ok
 
@@ -95,7 +126,7 @@ def i_spec_blinn(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarra
     else:
         s = f_lit(n, l) * spec_pow(dot_pos(n, h), m)
     s = np.where(ok, s, 0.0)
-    return s[..., None] * (np.asarray(m_spec)[..., :3] * np.asarray(s_spec)[..., :3])
+    return s[..., None] * (_rgb(m_spec, s.dtype) * _rgb(s_spec, s.dtype))
 
 
 def i_spec_phong(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarray:
@@ -108,7 +139,7 @@ def i_spec_phong(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarra
             s = np.maximum(spec_pow(dot(r, v), m), 0.0)
     else:
         s = f_lit(n, l) * spec_pow(np.maximum(dot(r, v), 0.0), m)
-    return s[..., None] * (np.asarray(m_spec)[..., :3] * np.asarray(s_spec)[..., :3])
+    return s[..., None] * (_rgb(m_spec, s.dtype) * _rgb(s_spec, s.dtype))
 
 
 def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
@@ -120,9 +151,9 @@ def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
 def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False) -> np.ndarray:
     """c_spot = max(-l . s_dir, 0)^s_exp inside the cone (-l . s_dir >= cos(cutoff)),
     0 outside, 1 when cutoff = 180 (GL). lecture=True (E6): no cone at all."""
-    cos_dir = dot(-l, s_dir)
+    cos_dir = dot(-l, np.asarray(s_dir, dtype=_float_type(l)))
     if cutoff_deg == 180.0 and not lecture:
-        return np.ones(cos_dir.shape)
+        return np.ones(cos_dir.shape, dtype=cos_dir.dtype)
     c = spec_pow(np.maximum(cos_dir, 0.0), s_exp)
     if lecture:
         return c
@@ -231,8 +262,8 @@ class Lit:
 def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
     """v: towards the eye, or (0, 0, 1) for GL's infinite viewer."""
     if local_viewer:
-        return normalize(-p_eye)
-    return np.broadcast_to(np.array([0.0, 0.0, 1.0]), p_eye.shape)
+        return _normalize(-np.asarray(p_eye, dtype=_float_type(p_eye)))
+    return np.broadcast_to(np.array([0.0, 0.0, 1.0], dtype=_float_type(p_eye)), p_eye.shape)
 
 
 def light(
@@ -248,12 +279,13 @@ def light(
     emission and, in the lecture's forms, what does not depend on n)."""
     lecture = options.lecture_form
     count = len(p_eye)
-    m_amb, m_diff = np.asarray(material.ambient), np.asarray(material.diffuse)
-    m_spec, m_e = np.asarray(material.specular), np.asarray(material.emission)
+    t = _float_type(p_eye, n)  # float64, or float32 / float16 for the precision study
+    m_amb, m_diff = np.asarray(material.ambient, t), np.asarray(material.diffuse, t)
+    m_spec, m_e = np.asarray(material.specular, t), np.asarray(material.emission, t)
     m = material.shininess
     v = view_vector(p_eye, options.local_viewer)
     primary = np.broadcast_to(m_emi(m_e) + a_glob(light_model.ambient, m_amb), (count, 3)).copy()
-    secondary = np.zeros((count, 3))
+    secondary = np.zeros((count, 3), dtype=t)
     terms: dict = {"m_emi": m_emi(m_e), "a_glob": a_glob(light_model.ambient, m_amb),
                    "n": n, "v": v, "lights": []} if breakdown else None
     i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
@@ -261,18 +293,18 @@ def light(
     for el in lights:
         li = el.light
         if li.type == "directional":
-            l_vec = np.broadcast_to(el.position, p_eye.shape)
-            att = np.ones(count)
-            dist = np.full(count, np.inf)
+            l_vec = np.broadcast_to(np.asarray(el.position, t), p_eye.shape)
+            att = np.ones(count, dtype=t)
+            dist = np.full(count, np.inf, dtype=t)
         else:
-            to_light = el.position - p_eye
+            to_light = np.asarray(el.position, t) - p_eye
             dist = np.sqrt(dot(to_light, to_light))
-            l_vec = to_light / np.maximum(dist, 1e-300)[:, None]
+            l_vec = to_light / np.maximum(dist, _floor(1e-300, t))[:, None]
             att = d(*li.attenuation, dist)
         spot = (
             c_spot(l_vec, el.spot_direction, li.spot_exponent, li.spot_cutoff, "E6" in lecture)
             if li.type == "spot"
-            else np.ones(count)
+            else np.ones(count, dtype=t)
         )
         amb = np.broadcast_to(i_amb(m_amb, li.ambient), (count, 3))
         diff = i_diff(n, l_vec, m_diff, li.diffuse, "E7" in lecture)
@@ -291,7 +323,7 @@ def light(
                  "i_spec": spec, **({"r": reflect(n, l_vec)} if options.specular == "phong"
                                     else {"h": halfway(l_vec, v)[0]})}
             )
-    alpha = np.full(count, float(m_diff[3]))
+    alpha = np.full(count, float(m_diff[3]), dtype=t)
     return Lit(primary, secondary, alpha, terms)
 
 
