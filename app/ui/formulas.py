@@ -473,7 +473,7 @@ def _pixel_label(ctx: _Ctx) -> Block:
 def _per_light(ctx: _Ctx, spot: bool, att: bool) -> tuple[list[M], M]:
     """The per-light part in the form the scene computes (E5: the lecture's)."""
     if att and ctx.lecture("E5"):
-        inner = cat(I_AMB, PLUS, D, bpar(cat(I_DIFF, PLUS, I_SPEC)))
+        inner = cat(I_AMB, PLUS, D, " ", bpar(cat(I_DIFF, PLUS, I_SPEC)))
         factors = [C_SPOT] if spot else []
     else:
         inner = cat(I_AMB, PLUS, I_DIFF, PLUS, I_SPEC)
@@ -522,8 +522,10 @@ def _lighting_blocks(ctx: _Ctx) -> list[Block]:
 
 
 def _e5_note(ctx: _Ctx) -> Block:
-    lecture = cat(C_SPOT, bpar(cat(I_AMB, PLUS, D, bpar(cat(I_DIFF, PLUS, I_SPEC)))))
-    gl = cat(C_SPOT, " ", D, bpar(cat(I_AMB, PLUS, I_DIFF, PLUS, I_SPEC)))
+    lecture = cat(I_AMB, PLUS, D, " ", bpar(cat(I_DIFF, PLUS, I_SPEC)))
+    gl = cat(D, " ", bpar(cat(I_AMB, PLUS, I_DIFF, PLUS, I_SPEC)))
+    if ctx.feats.n_spot:
+        lecture, gl = cat(C_SPOT, bpar(lecture)), cat(C_SPOT, " ", gl)
     return _note(ctx, "E5", lecture=lecture, gl=gl, amb=I_AMB)
 
 
@@ -534,7 +536,8 @@ def _pixel_total(ctx: _Ctx) -> list[Block]:
     shown = [rgb(ps.a_glob)] + ([rgb(ps.m_emi)] if ctx.feats.emission else [])
     for part in ps.lights:
         t = ctx.light_terms(part.index)
-        li = ctx.scene.lights[part.index]
+        li = (ctx.scene.lights[part.index] if part.index < len(ctx.scene.lights)
+              else Light(type=part.type))  # terms from another scene: still add them up
         spot, att = li.is_spot, li.has_attenuation
         factors, inner = _per_light(ctx, spot, att)
         vals = {C_SPOT.tex: num(_s(t["c_spot"]), trim=False), D.tex: num(_s(t["d"]), trim=False)}
