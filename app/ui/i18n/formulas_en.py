@@ -39,7 +39,7 @@ STRINGS: dict[str, str] = {
     "lighting_off": "Lighting is off (`glDisable(GL_LIGHTING)`): the pixel's colour is the "
     "object's colour (`glColor`).",
     # At a pixel
-    "pixel_nv": "At this pixel {n} and {v}.",
+    "pixel_nv": "The normal {n} and the view vector {v}.",
     "pixel_sum": "The sum, before clamping to [0, 1] (the pixel's colour):",
     "pixel_gouraud": "With Gouraud shading the colour on screen interpolates the vertices' "
     "colours; these numbers are computed at this very pixel.",

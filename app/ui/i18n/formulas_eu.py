@@ -45,7 +45,7 @@ STRINGS: dict[str, str] = {
     "lighting_off": "Argiztapena desgaituta dago (`glDisable(GL_LIGHTING)`): pixelaren kolorea "
     "objektuaren kolorea da (`glColor`).",
     # At a pixel
-    "pixel_nv": "Pixel honetan {n} eta {v}.",
+    "pixel_nv": "Normala {n} eta ikuslearen bektorea {v}.",
     "pixel_sum": "Batura, [0, 1] tartera mugatu aurretik (pixelaren kolorea):",
     "pixel_gouraud": "Gouraud itzalduran pantailako kolorea erpinetako koloreen interpolazioa "
     "da; hemengo zenbakiak pixel honetan bertan kalkulatu dira.",
