@@ -1,0 +1,57 @@
+"""The formula overlay: the lecture's equation for what is on screen, with the live values
+(and, when a pixel is inspected, that pixel's terms) substituted. The text comes from
+`app.ui.formulas.formula_markdown`; this panel only shows it, cached until the Scene, the
+lesson, the language or the inspected pixel change."""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+from ..state import PanelContext
+from .markdown import Markdown
+
+
+class FormulaText:
+    """formula_markdown's text, computed once per (scene, lesson, lang, pixel terms)."""
+
+    def __init__(self) -> None:
+        self._key: tuple | None = None
+        self.text = ""
+        self.error: str | None = None
+        try:
+            from ..formulas import formula_markdown  # noqa: PLC0415
+
+            self._fn = formula_markdown
+        except ImportError as e:
+            self._fn = None
+            self.error = str(e)
+
+    @property
+    def available(self) -> bool:
+        return self._fn is not None
+
+    def get(self, scene, lesson, lang: str, pixel_terms: dict | None, pixel_key=None) -> str:
+        key = (scene, id(lesson), lang, pixel_key)
+        if key != self._key:
+            self._key = key
+            if self._fn is None:
+                self.text = ""
+            else:
+                try:
+                    self.text = self._fn(scene, lesson, lang, pixel_terms=pixel_terms)
+                    self.error = None
+                except Exception as e:  # noqa: BLE001  (a formula bug must not stop the viewer)
+                    self.text = ""
+                    self.error = f"{type(e).__name__}: {e}"
+        return self.text
+
+
+def draw(pc: PanelContext, formula: FormulaText, text: str, md: Markdown) -> None:
+    if not formula.available:
+        imgui.text_disabled(pc.tr("formula_unavailable"))
+        return
+    if formula.error:
+        imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.35, 1.0), formula.error)
+    if not md.latex:
+        imgui.text_disabled(pc.tr("formula_plain"))
+    md.render_formula(text)

@@ -1,0 +1,41 @@
+"""Shading: flat / Gouraud / Phong, Phong's or Blinn's specular, perspective-correct or
+screen-space interpolation, GL_LIGHTING, and for each erratum the lecture's form or GL's."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from imgui_bundle import imgui
+
+from ...core.model import ERRATA, INTERPOLATIONS, SHADING_MODELS, SPECULAR_MODELS, Scene
+from ..state import PanelContext
+
+
+def draw(scene: Scene, pc: PanelContext) -> Scene:
+    w, tr = pc.w, pc.tr
+    sh = scene.shading
+    changed, model = w.choice("shading.model", tr("shading_model"), sh.model, SHADING_MODELS,
+                              [tr(m) for m in SHADING_MODELS])
+    if changed:
+        scene = replace(scene, shading=replace(scene.shading, model=model))
+    changed, spec = w.choice("shading.specular", tr("specular_model"), sh.specular,
+                             SPECULAR_MODELS, [tr(f"spec_{m}") for m in SPECULAR_MODELS])
+    if changed:
+        scene = replace(scene, shading=replace(scene.shading, specular=spec))
+    changed, interp = w.choice("shading.interpolation", tr("interpolation"), sh.interpolation,
+                               INTERPOLATIONS, [tr(m) for m in INTERPOLATIONS])
+    if changed:
+        scene = replace(scene, shading=replace(scene.shading, interpolation=interp))
+    changed, on = w.checkbox("shading.lighting", tr("lighting_on"), scene.lighting)
+    if changed:
+        scene = replace(scene, lighting=on)
+
+    if imgui.tree_node(tr("errata") + "##errata"):
+        for key in ERRATA:
+            changed, lecture = w.checkbox(f"shading.{key}", tr(key), scene.lecture(key))
+            if changed:
+                forms = set(scene.lecture_form)
+                (forms.add if lecture else forms.discard)(key)
+                scene = replace(scene, lecture_form=frozenset(forms))
+        imgui.tree_pop()
+    return scene

@@ -1,0 +1,475 @@
+"""The views side by side and what feeds them: the gpu renderer drawing into a framebuffer
+every time the Scene changes, the cpu reference and Mesa's fixed function rendering on
+threads of their own (the UI never waits for them), the difference heat map, and the one
+orbit / zoom camera they all share.
+
+    gpu    GpuRenderer(ctx).draw(scene, fbo) on the UI thread, the same frame as the edit
+    cpu    CpuRenderer on a worker thread; "kalkulatzen..." until its frame is current
+    diff   |gpu - cpu| per pixel (max over RGBA, in 1/255), as a heat map with its scale
+    fixed  FixedRenderer on another worker; only where fixed function can draw the scene
+"""
+
+from __future__ import annotations
+
+import collections
+import concurrent.futures
+import math
+import threading
+import time
+import traceback
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..core.frame import Frame
+from ..core.model import Camera, Scene
+
+# --- The camera: orbit and zoom about the target -------------------------------------------
+
+MIN_POLAR_DEG = 2.0  # keep the eye off the up axis, where look_at degenerates
+ORBIT_DEG_PER_PIXEL = 0.4
+ZOOM_PER_STEP = 0.9
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v / n if n > 1e-12 else v
+
+
+def _rotate(v: np.ndarray, axis: np.ndarray, degrees: float) -> np.ndarray:
+    """Rodrigues' rotation of v about the unit axis."""
+    a = math.radians(degrees)
+    return (v * math.cos(a) + np.cross(axis, v) * math.sin(a)
+            + axis * float(np.dot(axis, v)) * (1.0 - math.cos(a)))
+
+
+def orbit(camera: Camera, yaw_deg: float, pitch_deg: float) -> Camera:
+    """The camera moved on its sphere about the target: `yaw_deg` about the up axis,
+    `pitch_deg` towards (positive) or away from it; the distance is kept."""
+    target = np.asarray(camera.target, dtype=np.float64)
+    offset = np.asarray(camera.eye, dtype=np.float64) - target
+    r = float(np.linalg.norm(offset))
+    up = _unit(np.asarray(camera.up, dtype=np.float64))
+    if r < 1e-12 or float(np.linalg.norm(up)) < 1e-12:
+        return camera
+    d = _rotate(offset / r, up, yaw_deg)
+    polar = math.degrees(math.acos(max(-1.0, min(1.0, float(np.dot(d, up))))))
+    new_polar = min(max(polar - pitch_deg, MIN_POLAR_DEG), 180.0 - MIN_POLAR_DEG)
+    right = np.cross(d, up)
+    if float(np.linalg.norm(right)) > 1e-9:
+        d = _rotate(d, _unit(right), polar - new_polar)
+    eye = target + _unit(d) * r
+    return replace(camera, eye=tuple(float(c) for c in eye))
+
+
+def zoom(camera: Camera, steps: float) -> Camera:
+    """`steps` wheel clicks closer (positive) or farther, staying between the near and far
+    planes."""
+    target = np.asarray(camera.target, dtype=np.float64)
+    offset = np.asarray(camera.eye, dtype=np.float64) - target
+    r = float(np.linalg.norm(offset))
+    if r < 1e-12:
+        return camera
+    new_r = r * ZOOM_PER_STEP ** float(steps)
+    new_r = min(max(new_r, camera.near * 1.5), camera.far * 0.9)
+    eye = target + offset / r * new_r
+    return replace(camera, eye=tuple(float(c) for c in eye))
+
+
+# --- Workers: a renderer on a thread of its own ----------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    scene: Scene
+    size: tuple[int, int]
+    frame: Frame | None
+    error: str | None
+    requested_at: float
+    done_at: float
+
+    def matches(self, scene: Scene, size: tuple[int, int]) -> bool:
+        return tuple(self.size) == tuple(size) and (self.scene is scene or self.scene == scene)
+
+
+class RenderWorker:
+    """One renderer, made and used on its own thread. `request` keeps only the newest
+    (scene, size): a slider dragged faster than the renderer skips the frames in between.
+    `request_inspect` likewise; `submit` runs any function of the renderer (screenshots)."""
+
+    def __init__(self, factory, name: str):
+        self._factory = factory
+        self._cond = threading.Condition()
+        self._want: tuple | None = None
+        self._want_inspect: tuple | None = None
+        self._jobs: collections.deque = collections.deque()
+        self._result: Result | None = None
+        self._inspect_result: tuple | None = None
+        self._busy = False
+        self._closed = False
+        self.renderer = None
+        self.error: str | None = None
+        self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
+        self.thread.start()
+
+    def request(self, scene: Scene, size: tuple[int, int]) -> None:
+        with self._cond:
+            self._want = (scene, tuple(size), time.perf_counter())
+            self._cond.notify()
+
+    def request_inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> None:
+        with self._cond:
+            self._want_inspect = (scene, tuple(size), int(x), int(y))
+            self._cond.notify()
+
+    def submit(self, fn) -> concurrent.futures.Future:
+        future: concurrent.futures.Future = concurrent.futures.Future()
+        with self._cond:
+            self._jobs.append((fn, future))
+            self._cond.notify()
+        return future
+
+    def poll(self) -> Result | None:
+        """The newest finished render since the last poll, or None."""
+        with self._cond:
+            r, self._result = self._result, None
+        return r
+
+    def poll_inspect(self) -> tuple | None:
+        """(scene, size, x, y, terms) of the newest finished inspection, or None."""
+        with self._cond:
+            r, self._inspect_result = self._inspect_result, None
+        return r
+
+    @property
+    def idle(self) -> bool:
+        with self._cond:
+            return not (self._busy or self._want or self._want_inspect or self._jobs)
+
+    def close(self, timeout: float = 5.0) -> None:
+        with self._cond:
+            self._closed = True
+            self._cond.notify()
+        self.thread.join(timeout)
+        closer = getattr(self.renderer, "close", None)
+        if closer is not None and not self.thread.is_alive():
+            try:
+                closer()
+            except Exception:  # noqa: BLE001
+                pass
+
+    def _loop(self) -> None:
+        try:
+            self.renderer = self._factory()
+        except Exception as e:  # noqa: BLE001  (the view says so; the viewer goes on)
+            self.error = f"{type(e).__name__}: {e}"
+        while True:
+            with self._cond:
+                while not (self._closed or self._want or self._want_inspect or self._jobs):
+                    self._cond.wait()
+                if self._closed:
+                    return
+                self._busy = True
+                want, inspect, job = self._want, None, None
+                self._want = None
+                if want is None:
+                    inspect, self._want_inspect = self._want_inspect, None
+                    if inspect is None:
+                        job = self._jobs.popleft()
+            try:
+                if want is not None:
+                    self._render(*want)
+                elif inspect is not None:
+                    self._inspect(*inspect)
+                else:
+                    fn, future = job
+                    if future.set_running_or_notify_cancel():
+                        try:
+                            future.set_result(fn(self.renderer))
+                        except BaseException as e:  # noqa: BLE001
+                            future.set_exception(e)
+            finally:
+                with self._cond:
+                    self._busy = False
+
+    def _render(self, scene: Scene, size: tuple[int, int], requested_at: float) -> None:
+        frame, error = None, self.error
+        if self.renderer is not None:
+            try:
+                frame = self.renderer.render(scene, size)
+            except Exception as e:  # noqa: BLE001
+                error = f"{type(e).__name__}: {e}"
+                traceback.print_exc()
+        with self._cond:
+            self._result = Result(scene, size, frame, error, requested_at, time.perf_counter())
+
+    def _inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> None:
+        terms = None
+        if self.renderer is not None and hasattr(self.renderer, "inspect"):
+            try:
+                terms = self.renderer.inspect(scene, size, x, y)
+            except Exception:  # noqa: BLE001
+                traceback.print_exc()
+        with self._cond:
+            self._inspect_result = (scene, size, x, y, terms)
+
+
+def make_cpu_renderer():
+    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+
+    return CpuRenderer()
+
+
+def make_fixed_renderer():
+    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
+
+    return FixedRenderer()
+
+
+# --- Where fixed function applies ----------------------------------------------------------
+
+
+def fixed_notes(scene: Scene) -> list[str]:
+    """Why Mesa's fixed function cannot draw `scene` as the others do (string keys for
+    i18n, the lecture-form ones as "fixed_lecture:E1,E2"); empty when it can."""
+    try:
+        from ..fixed.glcode import build_calls  # noqa: PLC0415
+
+        info = build_calls(scene).info
+    except Exception as e:  # noqa: BLE001
+        return [f"error:{type(e).__name__}: {e}"]
+    notes = []
+    if info.get("phong_unavailable"):
+        notes.append("fixed_phong")
+    if info.get("phong_specular_unavailable"):
+        notes.append("fixed_phong_specular")
+    if info.get("screen_interpolation_unavailable"):
+        notes.append("fixed_screen")
+    if info.get("lecture_form_unsupported"):
+        notes.append("fixed_lecture:" + ",".join(info["lecture_form_unsupported"]))
+    return notes
+
+
+# --- The difference heat map ----------------------------------------------------------------
+
+# A perceptual ramp (inferno-like): dark for small differences, bright yellow for the scale's top
+HEAT_STOPS = ((0.0, (20, 11, 52)), (0.25, (101, 21, 110)), (0.5, (188, 55, 84)),
+              (0.75, (249, 142, 9)), (1.0, (252, 255, 164)))
+
+
+def heat_lut() -> np.ndarray:
+    t = np.linspace(0.0, 1.0, 256)
+    xs = [s for s, _ in HEAT_STOPS]
+    return np.stack([np.interp(t, xs, [c[k] for _, c in HEAT_STOPS]) for k in range(3)],
+                    axis=1).astype(np.uint8)
+
+
+_LUT = heat_lut()
+
+
+def heat_color(t: float) -> tuple[float, float, float]:
+    """The ramp's colour at t in [0, 1], as floats (for the scale bar)."""
+    c = _LUT[int(round(min(max(t, 0.0), 1.0) * 255))]
+    return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
+
+
+def nice_scale(max_diff: int) -> int:
+    """The heat map's top, in 1/255: the smallest power of two >= the largest difference,
+    at least 4 (so 1/255 of rounding never looks alarming), at most 255."""
+    s = 4
+    while s < max_diff and s < 255:
+        s *= 2
+    return min(s, 255)
+
+
+@dataclass(frozen=True, eq=False)
+class DiffResult:
+    rgba8: np.ndarray  # (H, W, 4) the heat map, row 0 at the top
+    diff: np.ndarray  # (H, W) max over RGBA of |a - b|, in 1/255
+    max: int
+    share_over_2: float  # percent of pixels that differ by more than 2/255
+    scale: int
+
+
+def diff_heatmap(a: np.ndarray, b: np.ndarray, scale: int | None = None) -> DiffResult:
+    """|a - b| of two RGBA8 images. Pixels that agree exactly show `b` as dim grey, so the
+    shape stays readable; the others take the ramp's colour at diff / scale."""
+    d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
+    mx = int(d.max()) if d.size else 0
+    scale = scale or nice_scale(mx)
+    t = np.clip(d.astype(np.float32) / scale, 0.0, 1.0)
+    heat = _LUT[(t * 255).astype(np.uint8)]
+    grey = (b[..., :3].astype(np.float32).mean(axis=2) * 0.3).astype(np.uint8)
+    rgb = np.where((d == 0)[..., None], grey[..., None].repeat(3, axis=2), heat)
+    out = np.concatenate([rgb, np.full(d.shape + (1,), 255, np.uint8)], axis=2)
+    share = float((d > 2).mean() * 100.0) if d.size else 0.0
+    return DiffResult(out, d, mx, share, scale)
+
+
+# --- Textures and the gpu view ---------------------------------------------------------------
+
+
+class ImageTexture:
+    """A moderngl texture showing an RGBA8 image (row 0 at the top) in imgui. Row 0 of the
+    image goes into row 0 of the texture, which imgui's default uv puts at the top."""
+
+    def __init__(self, ctx, size: tuple[int, int] = (1, 1)):
+        self.ctx = ctx
+        self.size = (max(1, int(size[0])), max(1, int(size[1])))
+        self.texture = self._make(self.size)
+        self.has_image = False
+
+    def _make(self, size):
+        import moderngl  # noqa: PLC0415
+
+        texture = self.ctx.texture(size, 4)
+        texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        return texture
+
+    def upload(self, rgba8: np.ndarray) -> None:
+        h, w = rgba8.shape[:2]
+        if (w, h) != self.size:
+            self.texture.release()
+            self.size = (w, h)
+            self.texture = self._make(self.size)
+        self.texture.write(np.ascontiguousarray(rgba8, dtype=np.uint8).tobytes())
+        self.has_image = True
+
+    @property
+    def glo(self) -> int:
+        return self.texture.glo
+
+    def release(self) -> None:
+        self.texture.release()
+
+
+class GpuView:
+    """The gpu renderer drawing into a framebuffer that imgui shows; redrawn only when the
+    Scene or the size changes."""
+
+    def __init__(self, ctx):
+        self.ctx = ctx
+        self.renderer = None
+        self.error: str | None = None
+        try:
+            from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+            self.renderer = GpuRenderer(ctx)
+        except Exception as e:  # noqa: BLE001  (the view says so; the others go on)
+            self.error = f"{type(e).__name__}: {e}"
+        self.size: tuple[int, int] | None = None
+        self.texture = None
+        self.depth = None
+        self.fbo = None
+        self.scene: Scene | None = None
+        self.seconds = 0.0
+        self.draws = 0
+
+    def ensure(self, size: tuple[int, int]) -> None:
+        size = (max(1, int(size[0])), max(1, int(size[1])))
+        if self.size == size:
+            return
+        self.release()
+        self.size = size
+        import moderngl  # noqa: PLC0415
+
+        self.texture = self.ctx.texture(size, 4)
+        self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.depth = self.ctx.depth_renderbuffer(size)
+        self.fbo = self.ctx.framebuffer(color_attachments=[self.texture],
+                                        depth_attachment=self.depth)
+        self.scene = None
+
+    def draw(self, scene: Scene, size: tuple[int, int]) -> bool:
+        """Draw `scene` unless it is what the framebuffer holds; True when it drew."""
+        self.ensure(size)
+        if self.renderer is None or (self.scene is not None and
+                                     (self.scene is scene or self.scene == scene)):
+            return False
+        t0 = time.perf_counter()
+        try:
+            self.fbo.use()
+            self.renderer.draw(scene, self.fbo)
+            self.error = None
+        except Exception as e:  # noqa: BLE001
+            self.error = f"{type(e).__name__}: {e}"
+            traceback.print_exc()
+            self.fbo.use()
+            self.ctx.clear(0.0, 0.0, 0.0, 1.0)
+        finally:
+            self.ctx.screen.use()
+        self.seconds = time.perf_counter() - t0
+        self.scene = scene
+        self.draws += 1
+        return True
+
+    def read(self) -> np.ndarray:
+        """The framebuffer as RGBA8, row 0 at the top."""
+        w, h = self.size
+        data = self.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1].copy()
+
+    def pixel(self, x: int, y: int) -> np.ndarray | None:
+        w, h = self.size
+        if not (0 <= x < w and 0 <= y < h) or self.fbo is None:
+            return None
+        data = self.fbo.read(viewport=(x, h - 1 - y, 1, 1), components=4, alignment=1)
+        return np.frombuffer(data, np.uint8).copy()
+
+    def release(self) -> None:
+        for obj in (self.fbo, self.texture, self.depth):
+            if obj is not None:
+                obj.release()
+        self.fbo = self.texture = self.depth = None
+        self.size = None
+
+
+# --- Layout ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Rectangles (x, y, w, h) in window pixels, y down as in imgui."""
+
+    left: tuple[float, float, float, float]
+    views: tuple[float, float, float, float]
+    bottom: tuple[float, float, float, float]
+    image: tuple[float, float]  # each view's image size on screen
+    render: tuple[int, int]  # each view's render size in pixels
+
+
+MAX_RENDER = 640  # views are rendered at their screen size, up to this many pixels a side
+
+
+def layout(width: float, height: float, top: float, n_views: int, aspect: float,
+           presentation: bool = False, text_line: float = 17.0,
+           frame_height: float = 19.0) -> Layout:
+    """Where everything goes: the edit panels in a column on the left, the views side by side
+    to its right, the lesson / formula / inspector below them. Fits 1280x720 and 1920x1080,
+    and the same with presentation's large fonts."""
+    left_w = min(max(width * (0.30 if presentation else 0.27), 300.0), 640.0)
+    area_x, area_w = left_w, max(width - left_w, 100.0)
+    pad = 8.0
+    n = max(n_views, 1)
+    # Around the images: the window's title bar and the screenshot toolbar, each view's
+    # title above it, and below it the status line (the difference view: its scale bar and
+    # two lines of numbers), plus the window's padding.
+    chrome = 2.0 * frame_height + 4.0 * text_line + 8.0 + 3 * pad
+    # inside the window: its padding on both sides, item spacing between the views
+    img_w = (area_w - 2 * pad - pad * (n - 1) - 4.0) / n
+    img_h = img_w / aspect
+    max_h = (height - top) * (0.55 if n <= 2 else 0.52) - chrome
+    if img_h > max_h:
+        img_h = max(max_h, 32.0)
+        img_w = img_h * aspect
+    img_w, img_h = max(img_w, 32.0), max(img_h, 32.0)
+    views_h = img_h + chrome
+    scale = min(1.0, MAX_RENDER / max(img_w, img_h))
+    render = (max(1, int(round(img_w * scale))), max(1, int(round(img_h * scale))))
+    return Layout(
+        left=(0.0, top, left_w, height - top),
+        views=(area_x, top, area_w, views_h),
+        bottom=(area_x, top + views_h, area_w, max(height - top - views_h, 50.0)),
+        image=(float(int(img_w)), float(int(img_h))),
+        render=render,
+    )
