@@ -3,6 +3,7 @@
     lesson = load_lesson("lessons/10-ahuldura.toml")
     lesson.scene            # the Scene every renderer reads
     lesson.title, lesson.text, lesson.formula, lesson.panels, lesson.size, lesson.exercise
+    lesson.variants         # (Variant(label, label_en, scene), ...) shown side by side
 
 Every mistake in a lesson file is a `LessonError` whose str is one line naming the file, the
 key path, the value and the reason, e.g. (on one line)
@@ -52,15 +53,19 @@ default, i.e. the default of the `model` dataclass):
     [exercise]      target_image = "file.png" (relative to the lesson) or [exercise.target]
                     (a partial scene, see below); tolerance (in 1/255, default 3),
                     hint, hint_en, answer, answer_en
+    [[variants]]    optional: the scenes a lesson compares side by side (flat / Gouraud /
+                    Phong, three shininess values, ...). Each is label (required), label_en
+                    and a partial scene (the same sections and globals as [exercise.target],
+                    merged into the lesson's scene by the same rules below).
 
 Colours are 3 or 4 numbers (alpha 1 added); material, fog, object and background colours
 lie in [0, 1]. Numbers are TOML integers or floats (a boolean is not a number), finite.
 
-[exercise.target] overrides the lesson's scene: tables merge key by key (recursively);
-`lights` and `objects` merge index by index (entries past the lesson's are added; a light
-whose `type` changes, and an object's mesh_params when its `mesh` changes, start afresh);
-`false` for fog, blend, back_material or color_material removes it; any other value
-replaces the lesson's.
+[exercise.target] and each [[variants]] entry override the lesson's scene: tables merge key
+by key (recursively); `lights` and `objects` merge index by index (entries past the
+lesson's are added; a light whose `type` changes, and an object's mesh_params when its
+`mesh` changes, start afresh); `false` for fog, blend, back_material or color_material
+removes it; any other value replaces the lesson's.
 """
 
 from __future__ import annotations
@@ -203,9 +208,20 @@ class Exercise:
 
 
 @dataclass(frozen=True)
+class Variant:
+    """One of the scenes a lesson compares: its label (Basque, and English where given)
+    and the lesson's scene with the variant's overrides applied."""
+
+    label: str
+    label_en: str = ""
+    scene: Scene = field(default_factory=Scene)
+
+
+@dataclass(frozen=True)
 class Lesson:
     """One lesson file: its texts (Markdown; Basque, and English where given), the formula
-    overlays and panels it shows, its default render size, its scene and its exercise."""
+    overlays and panels it shows, its default render size, its scene, its exercise and the
+    variants it compares (empty: the lesson shows its one scene)."""
 
     path: Path
     slug: str  # the file's stem, e.g. "10-ahuldura"
@@ -218,6 +234,7 @@ class Lesson:
     size: tuple[int, int] = DEFAULT_SIZE  # (width, height)
     scene: Scene = field(default_factory=Scene)
     exercise: Exercise | None = None
+    variants: tuple[Variant, ...] = ()
 
 
 # --- TOML text of values (error messages; scene_io's emitter uses it too) -----------------
@@ -341,7 +358,7 @@ def load_lesson(path: str | Path) -> Lesson:
 GLOBAL_KEYS = ("background", "lighting", "lecture_form")
 SCENE_SECTIONS = ("camera", "shading", "light_model", "lights", "objects", "fog")
 SCENE_KEYS = (*SCENE_SECTIONS, "scene", *GLOBAL_KEYS)
-FILE_KEYS = ("lesson", "exercise", *SCENE_KEYS)
+FILE_KEYS = ("lesson", "exercise", "variants", *SCENE_KEYS)
 LESSON_KEYS = ("title", "title_en", "text", "text_en", "formula", "panels", "size", *GLOBAL_KEYS)
 EXERCISE_KEYS = (
     "target_image",
@@ -352,6 +369,7 @@ EXERCISE_KEYS = (
     "answer",
     "answer_en",
 )
+VARIANT_KEYS = ("label", "label_en", *SCENE_KEYS)
 CAMERA_KEYS = ("eye", "target", "up", "fov_y", "near", "far")
 SHADING_KEYS = ("model", "specular", "interpolation")
 LIGHT_MODEL_KEYS = ("ambient", "local_viewer", "two_side", "separate_specular")
@@ -1101,6 +1119,17 @@ def _merge_scene(base: dict, over: dict) -> dict:
     return out
 
 
+def _override_scene(
+    ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str]
+) -> Scene:
+    """The lesson's scene data `base` with the partial scene in table `t` (at key path
+    `kp`) merged in, validated: [exercise.target] and each [[variants]] entry."""
+    over, over_where = _scene_data(ctx, t, kp)
+    merged = _merge_scene(base, over)
+    where = {**base_where, **over_where}
+    return _scene(ctx, merged, kp, where)
+
+
 def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exercise:
     kp = "exercise"
     t = ctx.table(kp, v)
@@ -1126,10 +1155,7 @@ def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exer
         tkp = _k(kp, "target")
         tt = ctx.table(tkp, t["target"], "a table of scene sections")
         ctx.keys(tkp, tt, SCENE_KEYS)
-        over, over_where = _scene_data(ctx, tt, tkp)
-        merged = _merge_scene(base, over)
-        where = {**base_where, **over_where}
-        changes["target"] = _scene(ctx, merged, tkp, where)
+        changes["target"] = _override_scene(ctx, tkp, tt, base, base_where)
     if "tolerance" in t:
         changes["tolerance"] = ctx.ranged(
             _k(kp, "tolerance"), t["tolerance"], 0, 255, gl="in 1/255 per channel"
@@ -1138,6 +1164,28 @@ def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exer
         if key in t:
             changes[key] = ctx.string(_k(kp, key), t[key])
     return Exercise(**changes)
+
+
+def _variants(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> tuple[Variant, ...]:
+    kp = "variants"
+    items = ctx.array(kp, v, "an array of tables ([[variants]])")
+    if not items:
+        ctx.fail(kp, v, "needs at least one [[variants]] entry, or leave the key out")
+    out = []
+    for i, item in enumerate(items):
+        vkp = _i(kp, i)
+        t = ctx.table(vkp, item, "a table {label, label_en, scene sections}")
+        ctx.keys(vkp, t, VARIANT_KEYS)
+        if "label" not in t:
+            ctx.fail(_k(vkp, "label"), MISSING, "missing: every variant needs a label")
+        label = ctx.string(_k(vkp, "label"), t["label"])
+        if not label.strip():
+            ctx.fail(_k(vkp, "label"), label, "must not be empty")
+        label_en = ctx.string(_k(vkp, "label_en"), t["label_en"]) if "label_en" in t else ""
+        part = {key: value for key, value in t.items() if key in SCENE_KEYS}
+        scene = _override_scene(ctx, vkp, part, base, base_where)
+        out.append(Variant(label=label, label_en=label_en, scene=scene))
+    return tuple(out)
 
 
 # --- lessons ------------------------------------------------------------------------------
@@ -1181,6 +1229,7 @@ def parse_lesson(
     sd, where = _scene_data(ctx, d, "", (("lesson", meta),))
     scene = _scene(ctx, sd, "", where)
     exercise = _exercise(ctx, d["exercise"], sd, where) if "exercise" in d else None
+    variants = _variants(ctx, d["variants"], sd, where) if "variants" in d else ()
     p = Path(path) if path is not None else Path(source)
     return Lesson(
         path=p,
@@ -1191,6 +1240,7 @@ def parse_lesson(
         panels=panels,
         size=size,
         exercise=exercise,
+        variants=variants,
         **texts,
     )
 
@@ -1203,6 +1253,7 @@ __all__ = [
     "Exercise",
     "Lesson",
     "LessonError",
+    "Variant",
     "load_lesson",
     "parse_lesson",
     "parse_scene",
