@@ -16,6 +16,8 @@ def fixed_applies(scene) -> tuple[bool, str]:
     """Whether Mesa's fixed function draws this scene as specified, and if not, why."""
     if scene.shading.model == "phong":
         return False, "fixed function has no per-pixel (Phong) shading"
+    if scene.shading.specular == "phong":
+        return False, "fixed function has only Blinn's halfway-vector specular"
     if scene.shading.interpolation == "screen":
         return False, "fixed function always interpolates perspective-correctly"
     lecture = sorted(set(scene.lecture_form) & FIXED_CANNOT)
@@ -44,7 +46,8 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
                 continue
         frames[name] = make_renderer(name).render(scene, size)
     ref = frames["cpu"]
-    band = silhouette_band(ref.info["object_ids"], ref.depth)
+    band = silhouette_band(ref.info["object_ids"], ref.depth,
+                           triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
     metrics = {name: compare(ref.rgba8, f.rgba8, band) for name, f in frames.items()
                if name != "cpu"}
     return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}

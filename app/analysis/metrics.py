@@ -41,14 +41,32 @@ def dilate(mask: np.ndarray, radius: int = 1) -> np.ndarray:
     return out
 
 
+def _neighbours_differ(a: np.ndarray, b: np.ndarray | None = None) -> np.ndarray:
+    """Pixels whose right or lower neighbour differs in `a` (and, if given, also in `b`),
+    marked on both sides of the boundary."""
+    edge = np.zeros(a.shape[:2], dtype=bool)
+    dx = a[:, 1:] != a[:, :-1]
+    dy = a[1:, :] != a[:-1, :]
+    if b is not None:
+        dx &= b[:, 1:]
+        dy &= b[1:, :]
+    edge[:, 1:] |= dx
+    edge[:, :-1] |= dx
+    edge[1:, :] |= dy
+    edge[:-1, :] |= dy
+    return edge
+
+
 def silhouette_band(object_ids: np.ndarray, depth: np.ndarray | None = None,
-                    relative_jump: float = 0.02) -> np.ndarray:
-    """Pixels within one pixel of a silhouette: where the object under the pixel changes
-    (background included) or the depth jumps (an object in front of itself)."""
+                    relative_jump: float = 0.02, triangle_ids: np.ndarray | None = None,
+                    rgba8: np.ndarray | None = None, color_jump: int = 6) -> np.ndarray:
+    """Pixels within one pixel of an edge whose coverage renderers may round differently:
+    where the object under the pixel changes (background included), where the depth jumps
+    (an object in front of itself), and, given triangle ids and the image, where the
+    triangle changes *and* the colour jumps by more than `color_jump`/255 (flat shading,
+    the creases of a faceted mesh: a one-pixel coverage difference there is a big one)."""
     ids = np.asarray(object_ids)
-    edge = np.zeros(ids.shape, dtype=bool)
-    edge[:, 1:] |= ids[:, 1:] != ids[:, :-1]
-    edge[1:, :] |= ids[1:, :] != ids[:-1, :]
+    edge = _neighbours_differ(ids)
     if depth is not None:
         d = np.asarray(depth, dtype=np.float64)
         scale = np.maximum(1.0 - d, 1e-9)  # window z crowds towards 1: compare relative gaps
@@ -56,6 +74,14 @@ def silhouette_band(object_ids: np.ndarray, depth: np.ndarray | None = None,
         jump_y = np.abs(d[1:, :] - d[:-1, :]) > relative_jump * scale[1:, :]
         edge[:, 1:] |= jump_x
         edge[1:, :] |= jump_y
+    if triangle_ids is not None and rgba8 is not None:
+        c = rgba8.astype(np.int32)
+        jump = np.zeros(ids.shape, dtype=bool)
+        jump[:, 1:] |= np.abs(c[:, 1:] - c[:, :-1]).max(axis=2) > color_jump
+        jump[1:, :] |= np.abs(c[1:, :] - c[:-1, :]).max(axis=2) > color_jump
+        jump[:, :-1] |= jump[:, 1:].copy()
+        jump[:-1, :] |= jump[1:, :].copy()
+        edge |= _neighbours_differ(np.asarray(triangle_ids)) & jump
     return dilate(edge, 1)
 
 

@@ -355,15 +355,18 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
     return buffer.reshape(height, width, 4)
 
 
-def object_ids(geo: GeometryPass) -> np.ndarray:
-    """(H, W) index of the object whose fragment was written last at each pixel, -1 where
-    only the background is."""
+def top_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
+    """(H, W) maps of the object, and of the triangle (numbered across all objects), whose
+    fragment was written last at each pixel; -1 where only the background is."""
     width, height = geo.size
-    ids = np.full(width * height, -1, dtype=np.int64)
+    objects = np.full(width * height, -1, dtype=np.int64)
+    triangles = np.full(width * height, -1, dtype=np.int64)
     px = geo.ops.pixel
     last = np.concatenate([px[1:] != px[:-1], [True]]) if len(px) else px.astype(bool)
-    ids[px[last]] = geo.ops.obj[last]  # ops are sorted by pixel, then in write order
-    return ids.reshape(height, width)
+    first_tri = np.cumsum([0] + [len(g.mesh.triangles) for g in geo.objects])
+    objects[px[last]] = geo.ops.obj[last]  # ops are sorted by pixel, then in write order
+    triangles[px[last]] = first_tri[geo.ops.obj[last]] + geo.ops.tri[last]
+    return objects.reshape(height, width), triangles.reshape(height, width)
 
 
 # --- The renderer --------------------------------------------------------------------------
@@ -391,9 +394,11 @@ class CpuRenderer:
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             rgba = shade(scene, geo)
         seconds = time.perf_counter() - t0
+        objects, triangles = top_ids(geo)
         return Frame(to_unorm8(rgba), geo.depth.copy(), seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
-                      "fragments": geo.covered, "object_ids": object_ids(geo)})
+                      "fragments": geo.covered, "object_ids": objects,
+                      "triangle_ids": triangles})
 
     def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> dict | None:
         """Every term at pixel (x, y) (row 0 at the top) for each fragment that reaches the

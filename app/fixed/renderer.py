@@ -74,7 +74,8 @@ class _Local:
     def _enum(self, name: str) -> int:
         value = 0
         for part in name.split("|"):
-            value |= int(getattr(self.GL, part, None) or _EXTENSION_ENUMS[part])
+            enum = getattr(self.GL, part, None)  # GL_ZERO is 0: test for None, not falsity
+            value |= int(_EXTENSION_ENUMS[part] if enum is None else enum)
         return value
 
     def _arg(self, arg):
