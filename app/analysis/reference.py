@@ -25,15 +25,19 @@ _renderers: dict[str, object] = {}
 _targets: OrderedDict = OrderedDict()
 
 
-def _renderer(kind: str, slot: str = ""):
-    """One renderer per kind (and slot), kept: the cpu one keeps its last geometry pass, so
-    re-rendering a scene that differs only in lights, materials or fog only re-shades."""
-    key = f"{kind}:{slot}"
-    if key not in _renderers:
-        from ..cli import make_renderer  # noqa: PLC0415
+def _renderer(kind: str):
+    """A renderer of this kind. gpu and fixed ones are kept (their contexts are costly);
+    the cpu one is made afresh for every frame: CpuRenderer reuses its last geometry pass
+    for a scene that differs only in materials or object colours, and its shade() takes
+    those from the cached pass (app/cpu/pipeline.py, `obj = g.obj` in _fragment_colors),
+    so a kept one would draw the previous scene's materials."""
+    from ..cli import make_renderer  # noqa: PLC0415
 
-        _renderers[key] = make_renderer(kind)
-    return _renderers[key]
+    if kind == "cpu":
+        return make_renderer("cpu")
+    if kind not in _renderers:
+        _renderers[kind] = make_renderer(kind)
+    return _renderers[kind]
 
 
 def panels(lesson) -> list[tuple[str, str, object]]:
@@ -65,8 +69,7 @@ def reference_image(lesson, renderer: str = "cpu",
     """(H, W, 4) uint8: the lesson's scene, or its variants side by side with a thin gap,
     each rendered at `size` (default lesson.size) by `renderer` (cpu, gpu or fixed)."""
     size = tuple(size or lesson.size)
-    r = _renderer(renderer)
-    images = [r.render(scene, size).rgba8 for _, _, scene in panels(lesson)]
+    images = [_renderer(renderer).render(scene, size).rgba8 for _, _, scene in panels(lesson)]
     return side_by_side(images)
 
 
@@ -82,7 +85,7 @@ def _target_frame(scene, size):
         return frame
     except (KeyError, TypeError):
         pass
-    frame = _renderer("cpu", "target").render(scene, size)
+    frame = _renderer("cpu").render(scene, size)
     try:
         _targets[key] = frame
         while len(_targets) > _TARGET_CACHE_SIZE:
@@ -116,7 +119,7 @@ def exercise_error(lesson, scene) -> float:
 
     target, target_band = exercise_target(lesson)
     h, w = target.shape[:2]
-    frame = _renderer("cpu", "attempt").render(scene, (w, h))
+    frame = _renderer("cpu").render(scene, (w, h))
     band = silhouette_band(frame.info["object_ids"], frame.depth)
     if target_band is not None:
         band = band | target_band
