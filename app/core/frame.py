@@ -31,8 +31,12 @@ class Frame:
 def to_unorm8(rgba: np.ndarray) -> np.ndarray:
     """Float colour to an 8-bit target as GL does: clamp to [0, 1], round to nearest.
     NaN becomes 0, which is what llvmpipe writes for a NaN fragment."""
-    x = np.nan_to_num(np.asarray(rgba, dtype=np.float64), nan=0.0, posinf=1.0, neginf=0.0)
-    return np.floor(np.clip(x, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    x = np.clip(np.asarray(rgba, dtype=np.float64), 0.0, 1.0)  # +-inf clamp to 1 and 0
+    x *= 255.0
+    x += 0.5
+    np.floor(x, out=x)
+    x[np.isnan(x)] = 0.0
+    return x.astype(np.uint8)
 
 
 def write_png_atomic(path: str | Path, rgba8: np.ndarray, text: dict[str, str] | None = None,

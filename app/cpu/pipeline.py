@@ -149,54 +149,116 @@ def _clip_triangles(clip: np.ndarray, tris: np.ndarray):
     return np.concatenate(src).astype(np.int64), np.concatenate(weights)
 
 
+@dataclass(frozen=True, eq=False)
+class _Raster:
+    """One object's rasterized fragments before depth testing."""
+
+    tri: np.ndarray  # (F,) index of the (clipped) triangle
+    pixel: np.ndarray  # (F,)
+    lam: np.ndarray  # (F, 3) screen-space weights of the clipped triangle's vertices
+    z: np.ndarray  # (F,) window depth, linear in screen space (GL)
+    seq: np.ndarray  # (F,) global draw order of the triangle
+    src: np.ndarray  # (T',) source triangle of each clipped triangle
+    wv: np.ndarray | None  # (T', 3, 3) clipped vertices as source weights; None: unclipped
+    clip_w: np.ndarray  # (T', 3) clip-space w of the vertices
+    front: np.ndarray  # (T',) bool, front facing (GL_CCW)
+
+    def weights(self, sel, perspective: bool) -> np.ndarray:
+        """Interpolation weights over the source triangle's vertices for fragments `sel`."""
+        t, lam = self.tri[sel], self.lam[sel]
+        if perspective:  # divide by each vertex's clip w, then renormalize
+            lam = lam / self.clip_w[t]
+            lam = lam / lam.sum(axis=1, keepdims=True)
+        return lam if self.wv is None else np.einsum("fj,fjk->fk", lam, self.wv[t])
+
+
+def _rasterize_object(mesh: Mesh, clip: np.ndarray, window: np.ndarray, size, rasterizer: str,
+                      seq_base: int) -> _Raster:
+    width, height = size
+    src, wv = _clip_triangles(clip, mesh.triangles)
+    clipped = len(src) != len(mesh.triangles) or not np.array_equal(src, np.arange(len(src)))
+    cv = clip[mesh.triangles[src]]  # (T', 3, 4)
+    if clipped:
+        cv = np.einsum("tjk,tkc->tjc", wv, cv)
+    ndc = cv[..., :3] / cv[..., 3:4]
+    win = ndc @ window[:3, :3].T + window[:3, 3]
+    xy = win[..., :2]
+    if rasterizer == "scanline":
+        frags = rasterize_scanline(xy, width, height)
+    else:
+        frags = rasterize_edges(xy, width, height)
+    t = frags.tri
+    z = np.einsum("fk,fk->f", frags.lam, win[t, :, 2])
+    # GL processes triangles in order, clipped pieces in place of their source
+    return _Raster(t, frags.y * width + frags.x, frags.lam, z, seq_base + t, src,
+                   wv if clipped else None, cv[..., 3], signed_area2(xy) < 0)
+
+
 def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge") -> GeometryPass:
     width, height = size
     view = view_from_world(scene.camera)
     clip_view = clip_from_view(scene.camera, width / height)
     window = window_from_ndc(width, height)
-    depth = np.ones(height * width)
     perspective = scene.shading.interpolation == "perspective"
     objects: list[ObjectGeometry] = []
-    parts: list[tuple] = []  # per object: (obj, tri, pixel, w, front, depth, seq, blended)
+    rasters: list[_Raster] = []
     seq_base = 0
-    covered = 0
-    for oi, obj in enumerate(scene.objects):
+    for obj in scene.objects:
         mesh = build_mesh(obj.mesh, obj.mesh_params)
         view_obj = view @ world_from_object(obj)
         p_eye = mesh.positions @ view_obj[:3, :3].T + view_obj[:3, 3]
         n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
         clip = np.concatenate([p_eye, np.ones((len(p_eye), 1))], axis=1) @ clip_view.T
-        src, wv = _clip_triangles(clip, mesh.triangles)
-        clipped = len(src) != len(mesh.triangles) or not np.array_equal(src, np.arange(len(src)))
-        cv = clip[mesh.triangles[src]]  # (T', 3, 4)
-        if clipped:
-            cv = np.einsum("tjk,tkc->tjc", wv, cv)
-        ndc = cv[..., :3] / cv[..., 3:4]
-        win = ndc @ window[:3, :3].T + window[:3, 3]
-        xy = win[..., :2]
-        if rasterizer == "scanline":
-            frags = rasterize_scanline(xy, width, height)
-        else:
-            frags = rasterize_edges(xy, width, height)
-        covered += len(frags)
-        t = frags.tri
-        lam = frags.lam
-        z = np.einsum("fk,fk->f", lam, win[t, :, 2])
-        if perspective:  # divide by each vertex's clip w, then renormalize
-            lam = lam / cv[t, :, 3]
-            lam = lam / lam.sum(axis=1, keepdims=True)
-        w = np.einsum("fj,fjk->fk", lam, wv[t]) if clipped else lam
-        front = signed_area2(xy)[t] < 0
-        pixel = frags.y * width + frags.x
-        seq = seq_base + t  # GL processes triangles in order, clipped pieces in place
-        seq_base += len(src)
-        passed = _depth_test(pixel, z, seq, depth, obj)
-        parts.append((np.full(passed.sum(), oi), src[t][passed], pixel[passed], w[passed],
-                      front[passed], z[passed], seq[passed], obj.blend is not None))
-    ops = _order_ops(parts)
+        r = _rasterize_object(mesh, clip, window, size, rasterizer, seq_base)
+        seq_base += len(r.src)
+        rasters.append(r)
+    covered = sum(len(r.pixel) for r in rasters)
+    opaque = all(o.blend is None and o.depth_mask and o.depth_test for o in scene.objects)
+    if opaque:
+        ops, depth = _resolve_opaque(rasters, width * height, perspective)
+    else:
+        ops, depth = _resolve_in_order(scene.objects, rasters, width * height, perspective)
     return GeometryPass(size, objects, ops, object_fragments(ops, objects),
                         depth.reshape(height, width), covered)
+
+
+def _resolve_opaque(rasters: list[_Raster], pixels: int, perspective: bool):
+    """Every object opaque, depth test LESS, depth writes on: each pixel ends with its
+    nearest fragment, the first drawn among equals. One scatter-min, no sort."""
+    z = np.concatenate([r.z for r in rasters])
+    pixel = np.concatenate([r.pixel for r in rasters])
+    seq = np.concatenate([r.seq for r in rasters])
+    nearest = np.ones(pixels)  # the cleared depth buffer: 1.0, and LESS
+    np.minimum.at(nearest, pixel, z)
+    win = (z == nearest[pixel]) & (z < 1.0)
+    first = np.full(pixels, np.iinfo(np.int64).max)
+    np.minimum.at(first, pixel[win], seq[win])
+    win &= seq == first[pixel]
+    offsets = np.cumsum([0] + [len(r.pixel) for r in rasters])
+    parts = []
+    for oi, r in enumerate(rasters):
+        sel = np.flatnonzero(win[offsets[oi]:offsets[oi + 1]])
+        parts.append((np.full(len(sel), oi), r.src[r.tri[sel]], r.pixel[sel],
+                      r.weights(sel, perspective), r.front[r.tri[sel]], r.z[sel]))
+    obj, tri, px, w, front, depth = (np.concatenate([p[k] for p in parts]) for k in range(6))
+    order = np.argsort(px)
+    n = len(order)
+    return Ops(obj[order], tri[order], px[order], w[order], front[order], depth[order],
+               np.zeros(n, dtype=np.int64)), nearest
+
+
+def _resolve_in_order(objects, rasters: list[_Raster], pixels: int, perspective: bool):
+    """The general case: depth tests object by object in draw order, then the write order
+    per pixel for blending."""
+    depth = np.ones(pixels)
+    parts = []
+    for oi, (obj, r) in enumerate(zip(objects, rasters, strict=True)):
+        passed = np.flatnonzero(_depth_test(r.pixel, r.z, r.seq, depth, obj))
+        parts.append((np.full(len(passed), oi), r.src[r.tri[passed]], r.pixel[passed],
+                      r.weights(passed, perspective), r.front[r.tri[passed]], r.z[passed],
+                      r.seq[passed], obj.blend is not None))
+    return _order_ops(parts), depth
 
 
 def _segment_min(keys_sorted_pixel: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -324,7 +386,7 @@ def _fog_distance(scene: Scene, fr: ObjectFragments, part=None) -> np.ndarray:
 
 
 def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
-    """The (H, W, 4) colour buffer, as float multiples of 1/255, for `scene` over `geo`."""
+    """The (H, W, 4) RGBA8 colour buffer for `scene` over `geo`."""
     width, height = geo.size
     ops = geo.ops
     lights = lt.eye_lights(scene) if scene.lighting else []
@@ -337,20 +399,21 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
         if scene.fog is not None:
             c = apply_fog(c, scene.fog, _fog_distance(scene, fr), lecture=scene.lecture("E3"))
         color[fr.sel] = c
-    buffer = np.tile(quantize(np.asarray(scene.background, dtype=np.float64)),
+    buffer = np.tile(to_unorm8(np.asarray(scene.background, dtype=np.float64)),
                      (height * width, 1))
     blends = [o.blend for o in scene.objects]
     for layer in range(int(ops.layer.max()) + 1 if len(ops.layer) else 0):
         at = np.flatnonzero(ops.layer == layer)
         px = ops.pixel[at]
         src = color[at]
-        out = quantize(src)
+        out = to_unorm8(src)
         for oi in np.unique(ops.obj[at]):
             b = blends[oi]
             if b is None:
                 continue
             m = ops.obj[at] == oi
-            out[m] = quantize(blend(src[m], buffer[px[m]], b.src, b.dst))
+            dst = buffer[px[m]] / 255.0  # what the 8-bit buffer holds
+            out[m] = to_unorm8(blend(src[m], dst, b.src, b.dst))
         buffer[px] = out
     return buffer.reshape(height, width, 4)
 
@@ -392,10 +455,10 @@ class CpuRenderer:
         t0 = time.perf_counter()
         geo = self.geometry(scene, size)
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            rgba = shade(scene, geo)
+            rgba8 = shade(scene, geo)
         seconds = time.perf_counter() - t0
         objects, triangles = top_ids(geo)
-        return Frame(to_unorm8(rgba), geo.depth.copy(), seconds,
+        return Frame(rgba8, geo.depth.copy(), seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
                       "fragments": geo.covered, "object_ids": objects,
                       "triangle_ids": triangles})

@@ -75,11 +75,11 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
     visible = (bw > 0) & (bh > 0)
     keep, x0, y0, bw, bh = keep[visible], x0[visible], y0[visible], bw[visible], bh[visible]
-    # Triangles are grouped by the power-of-two size of their bounding boxes, so that each
+    # Triangles are grouped by the rounded-up size of their bounding boxes, so that each
     # group is one dense (triangles, rows, columns) array: broadcasting instead of gathers.
     parts: list[Fragments] = []
-    gw = _ceil_pow2(bw)
-    gh = _ceil_pow2(bh)
+    gw = _box_size(bw)
+    gh = _box_size(bh)
     for key in np.unique(gw * 65536 + gh):
         members = np.flatnonzero(gw * 65536 + gh == key)
         kw, kh = int(key // 65536), int(key % 65536)
@@ -95,8 +95,13 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
                        for n in ("tri", "x", "y", "lam")))
 
 
-def _ceil_pow2(n: np.ndarray) -> np.ndarray:
-    return np.left_shift(1, np.ceil(np.log2(np.maximum(n, 1))).astype(np.int64))
+# Box sizes of the dense groups: powers of two and 1.5 times them, so padding wastes at
+# most a third of a box side.
+_BOX_SIZES = np.unique(np.concatenate([2 ** np.arange(15), 3 * 2 ** np.arange(14)]))
+
+
+def _box_size(n: np.ndarray) -> np.ndarray:
+    return _BOX_SIZES[np.searchsorted(_BOX_SIZES, np.maximum(n, 1))]
 
 
 def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int) -> Fragments:

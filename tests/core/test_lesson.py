@@ -782,8 +782,8 @@ def test_mutated_lessons_raise_only_lesson_errors(edits):
                 node[f"{last}x"] = value
             else:
                 node.append(value)
-        except (KeyError, IndexError, TypeError):
-            continue  # an earlier edit removed this path
+        except (KeyError, IndexError, TypeError, AttributeError):
+            continue  # an earlier edit removed this path, or made its parent a scalar
     try:
         lesson = parse_lesson(data, "fuzz.toml", DATA)
     except LessonError as e:

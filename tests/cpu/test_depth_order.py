@@ -62,3 +62,23 @@ def test_transparent_drawn_front_to_back_with_depth_writes_hides_the_farther_one
     got = np.array(centre(scene(opaque, near, far)))
     # the wrong order of the lecture's slide: the red layer fails the depth test
     assert np.abs(got - [0, 128, 128]).max() <= 1
+
+
+def test_the_opaque_fast_path_equals_the_general_in_order_path():
+    # All-opaque scenes resolve depth with one scatter-min; adding a blended object that
+    # lands outside the view sends the same scene through the general path.
+    from dataclasses import replace  # noqa: PLC0415
+
+    from tests.parity.random_scenes import random_scene  # noqa: PLC0415
+
+    for seed in range(6):
+        base = random_scene(seed)
+        opaque = replace(base, objects=tuple(replace(o, blend=None, depth_mask=True)
+                                             for o in base.objects))
+        away = quad(0.0, (1, 1, 1), 0.5, ALPHA)
+        general = replace(opaque, objects=(*opaque.objects,
+                                           replace(away, translate=(100.0, 0.0, 0.0))))
+        a = CpuRenderer().render(opaque, (64, 64))
+        b = CpuRenderer().render(general, (64, 64))
+        assert np.array_equal(a.rgba8, b.rgba8), f"seed {seed}"
+        assert np.array_equal(a.depth, b.depth)
