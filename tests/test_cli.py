@@ -1,0 +1,92 @@
+"""The command line as a user meets it: a subprocess, its exit status, what it prints and
+the files it leaves."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.core.frame import read_png
+from app.core.lesson import load_lesson
+from app.core.scene_io import scene_from_toml
+
+ROOT = Path(__file__).resolve().parent.parent
+BAD = ROOT / "tests" / "core" / "data" / "lessons"
+
+
+def run(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    return subprocess.run([sys.executable, "-m", "app", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_lessons_lists_every_lesson_with_its_title():
+    r = run("lessons")
+    assert r.returncode == 0, r.stderr
+    for path in sorted((ROOT / "lessons").glob("*.toml")):
+        assert path.stem in r.stdout
+        assert load_lesson(path).title in r.stdout
+
+
+def test_render_writes_a_png_with_the_scene_embedded_and_it_reloads(tmp_path):
+    out = tmp_path / "sphere.png"
+    r = run("render", "02", "-o", str(out), "--size", "64x48")
+    assert r.returncode == 0, r.stderr
+    rgba, text = read_png(out)
+    assert rgba.shape == (48, 64, 4)
+    lesson = load_lesson(ROOT / "lessons" / "02-itzaldura-ereduak.toml")
+    assert scene_from_toml(text["argitasuna-scene"]) == lesson.scene
+    # the screenshot is itself a valid input, and renders the same picture
+    again = tmp_path / "again.png"
+    r = run("render", str(out), "-o", str(again), "--size", "64x48")
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read_png(again)[0], rgba)
+
+
+def test_render_never_overwrites_silently(tmp_path):
+    out = tmp_path / "keep.png"
+    out.write_bytes(b"precious")
+    r = run("render", "02", "-o", str(out), "--size", "16x16")
+    assert r.returncode == 2
+    assert "exists" in r.stderr and "Traceback" not in r.stderr
+    assert out.read_bytes() == b"precious"
+    assert run("render", "02", "-o", str(out), "--size", "16x16", "--force").returncode == 0
+    assert out.read_bytes() != b"precious"
+
+
+@pytest.mark.parametrize("name", ["bad-nan.toml", "bad-mesh.toml", "bad-factor.toml"])
+def test_a_bad_lesson_is_one_line_naming_the_file_and_no_traceback(tmp_path, name):
+    out = tmp_path / "x.png"
+    r = run("render", str(BAD / name), "-o", str(out))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], r.stderr
+    assert "Traceback" not in r.stderr
+    assert not out.exists()  # nothing half-drawn is written
+
+
+def test_unknown_lesson_and_bad_size_are_clear_errors(tmp_path):
+    r = run("render", "99", "-o", str(tmp_path / "x.png"))
+    assert r.returncode == 2 and "no such lesson" in r.stderr and "Traceback" not in r.stderr
+    r = run("render", "02", "-o", str(tmp_path / "x.png"), "--size", "big")
+    assert r.returncode == 2 and "WIDTHxHEIGHT" in r.stderr
+
+
+def test_a_png_without_a_scene_is_refused(tmp_path):
+    from app.core.frame import write_png_atomic  # noqa: PLC0415
+
+    plain = write_png_atomic(tmp_path / "plain.png", np.zeros((4, 4, 4), np.uint8))
+    r = run("render", str(plain), "-o", str(tmp_path / "x.png"))
+    assert r.returncode == 2 and "no Argitasuna scene" in r.stderr
+
+
+def test_the_viewer_without_a_display_says_so_and_points_to_render():
+    r = run()
+    assert r.returncode != 0
+    assert "argitasuna render" in (r.stdout + r.stderr)
+    assert "Traceback" not in r.stderr
