@@ -113,7 +113,7 @@ def compile_program(ctx: moderngl.Context, features: Features) -> moderngl.Progr
 
 # --- A small C preprocessor, for reading what a program really contains ---------------------
 
-_DEFINE = re.compile(r"^\s*#\s*define\s+(\w+)(?:\s+(.*?))?\s*$")
+_DEFINE = re.compile(r"^\s*#\s*define\s+(\w+)(\([^)]*\))?(?:\s+(.*?))?\s*$")
 _DIRECTIVE = re.compile(r"^\s*#\s*(if|ifdef|ifndef|elif|else|endif|undef)\b\s*(.*?)\s*$")
 _DEFINED = re.compile(r"\bdefined\s*(?:\(\s*(\w+)\s*\)|(\w+))")
 _WORD = re.compile(r"\b[A-Za-z_]\w*\b")
@@ -172,7 +172,7 @@ def preprocess(source: str) -> str:
             continue
         d = _DEFINE.match(line)
         if d:
-            macros[d.group(1)] = (d.group(2) or "1").split("//", 1)[0].strip() or "1"
+            macros[d.group(1)] = (d.group(3) or "1").split("//", 1)[0].strip() or "1"
             continue
         out.append(line)
     if stack:

@@ -89,3 +89,19 @@ def test_shininess_zero_lights_the_whole_lit_side(gpu):
     lit = covered.copy()
     lit[:, :18] = False  # the half facing +x (the sphere's centre is at column 16)
     assert lit.sum() > 50 and (rgba[lit, 0] == 1.0).all()
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "phong"])
+def test_screen_space_interpolation_survives_clipping(gpu, shading):
+    """A triangle reaching far outside the view is clipped; llvmpipe's `noperspective`
+    outputs come out NaN there, our screen-space interpolation must not."""
+    from app.core.model import Camera  # noqa: PLC0415
+
+    obj = Object(mesh="triangle", mesh_params=(("size", 2.0),), rotate=(-65.0, 0.0, 0.0))
+    scene = Scene(camera=Camera(eye=(0.0, 0.0, 2.8)), objects=(obj,),
+                  shading=Shading(model=shading, interpolation="screen"),
+                  lights=(white_light(type="point", position=(1.2, 1.0, 2.0)),))
+    rgba = gpu.render_float(scene, (64, 64))
+    covered = gpu.render(scene, (64, 64)).depth < 1.0
+    assert covered.sum() > 1000
+    assert np.isfinite(rgba).all() and (rgba[covered, 3] == 1.0).all()

@@ -15,18 +15,30 @@
 #define VARYING in
 #endif
 
-// Perspective-correct (GL's default) or screen-space (the lecture's scanline formulas).
+// Perspective-correct (GL's default) or screen-space interpolation (the lecture's scanline
+// formulas, GLSL's `noperspective`). Mesa 22's llvmpipe returns NaN for `noperspective`
+// outputs of triangles it has to clip (past its guard band), so screen-space values are made
+// from perspective-correct ones: interpolating a w_clip perspective-correctly gives
+// (sum_i lambda_i a_i) / (sum_i lambda_i / w_i), and gl_FragCoord.w = sum_i lambda_i / w_i, so
+// the product is sum_i lambda_i a_i, linear in screen space over the whole triangle, clipped
+// or not (what GL specifies for noperspective).
 #if defined INTERPOLATION_SCREEN
-#define SMOOTH noperspective
+#define SMOOTH_OUT(a) ((a) * gl_Position.w)
+#define SMOOTH_IN(a) ((a) * gl_FragCoord.w)
 #else
-#define SMOOTH smooth
+#define SMOOTH_OUT(a) (a)
+#define SMOOTH_IN(a) (a)
 #endif
 
 // GL_FLAT: the whole triangle takes its provoking (last) vertex's colour.
 #if defined SHADING_FLAT
 #define COLOR_QUALIFIER flat
+#define COLOR_OUT(a) (a)
+#define COLOR_IN(a) (a)
 #else
-#define COLOR_QUALIFIER SMOOTH
+#define COLOR_QUALIFIER smooth
+#define COLOR_OUT(a) SMOOTH_OUT(a)
+#define COLOR_IN(a) SMOOTH_IN(a)
 #endif
 
 #define N_LIGHTS (N_DIRECTIONAL + N_POINT + N_SPOT)

@@ -5,9 +5,11 @@
 
 #include "lighting.glsl"
 
-SMOOTH VARYING vec3 v_position_eye;   // for Phong shading and for the fog distance
+// Written with SMOOTH_OUT / COLOR_OUT and read with SMOOTH_IN / COLOR_IN (lighting.glsl):
+// perspective-correct or screen-space interpolation, by define.
+smooth VARYING vec3 v_position_eye;   // for Phong shading and for the fog distance
 #if defined SHADING_PHONG
-SMOOTH VARYING vec3 v_normal_eye;
+smooth VARYING vec3 v_normal_eye;
 #else
 // The colours lit at the vertices, already clamped (GL clamps before interpolating). Two-
 // sided lighting lights every vertex twice, as GL does, and the fragment picks the side.
@@ -40,10 +42,10 @@ uniform float u_face_normal_sign;   // -1 when view_from_object mirrors (det < 0
 
 void main() {
     vec4 p_eye = u_view_from_object * vec4(in_position, 1.0);
-    v_position_eye = p_eye.xyz;
     gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+    v_position_eye = SMOOTH_OUT(p_eye.xyz);
 #if defined SHADING_PHONG
-    v_normal_eye = u_normal_from_object * in_normal;
+    v_normal_eye = SMOOTH_OUT(u_normal_from_object * in_normal);
 #else
 #if defined SHADING_FLAT && defined LECTURE_E8
     vec3 p = (u_view_from_object * vec4(in_centroid, 1.0)).xyz;
@@ -55,15 +57,15 @@ void main() {
     vec4 primary;
     vec3 secondary;
     lit_color(p, n, surface(u_material.front), primary, secondary);
-    v_front_primary = primary;
+    v_front_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
-    v_front_secondary = secondary;
+    v_front_secondary = COLOR_OUT(secondary);
 #endif
 #if defined TWO_SIDE
     lit_color(p, -n, surface(u_material.back), primary, secondary);
-    v_back_primary = primary;
+    v_back_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
-    v_back_secondary = secondary;
+    v_back_secondary = COLOR_OUT(secondary);
 #endif
 #endif
 #endif
@@ -74,36 +76,37 @@ void main() {
 out vec4 f_color;
 
 void main() {
+    vec3 p = SMOOTH_IN(v_position_eye);
     vec4 primary;
     vec3 secondary = vec3(0.0);
 #if defined SHADING_PHONG
-    vec3 n = normalize_floor(v_normal_eye, 1e-12);
+    vec3 n = normalize_floor(SMOOTH_IN(v_normal_eye), 1e-12);
 #if defined TWO_SIDE
     if (gl_FrontFacing) {
-        lit_color(v_position_eye, n, surface(u_material.front), primary, secondary);
+        lit_color(p, n, surface(u_material.front), primary, secondary);
     } else {
-        lit_color(v_position_eye, -n, surface(u_material.back), primary, secondary);
+        lit_color(p, -n, surface(u_material.back), primary, secondary);
     }
 #else
-    lit_color(v_position_eye, n, surface(u_material.front), primary, secondary);
+    lit_color(p, n, surface(u_material.front), primary, secondary);
 #endif
 #else
-    primary = v_front_primary;
+    primary = COLOR_IN(v_front_primary);
 #if defined SEPARATE_SPECULAR
-    secondary = v_front_secondary;
+    secondary = COLOR_IN(v_front_secondary);
 #endif
 #if defined TWO_SIDE
     if (!gl_FrontFacing) {
-        primary = v_back_primary;
+        primary = COLOR_IN(v_back_primary);
 #if defined SEPARATE_SPECULAR
-        secondary = v_back_secondary;
+        secondary = COLOR_IN(v_back_secondary);
 #endif
     }
 #endif
 #endif
     vec4 c = color_sum(primary, secondary);
 #if defined FOG
-    c = apply_fog(c, fog_distance(v_position_eye));
+    c = apply_fog(c, fog_distance(p));
 #endif
     f_color = c;
 }

@@ -5,7 +5,7 @@
 #include "lighting.glsl"
 
 #if defined FOG
-SMOOTH VARYING vec3 v_position_eye;
+smooth VARYING vec3 v_position_eye;   // SMOOTH_OUT / SMOOTH_IN: lighting.glsl
 #endif
 
 #if defined VERTEX_SHADER
@@ -16,10 +16,10 @@ uniform mat4 u_view_from_object;
 in vec3 in_position;
 
 void main() {
-#if defined FOG
-    v_position_eye = (u_view_from_object * vec4(in_position, 1.0)).xyz;
-#endif
     gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+#if defined FOG
+    v_position_eye = SMOOTH_OUT((u_view_from_object * vec4(in_position, 1.0)).xyz);
+#endif
 }
 
 #elif defined FRAGMENT_SHADER
@@ -29,7 +29,7 @@ out vec4 f_color;
 void main() {
     vec4 c = clamp(u_material.color, 0.0, 1.0);
 #if defined FOG
-    c = apply_fog(c, fog_distance(v_position_eye));
+    c = apply_fog(c, fog_distance(SMOOTH_IN(v_position_eye)));
 #endif
     f_color = c;
 }
