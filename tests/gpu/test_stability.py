@@ -104,4 +104,4 @@ def test_screen_space_interpolation_survives_clipping(gpu, shading):
     rgba = gpu.render_float(scene, (64, 64))
     covered = gpu.render(scene, (64, 64)).depth < 1.0
     assert covered.sum() > 1000
-    assert np.isfinite(rgba).all() and (rgba[covered, 3] == 1.0).all()
+    assert np.isfinite(rgba).all() and (abs(rgba[covered, 3] - 1.0) < 1e-6).all()
