@@ -120,6 +120,7 @@ class ViewerApp:
         self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
                                            resizable=True, visible=not headless,
                                            caption=self._caption())
+        self.caption = self._caption()
         import moderngl  # noqa: PLC0415
 
         self.ctx = moderngl.create_context()
@@ -189,7 +190,7 @@ class ViewerApp:
         ui.hover = ui.pinned = None
         ui.show_hint = ui.show_answer = False
         if hasattr(self, "window"):
-            self.window.set_caption(self._caption())
+            self._set_caption()
         return True
 
     def next_lesson(self) -> None:
@@ -204,6 +205,10 @@ class ViewerApp:
 
     def set_scene(self, scene: Scene) -> None:
         self.scene = scene
+
+    def _set_caption(self) -> None:
+        self.caption = self._caption()
+        self.window.set_caption(self.caption)
 
     def _caption(self) -> str:
         if self.lesson is None:
@@ -298,6 +303,8 @@ class ViewerApp:
             return
         imgui = self.imgui
         t0 = time.perf_counter()
+        imgui.set_current_context(self.imgui_ctx)  # another imgui user may have switched it
+        self.md.make_current()
         self.window.switch_to()
         self.window.dispatch_events()
         if self.closed:
@@ -345,6 +352,7 @@ class ViewerApp:
         self.gpu.release()
         for t in (self.cpu_tex, self.diff_tex, self.fixed_tex):
             t.release()
+        _ = self.ctx.error  # pyglet checks glGetError when it lets the context go
         self.window.close()
 
     def _on_close(self):
@@ -450,7 +458,9 @@ class ViewerApp:
         """After the GUI has edited the Scene: the gpu view now, the others on their threads."""
         size = self.render_size
         want = (self.scene, size)
-        if not _same(self._requested, want):
+        views = self.ui.views
+        cpu_wanted = views.get("cpu") or views.get("diff")
+        if cpu_wanted and not _same(self._requested, want):
             self.cpu_worker.request(self.scene, size)
             self._requested = want
         if self.fixed_worker is not None and self.ui.views.get("fixed") and self.fixed_applies():
@@ -590,15 +600,17 @@ class ViewerApp:
         from .views import layout  # noqa: PLC0415
 
         imgui = self.imgui
+        self.font_size = imgui.get_font_size()
         top = self._menu_bar()
         w, h = self.window.get_size()
         visible = self.visible_views()
-        aspect = 1.0
+        aspect, lesson_size = 1.0, None
         if self.lesson is not None and self.lesson.size[1]:
-            aspect = self.lesson.size[0] / self.lesson.size[1]
+            lesson_size = tuple(self.lesson.size)
+            aspect = lesson_size[0] / lesson_size[1]
         self._layout = layout(w, h, top, len(visible), aspect, self.ui.presentation,
                               imgui.get_text_line_height_with_spacing(),
-                              imgui.get_frame_height_with_spacing())
+                              imgui.get_frame_height_with_spacing(), lesson_size)
         self._edit_column()
         self._views_window(visible)
         self._info_panels()
@@ -664,7 +676,7 @@ class ViewerApp:
             for lang in ("eu", "en"):
                 if imgui.menu_item(ui.tr(f"lang_{lang}"), "", ui.lang == lang)[0]:
                     ui.lang = lang
-                    self.window.set_caption(self._caption())
+                    self._set_caption()
             imgui.end_menu()
         if imgui.begin_menu(ui.tr("menu_screenshot")):
             if imgui.menu_item(ui.tr("screenshot"), "F12", False)[0]:
@@ -934,11 +946,13 @@ class ViewerApp:
                 elif kind == "reset":
                     self.reset()
         elif name == "formula":
+            # the pixel's numbers: the fragment that was written last there (the top one)
             data = self.inspector_data()
-            terms = data.terms if data.terms is not None and not data.pending else None
+            frags = data.terms.get("fragments") if data.terms and not data.pending else None
+            entry = frags[-1] if frags else None
             p = data.pixel
-            key = (p.x, p.y) if terms is not None and p is not None else None
-            text = self.formula.get(self.scene, self.lesson, ui.lang, terms, key)
+            key = (p.x, p.y) if entry is not None else None
+            text = self.formula.get(self.scene, self.lesson, ui.lang, entry, key)
             formula.draw(pc, self.formula, text, self.md)
         elif name == "inspector":
             if inspector.draw(pc, self.inspector_data()):

@@ -214,10 +214,35 @@ class RenderWorker:
             self._inspect_result = (scene, size, x, y, terms)
 
 
-def make_cpu_renderer():
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+class CpuReference:
+    """The cpu reference for the viewer: a CpuRenderer whose geometry pass is dropped when
+    an Object changes (material, colour, ...), not only its geometry. CpuRenderer keys its
+    cached pass on geometry alone but shades with the Objects stored in that pass, so a
+    material edit would otherwise show the old material (reported to the cpu renderer's
+    owner; light, fog and shading edits still only re-shade)."""
 
-    return CpuRenderer()
+    def __init__(self) -> None:
+        from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+
+        self.renderer = CpuRenderer()
+        self._objects = None
+
+    def _check(self, scene: Scene) -> None:
+        if scene.objects != self._objects:
+            self.renderer._key = None  # noqa: SLF001
+            self._objects = scene.objects
+
+    def render(self, scene: Scene, size: tuple[int, int]) -> Frame:
+        self._check(scene)
+        return self.renderer.render(scene, size)
+
+    def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int):
+        self._check(scene)
+        return self.renderer.inspect(scene, size, x, y)
+
+
+def make_cpu_renderer():
+    return CpuReference()
 
 
 def make_fixed_renderer():
@@ -443,10 +468,11 @@ MAX_RENDER = 640  # views are rendered at their screen size, up to this many pix
 
 def layout(width: float, height: float, top: float, n_views: int, aspect: float,
            presentation: bool = False, text_line: float = 17.0,
-           frame_height: float = 19.0) -> Layout:
+           frame_height: float = 19.0, max_render: tuple[int, int] | None = None) -> Layout:
     """Where everything goes: the edit panels in a column on the left, the views side by side
     to its right, the lesson / formula / inspector below them. Fits 1280x720 and 1920x1080,
-    and the same with presentation's large fonts."""
+    and the same with presentation's large fonts. Views render at their size on screen, or
+    at `max_render` (the lesson's size) when that is smaller."""
     left_w = min(max(width * (0.30 if presentation else 0.27), 300.0), 640.0)
     area_x, area_w = left_w, max(width - left_w, 100.0)
     pad = 8.0
@@ -465,6 +491,8 @@ def layout(width: float, height: float, top: float, n_views: int, aspect: float,
     img_w, img_h = max(img_w, 32.0), max(img_h, 32.0)
     views_h = img_h + chrome
     scale = min(1.0, MAX_RENDER / max(img_w, img_h))
+    if max_render is not None:  # a lesson made at 32x32 shows its 32x32 pixels, enlarged
+        scale = min(scale, max_render[0] / img_w, max_render[1] / img_h)
     render = (max(1, int(round(img_w * scale))), max(1, int(round(img_h * scale))))
     return Layout(
         left=(0.0, top, left_w, height - top),

@@ -34,6 +34,10 @@ class Markdown:
             self._ctx = self._md = None
             self.available = self.latex = False
 
+    def make_current(self) -> None:
+        if self._md is not None and self._ctx is not None:
+            self._md.set_current_context(self._ctx)
+
     def render(self, text: str) -> None:
         """Lesson text: Markdown, its formulas as LaTeX or, failing that, plain text."""
         if self._md is None:

@@ -30,7 +30,10 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     if changed:
         scene = replace(scene, lighting=on)
 
-    if imgui.tree_node(tr("errata") + "##errata"):
+    opened = imgui.tree_node(tr("errata") + "##errata")
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    w.rects["shading.errata"] = (mn.x, mn.y, mx.x, mx.y)
+    if opened:
         for key in ERRATA:
             changed, lecture = w.checkbox(f"shading.{key}", tr(key), scene.lecture(key))
             if changed:

@@ -1,0 +1,131 @@
+"""One headless viewer for the UI tests (pyglet on EGL, no X), and helpers that drive it with
+real pyglet events: imgui sees the same mouse and keys a user's hand would send."""
+
+from __future__ import annotations
+
+import time
+
+import pyglet
+import pytest
+
+# Before anything imports pyglet.window: the viewer's tests run on EGL, with no X server.
+pyglet.options["headless"] = True
+
+from pyglet.window import mouse  # noqa: E402
+
+from app.core.materials import classic_materials  # noqa: E402
+from app.core.model import Camera, Light, Object, Scene, Shading  # noqa: E402
+from app.ui.app import ViewerApp  # noqa: E402
+
+
+def sphere_scene(**shading) -> Scene:
+    """A gold sphere under one directional light: what most viewer tests look at."""
+    return Scene(
+        shading=Shading(**shading),
+        lights=(Light(type="directional", direction=(0.5, 0.7, 0.8)),),
+        objects=(Object(mesh="sphere", mesh_params=(("rings", 10), ("segments", 16)),
+                        material=classic_materials()["gold"]),),
+        background=(0.1, 0.1, 0.15, 1.0),
+    )
+
+
+def spot_scene() -> Scene:
+    """A spotlight on a plane under a sphere: cutoff and exponent show."""
+    spot = Light(type="spot", position=(0.0, 3.0, 1.0), spot_direction=(0.0, -1.0, -0.3),
+                 spot_cutoff=20.0, spot_exponent=2.0)
+    return Scene(
+        camera=Camera(eye=(0.0, 2.5, 4.0)),
+        shading=Shading(model="phong"),
+        lights=(spot,),
+        objects=(Object(mesh="plane", mesh_params=(("divisions", 8), ("size", 6.0)),
+                        material=classic_materials()["white_plastic"]),
+                 Object(mesh="sphere", mesh_params=(("rings", 10), ("segments", 16)),
+                        translate=(0.0, 0.5, 0.0), scale=(0.5, 0.5, 0.5),
+                        material=classic_materials()["ruby"])),
+        background=(0.0, 0.0, 0.0, 1.0),
+    )
+
+
+@pytest.fixture(scope="session")
+def viewer(tmp_path_factory):
+    app = ViewerApp(headless=True, size=(1280, 720), shot_dir=tmp_path_factory.mktemp("shots"))
+    app.ui.views["fixed"] = False  # Mesa's fixed function has a test of its own
+    for _ in range(2):
+        app.step()
+    yield app
+    app.close()
+
+
+@pytest.fixture
+def app(viewer):
+    """The viewer, back on its first lesson with the usual views, before each test."""
+    viewer.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)
+    viewer.ui.presentation = False
+    viewer.ui.lang = "eu"
+    viewer.ui.pinned = viewer.ui.hover = None
+    viewer.widgets.inject.clear()
+    if len(viewer.deck):
+        viewer.goto(0)
+    viewer.step()
+    return viewer
+
+
+def show(app, scene: Scene, panels: set[str] | None = None) -> None:
+    """Put `scene` in the viewer with `panels` open and let a frame draw it."""
+    app.set_scene(scene)
+    if panels is not None:
+        app.ui.open_panels = set(panels)
+    app.step()
+    app.step()
+
+
+def center(app, wid: str) -> tuple[float, float]:
+    """The centre of widget `wid` in pyglet's coordinates (y up)."""
+    x0, y0, x1, y1 = app.widgets.rects[wid]
+    return (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+
+
+def click(app, wid: str) -> None:
+    x, y = center(app, wid)
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    app.step()
+    app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
+    app.step()
+    app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
+    app.step()
+
+
+def drag(app, wid: str, start: float, end: float, steps: int = 4) -> None:
+    """Press at `start` (0 = left edge, 1 = right edge of the widget), move to `end`,
+    release: a slider drag."""
+    x0, y0, x1, y1 = app.widgets.rects[wid]
+    y = app.window.height - (y0 + y1) / 2
+    xa = x0 + (x1 - x0) * start
+    app.window.dispatch_event("on_mouse_motion", xa, y, 0, 0)
+    app.step()
+    app.window.dispatch_event("on_mouse_press", xa, y, mouse.LEFT, 0)
+    app.step()
+    prev = xa
+    for k in range(1, steps + 1):
+        x = xa + (x0 + (x1 - x0) * end - xa) * k / steps
+        app.window.dispatch_event("on_mouse_drag", x, y, x - prev, 0, mouse.LEFT, 0)
+        app.step()
+        prev = x
+    app.window.dispatch_event("on_mouse_release", prev, y, mouse.LEFT, 0)
+    app.step()
+
+
+def press_key(app, symbol, modifiers: int = 0) -> None:
+    app.window.dispatch_event("on_key_press", symbol, modifiers)
+    app.window.dispatch_event("on_key_release", symbol, modifiers)
+    app.step()
+
+
+def wait_until(app, condition, timeout: float = 15.0) -> bool:
+    end = time.perf_counter() + timeout
+    while time.perf_counter() < end:
+        app.step()
+        if condition():
+            return True
+        time.sleep(0.005)
+    return False

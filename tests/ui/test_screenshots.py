@@ -1,0 +1,83 @@
+"""Screenshots: the window or one view at a chosen size, the Scene embedded as an iTXt
+chunk, numbered names that never overwrite, and `argitasuna SHOT.png` opening it again."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from pyglet.window import key
+
+from app.core.frame import read_png, write_png_atomic
+from app.core.scene_io import scene_from_toml
+from app.ui import screenshot as shot
+from app.ui.app import TargetError, ViewerApp
+from app.ui.state import LessonDeck, UiState
+from app.ui.views import orbit
+from tests.ui.conftest import press_key, show, spot_scene
+
+
+def edited_scene(app):
+    s = spot_scene()
+    light = replace(s.lights[0], diffuse=(0.9, 0.7, 0.2, 1.0), spot_exponent=12.5)
+    return replace(s, lights=(light,), camera=orbit(s.camera, 33.0, -7.0))
+
+
+def test_a_view_screenshot_embeds_the_scene_and_reloads_equal(app):
+    show(app, edited_scene(app), {"lights"})
+    for view in ("gpu", "cpu", "diff"):
+        path = app.screenshot(view, (96, 64)).result(timeout=30)
+        rgba, text = read_png(path)
+        assert rgba.shape == (64, 96, 4)
+        assert text[shot.VIEW_KEY] == view
+        assert scene_from_toml(text[shot.SCENE_KEY]) == app.scene
+        scene, lesson_name, _ = shot.load(path)
+        assert scene == app.scene
+        if app.lesson is not None:
+            assert lesson_name == app.lesson.path.name
+
+
+def test_the_window_screenshot_is_the_window_with_the_scene(app):
+    show(app, edited_scene(app), {"lights", "shading"})
+    press_key(app, key.F12)  # F12: the window, read back at the end of the frame
+    path = app.last_shot.result(timeout=30)
+    rgba, text = read_png(path)
+    assert rgba.shape == (720, 1280, 4)
+    assert rgba[..., :3].std() > 10
+    assert scene_from_toml(text[shot.SCENE_KEY]) == app.scene
+    app.step()
+    assert str(path) in app.ui.status
+
+
+def test_screenshots_get_new_numbered_names_and_never_overwrite(tmp_path):
+    rgba = np.zeros((4, 4, 4), np.uint8)
+    a = shot.save(tmp_path, "x-gpu", rgba, {"k": "1"})
+    b = shot.save(tmp_path, "x-gpu", rgba, {"k": "2"})
+    assert (a.name, b.name) == ("x-gpu-001.png", "x-gpu-002.png")
+    assert read_png(a)[1]["k"] == "1"
+    # a name taken behind our back: the next free number, the other file untouched
+    (tmp_path / "x-gpu-003.png").write_bytes(b"not ours")
+    c = shot.save(tmp_path, "x-gpu", rgba, {})
+    assert c.name == "x-gpu-004.png"
+    assert (tmp_path / "x-gpu-003.png").read_bytes() == b"not ours"
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_opening_a_screenshot_restores_its_scene(app, tmp_path):
+    show(app, edited_scene(app), {"lights"})
+    wanted = app.scene
+    path = app.screenshot("gpu", (32, 32)).result(timeout=30)
+    app.goto(0)
+    assert app.scene != wanted
+    app._open_target(str(path))
+    assert app.scene == wanted
+
+
+def test_a_png_without_a_scene_is_refused_with_one_line(tmp_path):
+    p = write_png_atomic(tmp_path / "plain.png", np.zeros((2, 2, 4), np.uint8))
+    app = ViewerApp.__new__(ViewerApp)  # only the target logic: no window
+    app.ui, app.deck, app.lesson, app.lesson_error = UiState(), LessonDeck([]), None, None
+    with pytest.raises(TargetError) as e:
+        app._open_target(str(p))
+    assert "argitasuna-scene" in str(e.value) and "\n" not in str(e.value)
