@@ -425,6 +425,18 @@ class ViewerApp:
             self._fixed_notes = fixed_notes(self.scene)
         return self._fixed_notes
 
+    def fixed_note_text(self) -> str:
+        """Why the fixed-function view is not shown, in words."""
+        parts = []
+        for note in self.fixed_notes():
+            if note.startswith("fixed_lecture:"):
+                parts.append(self.ui.tr("fixed_lecture") + note.split(":", 1)[1])
+            elif note.startswith("error:"):
+                parts.append(note.split(":", 1)[1])
+            else:
+                parts.append(self.ui.tr(note))
+        return self.ui.tr("view_fixed") + ": " + "; ".join(parts)
+
     def _poll_workers(self) -> None:
         r = self.cpu_worker.poll()
         if r is not None:
@@ -757,6 +769,9 @@ class ViewerApp:
             ui.shot_size = sizes[i]
         imgui.same_line()
         imgui.text_disabled(ui.tr("drag_hint"))
+        if ui.views.get("fixed") and self.fixed_worker is not None and not self.fixed_applies():
+            imgui.same_line()
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), self.fixed_note_text())
 
     def _view(self, name: str, iw: float, ih: float) -> None:
         imgui, ui = self.imgui, self.ui
