@@ -3,8 +3,10 @@
     python scripts/make_references.py            every lesson
     python scripts/make_references.py 03 15      only these (number, stem or path)
 
-Each PNG is app.analysis.reference.reference_image(lesson): the lesson's scene, or its
-variants side by side, rendered by the cpu reference at the lesson's size. The lesson's own
+Each PNG is app.analysis.reference.reference_image(lesson, opaque=True): the lesson's scene,
+or its variants side by side, rendered by the cpu reference at the lesson's size, with alpha
+set to 255 (the picture as a window shows it; blending leaves alpha < 1 in the framebuffer,
+which a PNG viewer would composite). The lesson's own
 scene is embedded (text chunk "argitasuna-scene"), so the file opens again as a scene;
 tests/lessons/test_lessons.py renders each one again and compares.
 """
@@ -35,7 +37,7 @@ def main(argv: list[str]) -> int:
     for path in paths:
         t0 = time.perf_counter()
         lesson = load_lesson(path)
-        rgba = reference_image(lesson, "cpu")
+        rgba = reference_image(lesson, "cpu", opaque=True)
         labels = " | ".join(label for label, _, _ in panels(lesson))
         out = write_png_atomic(reference_path(path), rgba, {
             "argitasuna-scene": scene_to_toml(lesson.scene),

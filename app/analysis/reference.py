@@ -64,13 +64,22 @@ def side_by_side(images: list[np.ndarray], gap: int = GAP,
     return np.ascontiguousarray(np.concatenate(parts, axis=1))
 
 
-def reference_image(lesson, renderer: str = "cpu",
-                    size: tuple[int, int] | None = None) -> np.ndarray:
+def reference_image(lesson, renderer: str = "cpu", size: tuple[int, int] | None = None,
+                    opaque: bool = False) -> np.ndarray:
     """(H, W, 4) uint8: the lesson's scene, or its variants side by side with a thin gap,
-    each rendered at `size` (default lesson.size) by `renderer` (cpu, gpu or fixed)."""
+    each rendered at `size` (default lesson.size) by `renderer` (cpu, gpu or fixed).
+
+    The alpha channel is the framebuffer's, as GL leaves it (blending writes
+    sigma_a A_s + delta_a A_d there, e.g. 0.75 for the lecture's 50 % example). A window
+    does not show that alpha, but a PNG viewer composites with it and washes the colours
+    out; `opaque=True` sets it to 255, which is what the reference PNGs store: the picture
+    as it appears on screen."""
     size = tuple(size or lesson.size)
     images = [_renderer(renderer).render(scene, size).rgba8 for _, _, scene in panels(lesson)]
-    return side_by_side(images)
+    out = side_by_side(images)
+    if opaque:
+        out[..., 3] = 255
+    return out
 
 
 # --- exercises -----------------------------------------------------------------------------
