@@ -1,0 +1,415 @@
+"""The lessons in lessons/: they load, their reference PNGs render again, every renderer agrees
+with the cpu reference on every scene they show, each uses only the features it needs, and
+their exercises can be solved.
+
+Parity runs at a small size (the lesson's, scaled so its longer side is at most 128 px) to
+keep the suite quick; the reference PNGs are compared at the lesson's own size.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.analysis.compare_cmd import fixed_applies, run_compare
+from app.analysis.metrics import compare, silhouette_band
+from app.analysis.reference import (
+    GAP,
+    exercise_error,
+    exercise_solved,
+    panels,
+    reference_image,
+)
+from app.cli import LESSONS_DIR
+from app.core.features import Features
+from app.core.frame import read_png
+from app.core.lesson import load_lesson
+from app.core.materials import classic_materials
+from app.core.model import Blend
+
+PARITY_MAX = 3  # 1/255, piglit's tolerance (SEMANTICS.md, "Tolerances")
+PARITY_SIDE = 128  # the longer side of a parity render
+REFERENCE_MAX = 1  # 1/255: a reference PNG against a fresh render
+
+SLUGS = (
+    "01-argiztatzea",
+    "02-itzaldura-ereduak",
+    "03-gouraud-eskaneatzea",
+    "04-phong-normalak",
+    "05-ingurune-argia",
+    "06-isla-barreiatua",
+    "07-ispilu-isla-phong",
+    "08-blinn-erdibidea",
+    "09-argi-motak",
+    "10-ahuldura",
+    "11-argi-fokua",
+    "12-ekuazio-osoa",
+    "13-opengl-argiak",
+    "14-materialak",
+    "15-nahasketa",
+    "16-objektu-gardenak",
+    "17-lanbroa",
+)
+
+_LESSONS: dict[str, object] = {}
+
+
+def lesson(slug: str):
+    if slug not in _LESSONS:
+        _LESSONS[slug] = load_lesson(LESSONS_DIR / f"{slug}.toml")
+    return _LESSONS[slug]
+
+
+def parity_size(size: tuple[int, int]) -> tuple[int, int]:
+    w, h = size
+    k = min(1.0, PARITY_SIDE / max(w, h))
+    return max(1, round(w * k)), max(1, round(h * k))
+
+
+# --- loading, texts -------------------------------------------------------------------------
+
+
+def test_the_lessons_are_the_seventeen_of_issue_5():
+    assert tuple(sorted(p.stem for p in LESSONS_DIR.glob("*.toml"))) == SLUGS
+
+
+@pytest.mark.parametrize("slug", SLUGS)
+def test_every_lesson_loads_with_texts_in_both_languages(slug):
+    le = lesson(slug)
+    assert le.slug == slug
+    for text in (le.title, le.title_en, le.text, le.text_en):
+        assert text.strip()
+    assert le.formula and le.panels
+    assert len(le.text) > 400, "the Basque text is the lesson: more than a caption"
+    for v in le.variants:
+        assert v.label.strip() and v.label_en.strip()
+
+
+# Where the lecture's formula is wrong or differs from OpenGL (SEMANTICS.md, E1..E8), the
+# lesson teaching it names the erratum, in Basque and in English.
+ERRATA_NAMED = {
+    "02-itzaldura-ereduak": ("E8",),
+    "06-isla-barreiatua": ("E7",),
+    "07-ispilu-isla-phong": ("E2",),
+    "08-blinn-erdibidea": ("E1",),
+    "10-ahuldura": ("E4", "E5"),
+    "11-argi-fokua": ("E6",),
+    "12-ekuazio-osoa": ("E5",),
+    "17-lanbroa": ("E3",),
+}
+
+
+@pytest.mark.parametrize("slug", SLUGS)
+def test_errata_are_named_where_the_lecture_is_taught(slug):
+    le = lesson(slug)
+    used = set(le.scene.lecture_form).union(*(v.scene.lecture_form for v in le.variants))
+    for e in sorted(used | set(ERRATA_NAMED.get(slug, ()))):
+        assert e in le.text and e in le.text_en, f"{slug}: {e} not named in the text"
+    assert not le.scene.lecture_form, f"{slug}: the lesson's own scene computes OpenGL's form"
+
+
+def test_blinn_lesson_keeps_gl_form_and_says_how_to_switch():
+    le = lesson("08-blinn-erdibidea")
+    assert all("E1" not in v.scene.lecture_form for v in le.variants)
+    assert 'lecture_form = ["E1"]' in le.text
+
+
+def test_scanline_lesson_shows_its_pixels():
+    le = lesson("03-gouraud-eskaneatzea")
+    assert max(le.size) <= 32 and le.scene.shading.model == "gouraud"
+    assert [o.mesh for o in le.scene.objects] == ["triangle"]
+    frame = reference_image(le)
+    corners = frame[[1, 1, -2], [1, -2, -2], :3]  # nothing but background there
+    inside = frame[le.size[1] // 2, le.size[0] // 3, :3].astype(int)
+    assert (corners == 0).all() and inside.sum() > 150
+    # three very different vertex colours: red, green and blue dominate somewhere
+    rgb = frame[..., :3].astype(int)
+    for c in range(3):
+        others = np.delete(rgb, c, axis=2).max(axis=2)
+        assert ((rgb[..., c] > 150) & (others < 90)).any(), f"channel {c} never dominates"
+
+
+def test_attenuation_lesson_has_the_physical_falloff():
+    le = lesson("10-ahuldura")
+    light = le.scene.lights[0]
+    assert light.type == "point" and light.attenuation == (0.0, 0.0, 1.0)
+    assert any(v.scene.lights[0].attenuation == (1.0, 0.0, 0.0) for v in le.variants)
+
+
+def test_fog_lesson_shows_the_three_modes():
+    le = lesson("17-lanbroa")
+    modes = [(v.scene.fog.mode, "E3" in v.scene.lecture_form) for v in le.variants]
+    assert modes == [("linear", False), ("exp", False), ("exp2", False), ("exp", True)]
+
+
+def test_materials_lesson_has_the_lectures_three_and_the_classic_table():
+    le = lesson("14-materialak")
+    names = [v.scene.objects[0].material.name for v in le.variants]
+    assert names[1:4] == ["brass", "bronze", "gold"]
+    assert le.variants[0].scene.objects[0].color_material is not None
+    table = le.variants[-1].scene.objects
+    assert sorted(o.material.name for o in table) == sorted(classic_materials())
+    assert {o.mesh for o in table} == {"teapot"}
+
+
+# --- reference pictures ---------------------------------------------------------------------
+
+
+def reference_png(slug: str) -> Path:
+    return LESSONS_DIR / f"{slug}.png"
+
+
+@pytest.mark.parametrize("slug", SLUGS)
+def test_reference_png_renders_again(slug):
+    le = lesson(slug)
+    path = reference_png(slug)
+    assert path.is_file(), f"{path.name} missing: run scripts/make_references.py {slug[:2]}"
+    stored, text = read_png(path)
+    fresh = reference_image(le, "cpu", opaque=True)
+    n = len(panels(le))
+    w, h = le.size
+    assert fresh.shape == (h, n * w + (n - 1) * GAP, 4)
+    assert stored.shape == fresh.shape, f"{path.name} is stale: run scripts/make_references.py"
+    diff = np.abs(stored.astype(int) - fresh.astype(int)).max()
+    assert diff <= REFERENCE_MAX, f"{path.name} differs by {diff}/255 from a fresh render"
+    assert "argitasuna-scene" in text
+
+
+# --- parity: every scene a lesson shows, gpu and fixed against cpu ----------------------------
+
+PANELS = [(slug, i) for slug in SLUGS for i in range(len(panels(lesson(slug))))]
+
+
+@pytest.fixture(scope="module")
+def renderers() -> tuple[str, ...]:
+    """The renderers this machine has: cpu always, gpu and fixed when an EGL context opens."""
+    from app.cli import make_renderer  # noqa: PLC0415
+
+    have = ["cpu"]
+    for kind in ("gpu", "fixed"):
+        try:
+            make_renderer(kind).render(lesson(SLUGS[2]).scene, (8, 8))
+        except Exception as exc:  # noqa: BLE001  (no EGL, no Mesa: say so, test the rest)
+            print(f"{kind} renderer unavailable: {exc}")
+            continue
+        have.append(kind)
+    if len(have) == 1:
+        pytest.skip("neither the gpu nor the fixed renderer can open a context here")
+    return tuple(have)
+
+
+def every_silhouette(scene, size) -> np.ndarray:
+    """The silhouette band of each object drawn alone, united. Where objects are blended,
+    the edges of what lies beneath a translucent surface show through it, but the frame's
+    object ids only name the top surface, so run_compare's band misses them; a coverage
+    difference there (sub-pixel rounding, allowed) would read as an error of tens of 1/255."""
+    from app.cli import make_renderer  # noqa: PLC0415
+
+    band = np.zeros(size[::-1], dtype=bool)
+    for obj in scene.objects:
+        f = make_renderer("cpu").render(replace(scene, objects=(obj,)), size)
+        band |= silhouette_band(f.info["object_ids"], f.depth)
+    return band
+
+
+@pytest.mark.parametrize(("slug", "index"), PANELS, ids=[f"{s}[{i}]" for s, i in PANELS])
+def test_renderers_agree_with_the_cpu_reference(slug, index, renderers):
+    le = lesson(slug)
+    label, _, scene = panels(le)[index]
+    size = parity_size(le.size)
+    result = run_compare(scene, size, renderers)
+    band = result["band"]
+    if Features.from_scene(scene).blending:
+        band = band | every_silhouette(scene, size)
+    ref = result["frames"]["cpu"].rgba8
+    applies, why = fixed_applies(scene)
+    if "fixed" in renderers:
+        assert ("fixed" in result["frames"]) == applies, why
+    report = []
+    for name, frame in result["frames"].items():
+        if name == "cpu":
+            continue
+        m = compare(ref, frame.rgba8, band)
+        report.append(f"{name} {m.max_abs:.0f}/255")
+        if m.max_abs > PARITY_MAX:
+            diff = np.abs(ref.astype(int) - frame.rgba8.astype(int)).max(axis=2)
+            diff[band] = 0
+            y, x = np.unravel_index(np.argmax(diff), diff.shape)
+            pytest.fail(f"{slug} [{label}] at {size}: {name} differs by {m.max_abs:.0f}/255 "
+                        f"away from silhouettes; pixel (x={x}, y={y}): cpu "
+                        f"{ref[y, x].tolist()}, {name} {frame.rgba8[y, x].tolist()}")
+    print(f"{slug} [{label}]: " + ", ".join(report))
+
+
+# --- features: each lesson uses what it teaches, nothing more --------------------------------
+
+
+def feat(shading: str, rest: str = "", specular: str = "blinn") -> str:
+    head = f"shading={shading} specular={specular} interpolation=perspective"
+    return f"{head} {rest}".strip()
+
+
+DIR1 = "lighting n_directional=1"
+EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
+    "01-argiztatzea": (feat("gouraud", DIR1), [feat("gouraud"), feat("gouraud", DIR1)]),
+    "02-itzaldura-ereduak": (
+        feat("gouraud", DIR1),
+        [feat("flat", DIR1), feat("gouraud", DIR1), feat("phong", DIR1)],
+    ),
+    "03-gouraud-eskaneatzea": (feat("gouraud", "lighting n_point=3"), []),
+    "04-phong-normalak": (feat("phong", DIR1), [feat("gouraud", DIR1), feat("phong", DIR1)]),
+    "05-ingurune-argia": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 2),
+    "06-isla-barreiatua": (
+        feat("gouraud", DIR1),
+        [feat("gouraud", DIR1), feat("gouraud", DIR1 + " lecture_form=E7")],
+    ),
+    "07-ispilu-isla-phong": (
+        feat("phong", DIR1, "phong"),
+        [feat("phong", DIR1, "phong")] * 3,
+    ),
+    "08-blinn-erdibidea": (
+        feat("phong", DIR1),
+        [feat("phong", DIR1, "phong"), feat("phong", DIR1), feat("phong", DIR1)],
+    ),
+    "09-argi-motak": (
+        feat("phong", "lighting n_point=1"),
+        [feat("phong", DIR1), feat("phong", "lighting n_point=1"),
+         feat("phong", "lighting n_spot=1")],
+    ),
+    "10-ahuldura": (
+        feat("gouraud", "lighting n_point=1 attenuation emission"),
+        [feat("gouraud", "lighting n_point=1 emission"),
+         feat("gouraud", "lighting n_point=1 attenuation emission")],
+    ),
+    "11-argi-fokua": (
+        feat("phong", "lighting n_spot=1"),
+        [feat("phong", "lighting n_spot=1")] * 2
+        + [feat("phong", "lighting n_spot=1 lecture_form=E6")],
+    ),
+    "12-ekuazio-osoa": (
+        feat("phong", "lighting n_spot=1 attenuation emission"),
+        [feat("phong", "lighting n_spot=1 attenuation emission")] * 4,
+    ),
+    "13-opengl-argiak": (
+        feat("gouraud", "lighting n_directional=3 two_side local_viewer"),
+        [feat("gouraud", "lighting n_directional=3"),
+         feat("gouraud", "lighting n_directional=3 local_viewer"),
+         feat("gouraud", "lighting n_directional=3 two_side local_viewer")],
+    ),
+    "14-materialak": (
+        feat("gouraud", DIR1),
+        [feat("gouraud", DIR1 + " color_material")] + [feat("gouraud", DIR1)] * 4,
+    ),
+    "15-nahasketa": (
+        feat("gouraud", DIR1 + " blending"),
+        [feat("gouraud", DIR1 + " blending")] * 3,
+    ),
+    "16-objektu-gardenak": (
+        feat("gouraud", DIR1 + " blending"),
+        [feat("gouraud", DIR1 + " blending")] * 4,
+    ),
+    "17-lanbroa": (
+        feat("gouraud", DIR1 + " fog=linear"),
+        [feat("gouraud", DIR1 + " fog=linear"), feat("gouraud", DIR1 + " fog=exp"),
+         feat("gouraud", DIR1 + " fog=exp2"), feat("gouraud", DIR1 + " fog=exp lecture_form=E3")],
+    ),
+}
+
+
+def test_expected_features_cover_every_lesson():
+    assert tuple(EXPECTED_FEATURES) == SLUGS
+
+
+@pytest.mark.parametrize("slug", SLUGS)
+def test_each_lesson_uses_only_the_features_it_needs(slug):
+    le = lesson(slug)
+    base, variants = EXPECTED_FEATURES[slug]
+    assert Features.from_scene(le.scene).describe() == base
+    assert [Features.from_scene(v.scene).describe() for v in le.variants] == variants
+
+
+# --- exercises ------------------------------------------------------------------------------
+
+
+def _with_object(scene, index, **changes):
+    objects = list(scene.objects)
+    objects[index] = replace(objects[index], **changes)
+    return replace(scene, objects=tuple(objects))
+
+
+def _answer_06(scene):
+    m = scene.objects[0].material
+    return _with_object(scene, 0, material=replace(m, diffuse=(0.2, 0.5, 0.8, 1.0)))
+
+
+def _answer_10(scene):
+    light = replace(scene.lights[0], constant_attenuation=0.25, linear_attenuation=0.5,
+                    quadratic_attenuation=0.25)
+    return replace(scene, lights=(light, *scene.lights[1:]))
+
+
+def _answer_14(scene):
+    return _with_object(scene, 0, material=classic_materials()["copper"])
+
+
+def _answer_15(scene):
+    return _with_object(scene, 1, blend=Blend("ONE_MINUS_DST_COLOR", "ONE"))
+
+
+def _answer_15_too(scene):  # the same sum, written the other way round (the answer says so)
+    return _with_object(scene, 1, blend=Blend("ONE", "ONE_MINUS_SRC_COLOR"))
+
+
+# The answers as the answer texts give them, built from the lesson's starting scene.
+ANSWERS = {
+    "06-isla-barreiatua": [_answer_06],
+    "10-ahuldura": [_answer_10],
+    "14-materialak": [_answer_14],
+    "15-nahasketa": [_answer_15, _answer_15_too],
+}
+EXERCISES = tuple(ANSWERS)
+
+
+def test_at_least_three_lessons_hold_an_exercise():
+    have = tuple(s for s in SLUGS if lesson(s).exercise is not None)
+    assert have == EXERCISES and len(have) >= 3
+
+
+def test_the_blending_exercise_is_the_lectures():
+    ex = lesson("15-nahasketa").exercise
+    assert ex.target.objects[1].blend == Blend("ONE_MINUS_DST_COLOR", "ONE")
+    assert "Zein da ??" in lesson("15-nahasketa").text
+    assert "GL_ONE_MINUS_DST_COLOR, GL_ONE" in ex.answer and ex.hint and ex.answer_en
+
+
+@pytest.mark.parametrize("slug", EXERCISES)
+def test_exercise_start_is_off_target_and_the_answer_meets_it(slug):
+    le = lesson(slug)
+    ex = le.exercise
+    assert ex.target is not None and ex.hint and ex.answer and ex.hint_en and ex.answer_en
+    start = exercise_error(le, le.scene)
+    assert start > ex.tolerance, f"{slug}: the starting scene already meets the target"
+    assert not exercise_solved(le, le.scene)
+    assert exercise_error(le, ex.target) == 0.0
+    for answer in ANSWERS[slug]:
+        scene = answer(le.scene)
+        err = exercise_error(le, scene)
+        assert err <= ex.tolerance, f"{slug}: {answer.__name__} is {err}/255 off the target"
+        assert exercise_solved(le, scene)
+
+
+def test_exercise_error_sees_a_material_change_after_the_same_geometry():
+    """Two attempts with the same geometry and different materials, one after the other:
+    the second must not be judged with the first one's colours."""
+    le = lesson("06-isla-barreiatua")
+    assert exercise_error(le, le.scene) > le.exercise.tolerance
+    assert exercise_error(le, _answer_06(le.scene)) <= le.exercise.tolerance
+    assert exercise_error(le, le.scene) > le.exercise.tolerance
+
+
+def test_exercise_error_needs_an_exercise():
+    with pytest.raises(ValueError, match="no exercise"):
+        exercise_error(lesson("01-argiztatzea"), lesson("01-argiztatzea").scene)
