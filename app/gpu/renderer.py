@@ -12,6 +12,9 @@ per Features: moving a slider uploads a few hundred bytes of uniforms and nothin
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import functools
 import math
 import statistics
 import time
@@ -68,6 +71,59 @@ def _set(program: moderngl.Program, name: str, data: bytes | float) -> None:
             program[name].write(data)
         else:
             program[name].value = data
+
+
+class _Egl:
+    """Which EGL context is current on this thread, and putting one back (libEGL through
+    ctypes): a renderer with a context of its own leaves the caller's context current."""
+
+    EGL_DRAW, EGL_READ = 0x3059, 0x305A
+
+    def __init__(self) -> None:
+        lib = ctypes.CDLL("libEGL.so.1")
+        for name in ("eglGetCurrentDisplay", "eglGetCurrentContext"):
+            getattr(lib, name).restype = ctypes.c_void_p
+        lib.eglGetCurrentSurface.restype = ctypes.c_void_p
+        lib.eglGetCurrentSurface.argtypes = [ctypes.c_int]
+        lib.eglMakeCurrent.restype = ctypes.c_uint
+        lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+        self.lib = lib
+
+    def current(self) -> tuple:
+        lib = self.lib
+        return (lib.eglGetCurrentDisplay(), lib.eglGetCurrentSurface(self.EGL_DRAW),
+                lib.eglGetCurrentSurface(self.EGL_READ), lib.eglGetCurrentContext())
+
+    def restore(self, previous: tuple, ours: int | None) -> None:
+        """Make `previous` current again if it was a context other than `ours`; with none
+        before, ours stays current (moderngl's own habit)."""
+        if previous[0] and previous[3] and previous[3] != ours:
+            self.lib.eglMakeCurrent(*previous)
+
+
+@functools.cache
+def _egl() -> _Egl | None:
+    try:
+        return _Egl()
+    except (OSError, AttributeError):
+        return None
+
+
+def _standalone_context() -> moderngl.Context:
+    """A headless EGL context of our own. moderngl records the first context a process
+    creates as its default, and a later plain `moderngl.create_context()` (the viewer's,
+    detecting pyglet's context) then takes another path that fails under EGL; so ours is
+    not left as the default, nor left current in place of the caller's."""
+    store = getattr(moderngl, "_store", None)
+    previous_default = getattr(store, "default_context", None)
+    egl = _egl()
+    previous = egl.current() if egl else None
+    ctx = moderngl.create_context(standalone=True, backend="egl")
+    if store is not None and hasattr(store, "default_context"):
+        store.default_context = previous_default
+    if egl and previous:
+        egl.restore(previous, egl.lib.eglGetCurrentContext())
+    return ctx
 
 
 def uses_face_attributes(features: Features) -> bool:
@@ -178,8 +234,7 @@ class GpuRenderer:
 
     def __init__(self, ctx: moderngl.Context | None = None):
         self._own_ctx = ctx is None
-        self.ctx = ctx if ctx is not None else moderngl.create_context(standalone=True,
-                                                                         backend="egl")
+        self.ctx = ctx if ctx is not None else _standalone_context()
         self.programs = ProgramCache(self.ctx)
         self._meshes: dict[tuple, _Mesh] = {}
         self._vaos: dict[tuple, moderngl.VertexArray] = {}
@@ -261,6 +316,24 @@ class GpuRenderer:
                 obj.release()
             self._fbo = None
 
+    @contextlib.contextmanager
+    def current(self):
+        """Our own standalone context current for the block, and the one that was current
+        before (pyglet's, another renderer's) put back after it. A context given to us is
+        the caller's to manage: nothing happens then."""
+        if not self._own_ctx:
+            yield
+            return
+        egl = _egl()
+        previous = egl.current() if egl else None
+        self.ctx.__enter__()  # eglMakeCurrent (its __exit__ would unbind every context)
+        ours = egl.lib.eglGetCurrentContext() if egl else None
+        try:
+            yield
+        finally:
+            if egl and previous:
+                egl.restore(previous, ours)
+
     # -- drawing --
 
     def draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
@@ -269,6 +342,11 @@ class GpuRenderer:
         `features` overrides the scene's own (a program with more capabilities draws the
         same scene; Features.everything is what time_frame compares against). Returns the
         Features drawn with."""
+        with self.current():
+            return self._draw(scene, framebuffer, features)
+
+    def _draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
+              features: Features | None) -> Features:
         ctx = self.ctx
         features = features if features is not None else Features.from_scene(scene)
         program = self.programs.get(features)
@@ -326,11 +404,12 @@ class GpuRenderer:
         """Draw offscreen (RGBA8 + depth24) and read back, top row first."""
         t0 = time.perf_counter()
         width, height = size
-        fbo = self._framebuffer((width, height), "f1")
-        used = self.draw(scene, fbo, features)
-        rgba = np.frombuffer(fbo.read(components=4), dtype=np.uint8)
-        depth = np.frombuffer(fbo.read(components=1, attachment=-1, dtype="f4"),
-                              dtype=np.float32)
+        with self.current():
+            fbo = self._framebuffer((width, height), "f1")
+            used = self._draw(scene, fbo, features)
+            rgba = np.frombuffer(fbo.read(components=4), dtype=np.uint8)
+            depth = np.frombuffer(fbo.read(components=1, attachment=-1, dtype="f4"),
+                                  dtype=np.float32)
         rgba = rgba.reshape(height, width, 4)
         depth = depth.reshape(height, width)
         seconds = time.perf_counter() - t0
@@ -343,9 +422,10 @@ class GpuRenderer:
         """The colour the shaders write, into an RGBA32F target (no 8-bit rounding, NaN
         kept), top row first: for the stability suite. Blending does not clamp here."""
         width, height = size
-        fbo = self._framebuffer((width, height), "f4")
-        self.draw(scene, fbo, features)
-        rgba = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype=np.float32)
+        with self.current():
+            fbo = self._framebuffer((width, height), "f4")
+            self._draw(scene, fbo, features)
+            rgba = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype=np.float32)
         return rgba.reshape(height, width, 4)[::-1].copy()
 
     def time_frame(self, scene: Scene, size: tuple[int, int] = (512, 512), repeats: int = 30,
@@ -354,30 +434,32 @@ class GpuRenderer:
         includes compiling the program). `features`: time another program on the same
         scene, e.g. Features.everything(scene.shading.model)."""
         times = []
-        fbo = self._framebuffer(tuple(size), "f1")
-        for _ in range(warmup):
-            self.draw(scene, fbo, features)
-            self.ctx.finish()
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            self.draw(scene, fbo, features)
-            self.ctx.finish()
-            times.append(time.perf_counter() - t0)
+        with self.current():
+            fbo = self._framebuffer(tuple(size), "f1")
+            for _ in range(warmup):
+                self._draw(scene, fbo, features)
+                self.ctx.finish()
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                self._draw(scene, fbo, features)
+                self.ctx.finish()
+                times.append(time.perf_counter() - t0)
         return statistics.median(times)
 
     def release(self) -> None:
-        for vao in self._vaos.values():
-            vao.release()
-        for mesh in self._meshes.values():
-            mesh.vbo.release()
-            if mesh.ibo is not None:
-                mesh.ibo.release()
-        for buf in self._ubos.values():
-            buf.release()
-        self._vaos.clear()
-        self._meshes.clear()
-        self._ubos.clear()
-        self._release_framebuffer(unbind=True)
-        self.programs.release()
-        if self._own_ctx:
-            self.ctx.release()
+        with self.current():
+            for vao in self._vaos.values():
+                vao.release()
+            for mesh in self._meshes.values():
+                mesh.vbo.release()
+                if mesh.ibo is not None:
+                    mesh.ibo.release()
+            for buf in self._ubos.values():
+                buf.release()
+            self._vaos.clear()
+            self._meshes.clear()
+            self._ubos.clear()
+            self._release_framebuffer(unbind=True)
+            self.programs.release()
+            if self._own_ctx:
+                self.ctx.release()

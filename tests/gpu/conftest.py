@@ -31,6 +31,8 @@ def _no_gl_errors_left(request):
     """Every test that draws leaves the context without a pending GL error."""
     uses_gl = "gpu" in request.fixturenames or "ctx" in request.fixturenames
     ctx = request.getfixturevalue("ctx") if uses_gl else None
+    if uses_gl:  # tests that call the context directly need it current
+        request.getfixturevalue("gpu").ctx.__enter__()
     yield
     if ctx is not None:
         error = ctx.error

@@ -323,3 +323,38 @@ def test_time_frame(gpu):
     t = gpu.time_frame(scene, (64, 64), repeats=5)
     t_all = gpu.time_frame(scene, (64, 64), repeats=5, features=Features.everything())
     assert 0 < t < 1 and 0 < t_all < 1
+
+
+def test_a_standalone_renderer_is_not_the_process_default_context():
+    """The viewer's moderngl.create_context() detects pyglet's context only while no
+    default context is recorded: a GpuRenderer made earlier must not become that default."""
+    import moderngl  # noqa: PLC0415
+
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    before = getattr(getattr(moderngl, "_store", None), "default_context", None)
+    renderer = GpuRenderer()
+    try:
+        assert getattr(getattr(moderngl, "_store", None), "default_context", None) is before
+    finally:
+        renderer.release()
+
+
+def test_a_renderer_with_its_own_context_leaves_the_callers_current(gpu):
+    """Another renderer's own context is current only while it works: the caller's (here
+    the session's) is current again after its creation, each render and its release."""
+    from app.gpu.renderer import GpuRenderer, _egl  # noqa: PLC0415
+
+    egl = _egl()
+    if egl is None:
+        pytest.skip("no libEGL")
+    gpu.ctx.__enter__()
+    ours = egl.lib.eglGetCurrentContext()
+    other = GpuRenderer()
+    assert egl.lib.eglGetCurrentContext() == ours
+    frame = other.render(triangle_scene(Material(diffuse=GOLD_DIFFUSE)), SIZE)
+    assert frame.rgba8[CENTER[1], CENTER[0]].tolist() == [209, 155, 39, 255]
+    assert egl.lib.eglGetCurrentContext() == ours
+    other.release()
+    assert egl.lib.eglGetCurrentContext() == ours
+    assert gpu.render(triangle_scene(), (8, 8)).rgba8[4, 4, 3] == 255
