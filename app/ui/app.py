@@ -128,6 +128,17 @@ class ViewerApp:
         self._setup_imgui()
         self._setup_views(fixed)
 
+        self._dirty = self.FRAMES_AFTER_EVENT
+        self._drawn_state: tuple | None = None
+        self._drawn_at = 0.0
+        self.skipped_frames = 0
+        self._status_at = 0.0
+        dirty = self._mark_dirty
+        self.window.push_handlers(
+            on_mouse_motion=dirty, on_mouse_press=dirty, on_mouse_release=dirty,
+            on_mouse_drag=dirty, on_mouse_scroll=dirty, on_key_release=dirty, on_text=dirty,
+            on_resize=dirty, on_expose=dirty, on_activate=dirty,
+        )
         self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close)
         self.frame_times: collections.deque = collections.deque(maxlen=120)
         self.scene_changed_at = time.perf_counter()
@@ -297,10 +308,13 @@ class ViewerApp:
             if spare > 0:
                 time.sleep(spare)
 
-    def step(self) -> None:
-        """One frame: events, finished renders, the GUI, the gpu view, drawing."""
+    def step(self, force: bool = False) -> bool:
+        """One frame: events, finished renders, the GUI, the gpu view, drawing. A frame in
+        which nothing can have changed (no input, no finished render, the same Scene and UI
+        state) is skipped unless `force`: on llvmpipe a redraw costs milliseconds of the
+        two cores the cpu reference needs. True when it drew."""
         if self.closed:
-            return
+            return False
         imgui = self.imgui
         t0 = time.perf_counter()
         imgui.set_current_context(self.imgui_ctx)  # another imgui user may have switched it
@@ -308,8 +322,12 @@ class ViewerApp:
         self.window.switch_to()
         self.window.dispatch_events()
         if self.closed:
-            return
+            return False
         self._poll_workers()
+        if not force and not self._needs_frame():
+            self.skipped_frames += 1
+            return False
+        state_before = self._state_key()
         style = imgui.get_style()
         style.font_scale_main = PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
         self.inputs.process_inputs()
@@ -335,6 +353,34 @@ class ViewerApp:
             self._read_window_shot()
         self.window.flip()
         self.frame_times.append(time.perf_counter() - t0)
+        self._dirty = max(self._dirty - 1, 0)
+        drawn = self._state_key()
+        if drawn != state_before:  # the GUI changed something: show it in one more frame
+            self._dirty = max(self._dirty, 1)
+        self._drawn_state = drawn
+        self._drawn_at = time.perf_counter()
+        return True
+
+    # Frames after an input event: imgui settles hover, active and release states over a
+    # couple of frames.
+    FRAMES_AFTER_EVENT = 3
+    MAX_IDLE_SECONDS = 0.5  # redraw at least this often, whatever happens
+
+    def _mark_dirty(self, *args) -> None:
+        self._dirty = self.FRAMES_AFTER_EVENT
+
+    def _state_key(self) -> tuple:
+        return (id(self.scene), repr(self.ui), self.window.get_size(), id(self.lesson),
+                self.deck.index)
+
+    def _needs_frame(self) -> bool:
+        if self._dirty > 0 or self.widgets.inject or self._shot_window_pending is not None:
+            return True
+        if self.imgui.get_io().want_text_input:  # a blinking cursor
+            return True
+        if time.perf_counter() - self._drawn_at > self.MAX_IDLE_SECONDS:
+            return True
+        return self._state_key() != self._drawn_state
 
     def close(self) -> None:
         if getattr(self, "_finished", False):
@@ -362,6 +408,7 @@ class ViewerApp:
     # --- keys ------------------------------------------------------------------------------
 
     def _on_key_press(self, symbol, modifiers):
+        self._mark_dirty()
         key = self._pyglet.window.key
         handled = self._pyglet.event.EVENT_HANDLED
         if symbol == key.F5:
@@ -437,9 +484,17 @@ class ViewerApp:
                 parts.append(self.ui.tr(note))
         return self.ui.tr("view_fixed") + ": " + "; ".join(parts)
 
+    STATUS_SECONDS = 6.0  # how long a message stays in the menu bar
+
+    def say(self, text: str) -> None:
+        """A message in the menu bar, for a few seconds."""
+        self.ui.status = text
+        self._status_at = time.perf_counter()
+
     def _poll_workers(self) -> None:
         r = self.cpu_worker.poll()
         if r is not None:
+            self._dirty = max(self._dirty, 1)
             if r.frame is not None:
                 self.cpu_tex.upload(r.frame.rgba8)
             self.cpu_shown = r
@@ -447,14 +502,16 @@ class ViewerApp:
         if self.fixed_worker is not None:
             r = self.fixed_worker.poll()
             if r is not None:
+                self._dirty = max(self._dirty, 1)
                 if r.frame is not None:
                     self.fixed_tex.upload(r.frame.rgba8)
                 self.fixed_shown = r
         got = self.cpu_worker.poll_inspect()
         if got is not None:
             self.inspect_result = got
+            self._dirty = max(self._dirty, 1)
         while self._messages:
-            self.ui.status = self._messages.popleft()
+            self.say(self._messages.popleft())
 
     def _update_diff(self) -> None:
         from .views import diff_heatmap  # noqa: PLC0415
@@ -529,7 +586,8 @@ class ViewerApp:
         folder = self.ui.shot_dir
         base = self.lesson.slug if self.lesson is not None else "argitasuna"
         stem = shot.slug(f"{base}-{target}")
-        self.ui.status = self.ui.tr("saving")
+        if target != "window":  # a window shot shows this frame: no "saving" in it
+            self.say(self.ui.tr("saving"))
 
         def write(rgba8):
             return shot.save(folder, stem, rgba8, text)
@@ -590,6 +648,7 @@ class ViewerApp:
         _ = self.ctx.error  # reading the default framebuffer may leave an error flag behind
         rgba = np.frombuffer(data, np.uint8).reshape(fb_h, fb_w, 4)[::-1].copy()
         rgba[..., 3] = 255
+        self.say(self.ui.tr("saving"))
 
         def job():
             try:
@@ -694,6 +753,8 @@ class ViewerApp:
             if imgui.menu_item(ui.tr("screenshot"), "F12", False)[0]:
                 self.screenshot()
             imgui.end_menu()
+        if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
+            ui.status = ""
         if ui.status:
             imgui.same_line(0, 30)
             imgui.text_disabled(ui.status)
@@ -770,8 +831,12 @@ class ViewerApp:
         imgui.same_line()
         imgui.text_disabled(ui.tr("drag_hint"))
         if ui.views.get("fixed") and self.fixed_worker is not None and not self.fixed_applies():
+            # the fixed-function view steps aside: a short note, the reasons on hover
             imgui.same_line()
-            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), self.fixed_note_text())
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0),
+                               ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)")
+            if imgui.is_item_hovered():
+                imgui.set_tooltip(self.fixed_note_text())
 
     def _view(self, name: str, iw: float, ih: float) -> None:
         imgui, ui = self.imgui, self.ui
@@ -820,8 +885,8 @@ class ViewerApp:
             else:
                 status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
         p = ui.inspected
-        if p is not None and p.view == name:
-            self._mark_pixel(dl, pos, iw, ih, p)
+        if p is not None:  # the same pixel in every view: where the inspector reads
+            self._mark_pixel(dl, pos, iw, ih, p, p.view == name)
         if overlay:
             pad = 4
             dl.add_rect_filled(imgui.ImVec2(pos.x, pos.y),
@@ -837,13 +902,14 @@ class ViewerApp:
             imgui.text_disabled(status or " ")
             imgui.pop_text_wrap_pos()
 
-    def _mark_pixel(self, dl, pos, iw, ih, p: Pixel) -> None:
+    def _mark_pixel(self, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
         imgui = self.imgui
         rw, rh = self.render_size
         cx = pos.x + (p.x + 0.5) * iw / rw
         cy = pos.y + (p.y + 0.5) * ih / rh
-        col = imgui.get_color_u32(imgui.ImVec4(0.2, 1.0, 0.4, 0.9))
-        dl.add_circle(imgui.ImVec2(cx, cy), 5.0, col, 12, 1.5)
+        alpha = 0.9 if pointed else 0.55
+        col = imgui.get_color_u32(imgui.ImVec4(0.2, 1.0, 0.4, alpha))
+        dl.add_circle(imgui.ImVec2(cx, cy), max(5.0, 0.5 * iw / rw), col, 12, 1.5)
 
     def _diff_scale(self, iw: float) -> None:
         """The heat map's scale: the ramp from 0 to its top, in 1/255, and the numbers."""
@@ -1001,13 +1067,16 @@ class ViewerApp:
             data.cpu = self.cpu_shown.frame.rgba8[p.y, p.x].copy()
         return data
 
+    def gl_renderer(self) -> str:
+        return f"{self.ctx.info.get('GL_RENDERER', '?')} ({self.ctx.info.get('GL_VERSION', '?')})"
+
     def copy_to_clipboard(self, text: str) -> None:
         self.clipboard = text
         try:
             self.window.set_clipboard_text(text)
         except Exception:  # noqa: BLE001  (a headless window has no clipboard)
             pass
-        self.ui.status = self.ui.tr("copied")
+        self.say(self.ui.tr("copied"))
 
     def stats(self) -> dict[str, str]:
         from ..core.features import Features  # noqa: PLC0415

@@ -9,6 +9,7 @@ Writes are atomic (`write_png_atomic`) and never replace a file: the name is the
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -53,9 +54,12 @@ def save(folder: Path, stem: str, rgba8: np.ndarray, text: dict[str, str]) -> Pa
     for _ in range(MAX_TRIES):
         path = numbered_path(folder, stem, start)
         try:
-            return write_png_atomic(path, rgba8, text=text, overwrite=False)
+            written = write_png_atomic(path, rgba8, text=text, overwrite=False)
         except FileExistsError:  # someone took the name between the check and the link
             start = int(path.stem.rsplit("-", 1)[1]) + 1
+            continue
+        os.chmod(written, 0o644)  # a picture to share, not a private temporary file
+        return written
     raise FileExistsError(f"{folder}: no free name for {stem}-NNN.png")
 
 

@@ -41,6 +41,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Fixed function has no Phong shading: Gouraud shown",
     "fixed_phong_specular": "Fixed function's specular is Blinn's",
     "fixed_screen": "Fixed function interpolates perspective-correct",
+    "fixed_not_here": "does not apply",
     "fixed_lecture": "OpenGL's form, not the lecture's: ",
     "diff_scale": "scale (1/255)",
     "diff_max": "max {max}/255, > 2/255: {share} %",

@@ -44,6 +44,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Funtzio finkoak ez du Phong itzaldurarik: Gouraud ikusten da",
     "fixed_phong_specular": "Funtzio finkoaren islapena Blinnena da",
     "fixed_screen": "Funtzio finkoak perspektiba zuzendua erabiltzen du",
+    "fixed_not_here": "ez dagokio",
     "fixed_lecture": "OpenGLren forma, ez apunteena: ",
     "diff_scale": "eskala (1/255)",
     "diff_max": "max {max}/255, > 2/255: {share} %",

@@ -28,7 +28,7 @@ def num(x) -> str:
     x = float(x)
     if math.isinf(x):
         return "∞" if x > 0 else "-∞"
-    if x == 0:
+    if abs(x) < 5e-6:  # rounding noise of a zero
         return "0"
     return f"{x:.4g}"
 
