@@ -583,6 +583,7 @@ class ViewerApp:
         scene = self.scene
         lesson_path = self.lesson.path if self.lesson is not None else None
         text = shot.metadata(scene, target, lesson_path)
+        problem = shot.reload_problem(text)
         folder = self.ui.shot_dir
         base = self.lesson.slug if self.lesson is not None else "argitasuna"
         stem = shot.slug(f"{base}-{target}")
@@ -625,7 +626,7 @@ class ViewerApp:
             rendered.add_done_callback(after_fixed)
         else:
             raise ValueError(f"unknown screenshot target {target!r}")
-        future.add_done_callback(self._shot_done)
+        future.add_done_callback(lambda f: self._shot_done(f, problem))
         self.last_shot = future
         return future
 
@@ -658,10 +659,13 @@ class ViewerApp:
 
         self.writer.submit(job)
 
-    def _shot_done(self, future: concurrent.futures.Future) -> None:
+    def _shot_done(self, future: concurrent.futures.Future, problem: str | None = None) -> None:
         try:
             path = future.result()
-            self._messages.append(tr("saved_to", self.ui.lang, path=str(path)))
+            message = tr("saved_to", self.ui.lang, path=str(path))
+            if problem:
+                message += " — " + tr("shot_no_reload", self.ui.lang, reason=problem)
+            self._messages.append(message)
         except BaseException as e:  # noqa: BLE001
             self._messages.append(tr("save_failed", self.ui.lang, error=str(e)))
 

@@ -48,6 +48,19 @@ def metadata(scene: Scene, view: str, lesson_path: Path | str | None = None) -> 
     return text
 
 
+def reload_problem(text: dict[str, str]) -> str | None:
+    """Why the embedded scene would not open again (the lesson validator refuses some
+    states the sliders can reach, e.g. every attenuation 0), or None."""
+    from ..core.lesson import LessonError  # noqa: PLC0415
+    from ..core.scene_io import scene_from_toml  # noqa: PLC0415
+
+    try:
+        scene_from_toml(text[SCENE_KEY])
+    except LessonError as e:
+        return str(e)
+    return None
+
+
 def save(folder: Path, stem: str, rgba8: np.ndarray, text: dict[str, str]) -> Path:
     """Write `rgba8` with `text` under the first free numbered name; never overwrite."""
     start = 1

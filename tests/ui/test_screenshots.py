@@ -15,7 +15,7 @@ from app.ui import screenshot as shot
 from app.ui.app import TargetError, ViewerApp
 from app.ui.state import LessonDeck, UiState
 from app.ui.views import orbit
-from tests.ui.conftest import press_key, show, spot_scene
+from tests.ui.conftest import press_key, show, spot_scene, wait_until
 
 
 def edited_scene(app):
@@ -46,8 +46,7 @@ def test_the_window_screenshot_is_the_window_with_the_scene(app):
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].std() > 10
     assert scene_from_toml(text[shot.SCENE_KEY]) == app.scene
-    app.step()
-    assert str(path) in app.ui.status
+    assert wait_until(app, lambda: str(path) in app.ui.status)
 
 
 def test_screenshots_get_new_numbered_names_and_never_overwrite(tmp_path):
@@ -81,3 +80,14 @@ def test_a_png_without_a_scene_is_refused_with_one_line(tmp_path):
     with pytest.raises(TargetError) as e:
         app._open_target(str(p))
     assert "argitasuna-scene" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_scene_the_lesson_validator_refuses_is_saved_and_said_so(app):
+    """Every attenuation 0 is a state GL allows (1/0) and the sliders reach, but the lesson
+    loader refuses it: the picture is saved and the status line says it will not reopen."""
+    s = spot_scene()
+    light = replace(s.lights[0], constant_attenuation=0.0)
+    show(app, replace(s, lights=(light,)), {"lights"})
+    path = app.screenshot("gpu", (16, 16)).result(timeout=30)
+    assert wait_until(app, lambda: str(path) in app.ui.status)
+    assert path.exists() and "attenuation" in app.ui.status

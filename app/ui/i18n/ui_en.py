@@ -162,6 +162,7 @@ STRINGS: dict[str, str] = {
     "shot_size": "Resolution",
     "shot_folder": "Folder",
     "saved_to": "Saved: {path}",
+    "shot_no_reload": "the scene cannot be opened again: {reason}",
     "save_failed": "Could not save: {error}",
     "saving": "Saving...",
     "frame_time": "Frame time",

@@ -165,6 +165,7 @@ STRINGS: dict[str, str] = {
     "shot_size": "Bereizmena",
     "shot_folder": "Karpeta",
     "saved_to": "Gordeta: {path}",
+    "shot_no_reload": "eszena ezin da berriro ireki: {reason}",
     "save_failed": "Ezin izan da gorde: {error}",
     "saving": "Gordetzen...",
     "frame_time": "Irudi-denbora",
