@@ -23,6 +23,7 @@ import concurrent.futures
 import os
 import statistics
 import sys
+import threading
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -127,6 +128,10 @@ class ViewerApp:
         self.closed = False
         self._setup_imgui()
         self._setup_views(fixed)
+        # The lesson list shows titles: read the other lessons off the UI thread.
+        self._preload = threading.Thread(target=self._preload_lessons, daemon=True,
+                                         name="argitasuna-lessons")
+        self._preload.start()
 
         self._dirty = self.FRAMES_AFTER_EVENT
         self._drawn_state: tuple | None = None
@@ -203,6 +208,12 @@ class ViewerApp:
         if hasattr(self, "window"):
             self._set_caption()
         return True
+
+    def _preload_lessons(self) -> None:
+        for i in range(len(self.deck)):
+            if self.closed:
+                return
+            self.deck.load(i)
 
     def next_lesson(self) -> None:
         self.goto(self.deck.step(+1))
@@ -714,7 +725,7 @@ class ViewerApp:
             from .panels.lesson import lesson_title  # noqa: PLC0415
 
             for i, path in enumerate(self.deck.paths):
-                lesson = self.deck.lessons.get(path) or self.deck.load(i)
+                lesson = self.deck.lessons.get(path)
                 name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
                 if imgui.menu_item(f"{i + 1:02d}  {name}##lesson{i}", "",
                                    i == self.deck.index)[0]:
