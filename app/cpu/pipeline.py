@@ -39,7 +39,7 @@ from .raster import rasterize_edges, rasterize_scanline, signed_area2
 
 @dataclass(frozen=True, eq=False)
 class ObjectGeometry:
-    obj: Object
+    obj: Object  # as it was when the pass was built: read geometry from it, never materials
     mesh: Mesh
     p_eye: np.ndarray  # (V, 3) vertex positions in eye space
     n_eye: np.ndarray  # (V, 3) unit vertex normals in eye space
@@ -334,10 +334,10 @@ def _light_vertices(g: ObjectGeometry, material, lights, scene, options, flip: b
     return lt.lit_color(lit, options.separate_specular)
 
 
-def _fragment_colors(scene: Scene, g: ObjectGeometry, fr: ObjectFragments, lights,
-                     options, part: np.ndarray | None = None) -> np.ndarray:
-    """(F, 4) colours of an object's fragments (or of the subset `part`), before fog."""
-    obj = g.obj
+def _fragment_colors(scene: Scene, obj: Object, g: ObjectGeometry, fr: ObjectFragments,
+                     lights, options, part: np.ndarray | None = None) -> np.ndarray:
+    """(F, 4) colours of an object's fragments (or of the subset `part`), before fog.
+    `obj` is the scene's object now (its materials), `g` the cached geometry."""
     vidx, w, front = fr.vidx, fr.w, fr.front
     p_eye, n_eye = fr.p_eye, fr.n_eye
     if part is not None:
@@ -373,6 +373,14 @@ def _fragment_colors(scene: Scene, g: ObjectGeometry, fr: ObjectFragments, light
             colors = lt.lit_color(lit, options.separate_specular)  # clamped per vertex
             if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
                 out[sl] = colors[vidx[sl, 2]]
+            elif options.separate_specular:
+                # GL interpolates the primary and the secondary colour apart (each clamped
+                # at the vertices) and sums them per fragment (3.9 Color Sum), then clamps.
+                primary = lt.lit_color(lt.Lit(lit.primary, 0 * lit.secondary, lit.alpha), False)
+                secondary = np.clip(lit.secondary, 0.0, 1.0)
+                out[sl] = interpolate(w[sl], vidx[sl], primary)
+                out[sl, :3] = np.clip(out[sl, :3] + interpolate(w[sl], vidx[sl], secondary),
+                                      0.0, 1.0)
             else:
                 out[sl] = interpolate(w[sl], vidx[sl], colors)
     return out
@@ -392,10 +400,10 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
     lights = lt.eye_lights(scene) if scene.lighting else []
     options = lt.LightingOptions.from_scene(scene)
     color = np.empty((len(ops.pixel), 4))
-    for g, fr in zip(geo.objects, geo.fragments, strict=True):
+    for obj, g, fr in zip(scene.objects, geo.objects, geo.fragments, strict=True):
         if not len(fr.sel):
             continue
-        c = _fragment_colors(scene, g, fr, lights, options)
+        c = _fragment_colors(scene, obj, g, fr, lights, options)
         if scene.fog is not None:
             c = apply_fog(c, scene.fog, _fog_distance(scene, fr), lecture=scene.lecture("E3"))
         color[fr.sel] = c
@@ -479,7 +487,7 @@ class CpuRenderer:
         for i in at:
             g = geo.objects[ops.obj[i]]
             fr = geo.fragments[ops.obj[i]]
-            obj = g.obj
+            obj = scene.objects[ops.obj[i]]
             part = np.flatnonzero(fr.sel == i)
             w = ops.w[i]
             p, n = fr.p_eye[part[0]], fr.n_eye[part[0]]
@@ -487,7 +495,7 @@ class CpuRenderer:
                            "triangle": int(ops.tri[i]), "weights": w, "depth": float(ops.depth[i]),
                            "front": bool(ops.front[i]), "p_eye": p}
             with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-                color = _fragment_colors(scene, g, fr, lights, options, part)[0]
+                color = _fragment_colors(scene, obj, g, fr, lights, options, part)[0]
                 if scene.lighting:
                     front_mat, back_mat = lt.resolve_materials(obj)
                     flip = scene.light_model.two_side and not ops.front[i]

@@ -82,3 +82,14 @@ def test_the_opaque_fast_path_equals_the_general_in_order_path():
         b = CpuRenderer().render(general, (64, 64))
         assert np.array_equal(a.rgba8, b.rgba8), f"seed {seed}"
         assert np.array_equal(a.depth, b.depth)
+
+
+def test_a_reused_geometry_pass_shades_with_the_new_scenes_materials():
+    # Same geometry, new emission: the re-shade must see the new material.
+    from dataclasses import replace  # noqa: PLC0415
+
+    r = CpuRenderer()
+    first = scene(quad(0.0, (0.2, 0.2, 0.2)))
+    r.render(first, (9, 9))
+    glowing = replace(first, objects=(replace(first.objects[0], material=emissive((1, 0, 0))),))
+    assert r.render(glowing, (9, 9)).rgba8[4, 4, :3].tolist() == [255, 0, 0]

@@ -165,10 +165,7 @@ SCENES: dict[str, Scene] = {
 
 # Where the cpu reference departs from GL (and the gpu and Mesa's fixed function agree):
 # reported to the cpu's owner, checked against the fixed-function oracle below meanwhile.
-CPU_KNOWN_DEVIATIONS = {
-    "separate specular": "cpu clamps primary + secondary per vertex before interpolating; "
-                         "GL interpolates the two colours apart and sums per fragment",
-}
+CPU_KNOWN_DEVIATIONS: dict[str, str] = {}  # none left: separate specular is fixed
 
 
 def _band(ref, flat: bool) -> np.ndarray:

@@ -70,8 +70,8 @@ def random_scene(seed: int, shading_models=("flat", "gouraud", "phong"),
                  specular_models=("blinn", "phong"), avoid_mesa_deviations: bool = False) -> Scene:
     """avoid_mesa_deviations keeps out the two places where Mesa's fixed function departs
     from GL 2.1 (tests/fixed/test_mesa_deviations.py pins both): shininess exactly 0, and
-    the colour sum of a separate specular colour (not clamped as GL 2.1, 3.9 says: seen
-    under fog and where several lights saturate the primary colour)."""
+    a separate specular colour under fog (Mesa fogs the colour sum unclamped, where GL 2.1,
+    3.9 clamps it first)."""
     min_shininess = 0.5 if avoid_mesa_deviations else 0.0
     rng = np.random.default_rng(seed)
     kinds = ["directional", "point", "spot"]
@@ -102,7 +102,7 @@ def random_scene(seed: int, shading_models=("flat", "gouraud", "phong"),
         fog = Fog(mode=mode, color=_color(rng), density=float(rng.uniform(0.02, 0.3)),
                   start=float(rng.uniform(1, 4)), end=float(rng.uniform(6, 12)))
     separate_specular = bool(rng.random() < 0.3)
-    if avoid_mesa_deviations:
+    if avoid_mesa_deviations and fog is not None:
         separate_specular = False
     return Scene(
         camera=Camera(eye=(0.0, 0.8, 5.0), fov_y=50.0, near=1.0, far=20.0),
