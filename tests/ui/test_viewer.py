@@ -151,7 +151,8 @@ def test_the_inspector_shows_the_terms_at_the_pointed_pixel(app):
     assert {"l", "h", "n_dot_l", "i_amb", "i_diff", "i_spec"} <= set(lit)
     assert np.abs(data.gpu.astype(int) - data.cpu.astype(int)).max() <= 3
     # the formula panel now carries this pixel's numbers
-    assert app.formula.text and app.formula._key[-1] == (data.pixel.x, data.pixel.y)
+    assert wait_until(app, lambda: app.formula._key[-1] == (data.pixel.x, data.pixel.y))
+    assert app.formula.text and not app.formula.stale
     # a click pins the pixel; moving away keeps it
     click(app, "view.cpu")
     assert app.ui.pinned is not None

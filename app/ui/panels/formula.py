@@ -5,6 +5,8 @@ lesson, the language or the inspected pixel change."""
 
 from __future__ import annotations
 
+import time
+
 from imgui_bundle import imgui
 
 from ..state import PanelContext
@@ -12,10 +14,17 @@ from .markdown import Markdown
 
 
 class FormulaText:
-    """formula_markdown's text, computed once per (scene, lesson, lang, pixel terms)."""
+    """formula_markdown's text, computed once per (scene, lesson, lang, pixel terms), and
+    while a slider is dragged at most every MIN_INTERVAL seconds: each new text is typeset
+    anew by MicroTeX, which a frame on llvmpipe cannot afford every time. `stale` says a
+    newer text is due (the viewer draws another frame for it)."""
+
+    MIN_INTERVAL = 0.1
 
     def __init__(self) -> None:
         self._key: tuple | None = None
+        self._at = 0.0
+        self.stale = False
         self.text = ""
         self.error: str | None = None
         try:
@@ -32,17 +41,24 @@ class FormulaText:
 
     def get(self, scene, lesson, lang: str, pixel_terms: dict | None, pixel_key=None) -> str:
         key = (scene, id(lesson), lang, pixel_key)
-        if key != self._key:
-            self._key = key
-            if self._fn is None:
+        if key == self._key:
+            self.stale = False
+            return self.text
+        now = time.perf_counter()
+        same_page = self._key is not None and self._key[1:3] == key[1:3]
+        if same_page and self.text and now - self._at < self.MIN_INTERVAL:
+            self.stale = True  # the same lesson and language, new numbers: soon
+            return self.text
+        self._key, self._at, self.stale = key, now, False
+        if self._fn is None:
+            self.text = ""
+        else:
+            try:
+                self.text = self._fn(scene, lesson, lang, pixel_terms=pixel_terms)
+                self.error = None
+            except Exception as e:  # noqa: BLE001  (a formula bug must not stop the viewer)
                 self.text = ""
-            else:
-                try:
-                    self.text = self._fn(scene, lesson, lang, pixel_terms=pixel_terms)
-                    self.error = None
-                except Exception as e:  # noqa: BLE001  (a formula bug must not stop the viewer)
-                    self.text = ""
-                    self.error = f"{type(e).__name__}: {e}"
+                self.error = f"{type(e).__name__}: {e}"
         return self.text
 
 
