@@ -25,19 +25,17 @@ _renderers: dict[str, object] = {}
 _targets: OrderedDict = OrderedDict()
 
 
-def _renderer(kind: str):
-    """A renderer of this kind. gpu and fixed ones are kept (their contexts are costly);
-    the cpu one is made afresh for every frame: CpuRenderer reuses its last geometry pass
-    for a scene that differs only in materials or object colours, and its shade() takes
-    those from the cached pass (app/cpu/pipeline.py, `obj = g.obj` in _fragment_colors),
-    so a kept one would draw the previous scene's materials."""
-    from ..cli import make_renderer  # noqa: PLC0415
+def _renderer(kind: str, slot: str = ""):
+    """One renderer per kind and slot, kept: gpu and fixed contexts are costly, and a kept
+    cpu renderer reuses its geometry pass, so judging attempt after attempt at the same
+    geometry (a slider moving a material, a light, the fog) only re-shades. Attempts and
+    targets have slots of their own so that they do not evict each other's pass."""
+    key = f"{kind}:{slot}"
+    if key not in _renderers:
+        from ..cli import make_renderer  # noqa: PLC0415
 
-    if kind == "cpu":
-        return make_renderer("cpu")
-    if kind not in _renderers:
-        _renderers[kind] = make_renderer(kind)
-    return _renderers[kind]
+        _renderers[key] = make_renderer(kind)
+    return _renderers[key]
 
 
 def panels(lesson) -> list[tuple[str, str, object]]:
@@ -94,7 +92,7 @@ def _target_frame(scene, size):
         return frame
     except (KeyError, TypeError):
         pass
-    frame = _renderer("cpu").render(scene, size)
+    frame = _renderer("cpu", "target").render(scene, size)
     try:
         _targets[key] = frame
         while len(_targets) > _TARGET_CACHE_SIZE:
@@ -128,7 +126,7 @@ def exercise_error(lesson, scene) -> float:
 
     target, target_band = exercise_target(lesson)
     h, w = target.shape[:2]
-    frame = _renderer("cpu").render(scene, (w, h))
+    frame = _renderer("cpu", "attempt").render(scene, (w, h))
     band = silhouette_band(frame.info["object_ids"], frame.depth)
     if target_band is not None:
         band = band | target_band
