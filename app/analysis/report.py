@@ -66,7 +66,7 @@ class Config:
     spans: tuple[int, ...] = (10, 30, 100, 300, 1000, 3000, 10000)
     span_trials: int = 16
     gpu_repeats: int = 15
-    gpu_rounds: int = 3
+    gpu_rounds: int = 5
     cpu_repeats: int = 5
     quick: bool = False
 
@@ -207,14 +207,6 @@ def _as_rgba8(buffer: np.ndarray) -> np.ndarray:
     return buffer if buffer.dtype == np.uint8 else to_unorm8(buffer)
 
 
-def with_scene_objects(geo, scene: Scene):
-    """The geometry pass with the scene's objects (materials, colours) put in: cpu `shade`
-    takes materials from the pass's objects, not from its scene argument (a known bug of
-    app/cpu/pipeline.py: a re-shaded material change is drawn with the old material)."""
-    objects = [replace(g, obj=o) for g, o in zip(geo.objects, scene.objects, strict=True)]
-    return replace(geo, objects=objects)
-
-
 def _cpu_phong_in(scene: Scene, geo, dtype) -> tuple[np.ndarray, np.ndarray]:
     """Per-pixel Phong shading of the geometry pass's fragments with every step after
     rasterization (interpolating p and n, renormalizing, lighting, clamping) in `dtype`.
@@ -286,7 +278,6 @@ def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[d
                                           f"{e_rms:.2f} max {e_max:.1f} /255, "
                                           f"{1e3 * seconds:.2f} ms")
                         if "cpu" in config.renderers:
-                            geo = with_scene_objects(geo, scene)
                             with np.errstate(all="ignore"):
                                 image = _as_rgba8(shade(scene, geo))
                                 shade_s, spread = timed(lambda s=scene, g=geo: shade(s, g),
@@ -503,21 +494,35 @@ def panels(rows: Iterable[dict]) -> dict[tuple[str, float], list[dict]]:
     return out
 
 
-PARETO_TOLERANCE = 0.03  # errors within 3% count as equal: the faster one wins
+PARETO_TOLERANCE = 0.03  # errors within 3% count as equal
+PARETO_TIME_TOLERANCE = 0.10  # and times within 10%: below this machine's timing noise
 
 
-def pareto_front(points: list[tuple[float, float]],
-                 tolerance: float = PARETO_TOLERANCE) -> list[int]:
-    """Indices of the points (time, error) that no faster point matches in error (to within
-    `tolerance`, relative), fastest first."""
-    order = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
-    front, best = [], math.inf
-    for i in order:
-        e = points[i][1]
-        if math.isfinite(e) and e * (1.0 + tolerance) < best:
-            front.append(i)
-            best = e
-    return front
+def pareto_front(points: list[tuple[float, float]], tolerance: float = PARETO_TOLERANCE,
+                 time_tolerance: float = PARETO_TIME_TOLERANCE) -> list[int]:
+    """Indices of the points (time, error) no other point dominates, fastest first. q
+    dominates p when it is clearly more accurate and not clearly slower, or clearly faster
+    and not clearly less accurate ("clearly": beyond the tolerances, relative); of points
+    equal within both tolerances only the faster is kept."""
+    def dominates(q, p) -> bool:
+        (tq, eq), (tp, ep) = q, p
+        better_e = eq * (1.0 + tolerance) < ep
+        better_t = tq * (1.0 + time_tolerance) < tp
+        no_worse_e = eq <= ep * (1.0 + tolerance)
+        no_worse_t = tq <= tp * (1.0 + time_tolerance)
+        return (better_e and no_worse_t) or (better_t and no_worse_e)
+
+    finite = [i for i, (t, e) in enumerate(points) if math.isfinite(t) and math.isfinite(e)]
+    front = [i for i in finite
+             if not any(dominates(points[j], points[i]) for j in finite if j != i)]
+    front.sort(key=lambda i: (points[i][0], points[i][1]))
+    kept: list[int] = []
+    for i in front:
+        t, e = points[i]
+        if not any(abs(points[k][1] - e) <= tolerance * max(e, points[k][1])
+                   and t <= points[k][0] * (1.0 + time_tolerance) for k in kept):
+            kept.append(i)
+    return kept
 
 
 def mark_pareto(rows: list[dict]) -> None:
@@ -733,6 +738,10 @@ def _ms(seconds: float) -> str:
     return f"{ms:.3g} ms" if ms < 100 else f"{ms:.0f} ms"
 
 
+def _tris(rows, tessellation) -> int:
+    return next(r["triangles"] for r in rows if r["tessellation"] == tessellation)
+
+
 def _select(rows, **kw) -> list[dict]:
     return [r for r in rows if all(r[k] == v for k, v in kw.items())]
 
@@ -805,7 +814,27 @@ def conclusions(rows: list[dict], config: Config) -> list[str]:
                                    f"{match['triangles'] / coarse['triangles']:.0f}x as many), "
                                    f"RMS {_f(match['error_rms'])}/255 in "
                                    f"{_ms(match['time_s'])} ("
-                                   + _time_ratio(match, coarse) + ").")
+                                   + _time_ratio(match, coarse) + "); max error "
+                                   f"{_f(match['error_max'], 1)} against Phong's "
+                                   f"{_f(coarse['error_max'], 1)}/255.")
+
+    # What the time depends on.
+    for renderer in renderers:
+        for kind in ("sphere", "teapot"):
+            sel = _select(shading, object=kind, renderer=renderer)
+            if not sel:
+                continue
+            parts, spreads = [], []
+            for t in sorted({r["tessellation"] for r in sel}):
+                at_t = [float(r["time_s"]) for r in sel if r["tessellation"] == t]
+                parts.append(f"{_tris(sel, t)}: {_ms(statistics.median(at_t))}")
+                spreads.append(max(at_t) / min(at_t))
+            out.append(f"{kind}, {renderer}: the frame time follows the triangle count, "
+                       "not the shading method. Median over flat, Gouraud, Phong and both "
+                       "shininesses, by triangles: " + ", ".join(parts) + ". At one "
+                       "tessellation the slowest method takes "
+                       f"{statistics.median(spreads):.1f}x the fastest's time (median; up to "
+                       f"{max(spreads):.1f}x).")
 
     # Orders of convergence.
     for renderer in renderers[:1]:
@@ -890,6 +919,17 @@ def conclusions(rows: list[dict], config: Config) -> list[str]:
                            f"/255, max {_f(a['error_max'])}, {_f(b['error_max'])}, "
                            f"{_f(c['error_max'])}; shading took {_ms(a['shade_s'])}, "
                            f"{_ms(b['shade_s'])}, {_ms(c['shade_s'])}.")
+    if prec:
+        ratios = []
+        for r in _select(prec, dtype="float16"):
+            f32 = _select(prec, dtype="float32", tessellation=r["tessellation"],
+                          shininess=r["shininess"])
+            if f32:
+                ratios.append(float(r["shade_s"]) / float(f32[0]["shade_s"]))
+        if ratios and statistics.median(ratios) > NOISE_RATIO:
+            out.append(f"float16 shading is {statistics.median(ratios):.1f}x slower than "
+                       "float32 here (median): numpy on this CPU has no float16 arithmetic "
+                       "and converts every operation; its only gain would be memory.")
     arith = [r for r in rows if r["study"] == "arithmetic"]
     if arith:
         parts = []
@@ -984,7 +1024,7 @@ def _pivot(rows: list[dict], kind: str, m: float, renderers: list[str],
 
 def _noise_sentence(shading: list[dict]) -> str:
     parts = []
-    for renderer, how in (("gpu", "(max - min) / median of the 3 time_frame medians"),
+    for renderer, how in (("gpu", "(max - min) / median of the time_frame medians"),
                           ("cpu", "interquartile range / median of the samples")):
         spreads = [float(r["time_spread"]) for r in shading if r["renderer"] == renderer
                    and r["time_spread"] != "" and float(r["time_spread"]) > 0]
@@ -1025,7 +1065,8 @@ def markdown(report: Report) -> str:
         "1/sqrt(12) = 0.29/255, max 0.5/255; the float rows (precision, arithmetic) have no "
         "such floor.",
         f"- Time: gpu, `GpuRenderer.time_frame`: draw + ctx.finish(), median of "
-        f"{config.gpu_repeats} after 3 warm-up draws (Mesa llvmpipe, software). cpu: median "
+        f"{config.gpu_repeats} after 3 warm-up draws (Mesa llvmpipe, software), called "
+        f"{config.gpu_rounds} times, the median of those medians. cpu: median "
         f"of {config.cpu_repeats} geometry passes (transform, clip, rasterize, depth) plus "
         f"median of {config.cpu_repeats} shades. Read-back and mesh building are not timed. "
         "This machine is shared with other engineers' test runs, so single timings are noisy "

@@ -23,6 +23,7 @@ highlight, LINEAR fog with start == end is 1 before end and 0 from it).
 from __future__ import annotations
 
 import csv
+import inspect
 import math
 import tempfile
 import time
@@ -278,11 +279,17 @@ def cpu_float(scene: Scene, size: tuple[int, int]) -> tuple[np.ndarray, int, int
     lights = lt.eye_lights(scene) if scene.lighting else []
     options = lt.LightingOptions.from_scene(scene)
     colors = np.zeros((len(geo.ops.pixel), 4))
+    # the pipeline's own per-fragment colours (private; it has taken the scene's object
+    # since 80d3969, the cached geometry's before)
+    takes_obj = "obj" in inspect.signature(pl._fragment_colors).parameters
     with np.errstate(all="ignore"):
-        for g, fr in zip(geo.objects, geo.fragments, strict=True):
+        for obj, g, fr in zip(scene.objects, geo.objects, geo.fragments, strict=True):
             if not len(fr.sel):
                 continue
-            c = pl._fragment_colors(scene, g, fr, lights, options)
+            if takes_obj:
+                c = pl._fragment_colors(scene, obj, g, fr, lights, options)
+            else:
+                c = pl._fragment_colors(scene, g, fr, lights, options)
             if scene.fog is not None:
                 c = apply_fog(c, scene.fog, pl._fog_distance(scene, fr),
                               lecture=scene.lecture("E3"))
@@ -340,7 +347,6 @@ class Renderers:
                 return out
         try:
             if kind == "cpu":
-                # a fresh renderer: a kept one re-shades with the previous scene's materials
                 from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
 
                 out.image = CpuRenderer().render(scene, size).rgba8
@@ -478,7 +484,8 @@ def cases(tmp: Path) -> list[Case]:
         "pow-zero-zero", "pow(0, 0): shininess 0 and n (.) h = 0 (back face, n.l = 0.8)",
         "spec_pow: numpy's 0^0 = 1; GLSL `m == 0.0 ? 1.0 : pow(...)` (GL's rule, 0^0 = 1)",
         scene=_facing_triangle(mat0, back_light, rotate=(0.0, 180.0, 0.0)),
-        lecture=lambda: f"numpy 0.0**0 = {_np(lambda: np.power(0.0, 0.0))}; llvmpipe's "
+        lecture=lambda: f"numpy 0.0**0 = {_np(lambda: np.power(0.0, 0.0))}, the app's "
+                        f"spec_pow(0, 0) = {_fmt(lt.spec_pow(np.array(0.0), 0.0))}; llvmpipe's "
                         "pow(0, 0) = exp2(0 * log2(0)) = exp2(0 * -inf) gives 0 (SEMANTICS.md)",
         expect="diffuse 0.3 * 0.8 + specular 0.5 * 0^0 = 0.74 (GL: 0^0 = 1)"))
 
@@ -739,8 +746,12 @@ def _fog_naive(mode: str, density: float) -> str:
         dz = d32 * z32
         f32 = np.exp(-dz) if mode == "exp" else np.exp(-(dz * dz))
         inf_z = np.exp(-(np.float64(density) * np.inf))
+    from ..core.fog import fog_factor  # noqa: PLC0415
+
+    app = fog_factor(Fog(mode=mode, density=density), np.array([np.inf]))[0]
     return (f"float32: density * z = {_fmt(dz)}, f = {_fmt(f32)}; "
-            f"at z = inf: exp(-{density:g} * inf) = {_fmt(inf_z)}")
+            f"at z = inf: exp(-{density:g} * inf) = {_fmt(inf_z)} (the app's fog_factor: "
+            f"{_fmt(app)})")
 
 
 def _depth_codes(near: float) -> str:

@@ -149,10 +149,9 @@ def test_frame_times_keep_the_last_ones():
     assert math.isnan(times.median_ms("cpu"))
 
 
-@pytest.mark.xfail(reason="app/cpu/pipeline.py: a kept CpuRenderer re-shades a changed "
-                   "material with the geometry pass's old one (_fragment_colors takes g.obj)",
-                   strict=False)
 def test_cpu_renderer_reshades_with_the_new_material():
+    # the report times re-shades on one geometry pass (fixed in 80d3969: before it, a kept
+    # CpuRenderer shaded a changed material with the pass's old one)
     dull = rp.study_scene("sphere", 32, "phong", 8.0)
     shiny = rp.study_scene("sphere", 32, "phong", 128.0)
     kept = CpuRenderer()
