@@ -82,7 +82,8 @@ def _has_display() -> bool:
 def run_viewer(target: str | None, presentation: bool = False) -> int:
     """Open the viewer on `target` (a lesson file, a screenshot PNG, or None for the first
     lesson) and run it until the window closes. Without a display it says so and returns 2.
-    ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts)."""
+    ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts), ARGITASUNA_FRAMES=N
+    stops it after N frames."""
     headless = os.environ.get("ARGITASUNA_HEADLESS") == "1"
     if not headless and not _has_display():
         print(both("no_display"), file=sys.stderr)
@@ -93,7 +94,8 @@ def run_viewer(target: str | None, presentation: bool = False) -> int:
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
     try:
-        app.run()
+        frames = os.environ.get("ARGITASUNA_FRAMES")
+        app.run(int(frames) if frames else None)
     finally:
         app.close()
     return 0
@@ -310,9 +312,11 @@ class ViewerApp:
 
     # --- the frame loop --------------------------------------------------------------------
 
-    def run(self) -> None:
-        """Frames until the window closes, at most 60 a second."""
-        while not self.closed:
+    def run(self, max_frames: int | None = None) -> None:
+        """Frames until the window closes (or `max_frames` steps), at most 60 a second."""
+        n = 0
+        while not self.closed and (max_frames is None or n < max_frames):
+            n += 1
             t0 = time.perf_counter()
             self.step()
             spare = 1.0 / 60.0 - (time.perf_counter() - t0)

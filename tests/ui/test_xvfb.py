@@ -98,3 +98,4 @@ def test_the_viewer_opens_a_real_window_draws_and_its_screenshot_shows_the_panel
     assert gpu.std() > 8 and gpu.max() > 100
     cpu = region("view.cpu")
     assert np.abs(gpu.mean() - cpu.mean()) < 3
+
