@@ -29,10 +29,25 @@ def fixed_applies(scene) -> tuple[bool, str]:
     return True, ""
 
 
+def reference_band(ref) -> np.ndarray:
+    """The pixels whose coverage renderers may round differently, from a cpu frame: the
+    silhouettes and colour creases on top, and the edges of everything seen through a
+    blended surface (each write layer's own object boundaries)."""
+    from .metrics import silhouette_band  # noqa: PLC0415
+
+    band = silhouette_band(ref.info["object_ids"], ref.depth,
+                           triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
+    layers = ref.info["layer_object_ids"]
+    if len(layers) > 1:
+        for ids in layers:
+            band |= silhouette_band(ids)
+    return band
+
+
 def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
     """Render with each renderer that applies; metrics of each against cpu."""
     from ..cli import make_renderer  # noqa: PLC0415
-    from .metrics import compare, silhouette_band  # noqa: PLC0415
+    from .metrics import compare  # noqa: PLC0415
 
     frames = {"cpu": make_renderer("cpu").render(scene, size)}
     skipped = {}
@@ -46,8 +61,7 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
                 continue
         frames[name] = make_renderer(name).render(scene, size)
     ref = frames["cpu"]
-    band = silhouette_band(ref.info["object_ids"], ref.depth,
-                           triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
+    band = reference_band(ref)
     metrics = {name: compare(ref.rgba8, f.rgba8, band) for name, f in frames.items()
                if name != "cpu"}
     return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}

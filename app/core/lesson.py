@@ -35,7 +35,7 @@ default, i.e. the default of the `model` dataclass):
                     direction (directional only, towards the light), position (point, spot)
                     ambient, diffuse, specular (>= 0), enabled
                     spot_direction, spot_exponent [0, 128], spot_cutoff [0, 90] or 180
-                    (spot only); constant/linear/quadratic_attenuation >= 0, not all 0
+                    (spot only); constant/linear/quadratic_attenuation >= 0 (all 0 allowed: guarded)
                     (point and spot only). A key the light's type ignores is an error with
                     a hint, as is an enabled GL_LIGHT1..7 left black by the defaults.
     [[objects]]     at least one. mesh (a name from mesh.MESHES, or a path ending in .obj,
@@ -740,14 +740,9 @@ def _light(ctx: _Ctx, kp: str, v: Any, index: int) -> Light:
             changes[key] = ctx.ranged(_k(kp, key), t[key], 0, gl=f"GL_{key.upper()}")
     if "enabled" in t:
         changes["enabled"] = ctx.boolean(_k(kp, "enabled"), t["enabled"])
+    # All three attenuations 0 is legal GL (1 / 0: a stiff case every renderer guards), and
+    # a screenshot of a slider pulled to 0 must reopen, so it is not refused here.
     light = replace(light, **changes)
-    if light.is_positional and light.attenuation == (0.0, 0.0, 0.0):
-        ctx.fail(
-            _k(kp, "constant_attenuation"),
-            t.get("constant_attenuation", MISSING),
-            "constant, linear and quadratic attenuation are all 0: 1 / (k0 + k1 d + k2 d^2) "
-            "divides by zero",
-        )
     black = all(
         c == 0.0 for color in (light.ambient, light.diffuse, light.specular) for c in color[:3]
     )

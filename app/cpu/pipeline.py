@@ -426,18 +426,28 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
     return buffer.reshape(height, width, 4)
 
 
-def top_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
-    """(H, W) maps of the object, and of the triangle (numbered across all objects), whose
-    fragment was written last at each pixel; -1 where only the background is."""
+def layer_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
+    """(L, H, W) maps, per write layer at each pixel (0 = the first write that stays, then
+    the blended ones over it), of the object and of the triangle (numbered across all
+    objects) written there; -1 where a pixel has fewer layers. The last layer present at a
+    pixel is what is on top."""
     width, height = geo.size
-    objects = np.full(width * height, -1, dtype=np.int64)
-    triangles = np.full(width * height, -1, dtype=np.int64)
-    px = geo.ops.pixel
-    last = np.concatenate([px[1:] != px[:-1], [True]]) if len(px) else px.astype(bool)
+    ops = geo.ops
+    count = int(ops.layer.max()) + 1 if len(ops.layer) else 1
+    objects = np.full((count, width * height), -1, dtype=np.int64)
+    triangles = np.full((count, width * height), -1, dtype=np.int64)
     first_tri = np.cumsum([0] + [len(g.mesh.triangles) for g in geo.objects])
-    objects[px[last]] = geo.ops.obj[last]  # ops are sorted by pixel, then in write order
-    triangles[px[last]] = first_tri[geo.ops.obj[last]] + geo.ops.tri[last]
-    return objects.reshape(height, width), triangles.reshape(height, width)
+    objects[ops.layer, ops.pixel] = ops.obj
+    triangles[ops.layer, ops.pixel] = first_tri[ops.obj] + ops.tri
+    return objects.reshape(count, height, width), triangles.reshape(count, height, width)
+
+
+def top_ids(objects: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (H, W) object and triangle on top at each pixel, from the per-layer maps."""
+    top = np.maximum.accumulate(np.where(objects >= 0, np.arange(len(objects))[:, None, None],
+                                         0), axis=0)[-1]
+    rows, cols = np.indices(top.shape)
+    return objects[top, rows, cols], triangles[top, rows, cols]
 
 
 # --- The renderer --------------------------------------------------------------------------
@@ -465,11 +475,13 @@ class CpuRenderer:
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             rgba8 = shade(scene, geo)
         seconds = time.perf_counter() - t0
-        objects, triangles = top_ids(geo)
+        layers = layer_ids(geo)
+        objects, triangles = top_ids(*layers)
         return Frame(rgba8, geo.depth.copy(), seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
                       "fragments": geo.covered, "object_ids": objects,
-                      "triangle_ids": triangles})
+                      "triangle_ids": triangles, "layer_object_ids": layers[0],
+                      "layer_triangle_ids": layers[1]})
 
     def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> dict | None:
         """Every term at pixel (x, y) (row 0 at the top) for each fragment that reaches the

@@ -471,15 +471,13 @@ POINT = {"type": "point", "position": [0, 2, 0]}
          ">= 0"),
         ("light_model.ambient", [-0.2, 0, 0], "light_model.ambient[0]", "-0.2",
          "GL_LIGHT_MODEL_AMBIENT"),
-        # attenuation >= 0, not all zero
+        # attenuation >= 0
         ("lights", [{**POINT, "constant_attenuation": -1}], "lights[0].constant_attenuation",
          "-1", ">= 0 (GL_CONSTANT_ATTENUATION)"),
         ("lights", [{**SPOT, "linear_attenuation": -0.1}], "lights[0].linear_attenuation",
          "-0.1", "GL_LINEAR_ATTENUATION"),
         ("lights", [{**POINT, "quadratic_attenuation": -2}], "lights[0].quadratic_attenuation",
          "-2", "GL_QUADRATIC_ATTENUATION"),
-        ("lights", [{**POINT, "constant_attenuation": 0}], "lights[0].constant_attenuation",
-         "0", "all 0"),
         # fog density >= 0
         ("fog", {"density": -0.1}, "fog.density", "-0.1", ">= 0 (GL_FOG_DENSITY)"),
         # camera
@@ -991,4 +989,12 @@ scenes = st.builds(
 @given(scene=scenes)
 def test_round_trip_of_generated_scenes(scene):
     assert scene_from_dict(scene_to_dict(scene)) == scene
+    assert scene_from_toml(scene_to_toml(scene)) == scene
+
+
+def test_all_zero_attenuation_is_accepted_and_round_trips():
+    # GL allows it (the renderers guard the division); a screenshot of it must reopen.
+    from app.core.model import Light  # noqa: PLC0415
+
+    scene = Scene(lights=(Light(type="point", position=(0.0, 1.0, 2.0), constant_attenuation=0.0),))
     assert scene_from_toml(scene_to_toml(scene)) == scene
