@@ -82,12 +82,17 @@ def test_a_png_without_a_scene_is_refused_with_one_line(tmp_path):
     assert "argitasuna-scene" in str(e.value) and "\n" not in str(e.value)
 
 
-def test_a_scene_the_lesson_validator_refuses_is_saved_and_said_so(app):
-    """Every attenuation 0 is a state GL allows (1/0) and the sliders reach, but the lesson
-    loader refuses it: the picture is saved and the status line says it will not reopen."""
+def test_every_attenuation_0_saves_and_reopens(app):
+    """Every attenuation 0 is a state GL allows (d = 1/0) and the sliders reach: its
+    screenshot opens again, like any other."""
     s = spot_scene()
     light = replace(s.lights[0], constant_attenuation=0.0)
     show(app, replace(s, lights=(light,)), {"lights"})
     path = app.screenshot("gpu", (16, 16)).result(timeout=30)
     assert wait_until(app, lambda: str(path) in app.ui.status)
-    assert path.exists() and "attenuation" in app.ui.status
+    assert shot.load(path)[0] == app.scene
+
+
+def test_a_scene_that_would_not_reopen_is_named_when_saved():
+    assert shot.reload_problem({shot.SCENE_KEY: "lights = [{ type = 'laser' }]"})
+    assert shot.reload_problem(shot.metadata(spot_scene(), "gpu")) is None
