@@ -214,35 +214,12 @@ class RenderWorker:
             self._inspect_result = (scene, size, x, y, terms)
 
 
-class CpuReference:
-    """The cpu reference for the viewer: a CpuRenderer whose geometry pass is dropped when
-    an Object changes (material, colour, ...), not only its geometry. CpuRenderer keys its
-    cached pass on geometry alone but shades with the Objects stored in that pass, so a
-    material edit would otherwise show the old material (reported to the cpu renderer's
-    owner; light, fog and shading edits still only re-shade)."""
-
-    def __init__(self) -> None:
-        from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
-
-        self.renderer = CpuRenderer()
-        self._objects = None
-
-    def _check(self, scene: Scene) -> None:
-        if scene.objects != self._objects:
-            self.renderer._key = None  # noqa: SLF001
-            self._objects = scene.objects
-
-    def render(self, scene: Scene, size: tuple[int, int]) -> Frame:
-        self._check(scene)
-        return self.renderer.render(scene, size)
-
-    def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int):
-        self._check(scene)
-        return self.renderer.inspect(scene, size, x, y)
-
-
 def make_cpu_renderer():
-    return CpuReference()
+    """The cpu reference: its geometry pass is kept, so light, material and fog edits
+    only re-shade."""
+    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+
+    return CpuRenderer()
 
 
 def make_fixed_renderer():
