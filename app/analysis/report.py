@@ -776,6 +776,106 @@ def _time_ratio(a: dict, b: dict) -> str:
     return f"{ratio:.1f}x the time"
 
 
+FLOOR = 1.0 / math.sqrt(12.0)  # RMS of 8-bit rounding, 1/255 units
+
+
+def gouraud_matches(rows: list[dict], renderer: str, kind: str, m: float, coarse: int = 2):
+    """(Phong row, first Gouraud row at least as accurate or None) for the `coarse`
+    coarsest Phong tessellations."""
+    shading = [r for r in rows if r["study"] == "shading"]
+    g = sorted(_select(shading, object=kind, renderer=renderer, shading="gouraud",
+                       shininess=m), key=lambda r: r["tessellation"])
+    p = sorted(_select(shading, object=kind, renderer=renderer, shading="phong",
+                       shininess=m), key=lambda r: r["tessellation"])
+    return [(c, next((r for r in g if r["error_rms"] <= c["error_rms"]), None))
+            for c in p[:coarse]]
+
+
+def summary(rows: list[dict], config: Config) -> list[str]:
+    """The few statements the whole table supports, with the numbers behind them."""
+    out = []
+    shading = [r for r in rows if r["study"] == "shading"]
+    renderer = "gpu" if _select(shading, renderer="gpu") else "cpu"
+    for m in sorted(config.shininess, reverse=True):
+        ratios = []
+        for kind in ("sphere", "teapot"):
+            for c, g in gouraud_matches(rows, renderer, kind, m):
+                if g is not None:
+                    ratios.append((g["triangles"] / c["triangles"], kind, c, g))
+        if ratios:
+            lo, hi = min(r[0] for r in ratios), max(r[0] for r in ratios)
+            out.append(f"To match the RMS error of Phong shading at a coarse tessellation, "
+                       f"Gouraud shading needs {lo:.0f}x to {hi:.0f}x as many triangles at "
+                       f"shininess {m:g} (" + "; ".join(
+                           f"{kind} Phong {c['tessellation']} -> Gouraud {g['tessellation']}, "
+                           f"{ratio:.0f}x" for ratio, kind, c, g in ratios) + ").")
+    sel = _select(shading, renderer=renderer)
+    if sel:
+        by_tris: dict[int, list[float]] = {}
+        for r in sel:
+            by_tris.setdefault(r["triangles"], []).append(float(r["time_s"]))
+        small = [statistics.median(v) for t, v in by_tris.items() if t <= 4100]
+        big = max(by_tris)
+        phong_over_gouraud = []
+        for r in _select(sel, shading="phong"):
+            g = _select(sel, shading="gouraud", object=r["object"],
+                        tessellation=r["tessellation"], shininess=r["shininess"])
+            if g:
+                phong_over_gouraud.append(float(r["time_s"]) / float(g[0]["time_s"]))
+        if small and phong_over_gouraud:
+            ratio = statistics.median(phong_over_gouraud)
+            out.append(f"On {renderer} (llvmpipe at {config.size[0]}x{config.size[1]}) a frame "
+                       f"of up to ~4 000 triangles costs {_ms(min(small))} to "
+                       f"{_ms(max(small))} whatever the shading, and Phong takes "
+                       f"{ratio:.2f}x Gouraud's time at the same tessellation (median over "
+                       f"{len(phong_over_gouraud)} pairs"
+                       + ("; single timings on this machine do not resolve that, a "
+                          "median over the pairs does" if 1.1 < ratio < NOISE_RATIO else
+                          "; the same within this machine's timing noise" if
+                          1 / NOISE_RATIO < ratio <= 1.1 else "")
+                       + "): at this size the extra triangles Gouraud needs and Phong's "
+                       "per-pixel lighting both cost little. The time grows with the "
+                       f"triangle count beyond that ({_ms(statistics.median(by_tris[big]))} "
+                       f"at {big} triangles).")
+    for kind in ("sphere", "teapot"):
+        parts = []
+        for s in ("phong", "gouraud", "flat"):
+            at_m = []
+            for m in config.shininess:
+                rs = sorted(_select(shading, object=kind, renderer=renderer, shading=s,
+                                    shininess=m), key=lambda r: r["tessellation"])
+                hit = next((r for r in rs if r["error_rms"] <= 1.1 * FLOOR), None)
+                if rs:
+                    at_m.append(f"{hit['tessellation']}" if hit else
+                                f"not by {rs[-1]['tessellation']}")
+            if at_m:
+                parts.append(f"{s} " + " / ".join(at_m))
+        if parts:
+            label = "segments" if kind == "sphere" else "tessellation"
+            out.append(f"{kind}: the RMS error reaches the 8-bit rounding floor (within 10% "
+                       f"of 0.29/255) at {label} (shininess "
+                       + " / ".join(f"{m:g}" for m in config.shininess) + "): "
+                       + ", ".join(parts) + ".")
+    arith = [r for r in rows if r["study"] == "arithmetic"]
+    f32 = [float(r["error_max"]) for r in arith if r["dtype"] == "float32"]
+    f16 = [float(r["error_max"]) for r in arith if r["dtype"] == "float16"]
+    if f32 and f16:
+        hl = [r for r in rows if r["study"] == "stepping" and r["unit"] != "attribute"
+              and r["mode"] == "incremental"]
+        worst = {d: max((float(r["error_max"]) for r in hl if r["dtype"] == d), default=math.nan)
+                 for d in DTYPES}
+        longest = max(config.spans)
+        step = (f" Stepping I += dI over up to {longest} pixels moves a highlight by at most "
+                f"{_f(worst['float32'], 3)}/255 in float32 (shininess up to "
+                f"{max(config.numeric_shininess):g}), {_f(worst['float64'], 3)} in float64 and "
+                f"up to {_f(worst['float16'], 3)} in float16.") if hl else ""
+        out.append(f"float32 arithmetic (the gpu's) is never what limits an 8-bit image here: "
+                   f"at most {max(f32):.2g}/255 from the arithmetic even at shininess "
+                   f"{max(config.numeric_shininess):g}; float16 costs up to {max(f16):.3g}/255."
+                   + step)
+    return out
+
+
 def conclusions(rows: list[dict], config: Config) -> list[str]:
     """Sentences the numbers in `rows` support, each with its numbers."""
     out: list[str] = []
@@ -1076,7 +1176,9 @@ def markdown(report: Report) -> str:
     ]
     if report.notes:
         lines += ["Notes: " + "; ".join(report.notes), ""]
-    lines += ["## Conclusions", ""]
+    lines += ["## Summary", ""]
+    lines += [f"- {c}" for c in summary(rows, config)]
+    lines += ["", "## Conclusions in detail", ""]
     lines += [f"- {c}" for c in conclusions(rows, config)]
     lines += ["", "## Shading: RMS / max error (1/255) · time, P = on the Pareto front", ""]
     for kind in ("sphere", "teapot"):

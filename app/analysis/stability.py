@@ -1065,16 +1065,22 @@ EXPLAIN: list[tuple[str, Callable[[CaseResult], bool], Callable[[CaseResult], st
      "cannot agree here"),
     ("fog-linear-start-end-3", lambda r: _off(r, "gpu") > 0 or _off(r, "cpu") > 0,
      lambda r: f"{r.case.key}: z = end exactly, on the rule's step: the gpu differs from the "
-     f"reference on {_off(r, 'gpu')} px (cpu {_off(r, 'cpu')}): whether a fragment's "
-     "|z_eye| rounds to just below 3 or to 3 (float32 on llvmpipe, float64 on the cpu) "
-     "decides between no fog and only fog"),
+     f"reference on {_off(r, 'gpu')} px, fixed function on {_off(r, 'fixed')}, the cpu on "
+     f"{_off(r, 'cpu')}: whether a fragment's |z_eye| rounds to just below 3 or to 3 "
+     "(float32 on llvmpipe, float64 on the cpu) decides between no fog and only fog"),
+    ("attenuation-zero", lambda r: _off(r, "fixed") > 0,
+     lambda r: f"{r.case.key}: fixed function (Mesa) differs on {_off(r, 'fixed')} px: blue "
+     f"reaches {_blue_max(r, 'fixed')}/255 although no term has any blue (material blue 0, "
+     "no specular). The app's floor makes it 1e6 x 0 = 0; Mesa's 1/0 = inf times 0 is NaN, "
+     "and the result is white, as if that NaN were saturated to 1 (SEMANTICS.md says a NaN "
+     "written to an 8-bit target gives 0: this one is turned into 1 before that)"),
     ("attenuation-at-light", lambda r: _off(r, "fixed") > 0,
-     lambda r: f"{r.case.key}: fixed function (Mesa) differs on {_off(r, 'fixed')} px: it "
-     f"lights the vertex at the light with blue up to {_blue_max(r, 'fixed')}/255, which "
-     "only the specular term has, where the app has none: at d = 0 the direction to the "
-     "light is undefined; the app takes l = 0 (no diffuse, no specular, the attenuated "
-     "ambient, saturated by the 1e6 floor), Mesa's normalize(0) and what its lighting "
-     "does with the result give a highlight"),
+     lambda r: f"{r.case.key}: fixed function (Mesa) differs on {_off(r, 'fixed')} px: the "
+     f"vertex at the light gets blue up to {_blue_max(r, 'fixed')}/255, which neither the "
+     "ambient nor the diffuse term has (the material's blue is only in its specular), and "
+     "Gouraud spreads it over the triangle. At d = 0 the direction to the light is "
+     "undefined; the app takes l = 0 (no diffuse, no specular, only the attenuated ambient, "
+     "saturated by the 1e6 floor), Mesa's inf and normalize(0) end up as light"),
     ("shininess-", lambda r: _off(r, "gpu") > 0,
      lambda r: f"{r.case.key}: the gpu's float32 pow (and its float32 n.h near 1) is "
      f"{r.outcomes['gpu'].error_max:.3g}/255 off at worst ({_off(r, 'gpu')} px over "
