@@ -265,6 +265,13 @@ class ViewerApp:
             self.mono = io.fonts.add_font_from_file_ttf(str(mono), BASE_FONT_SIZE)
         imgui.style_colors_dark()
         style = imgui.get_style()
+        # The windows tile the screen without overlapping, so the clear colour can be their
+        # background: on llvmpipe each full-screen window background costs milliseconds of
+        # blending per frame, and imgui draws none for a transparent one. Popups, menus and
+        # tooltips keep theirs (PopupBg).
+        bg = style.color_(imgui.Col_.window_bg)
+        self.clear_color = (bg.x * bg.w, bg.y * bg.w, bg.z * bg.w, 1.0)
+        style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(0.0, 0.0, 0.0, 0.0))
         style.window_rounding = 0.0
         style.frame_rounding = 2.0
 
@@ -362,7 +369,7 @@ class ViewerApp:
         fb_w, fb_h = self.window.get_framebuffer_size()
         self.ctx.screen.use()
         self.ctx.viewport = (0, 0, fb_w, fb_h)
-        self.ctx.clear(0.08, 0.08, 0.09, 1.0)
+        self.ctx.clear(*self.clear_color)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
         if self._shot_window_pending is not None:
             self._read_window_shot()
@@ -867,7 +874,11 @@ class ViewerApp:
         self._view_input(name, mn, iw, ih)
         dl = imgui.get_window_draw_list()
         p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
-        dl.add_rect_filled(p0, p1, imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 1.0)))
+        has_image = {"gpu": self.gpu.texture is not None and self.gpu.renderer is not None,
+                     "cpu": self.cpu_tex.has_image, "diff": self.diff is not None,
+                     "fixed": self.fixed_tex.has_image}[name]
+        if not has_image:  # an opaque image needs no backdrop (llvmpipe pays for each layer)
+            dl.add_rect_filled(p0, p1, imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 1.0)))
         status, overlay = "", None
         if name == "gpu":
             if self.gpu.texture is not None and self.gpu.renderer is not None:
