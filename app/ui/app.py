@@ -312,6 +312,8 @@ class ViewerApp:
         self.diff = None  # DiffResult in diff_tex
         self._diff_key: tuple | None = None
         self.inspect_result: tuple | None = None
+        self._gpu_pixel_key: tuple | None = None
+        self._gpu_pixel = None
         self.formula = FormulaText()
         self.glcode = GlCode()
         self._fixed_notes_key = None
@@ -1090,8 +1092,11 @@ class ViewerApp:
             data.terms = r[4]
         else:
             data.pending = True
-        if self.gpu.scene is not None:
-            data.gpu = self.gpu.pixel(p.x, p.y)
+        if self.gpu.scene is not None:  # read back once per gpu draw: a read stalls llvmpipe
+            key = (self.gpu.draws, p.x, p.y)
+            if self._gpu_pixel_key != key:
+                self._gpu_pixel_key, self._gpu_pixel = key, self.gpu.pixel(p.x, p.y)
+            data.gpu = self._gpu_pixel
         if self.cpu_current() and p.y < self.cpu_shown.frame.rgba8.shape[0] \
                 and p.x < self.cpu_shown.frame.rgba8.shape[1]:
             data.cpu = self.cpu_shown.frame.rgba8[p.y, p.x].copy()
