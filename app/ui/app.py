@@ -1082,7 +1082,8 @@ class ViewerApp:
 
         ui = self.ui
         p = ui.inspected
-        if p is None:
+        w, h = self.render_size
+        if p is None or not (0 <= p.x < w and 0 <= p.y < h):  # the views were resized
             return InspectorData()
         data = InspectorData(pixel=p, pinned=ui.pinned is not None)
         r = self.inspect_result
