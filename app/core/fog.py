@@ -30,7 +30,8 @@ def fog_factor(fog: Fog, z: np.ndarray) -> np.ndarray:
         z = z.astype(np.float64)
     if fog.mode == "linear":
         if fog.end == fog.start:
-            # GL leaves it undefined; Mesa computes (end - z) * inf: 1 before end, 0 from it.
+            # GL leaves it undefined. Our rule: no fog before end, all fog from it (what
+            # (end - z) / 0 -> +-inf clamps to). Mesa's fixed function gives clamp(z - end).
             return np.where(z < fog.end, 1.0, 0.0).astype(z.dtype)
         f = (fog.end - z) / (fog.end - fog.start)
     elif fog.mode == "exp":

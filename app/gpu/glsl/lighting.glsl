@@ -389,7 +389,8 @@ float fog_distance(vec3 p) {
 //   LINEAR f = (end - z) / (end - start)   EXP f = e^{-density z}   EXP2 f = e^{-(density z)^2}
 float fog_factor(float z) {
 #if defined FOG_LINEAR
-    // start == end: GL leaves it undefined; Mesa computes (end - z) * inf: 1 before end, 0 from it.
+    // start == end: GL leaves it undefined. Ours (as the cpu): 1 before end, 0 from it.
+    // (Mesa's fixed function differs: clamp(z - end); docs/DESIGN.md.)
     if (u_fog.end == u_fog.start) return z < u_fog.end ? 1.0 : 0.0;
     float f = (u_fog.end - z) / (u_fog.end - u_fog.start);
 #else
