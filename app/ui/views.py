@@ -461,7 +461,7 @@ def layout(width: float, height: float, top: float, n_views: int, aspect: float,
     # inside the window: its padding on both sides, item spacing between the views
     img_w = (area_w - 2 * pad - pad * (n - 1) - 4.0) / n
     img_h = img_w / aspect
-    max_h = (height - top) * (0.55 if n <= 2 else 0.52) - chrome
+    max_h = (height - top) * (0.6 if n <= 3 else 0.56) - chrome
     if img_h > max_h:
         img_h = max(max_h, 32.0)
         img_w = img_h * aspect
