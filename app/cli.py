@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from pathlib import Path
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
@@ -93,15 +94,25 @@ def cmd_render(args) -> int:
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
     size = args.size or (lesson.size if lesson is not None else (512, 512))
-    frame = make_renderer(args.renderer).render(scene, size)
     out = Path(args.output)
     if out.suffix.lower() != ".png":
         raise UsageError(f"{out}: the output must be a .png file")
-    write_png_atomic(out, frame.rgba8, {"argitasuna-scene": scene_to_toml(scene),
-                                        "argitasuna-renderer": args.renderer},
+    if out.exists() and not args.force:  # say so before rendering, not after
+        raise UsageError(f"{out} exists; not overwriting it (use --force)")
+    if args.variants and lesson is not None and lesson.variants:
+        from .analysis.reference import reference_image  # noqa: PLC0415
+
+        t0 = time.perf_counter()
+        rgba8 = reference_image(lesson, args.renderer, size)
+        seconds, shown = time.perf_counter() - t0, f"{len(lesson.variants)} variants"
+    else:
+        frame = make_renderer(args.renderer).render(scene, size)
+        rgba8, seconds, shown = frame.rgba8, frame.seconds, "the lesson's scene"
+    write_png_atomic(out, rgba8, {"argitasuna-scene": scene_to_toml(scene),
+                                  "argitasuna-renderer": args.renderer},
                      overwrite=args.force)
     w, h = size
-    print(f"{out}: {w}x{h}, {args.renderer}, {frame.seconds * 1000:.1f} ms")
+    print(f"{out}: {shown}, {w}x{h} each, {args.renderer}, {seconds * 1000:.1f} ms")
     return 0
 
 
@@ -139,6 +150,8 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--renderer", choices=RENDERERS, default="cpu")
     render.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     render.add_argument("--force", action="store_true", help="overwrite an existing file")
+    render.add_argument("--variants", action="store_true",
+                        help="all the lesson's variants side by side (its reference picture)")
     render.set_defaults(func=cmd_render)
 
     lessons = sub.add_parser("lessons", help="list the lessons")

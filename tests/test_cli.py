@@ -90,3 +90,12 @@ def test_the_viewer_without_a_display_says_so_and_points_to_render():
     assert r.returncode != 0
     assert "argitasuna render" in (r.stdout + r.stderr)
     assert "Traceback" not in r.stderr
+
+
+def test_render_variants_puts_them_side_by_side(tmp_path):
+    out = tmp_path / "v.png"
+    r = run("render", "02", "-o", str(out), "--size", "40x40", "--variants")
+    assert r.returncode == 0, r.stderr
+    rgba, _ = read_png(out)
+    count = len(load_lesson(ROOT / "lessons" / "02-itzaldura-ereduak.toml").variants)
+    assert count >= 2 and rgba.shape[:2] == (40, 40 * count + 4 * (count - 1))
