@@ -108,8 +108,8 @@ def halfway(l, v) -> tuple[np.ndarray, np.ndarray]:
     s = l + v
     s2 = dot(s, s)
     ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
-    h = s / np.sqrt(np.where(ok, s2, 1.0))[..., None]
-    return np.where(ok[..., None], h, 0.0), ok
+    inv = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(s.dtype)
+    return s * inv[..., None], ok
 
 
 def reflect(n, l) -> np.ndarray:

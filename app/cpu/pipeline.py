@@ -415,11 +415,12 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
         px = ops.pixel[at]
         src = color[at]
         out = to_unorm8(src)
-        for oi in np.unique(ops.obj[at]):
-            b = blends[oi]
+        for oi, b in enumerate(blends):
             if b is None:
                 continue
             m = ops.obj[at] == oi
+            if not m.any():
+                continue
             dst = buffer[px[m]] / 255.0  # what the 8-bit buffer holds
             out[m] = to_unorm8(blend(src[m], dst, b.src, b.dst))
         buffer[px] = out
