@@ -588,7 +588,7 @@ def cases(tmp: Path) -> list[Case]:
         out.append(Case(
             f"fog-linear-start-end-{end:g}", f"LINEAR fog with start = end = {end:g} "
             "(the triangle is at |z| = 3)",
-            "fog_factor: start == end gives 1 before end, 0 from it (Mesa's (end - z) * inf); "
+            "fog_factor: start == end gives 1 before end, 0 from it (the limit of (end - z) / 0); "
             "GLSL the same test",
             scene=_facing_triangle(GREY, (Light(direction=(0.0, 0.0, 1.0), **white),),
                                    fog=Fog(mode="linear", start=end, end=end,
@@ -1059,10 +1059,9 @@ EXPLAIN: list[tuple[str, Callable[[CaseResult], bool], Callable[[CaseResult], st
      lambda r: f"{r.case.key}: fixed function (Mesa) disagrees on {_off(r, 'fixed')} px. "
      "Mesa's STATE_FOG_PARAMS_OPTIMIZED (src/mesa/program/prog_statevars.c) uses the scale "
      "1 instead of -1/(end - start) when start == end, so f = clamp(z - end, 0, 1): only fog "
-     "before end, no fog from end + 1 on: the reverse of the app's rule, and not the "
-     "'(end - z) * inf' that app/core/fog.py's comment attributes to Mesa. GL leaves the "
-     "case undefined, so neither is wrong, but the comment is, and the three renderers "
-     "cannot agree here"),
+     "before end, no fog from end + 1 on: the reverse of the app's rule. GL leaves the "
+     "case undefined, so neither is wrong, but the three renderers cannot agree here "
+     "(docs/DESIGN.md)"),
     ("fog-linear-start-end-3", lambda r: _off(r, "gpu") > 0 or _off(r, "cpu") > 0,
      lambda r: f"{r.case.key}: z = end exactly, on the rule's step: the gpu differs from the "
      f"reference on {_off(r, 'gpu')} px, fixed function on {_off(r, 'fixed')}, the cpu on "
