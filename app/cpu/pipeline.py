@@ -215,7 +215,9 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         rasters.append(r)
     covered = sum(len(r.pixel) for r in rasters)
     opaque = all(o.blend is None and o.depth_mask and o.depth_test for o in scene.objects)
-    if opaque:
+    if not rasters:  # nothing to draw: the cleared buffers
+        ops, depth = _order_ops([]), np.ones(width * height)
+    elif opaque:
         ops, depth = _resolve_opaque(rasters, width * height, perspective)
     else:
         ops, depth = _resolve_in_order(scene.objects, rasters, width * height, perspective)
@@ -299,15 +301,15 @@ def _order_ops(parts) -> Ops:
     if not parts:
         z = np.zeros(0, dtype=np.int64)
         return Ops(z, z, z, np.zeros((0, 3)), z.astype(bool), np.zeros(0), z)
+    # seq is global across objects: sorting by pixel, then seq, is GL's write order
     obj, tri, pixel, w, front, depth, seq, blended = (
         np.concatenate([p[k] if k != 7 else np.full(len(p[0]), p[7]) for p in parts])
         for k in range(8)
     )
-    order = np.lexsort((seq, obj, pixel))
+    order = np.lexsort((seq, pixel))
     obj, tri, pixel, w, front, depth, blended = (
         a[order] for a in (obj, tri, pixel, w, front, depth, blended)
     )
-    # index of the last replacing op at or before each op, within its pixel
     n = len(pixel)
     idx = np.arange(n)
     first = np.concatenate([[True], pixel[1:] != pixel[:-1]]) if n else np.zeros(0, bool)
@@ -326,12 +328,6 @@ def _order_ops(parts) -> Ops:
 
 
 # --- Shading: lights, materials, fog and blending -------------------------------------------
-
-
-def _light_vertices(g: ObjectGeometry, material, lights, scene, options, flip: bool):
-    n = -g.n_eye if flip else g.n_eye
-    lit = lt.light(g.p_eye, n, material, lights, scene.light_model, options)
-    return lt.lit_color(lit, options.separate_specular)
 
 
 def _fragment_colors(scene: Scene, obj: Object, g: ObjectGeometry, fr: ObjectFragments,

@@ -93,3 +93,13 @@ def test_a_reused_geometry_pass_shades_with_the_new_scenes_materials():
     r.render(first, (9, 9))
     glowing = replace(first, objects=(replace(first.objects[0], material=emissive((1, 0, 0))),))
     assert r.render(glowing, (9, 9)).rgba8[4, 4, :3].tolist() == [255, 0, 0]
+
+
+def test_a_scene_with_nothing_in_view_or_no_objects_is_the_background():
+    from dataclasses import replace  # noqa: PLC0415
+
+    empty = replace(scene(quad(0.0, (1, 0, 0))), objects=(), background=(0.2, 0.4, 0.6, 1.0))
+    assert CpuRenderer().render(empty, (4, 4)).rgba8[0, 0].tolist() == [51, 102, 153, 255]
+    away = replace(empty, objects=(replace(quad(0.0, (1, 0, 0), 0.5, ALPHA),
+                                           translate=(100.0, 0.0, 0.0)),))
+    assert CpuRenderer().render(away, (4, 4)).rgba8[0, 0].tolist() == [51, 102, 153, 255]
