@@ -326,6 +326,9 @@ class ImageTexture:
 
         texture = self.ctx.texture(size, 4)
         texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        # Shown opaque, as a window shows its framebuffer: after blending the stored alpha
+        # is below 1, and imgui would let the panel background through.
+        texture.swizzle = "RGB1"
         return texture
 
     def upload(self, rgba8: np.ndarray) -> None:
@@ -377,6 +380,7 @@ class GpuView:
 
         self.texture = self.ctx.texture(size, 4)
         self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.texture.swizzle = "RGB1"  # shown opaque (see ImageTexture._make)
         self.depth = self.ctx.depth_renderbuffer(size)
         self.fbo = self.ctx.framebuffer(color_attachments=[self.texture],
                                         depth_attachment=self.depth)
