@@ -4,6 +4,7 @@
                                         each at lesson.size, as (H, W, 4) uint8 RGBA
     exercise_error(lesson, scene)       max abs error (1/255) of the cpu render of `scene`
                                         against the exercise's target, away from silhouettes
+    exercise_attempt(lesson, scene)     that error and the attempt's picture it judged
     exercise_solved(lesson, scene)      exercise_error <= the exercise's tolerance
 
 The reference PNGs in lessons/ (scripts/make_references.py) are `reference_image(lesson)`
@@ -118,10 +119,9 @@ def exercise_target(lesson) -> tuple[np.ndarray, np.ndarray | None]:
     return rgba, None
 
 
-def exercise_error(lesson, scene) -> float:
-    """Max abs error, in 1/255 per channel, between the cpu render of `scene` and the
-    lesson's exercise target, away from silhouettes (a 1-pixel band around the edges of
-    both the attempt and the target scene is masked)."""
+def exercise_attempt(lesson, scene) -> tuple[float, np.ndarray]:
+    """`exercise_error(lesson, scene)` and the attempt's cpu picture it judged (H, W, 4
+    uint8, at the target's size): the viewer shows the two side by side."""
     from .metrics import compare, silhouette_band  # noqa: PLC0415
 
     target, target_band = exercise_target(lesson)
@@ -130,7 +130,14 @@ def exercise_error(lesson, scene) -> float:
     band = silhouette_band(frame.info["object_ids"], frame.depth)
     if target_band is not None:
         band = band | target_band
-    return compare(target, frame.rgba8, band).max_abs
+    return compare(target, frame.rgba8, band).max_abs, frame.rgba8
+
+
+def exercise_error(lesson, scene) -> float:
+    """Max abs error, in 1/255 per channel, between the cpu render of `scene` and the
+    lesson's exercise target, away from silhouettes (a 1-pixel band around the edges of
+    both the attempt and the target scene is masked)."""
+    return exercise_attempt(lesson, scene)[0]
 
 
 def exercise_solved(lesson, scene) -> bool:
@@ -140,6 +147,7 @@ def exercise_solved(lesson, scene) -> bool:
 
 __all__ = [
     "GAP",
+    "exercise_attempt",
     "exercise_error",
     "exercise_solved",
     "exercise_target",

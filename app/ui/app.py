@@ -5,10 +5,12 @@
 
 One frame (`step`):
   1. pyglet's events: imgui's input, the lesson keys (PageUp / PageDown, arrows), F5, F12
-  2. finished cpu / fixed frames from their worker threads go into their textures
+  2. finished cpu / fixed frames from their worker threads go into their textures, and
+     the exercise's judgement (app/ui/exercise.py) with its target and attempt pictures
   3. imgui builds the panels; a panel returns a new Scene when the user edits it
-  4. a changed Scene goes to the workers at once, and the gpu view redraws it now, so the
-     edit is in the gpu view of this very frame and in the others when they are done
+  4. a changed Scene goes to the workers at once (and to the exercise's judge when the
+     lesson has an exercise), and the gpu view redraws it now, so the edit is in the gpu
+     view of this very frame and in the others when they are done
   5. imgui draws; a window screenshot is read back here
 
 The Scene is the only thing renderers see; the UI state (open panels, language, ...) stays
@@ -21,7 +23,6 @@ from __future__ import annotations
 import collections
 import concurrent.futures
 import os
-import statistics
 import sys
 import threading
 import time
@@ -147,7 +148,9 @@ class ViewerApp:
             on_resize=dirty, on_expose=dirty, on_activate=dirty,
         )
         self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close)
-        self.frame_times: collections.deque = collections.deque(maxlen=120)
+        from ..analysis.report import FrameTimes  # noqa: PLC0415
+
+        self.times = FrameTimes(self.PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
         self.last_shot: concurrent.futures.Future | None = None
@@ -206,7 +209,7 @@ class ViewerApp:
         ui.open_panels = panels_for(lesson.scene, tuple(lesson.panels))
         ui.selected_light = ui.selected_object = 0
         ui.hover = ui.pinned = None
-        ui.show_hint = ui.show_answer = False
+        ui.show_hint = ui.show_answer = ui.show_target = False
         if hasattr(self, "window"):
             self._set_caption()
         return True
@@ -245,7 +248,7 @@ class ViewerApp:
 
     def _setup_imgui(self) -> None:
         import imgui_bundle  # noqa: PLC0415
-        from imgui_bundle import imgui  # noqa: PLC0415
+        from imgui_bundle import imgui, implot  # noqa: PLC0415
         from imgui_bundle.python_backends.pyglet_backend import PygletMixin  # noqa: PLC0415
 
         from .panels.markdown import Markdown  # noqa: PLC0415
@@ -253,6 +256,8 @@ class ViewerApp:
 
         self.imgui = imgui
         self.imgui_ctx = imgui.create_context()
+        self.implot = implot
+        self.implot_ctx = implot.create_context()  # the statistics panel's frame-time plot
         io = imgui.get_io()
         io.set_ini_filename("")  # a fixed layout: nothing to remember between runs
         fonts = Path(imgui_bundle.__file__).parent / "assets" / "fonts"
@@ -289,6 +294,7 @@ class ViewerApp:
         self.widgets = Widgets()
 
     def _setup_views(self, fixed: bool) -> None:
+        from .exercise import ExerciseChecker  # noqa: PLC0415
         from .panels.formula import FormulaText  # noqa: PLC0415
         from .panels.glcode import GlCode  # noqa: PLC0415
         from .views import (  # noqa: PLC0415
@@ -306,11 +312,23 @@ class ViewerApp:
         self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
         self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
             else None
+        # exercise mode: the attempt judged on a thread of its own, the two pictures shown
+        self.exercise = ExerciseChecker()
+        self.target_tex = ImageTexture(self.ctx)
+        self.attempt_tex = ImageTexture(self.ctx)
+        self._target_shown = None  # the lesson whose target is in target_tex
+        self._attempt_shown = None  # the Check whose picture is in attempt_tex
         self.writer = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-png")
         self.cpu_shown = None  # the Result in cpu_tex
         self.fixed_shown = None
         self.diff = None  # DiffResult in diff_tex
         self._diff_key: tuple | None = None
+        self._diff_gpu = None  # the gpu view read back for the difference (RGBA8)
+        self._live = None  # LiveError of the gpu view against the cpu reference
+        self._live_key: tuple | None = None  # the difference it is for
+        self._live_job: tuple | None = None  # (key, Future) computing it off the UI thread
+        self._stats_pool = concurrent.futures.ThreadPoolExecutor(
+            1, thread_name_prefix="argitasuna-stats")
         self.inspect_result: tuple | None = None
         self._gpu_pixel_key: tuple | None = None
         self._gpu_pixel = None
@@ -342,6 +360,7 @@ class ViewerApp:
         imgui = self.imgui
         t0 = time.perf_counter()
         imgui.set_current_context(self.imgui_ctx)  # another imgui user may have switched it
+        self.implot.set_current_context(self.implot_ctx)
         self.md.make_current()
         self.window.switch_to()
         self.window.dispatch_events()
@@ -376,7 +395,7 @@ class ViewerApp:
         if self._shot_window_pending is not None:
             self._read_window_shot()
         self.window.flip()
-        self.frame_times.append(time.perf_counter() - t0)
+        self.times.add("frame", time.perf_counter() - t0)
         self._dirty = max(self._dirty - 1, 0)
         drawn = self._state_key()
         if drawn != state_before:  # the GUI changed something: show it in one more frame
@@ -388,6 +407,7 @@ class ViewerApp:
     # Frames after an input event: imgui settles hover, active and release states over a
     # couple of frames.
     FRAMES_AFTER_EVENT = 3
+    PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn frames
     MAX_IDLE_SECONDS = 0.5  # redraw at least this often, whatever happens
 
     def _mark_dirty(self, *args) -> None:
@@ -416,11 +436,14 @@ class ViewerApp:
                 worker.close()
         self.writer.shutdown(wait=True)
         imgui = self.imgui
+        self.exercise.close()
+        self._stats_pool.shutdown(wait=True)
         self.md.shutdown()
         imgui.backends.opengl3_shutdown()
+        self.implot.destroy_context(self.implot_ctx)
         imgui.destroy_context(self.imgui_ctx)
         self.gpu.release()
-        for t in (self.cpu_tex, self.diff_tex, self.fixed_tex):
+        for t in (self.cpu_tex, self.diff_tex, self.fixed_tex, self.target_tex, self.attempt_tex):
             t.release()
         _ = self.ctx.error  # pyglet checks glGetError when it lets the context go
         self.window.close()
@@ -521,6 +544,7 @@ class ViewerApp:
             self._dirty = max(self._dirty, 1)
             if r.frame is not None:
                 self.cpu_tex.upload(r.frame.rgba8)
+                self.times.add("cpu", r.frame.seconds)
             self.cpu_shown = r
             self._update_diff()
         if self.fixed_worker is not None:
@@ -534,6 +558,18 @@ class ViewerApp:
         if got is not None:
             self.inspect_result = got
             self._dirty = max(self._dirty, 1)
+        if self.exercise.poll():
+            self._dirty = max(self._dirty, 1)
+        job = self._live_job
+        if job is not None and job[1].done():
+            self._live_job = None
+            try:
+                self._live, self._live_key = job[1].result(), job[0]
+            except Exception as e:  # noqa: BLE001  (the numbers are missing, nothing else)
+                self._live, self._live_key = None, None
+                self.say(f"live_error: {type(e).__name__}: {e}")
+            self._dirty = max(self._dirty, 1)
+        self._show_exercise()
         while self._messages:
             self.say(self._messages.popleft())
 
@@ -543,9 +579,51 @@ class ViewerApp:
         key = self._diff_key_now()
         if key is None or key == self._diff_key:
             return
-        self.diff = diff_heatmap(self.gpu.read(), self.cpu_shown.frame.rgba8)
+        self._diff_gpu = self.gpu.read()
+        self.diff = diff_heatmap(self._diff_gpu, self.cpu_shown.frame.rgba8)
         self.diff_tex.upload(self.diff.rgba8)
         self._diff_key = key
+
+    def _show_exercise(self) -> None:
+        """The exercise's pictures into their textures once they are rendered: the target
+        once per lesson, the attempt after each judgement."""
+        lesson = self.lesson
+        if lesson is None or lesson.exercise is None:
+            return
+        if self._target_shown is not lesson:
+            got = self.exercise.target(lesson)
+            if got is not None:
+                self.target_tex.has_image = False
+                if got[0] is not None:
+                    self.target_tex.upload(got[0])
+                self._target_shown = lesson
+        c = self.exercise.latest
+        if c is not None and c is not self._attempt_shown and c.lesson is lesson:
+            if c.attempt is not None:
+                self.attempt_tex.upload(c.attempt)
+            self._attempt_shown = c
+
+    def exercise_status(self):
+        """The exercise's ExerciseStatus for the scene on screen (None without one)."""
+        return self.exercise.status(self.lesson, self.scene)
+
+    def live_error(self):
+        """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
+        None while the cpu view is not current for the scene on screen or the numbers for
+        it are still being computed. Once per difference, when asked (the statistics
+        panel), on a thread: it takes milliseconds a frame cannot spare."""
+        from ..analysis.report import live_error  # noqa: PLC0415
+
+        if not self.diff_current() or self._diff_gpu is None:
+            return None
+        key = self._diff_key
+        if self._live_key == key:
+            return self._live
+        if self._live_job is None or self._live_job[0] != key:
+            # the arrays are never written again: _update_diff makes new ones
+            self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
+                                                           self.cpu_shown.frame))
+        return None
 
     def _render_views(self) -> None:
         """After the GUI has edited the Scene: the gpu view now, the others on their threads."""
@@ -560,9 +638,18 @@ class ViewerApp:
             if not _same(self._fixed_requested, want):
                 self.fixed_worker.request(self.scene, size)
                 self._fixed_requested = want
-        self.gpu.draw(self.scene, size)
+        if self.gpu.draw(self.scene, size):
+            self.times.add("gpu", self.gpu.seconds)
         self._update_diff()
         self._request_inspect()
+        if "lesson" in self.ui.open_panels and self.lesson is not None \
+                and self.lesson.exercise is not None:
+            # judged once the cpu view has caught up (or failed, or is off): the view comes
+            # first on two cores, and a drag is judged where it stops, not all the way
+            self.exercise.prepare(self.lesson)
+            r = self.cpu_shown
+            if not cpu_wanted or (r is not None and r.matches(self.scene, size)):
+                self.exercise.request(self.lesson, self.scene)
 
     def _request_inspect(self) -> None:
         p = self.ui.inspected
@@ -857,14 +944,41 @@ class ViewerApp:
                                      names)
             ui.shot_size = sizes[i]
         imgui.same_line()
-        imgui.text_disabled(ui.tr("drag_hint"))
-        if ui.views.get("fixed") and self.fixed_worker is not None and not self.fixed_applies():
+        hint, note = self._toolbar_texts(imgui.get_content_region_avail().x)
+        if hint:
+            imgui.text_disabled(hint)
+        if note:
             # the fixed-function view steps aside: a short note, the reasons on hover
-            imgui.same_line()
-            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0),
-                               ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)")
+            if hint:
+                imgui.same_line()
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), note)
+            mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+            self.widgets.rects["views.fixed_note"] = (mn.x, mn.y, mx.x, mx.y)
+            self.widgets.values["views.fixed_note"] = note
             if imgui.is_item_hovered():
-                imgui.set_tooltip(self.fixed_note_text())
+                imgui.set_tooltip(self.fixed_note_text() + ("" if hint else
+                                                           "\n" + ui.tr("drag_hint")))
+
+    def _toolbar_texts(self, room: float) -> tuple[str, str]:
+        """The drag hint and the fixed-function note that fit in `room` pixels of the
+        toolbar: the note in full, then shorter, then the hint left out (the note's tooltip
+        says it then). Large fonts at 1280x720 do not fit the full pair."""
+        imgui, ui = self.imgui, self.ui
+        hint = ui.tr("drag_hint")
+        if not (ui.views.get("fixed") and self.fixed_worker is not None
+                and not self.fixed_applies()):
+            return hint, ""
+        full = ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)"
+        short = ui.tr("fixed_short")
+        gap = imgui.get_style().item_spacing.x
+
+        def width(*texts: str) -> float:
+            return sum(imgui.calc_text_size(t).x for t in texts) + gap * (len(texts) - 1)
+
+        for h, n in ((hint, full), (hint, short), ("", full), ("", short)):
+            if width(*(t for t in (h, n) if t)) <= room:
+                return h, n
+        return "", "(?)"
 
     def _view(self, name: str, iw: float, ih: float) -> None:
         imgui, ui = self.imgui, self.ui
@@ -1051,7 +1165,7 @@ class ViewerApp:
                 titles.append(f"{i + 1:02d} " + (lesson.lesson_title(le, ui.lang) if le else
                                                  path.stem))
             action = lesson.draw(pc, self.lesson, titles, self.deck.index, self.lesson_error,
-                                 self.md)
+                                 self.md, self._exercise_view())
             if action is not None:
                 kind, arg = action
                 if kind == "goto":
@@ -1075,7 +1189,23 @@ class ViewerApp:
             if glcode.draw(pc, text, self.mono):
                 self.copy_to_clipboard(text)
         elif name == "stats":
-            stats.draw(pc, self.stats())
+            stats.draw(pc, self.stats(), self.times)
+
+    def _exercise_view(self):
+        from .panels.lesson import ExerciseView  # noqa: PLC0415
+
+        status = self.exercise_status()
+        if status is None:
+            return None
+        target = self.target_tex if self._target_shown is self.lesson and \
+            self.target_tex.has_image else None
+        attempt = self.attempt_tex if self._attempt_shown is not None and \
+            self._attempt_shown.lesson is self.lesson and self.attempt_tex.has_image else None
+        failure = None
+        got = self.exercise.target(self.lesson)
+        if got is not None:
+            failure = got[1]
+        return ExerciseView(status, target, attempt, failure)
 
     def inspector_data(self):
         from .panels.inspector import InspectorData  # noqa: PLC0415
@@ -1118,13 +1248,30 @@ class ViewerApp:
         from ..core.features import Features  # noqa: PLC0415
 
         out = {}
-        if self.frame_times:
-            out["frame_time"] = f"{statistics.median(self.frame_times) * 1000:.1f} ms"
+        if self.times.series("frame").size:
+            out["frame_time"] = f"{self.times.median_ms('frame'):.1f} ms"
+        tr = self.ui.tr
+        gpu_median = self.times.median_ms("gpu")
         out["gpu_time"] = f"{self.gpu.seconds * 1000:.2f} ms"
+        if gpu_median == gpu_median:  # not NaN: there were draws
+            out["gpu_time"] = tr("median_of", last=out["gpu_time"],
+                                 median=f"{gpu_median:.2f} ms")
         if self.cpu_shown is not None and self.cpu_shown.frame is not None:
-            out["cpu_time"] = f"{self.cpu_shown.frame.seconds * 1000:.0f} ms"
+            out["cpu_time"] = tr("median_of",
+                                 last=f"{self.cpu_shown.frame.seconds * 1000:.0f} ms",
+                                 median=f"{self.times.median_ms('cpu'):.0f} ms")
         if self.fixed_shown is not None and self.fixed_shown.frame is not None:
             out["fixed_time"] = f"{self.fixed_shown.frame.seconds * 1000:.1f} ms"
+        live = self.live_error()
+        if not (self.ui.views.get("cpu") or self.ui.views.get("diff")):
+            out["live_error"] = self.ui.tr("live_off")
+        elif live is None:
+            out["live_error"] = self.ui.tr("computing")
+        else:
+            out["live_max"] = f"{live.max_abs:.0f}/255"
+            out["live_rmse"] = f"{live.rmse:.2f}/255"
+            out["live_over_2"] = f"{live.over_2 * 100:.2f} %"
+            out["live_pixels"] = f"{live.pixels}"
         w, h = self.render_size
         out["view_size"] = f"{w}x{h}"
         out["features"] = Features.from_scene(self.scene).describe()

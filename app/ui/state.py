@@ -83,6 +83,7 @@ class UiState:
     status: str = ""
     show_hint: bool = False
     show_answer: bool = False
+    show_target: bool = False  # the exercise's target picture beside the student's
 
     def tr(self, key: str, **fmt: object) -> str:
         return tr(key, self.lang, **fmt)

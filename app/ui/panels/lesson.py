@@ -1,14 +1,39 @@
-"""The lesson: title, text (Markdown with LaTeX), the exercise's hint and answer, moving
-between lessons (also PageUp / PageDown and the arrow keys) and reset to the lesson's state.
+"""The lesson: title, text (Markdown with LaTeX), the exercise, moving between lessons
+(also PageUp / PageDown and the arrow keys) and reset to the lesson's state.
+
+The exercise, at the top where it stays in sight: the student's error against the target
+(max abs, in 1/255, judged on a thread: "kalkulatzen..." until the answer is for the scene
+on screen), the tolerance, "Ondo!" once within it, and a button that shows the target
+picture beside the student's. Its hint and answer follow the lesson's text.
 
 Returns what the user asked for: None, ("goto", index) or ("reset", None)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from imgui_bundle import imgui
 
 from ..state import PanelContext
 from .markdown import Markdown
+
+GREEN = (0.45, 0.9, 0.45, 1.0)
+AMBER = (1.0, 0.7, 0.35, 1.0)
+GREY = (0.65, 0.65, 0.65, 1.0)
+BADGE = (0.13, 0.5, 0.22, 1.0)  # behind "Ondo!"
+PICTURE_MAX_H = 200.0  # the two pictures side by side, at most this tall
+PICTURE_MIN_H = 64.0  # and at least this, the panel scrolling when it is short
+
+
+@dataclass
+class ExerciseView:
+    """What the panel shows of the exercise: the status (app/ui/exercise.py) and the two
+    pictures' textures (ImageTexture, None until rendered)."""
+
+    status: object  # ExerciseStatus
+    target: object | None = None
+    attempt: object | None = None
+    target_failure: str | None = None
 
 
 def lesson_title(lesson, lang: str) -> str:
@@ -45,8 +70,93 @@ def navigation(pc: PanelContext, titles: list[str], index: int):
     return action
 
 
+def _fmt(x: float) -> str:
+    return f"{x:.0f}" if abs(x - round(x)) < 1e-9 else f"{x:.1f}"
+
+
+def exercise_block(pc: PanelContext, view: ExerciseView) -> None:
+    """The exercise's state in two lines and the target button; the pictures when asked."""
+    w, tr, ui = pc.w, pc.tr, pc.ui
+    st = view.status
+    tol = _fmt(st.tolerance)
+    if st.failure:
+        state, line, colour = "failed", tr("exercise_failed", error=st.failure), AMBER
+    elif st.computing:
+        state, line, colour = "computing", tr("exercise_judging"), GREY
+    elif st.solved:
+        state, line, colour = "solved", tr("exercise_solved"), GREEN
+    else:
+        state, line, colour = "above", tr("exercise_above"), AMBER
+    error = tr("computing") if st.error is None else f"{_fmt(st.error)}/255"
+    imgui.text(tr("exercise_error", error=error, tolerance=tol))
+    w.values["exercise.error"] = st.error
+    # the state, coloured (wrapped in a narrow panel), and the button beside it if it fits
+    label = tr("hide_target") if ui.show_target else tr("show_target")
+    style = imgui.get_style()
+    need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x + style.item_spacing.x
+    beside = imgui.calc_text_size(line).x + need <= imgui.get_content_region_avail().x
+    if state == "solved":  # a badge: the one state that must stand out
+        pad = 3.0
+        pos = imgui.get_cursor_screen_pos()
+        size = imgui.calc_text_size(line, False, -1.0 if beside
+                                    else imgui.get_content_region_avail().x)
+        imgui.get_window_draw_list().add_rect_filled(
+            imgui.ImVec2(pos.x - pad, pos.y - 1), imgui.ImVec2(pos.x + size.x + pad,
+                                                               pos.y + size.y + 1),
+            imgui.get_color_u32(imgui.ImVec4(*BADGE)), 3.0)
+        colour = (1.0, 1.0, 1.0, 1.0)
+    imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(*colour))
+    if beside:
+        imgui.text(line)
+        imgui.same_line()
+    else:
+        imgui.text_wrapped(line)
+    imgui.pop_style_color()
+    w.values["exercise.state"] = state
+    if w.button("exercise.target", label):
+        ui.show_target = not ui.show_target
+    if ui.show_target:
+        _pictures(pc, view)
+
+
+def _pictures(pc: PanelContext, view: ExerciseView) -> None:
+    tr = pc.tr
+    pics = [(tr("exercise_target"), view.target), (tr("exercise_yours"), view.attempt)]
+    ref = view.target or view.attempt
+    aspect = ref.size[0] / ref.size[1] if ref is not None else 1.0
+    spacing = imgui.get_style().item_spacing.x
+    pw = max((imgui.get_content_region_avail().x - spacing) / 2, 16.0)
+    ph = pw / aspect
+    # in sight below the buttons: no taller than what the panel has left (and a cap)
+    room = imgui.get_content_region_avail().y - imgui.get_text_line_height_with_spacing() \
+        - imgui.get_style().item_spacing.y
+    top = min(PICTURE_MAX_H, max(room, PICTURE_MIN_H))
+    if ph > top:
+        ph, pw = top, top * aspect
+    for k, (label, tex) in enumerate(pics):
+        if k:
+            imgui.same_line()
+        imgui.begin_group()
+        imgui.text_disabled(label)
+        if tex is not None:
+            imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(pw, ph))
+        else:
+            imgui.dummy(imgui.ImVec2(pw, ph))
+            mn = imgui.get_item_rect_min()
+            dl = imgui.get_window_draw_list()
+            dl.add_rect(mn, imgui.get_item_rect_max(), imgui.get_color_u32(
+                imgui.ImVec4(*GREY)))
+            text = view.target_failure if k == 0 and view.target_failure else tr("computing")
+            dl.add_text(imgui.ImVec2(mn.x + 4, mn.y + 4), imgui.get_color_u32(
+                imgui.ImVec4(*GREY)), text)
+        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        pc.w.rects[f"exercise.picture.{'target' if k == 0 else 'yours'}"] = (mn.x, mn.y,
+                                                                            mx.x, mx.y)
+        imgui.end_group()
+
+
 def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | None,
-         md: Markdown):
+         md: Markdown, exercise: ExerciseView | None = None):
     tr, ui = pc.tr, pc.ui
     action = navigation(pc, titles, index)
     if error:
@@ -56,6 +166,9 @@ def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | N
         if not titles:
             imgui.text_wrapped(tr("no_lessons"))
         return action
+    if exercise is not None:
+        imgui.separator_text(tr("exercise"))
+        exercise_block(pc, exercise)
     imgui.separator()
     md.render(f"## {lesson_title(lesson, ui.lang)}\n\n{lesson_text(lesson, ui.lang)}")
     ex = lesson.exercise

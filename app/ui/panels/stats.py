@@ -1,20 +1,70 @@
 """Statistics: frame time, each renderer's time, the view size and the scene's Features
-(which program the gpu compiled, which terms the cpu evaluated)."""
+(which program the gpu compiled, which terms the cpu evaluated); the live error of the gpu
+view against the cpu reference (app/analysis/report.py's `live_error`: max, RMSE, share over
+2/255, pixels compared, silhouettes masked; "kalkulatzen..." until the cpu view is current);
+and an implot line plot of the last drawn frames' times.
+
+Cheap on purpose: the numbers come ready from the app (the live error is computed once per
+difference), and the plot is one short line over a fixed number of frames."""
 
 from __future__ import annotations
 
-from imgui_bundle import imgui
+from imgui_bundle import imgui, implot
 
 from ..state import PanelContext
 
+PLOT_HEIGHT = 90.0
 
-def draw(pc: PanelContext, stats: dict[str, str]) -> None:
+
+def _table(pc: PanelContext, wid: str, rows: list[tuple[str, str]]) -> None:
     flags = imgui.TableFlags_.row_bg
-    if imgui.begin_table("stats.table", 2, flags):
-        for key, value in stats.items():
+    if imgui.begin_table(wid, 2, flags):
+        for key, value in rows:
             imgui.table_next_row()
             imgui.table_next_column()
             imgui.text(pc.tr(key))
             imgui.table_next_column()
             imgui.text_wrapped(value)
         imgui.end_table()
+
+
+TIMES = ("frame_time", "gpu_time", "cpu_time", "fixed_time")
+
+
+def draw(pc: PanelContext, stats: dict[str, str], times=None) -> None:
+    """The times and their plot first, then the live error, then the rest (the view size
+    and the Features, which wrap over lines): what changes most stays in sight."""
+    timing = [(k, v) for k, v in stats.items() if k in TIMES]
+    live = [(k, v) for k, v in stats.items() if k.startswith("live_")]
+    rest = [(k, v) for k, v in stats.items() if k not in TIMES and not k.startswith("live_")]
+    _table(pc, "stats.times", timing)
+    if times is not None:
+        plot(pc, times)
+    if live:
+        imgui.separator_text(pc.tr("live_title"))
+        _table(pc, "stats.live", live)
+        pc.w.values["stats.live"] = dict(live)
+    if rest:
+        imgui.separator()
+        _table(pc, "stats.table", rest)
+
+
+def plot(pc: PanelContext, times) -> None:
+    """The last drawn frames' times (ms, FrameTimes' "frame"), the newest at the right."""
+    frames = times.series("frame")
+    imgui.text_disabled(pc.tr("frame_plot"))
+    # no frame, no x grid, no inputs: fewer layers for llvmpipe to fill, nothing to click
+    flags = (implot.Flags_.no_menus | implot.Flags_.no_box_select | implot.Flags_.no_mouse_text
+             | implot.Flags_.no_title | implot.Flags_.no_legend | implot.Flags_.no_frame
+             | implot.Flags_.no_inputs)
+    if implot.begin_plot("##stats.plot", imgui.ImVec2(-1, PLOT_HEIGHT), flags):
+        implot.setup_axes("", "", implot.AxisFlags_.no_decorations, implot.AxisFlags_.auto_fit)
+        implot.setup_axis_limits(implot.ImAxis_.x1, 0, max(times.capacity - 1, 1),
+                                 implot.Cond_.always)
+        if frames.size:
+            implot.plot_line(pc.tr("plot_frame"), frames, 1.0,
+                             float(times.capacity - frames.size))
+        implot.end_plot()
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    pc.w.rects["stats.plot"] = (mn.x, mn.y, mx.x, mx.y)
+    pc.w.values["stats.plot"] = int(frames.size)
