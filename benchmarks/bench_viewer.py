@@ -1,6 +1,7 @@
 """The viewer's frame time and how soon the cpu view catches up with an edit.
 
     .venv/bin/python benchmarks/bench_viewer.py [--frames N] [--trials N] [--lesson 02]
+                                                [--panels stats,-inspector]
 
 A headless window of 1280x720 with the gpu, cpu and difference views on the sphere lesson
 (02-itzaldura-ereduak), panels as the lesson opens them. Each frame is `ViewerApp.step()`
@@ -15,6 +16,14 @@ warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
   slider -> cpu     from the frame that changes a light until the frame that shows the
                     cpu view (and the difference) current for it
   camera -> cpu     the same for an orbit step, which redoes the cpu's geometry pass
+  open -> exercise  (a lesson with an exercise) from opening the lesson until the lesson
+                    panel shows the error against the target: the target's render, then the
+                    attempt's, on the exercise thread
+  slider -> exercise  from a light change until the panel shows the error for it
+
+`--panels` opens more panels than the lesson does, or closes one (`-name`): e.g.
+`stats,-inspector` shows the statistics panel (its live error and frame-time plot) in a
+column of its own, not as a hidden tab, to measure what it costs each frame.
 
 Targets on the 2-core machine: <= 16 ms per frame for the UI and gpu view; the cpu view
 current within 100 ms of a slider change.
@@ -60,6 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=120)
     parser.add_argument("--trials", type=int, default=15)
     parser.add_argument("--lesson", default="02")
+    parser.add_argument("--panels", default="",
+                        help="panels to open (name) or close (-name), comma separated")
     args = parser.parse_args(argv)
 
     from app.cli import resolve_lesson  # noqa: PLC0415
@@ -69,6 +80,18 @@ def main(argv: list[str] | None = None) -> int:
     app = ViewerApp(str(resolve_lesson(args.lesson)), headless=True, size=(1280, 720),
                     fixed=False)
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)
+    for name in filter(None, args.panels.split(",")):
+        if name.startswith("-"):
+            app.ui.open_panels.discard(name[1:])
+        else:
+            app.ui.open_panels.add(name)
+    exercise = getattr(app, "exercise_status", None)
+    open_to_exercise = None
+    if exercise is not None and exercise() is not None:
+        t0 = time.perf_counter()
+        while exercise().computing and time.perf_counter() - t0 < 30:
+            frame(app)
+        open_to_exercise = time.perf_counter() - t0
     try:
         for _ in range(10):
             frame(app)
@@ -76,6 +99,14 @@ def main(argv: list[str] | None = None) -> int:
         w, h = app.render_size
         print(f"lesson {app.lesson.slug}, window 1280x720, views gpu+cpu+diff at {w}x{h}, "
               f"{app.gl_renderer()}")
+        from app.ui.state import INFO_PANELS  # noqa: PLC0415
+
+        # the first two info panels have columns, the rest share tabs (the first one shown)
+        info = [n for n in INFO_PANELS if n in app.ui.open_panels]
+        drawn = "stats" in info and info.index("stats") <= 2
+        print("panels: " + ", ".join(sorted(app.ui.open_panels))
+              + ("" if "stats" not in app.ui.open_panels else
+                 f" (statistics panel {'drawn' if drawn else 'a hidden tab'})"))
 
         # Idle: nothing changes; the viewer skips such frames, so also force full redraws
         idle = [frame(app) for _ in range(args.frames)]
@@ -94,8 +125,15 @@ def main(argv: list[str] | None = None) -> int:
         app.wait_cpu(30)
 
         # From a slider change to the cpu view being current
-        def latency(change) -> float:
+        def settle() -> None:
+            """The cpu view current and the exercise's judge idle: each trial on its own."""
             app.wait_cpu(30)
+            checker = getattr(app, "exercise", None)
+            while checker is not None and not checker.idle:
+                frame(app)
+
+        def latency(change) -> float:
+            settle()
             app.set_scene(change(app.scene))
             t0 = time.perf_counter()
             while True:
@@ -108,6 +146,18 @@ def main(argv: list[str] | None = None) -> int:
                   for k in range(args.trials)]
         camera = [latency(lambda s: replace(s, camera=orbit(s.camera, 3.0, 0.0)))
                   for _ in range(args.trials)]
+        judged = []
+        if open_to_exercise is not None:
+            for k in range(args.trials):
+                settle()
+                s = app.scene
+                app.set_scene(replace(s, lights=(replace(
+                    s.lights[0], diffuse=(0.3 + 0.04 * k, 0.8, 0.8, 1.0)), *s.lights[1:])))
+                t0 = time.perf_counter()
+                frame(app)
+                while exercise().computing:
+                    frame(app)
+                judged.append(time.perf_counter() - t0)
         cpu_shade = app.cpu_shown.frame.seconds
     finally:
         app.close()
@@ -119,6 +169,10 @@ def main(argv: list[str] | None = None) -> int:
                      ("slider -> cpu current", slider), ("camera -> cpu current", camera)):
         print(f"{name:28s}{ms(statistics.median(xs)):>10s}{ms(pct(xs, 0.9)):>10s}"
               f"{ms(max(xs)):>10s}")
+    if judged:
+        print(f"{'slider -> exercise error':28s}{ms(statistics.median(judged)):>10s}"
+              f"{ms(pct(judged, 0.9)):>10s}{ms(max(judged)):>10s}")
+        print(f"{'open -> exercise error':28s}{ms(open_to_exercise):>10s}")
     print(f"{'gpu view draw alone':28s}{ms(gpu_draw):>10s}")
     print(f"{'cpu render (last, worker)':28s}{ms(cpu_shade):>10s}")
     ok_frame = statistics.median(drag) <= 0.016
