@@ -464,6 +464,18 @@ class _Ctx:
     def fail(self, key_path: str, value: Any, reason: str) -> NoReturn:
         raise LessonError(self.source, key_path, value, reason)
 
+    def existing_file(self, kp: str, name: str, what: str) -> Path:
+        """`name` resolved against the lesson's folder; it must be a file."""
+        p = Path(name).expanduser()
+        try:
+            p = (p if p.is_absolute() else self.base_dir / p).resolve()
+            ok = p.is_file()
+        except (OSError, RuntimeError, ValueError):
+            ok = False
+        if not ok:
+            self.fail(kp, name, f"no such {what}: {p.as_posix()}")
+        return p
+
     # -- shapes and types
 
     def table(self, kp: str, v: Any, what: str = "a table") -> dict:
@@ -875,15 +887,7 @@ def _mesh(ctx: _Ctx, kp: str, t: dict) -> tuple[str, tuple]:
             mkp, name, "unknown mesh" + _suggest(name, MESHES, extra=", or a path ending in .obj")
         )
     if is_obj:
-        p = Path(name).expanduser()
-        try:
-            p = (p if p.is_absolute() else ctx.base_dir / p).resolve()
-            ok = p.is_file()
-        except (OSError, RuntimeError, ValueError):
-            ok = False
-        if not ok:
-            ctx.fail(mkp, name, f"no such OBJ file: {p.as_posix()}")
-        name = p.as_posix()
+        name = ctx.existing_file(mkp, name, "OBJ file").as_posix()
         kinds: dict[str, type] = {"smooth": bool}
     else:
         kinds = {**MESHES[name][1], "smooth": bool}
@@ -1137,15 +1141,7 @@ def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exer
     if "target_image" in t:
         ikp = _k(kp, "target_image")
         s = ctx.string(ikp, t["target_image"])
-        p = Path(s).expanduser()
-        try:
-            p = (p if p.is_absolute() else ctx.base_dir / p).resolve()
-            ok = p.is_file()
-        except (OSError, RuntimeError, ValueError):
-            ok = False
-        if not ok:
-            ctx.fail(ikp, s, f"no such image file: {p.as_posix()}")
-        changes["target_image"] = p
+        changes["target_image"] = ctx.existing_file(ikp, s, "image file")
     else:
         tkp = _k(kp, "target")
         tt = ctx.table(tkp, t["target"], "a table of scene sections")

@@ -63,20 +63,17 @@ class Widgets:
         if log:
             flags |= imgui.SliderFlags_.logarithmic
         changed, v = imgui.slider_float(self.label(text, wid), float(value), lo, hi, fmt, flags)
-        forced = self._injected(wid)
-        if forced is not None:
-            changed, v = True, forced
-        if not changed:
-            self._record(wid, value)
-            return False, value
-        v = _clamp(_finite(v, float(value)), lo, hi)
-        self._record(wid, v)
-        return True, v
+        return self._float_result(wid, changed, v, value, lo, hi)
 
     def drag(self, wid: str, text: str, value: float, lo: float, hi: float,
              speed: float = 0.01, fmt: str = "%.3f") -> tuple[bool, float]:
         changed, v = imgui.drag_float(self.label(text, wid), float(value), speed, lo, hi, fmt,
                                       imgui.SliderFlags_.always_clamp)
+        return self._float_result(wid, changed, v, value, lo, hi)
+
+    def _float_result(self, wid: str, changed: bool, v: float, value: float, lo: float,
+                      hi: float) -> tuple[bool, float]:
+        """A test's injected value wins; the result is finite and within [lo, hi]."""
         forced = self._injected(wid)
         if forced is not None:
             changed, v = True, forced
