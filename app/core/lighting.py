@@ -54,7 +54,13 @@ def _normalize(v: np.ndarray, floor: float = 1e-30) -> np.ndarray:
 
 
 def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x . y along the last axis."""
+    """x . y along the last axis. One side a single vector (a directional light's l, the
+    infinite viewer's v): a matrix-vector product, several times faster than broadcasting."""
+    x, y = np.asarray(x), np.asarray(y)
+    if y.ndim == 1 and x.ndim == 2:
+        return x @ y.astype(x.dtype, copy=False)
+    if x.ndim == 1 and y.ndim == 2:
+        return y @ x.astype(y.dtype, copy=False)
     return np.einsum("...k,...k->...", x, y)
 
 
@@ -283,18 +289,22 @@ def light(
     m_amb, m_diff = np.asarray(material.ambient, t), np.asarray(material.diffuse, t)
     m_spec, m_e = np.asarray(material.specular, t), np.asarray(material.emission, t)
     m = material.shininess
-    v = view_vector(p_eye, options.local_viewer)
-    primary = np.broadcast_to(m_emi(m_e) + a_glob(light_model.ambient, m_amb), (count, 3)).copy()
+    # GL's infinite viewer and a directional light's l are one vector for every point: kept
+    # as (3,) so the dots are matrix-vector products (broadcast only for the breakdown).
+    v = view_vector(p_eye, True) if options.local_viewer else np.array([0.0, 0.0, 1.0], t)
+    primary = np.empty((count, 3), dtype=t)
+    primary[:] = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
     secondary = np.zeros((count, 3), dtype=t)
     terms: dict = {"m_emi": m_emi(m_e), "a_glob": a_glob(light_model.ambient, m_amb),
-                   "n": n, "v": v, "lights": []} if breakdown else None
+                   "n": n, "v": np.broadcast_to(v, p_eye.shape), "lights": []} \
+        if breakdown else None
     i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
     e_spec = "E2" if options.specular == "phong" else "E1"
     for el in lights:
         li = el.light
         if li.type == "directional":
-            l_vec = np.broadcast_to(np.asarray(el.position, t), p_eye.shape)
-            att = np.ones(count, dtype=t)
+            l_vec = np.asarray(el.position, t)
+            att = None  # d = 1
             dist = np.full(count, np.inf, dtype=t)
         else:
             to_light = np.asarray(el.position, t) - p_eye
@@ -304,24 +314,35 @@ def light(
         spot = (
             c_spot(l_vec, el.spot_direction, li.spot_exponent, li.spot_cutoff, "E6" in lecture)
             if li.type == "spot"
-            else np.ones(count, dtype=t)
+            else None  # c_spot = 1
         )
-        amb = np.broadcast_to(i_amb(m_amb, li.ambient), (count, 3))
+        amb = i_amb(m_amb, li.ambient)  # (3,): the same at every point
         diff = i_diff(n, l_vec, m_diff, li.diffuse, "E7" in lecture)
         spec = i_spec(n, l_vec, v, m, m_spec, li.specular, e_spec in lecture)
-        if "E5" in lecture:  # i_tot = c_spot (i_amb + d (i_diff + i_spec))
-            primary += spot[:, None] * (amb + att[:, None] * diff)
-            secondary += (spot * att)[:, None] * spec
+        if att is None and spot is None:  # d = c_spot = 1: nothing to scale
+            primary += amb
+            primary += diff
+            secondary += spec
+        elif "E5" in lecture:  # i_tot = c_spot (i_amb + d (i_diff + i_spec))
+            c = np.ones(count, dtype=t) if spot is None else spot
+            a = np.ones(count, dtype=t) if att is None else att
+            primary += c[:, None] * (amb + a[:, None] * diff)
+            secondary += (c * a)[:, None] * spec
         else:  # GL: att spot (ambient + diffuse + specular)
-            k = (att * spot)[:, None]
+            k = (att if spot is None else spot if att is None else att * spot)[:, None]
             primary += k * (amb + diff)
             secondary += k * spec
         if breakdown:
+            l_all = np.broadcast_to(l_vec, p_eye.shape)
+            v_all = np.broadcast_to(v, p_eye.shape)
             terms["lights"].append(
-                {"index": el.index, "type": li.type, "l": l_vec, "distance": dist, "d": att,
-                 "c_spot": spot, "n_dot_l": dot(n, l_vec), "i_amb": amb, "i_diff": diff,
-                 "i_spec": spec, **({"r": reflect(n, l_vec)} if options.specular == "phong"
-                                    else {"h": halfway(l_vec, v)[0]})}
+                {"index": el.index, "type": li.type, "l": l_all, "distance": dist,
+                 "d": np.ones(count, dtype=t) if att is None else att,
+                 "c_spot": np.ones(count, dtype=t) if spot is None else spot,
+                 "n_dot_l": dot(n, l_all), "i_amb": np.broadcast_to(amb, (count, 3)),
+                 "i_diff": diff, "i_spec": np.broadcast_to(spec, (count, 3)),
+                 **({"r": reflect(n, l_all)} if options.specular == "phong"
+                    else {"h": halfway(l_all, v_all)[0]})}
             )
     alpha = np.full(count, float(m_diff[3]), dtype=t)
     return Lit(primary, secondary, alpha, terms)
