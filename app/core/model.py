@@ -9,7 +9,7 @@ Angles are in degrees, colours are RGBA in [0, 1] (light colours may exceed 1, a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal
 
 Vec3 = tuple[float, float, float]
@@ -256,5 +256,4 @@ __all__ = [
     "Shading",
     "Vec3",
     "default_light",
-    "replace",
 ]

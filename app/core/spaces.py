@@ -78,9 +78,10 @@ def window_from_ndc(width: int, height: int) -> np.ndarray:
 
 
 def transform_points(m4: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """(N, 3) points -> (N, 4) homogeneous results of m4 @ [p, 1]."""
+    """(N, 3) points -> (N, 3): m4 @ [p, 1] for an affine m4 (no projective row)."""
     return points @ m4[:3, :3].T + m4[:3, 3]
 
 
 def homogeneous(m4: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(N, 3) points -> (N, 4): the full m4 @ [p, 1], e.g. clip coordinates."""
     return np.concatenate([points, np.ones((len(points), 1))], axis=1) @ m4.T

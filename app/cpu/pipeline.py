@@ -26,8 +26,10 @@ from ..core.mesh import Mesh, build_mesh
 from ..core.model import Object, Scene
 from ..core.spaces import (
     clip_from_view,
+    homogeneous,
     normal_matrix,
     normalize,
+    transform_points,
     view_from_world,
     window_from_ndc,
     world_from_object,
@@ -206,10 +208,10 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
     for obj in scene.objects:
         mesh = build_mesh(obj.mesh, obj.mesh_params)
         view_obj = view @ world_from_object(obj)
-        p_eye = mesh.positions @ view_obj[:3, :3].T + view_obj[:3, 3]
+        p_eye = transform_points(view_obj, mesh.positions)
         n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
-        clip = np.concatenate([p_eye, np.ones((len(p_eye), 1))], axis=1) @ clip_view.T
+        clip = homogeneous(clip_view, p_eye)
         r = _rasterize_object(mesh, clip, window, size, rasterizer, seq_base)
         seq_base += len(r.src)
         rasters.append(r)
