@@ -11,8 +11,10 @@ and draws into a framebuffer object (RGBA8 colour, 24-bit depth) of any size.
 
 PyOpenGL picks its platform once, when `OpenGL` is first imported, from PYOPENGL_PLATFORM.
 Importing this module sets it to "egl" if it is unset, and refuses (PlatformError) when
-PyOpenGL is already loaded, or about to be, for another platform (GLX under a window, say):
-then the fixed renderer must run in a process of its own (`app.fixed.renderer` does that).
+PyOpenGL is already loaded, or about to be, for a platform that cannot reach EGL
+(PyOpenGL 3.1 bound to GLX under a window, say; `binding.py` tells them apart, and PyOpenGL
+4's run-time platform reaches both): then the fixed renderer must run in a process of its
+own (`app.fixed.renderer` does that).
 
 Other GL contexts in the same process (moderngl's, pyglet's) are left alone:
 `FixedContext.current()` makes this context current and puts back the EGL context that was
@@ -26,6 +28,8 @@ import ctypes
 import os
 import sys
 from collections.abc import Iterator
+
+from .binding import platform_name, platform_reaches_egl, pyopengl_major
 
 EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
 
@@ -43,17 +47,18 @@ def _check_platform() -> None:
     if "OpenGL" in sys.modules:
         import OpenGL.platform  # noqa: PLC0415  (already loaded; only looked at)
 
-        name = type(OpenGL.platform.PLATFORM).__module__.rsplit(".", 1)[-1]
-        if name != "egl":
+        if not platform_reaches_egl(OpenGL.platform.PLATFORM):
+            name = platform_name(OpenGL.platform.PLATFORM)
             raise PlatformError(
                 f"PyOpenGL was imported with platform {name!r} (PYOPENGL_PLATFORM={wanted!r}); "
-                "the fixed renderer needs 'egl'. Import app.fixed.egl before anything imports "
-                "OpenGL, or render with FixedRenderer(isolate=True) (a process of its own)."
+                "the fixed renderer needs one that reaches EGL. Import app.fixed.egl before "
+                "anything imports OpenGL, or render with FixedRenderer(isolate=True) (a process "
+                "of its own)."
             )
         return
     if wanted is None:
         os.environ["PYOPENGL_PLATFORM"] = "egl"
-    elif wanted != "egl":
+    elif wanted != "egl" and pyopengl_major() < 4:
         raise PlatformError(
             f"PYOPENGL_PLATFORM={wanted!r}; the fixed renderer needs 'egl'. Unset it, or render "
             "with FixedRenderer(isolate=True) (a process of its own)."
@@ -62,7 +67,8 @@ def _check_platform() -> None:
 
 _check_platform()
 
-from OpenGL import EGL, GL  # noqa: E402  (PYOPENGL_PLATFORM must be set first)
+import OpenGL.platform  # noqa: E402  (PYOPENGL_PLATFORM must be set first)
+from OpenGL import EGL, GL  # noqa: E402
 from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT  # noqa: E402
 
 
@@ -123,11 +129,21 @@ class FixedContext:
         self._fbo = self._color = self._depth = None
         self._depth_level = 0
         with self.current():
+            self._check_platform_sees_it()
             self.version = GL.glGetString(GL.GL_VERSION).decode()
             self.renderer = GL.glGetString(GL.GL_RENDERER).decode()
             self.extensions = set(GL.glGetString(GL.GL_EXTENSIONS).decode().split())
         if "Compatibility" not in self.version and not self.version.startswith(("2.", "3.0")):
             raise ContextError(f"not a compatibility profile: {self.version}")
+
+    def _check_platform_sees_it(self) -> None:
+        """PyOpenGL routes GL calls by the context its platform reports as current: it must
+        report ours (PyOpenGL 3.1's GLX platform asks only GLX, and would report none)."""
+        seen = OpenGL.platform.PLATFORM.GetCurrentContext()
+        ours = ctypes.cast(self.context, ctypes.c_void_p).value
+        if (ctypes.cast(seen, ctypes.c_void_p).value if seen else None) != ours:
+            name = platform_name(OpenGL.platform.PLATFORM)
+            raise PlatformError(f"PyOpenGL's platform {name!r} does not see the EGL context")
 
     @contextlib.contextmanager
     def current(self) -> Iterator[FixedContext]:

@@ -11,24 +11,20 @@ Where the GL work runs (`isolate`):
 - False: in this process. `egl.FixedContext.current()` makes our context current around each
   render and puts the previous one back, so a moderngl (or headless pyglet) EGL context in
   the same process keeps working.
-- True: in a `multiprocessing` spawn worker that keeps one context for its lifetime (a Scene
-  and a Frame pickle: frozen dataclasses and numpy arrays).
-- None (default): in this process when it can be, else in the worker: when PyOpenGL is
-  already loaded for another platform (GLX under a window), PYOPENGL_PLATFORM names another
-  one, or our context cannot be made current (glvnd refuses EGL while a GLX context is
-  current on the thread).
+- True: in a process of its own (`worker.py`) that keeps one context for its lifetime (a
+  Scene and a Frame pickle: frozen dataclasses and numpy arrays). It is started on first
+  use, reused for every frame, and ends with `close()`, with the renderer, or with us.
+- None (default): in this process when it can be, else in the worker: when PyOpenGL
+  cannot reach EGL here (`binding.py`: PyOpenGL 3.1 bound to GLX), or our context cannot
+  be made current (glvnd refuses EGL while a GLX context is current on the thread).
 
 Importing this module loads no OpenGL; the viewer can import it freely.
 """
 
 from __future__ import annotations
 
-import atexit
-import concurrent.futures
-import multiprocessing
 import os
 import statistics
-import sys
 import time
 
 import numpy as np
@@ -36,18 +32,11 @@ import numpy as np
 from ..core.frame import Frame
 from ..core.mesh import build_mesh
 from ..core.model import Scene
+from .binding import in_process_possible
 from .glcode import E, MeshRef, build_calls
+from .worker import Worker
 
 Size = tuple[int, int]
-
-
-def _in_process_possible() -> bool:
-    """Whether PyOpenGL can be (or already is) bound to EGL in this process."""
-    if "OpenGL" in sys.modules:
-        import OpenGL.platform  # noqa: PLC0415
-
-        return type(OpenGL.platform.PLATFORM).__module__.endswith(".egl")
-    return os.environ.get("PYOPENGL_PLATFORM", "egl") == "egl"
 
 
 # Enums of extensions PyOpenGL keeps out of OpenGL.GL (GL_NV_fog_distance)
@@ -162,59 +151,13 @@ class _Local:
         return statistics.median(times)
 
 
-# --- the spawn worker ---
-
-_worker_local: _Local | None = None
-
-
-def _worker_init() -> None:
-    os.environ["PYOPENGL_PLATFORM"] = "egl"
-
-
-def _worker_call(method: str, *args):
-    global _worker_local
-    if _worker_local is None:
-        _worker_local = _Local()
-    return getattr(_worker_local, method)(*args)
-
-
-class _Worker:
-    def __init__(self) -> None:
-        self.pool = concurrent.futures.ProcessPoolExecutor(
-            max_workers=1,
-            mp_context=multiprocessing.get_context("spawn"),
-            initializer=_worker_init,
-        )
-        # The child inherits the environment when it starts, and re-imports this process's
-        # main module before anything else: with PYOPENGL_PLATFORM=egl already set, even a
-        # main module that imports OpenGL binds it to EGL there. The pool starts its process
-        # inside this first submit.
-        saved = os.environ.get("PYOPENGL_PLATFORM")
-        os.environ["PYOPENGL_PLATFORM"] = "egl"
-        try:
-            started = self.pool.submit(os.getpid)
-        finally:
-            if saved is None:
-                del os.environ["PYOPENGL_PLATFORM"]
-            else:
-                os.environ["PYOPENGL_PLATFORM"] = saved
-        self.pid = started.result()
-        atexit.register(self.close)
-
-    def call(self, method: str, *args):
-        return self.pool.submit(_worker_call, method, *args).result()
-
-    def close(self) -> None:
-        self.pool.shutdown(wait=True, cancel_futures=True)
-
-
 class FixedRenderer:
     """Mesa's fixed-function pipeline on a Scene. See the module docstring for `isolate`."""
 
     def __init__(self, isolate: bool | None = None) -> None:
         self.isolate = isolate
         self._local: _Local | None = None
-        self._worker: _Worker | None = None
+        self._worker: Worker | None = None
 
     @property
     def mode(self) -> str:
@@ -225,7 +168,7 @@ class FixedRenderer:
         if (
             self._worker is None
             and self.isolate is not True
-            and (self.isolate is False or _in_process_possible())
+            and (self.isolate is False or in_process_possible())
         ):
             try:
                 if self._local is None:
@@ -237,8 +180,8 @@ class FixedRenderer:
                 if self.isolate is False or not isinstance(error, ContextError | PlatformError):
                     raise
                 self._local = None  # fall back to a process of its own
-        if self._worker is None:
-            self._worker = _Worker()
+        if self._worker is None or not self._worker.alive:
+            self._worker = Worker()
         return self._worker.call(method, *args)
 
     def render(self, scene: Scene, size: Size = (64, 64)) -> Frame:
@@ -260,8 +203,12 @@ class FixedRenderer:
 
 
 def render(scene: Scene, size: Size = (64, 64)) -> Frame:
-    """One-off render with a renderer made for the call."""
-    return FixedRenderer().render(scene, size)
+    """One-off render with a renderer made for the call (and closed after it)."""
+    renderer = FixedRenderer()
+    try:
+        return renderer.render(scene, size)
+    finally:
+        renderer.close()
 
 
 def time_frame(scene: Scene, size: Size = (512, 512), repeats: int = 10) -> float:
@@ -273,13 +220,4 @@ def time_frame(scene: Scene, size: Size = (512, 512), repeats: int = 10) -> floa
         renderer.close()
 
 
-def render_in_subprocess(scene: Scene, size: Size = (64, 64)) -> Frame:
-    """Render in a spawn worker, whatever this process's GL state (a worker per call)."""
-    renderer = FixedRenderer(isolate=True)
-    try:
-        return renderer.render(scene, size)
-    finally:
-        renderer.close()
-
-
-__all__ = ["FixedRenderer", "render", "render_in_subprocess", "time_frame"]
+__all__ = ["FixedRenderer", "render", "time_frame"]

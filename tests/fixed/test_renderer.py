@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import subprocess
 import sys
@@ -11,7 +12,9 @@ import numpy as np
 import pytest
 
 from app.core.model import Light, Material, Object, Scene
+from app.fixed.binding import pyopengl_major
 from app.fixed.renderer import FixedRenderer
+from app.fixed.worker import WorkerError
 
 from .conftest import CENTRE, triangle_scene
 
@@ -92,33 +95,88 @@ def test_the_spawn_worker_gives_the_same_frame(renderer):
 GLX_HOST = """
 import OpenGL.GL  # the host's own PyOpenGL, bound to GLX as under a real window
 from app.core.model import Camera, Light, Material, Object, Scene
+from app.fixed.binding import pyopengl_major
 from app.fixed.renderer import FixedRenderer
+from app.fixed.worker import WorkerError
 
-if __name__ == "__main__":
-    scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.0)), lights=(Light(),), objects=(
-        Object(mesh="triangle", material=Material(diffuse=(0.780392, 0.568627, 0.113725, 1.0))),))
-    renderer = FixedRenderer()
-    frame = renderer.render(scene, (32, 32))
-    print(frame.info["fixed_mode"], frame.rgba8[16, 16].tolist())
-    renderer.close()
+# No `if __name__ == "__main__"` guard: the worker must not re-run this script.
+scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.0)), lights=(Light(),), objects=(
+    Object(mesh="triangle", material=Material(diffuse=(0.780392, 0.568627, 0.113725, 1.0))),))
+renderer = FixedRenderer(isolate=ISOLATE)
+frame = renderer.render(scene, (32, 32))
+print(frame.info["fixed_mode"], frame.rgba8[16, 16].tolist())
+renderer.close()
 """
 
 
-@pytest.mark.slow
-def test_a_process_whose_pyopengl_is_bound_to_glx_renders_in_the_worker(tmp_path):
+def _run_host(tmp_path, isolate) -> subprocess.CompletedProcess:
     script = tmp_path / "host.py"
-    script.write_text(GLX_HOST)
+    script.write_text(GLX_HOST.replace("ISOLATE", repr(isolate)))
     root = Path(__file__).resolve().parents[2]
-    env = {**os.environ, "PYOPENGL_PLATFORM": "glx", "PYTHONPATH": str(root)}
-    result = subprocess.run(
+    path = os.pathsep.join(p for p in (str(root), os.environ.get("PYTHONPATH")) if p)
+    env = {**os.environ, "PYOPENGL_PLATFORM": "glx", "PYTHONPATH": path}
+    return subprocess.run(
         [sys.executable, str(script)],
         env=env,
         capture_output=True,
         text=True,
         timeout=120,
-        cwd=root,
+        cwd=tmp_path,
     )
+
+
+@pytest.mark.slow
+def test_a_process_whose_pyopengl_is_bound_to_glx_renders(tmp_path):
+    """PyOpenGL 3.1 bound to GLX cannot reach EGL: the frame comes from the worker. PyOpenGL
+    4's one Linux platform asks EGL and GLX at run time: the frame is drawn in process."""
+    result = _run_host(tmp_path, None)
     if "GLXPlatform" in result.stderr and result.returncode:
         pytest.skip("PyOpenGL cannot load GLX here")
     assert result.returncode == 0, result.stderr
-    assert result.stdout.split("\n")[-2] == "worker [209, 155, 39, 255]", result.stdout
+    expected = "process" if pyopengl_major() >= 4 else "worker"
+    assert result.stdout.split("\n")[-2] == f"{expected} [209, 155, 39, 255]", result.stdout
+
+
+@pytest.mark.slow
+def test_a_script_without_a_main_guard_renders_in_the_worker(tmp_path):
+    result = _run_host(tmp_path, True)
+    if "GLXPlatform" in result.stderr and result.returncode:
+        pytest.skip("PyOpenGL cannot load GLX here")
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines() == ["worker [209, 155, 39, 255]"], result.stdout
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie has exited; its parent (us) just has not reaped it.
+    with open(f"/proc/{pid}/stat") as stat:
+        return stat.read().split(") ", 1)[1][0] != "Z"
+
+
+@pytest.mark.slow
+def test_the_worker_is_reused_and_ends_with_its_renderer():
+    worker = FixedRenderer(isolate=True)
+    pids = {worker.render(gold_scene(), (16, 16)).info["pid"] for _ in range(3)}
+    assert len(pids) == 1 and os.getpid() not in pids
+    (pid,) = pids
+    worker.close()
+    assert not _alive(pid)
+
+    dropped = FixedRenderer(isolate=True)
+    pid = dropped.render(gold_scene(), (16, 16)).info["pid"]
+    del dropped
+    gc.collect()
+    assert not _alive(pid)
+
+
+def test_an_error_in_the_worker_comes_back_named_and_the_worker_keeps_serving():
+    worker = FixedRenderer(isolate=True)
+    try:
+        with pytest.raises(WorkerError, match="AttributeError"):
+            worker._run("no_such_method")
+        assert worker.render(gold_scene(), (16, 16)).rgba8.shape == (16, 16, 4)
+    finally:
+        worker.close()
