@@ -72,7 +72,10 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 import re
+import stat
+import sys
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -134,6 +137,7 @@ FORMULAS: tuple[str, ...] = (
 DEFAULT_SIZE: tuple[int, int] = (512, 512)
 MAX_SIZE = 8192
 DEFAULT_TOLERANCE = 3.0  # 1/255 units; piglit's 3 LSB
+FLOAT32_MAX = 3.4028234663852886e38  # the largest GLfloat; larger numbers become inf
 
 
 class _Missing:
@@ -267,13 +271,23 @@ def toml_key(key: str) -> str:
     return key if _BARE_KEY.fullmatch(key) else toml_string(key)
 
 
-def toml_value(v: Any, strict: bool = True) -> str:
+MAX_DEPTH = 32  # tables and arrays nested deeper are refused (and shown as "...")
+
+
+def toml_value(v: Any, strict: bool = True, _depth: int = 0) -> str:
     """A value as TOML text (inline tables for dicts). Floats go through repr, so they read
-    back exactly. With strict = False anything else is shown with repr (for messages)."""
+    back exactly. With strict = False anything else is shown with repr, values nested
+    deeper than MAX_DEPTH as "..." and integers too long for str() by their length (for
+    messages)."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
-        return str(v)
+        try:
+            return str(v)
+        except ValueError:  # more digits than sys.get_int_max_str_digits()
+            if strict:
+                raise
+            return f"<an integer of about {int(v.bit_length() * 0.30103)} digits>"
     if isinstance(v, float):
         if math.isnan(v):
             return "nan"
@@ -282,12 +296,17 @@ def toml_value(v: Any, strict: bool = True) -> str:
         return repr(v)
     if isinstance(v, str):
         return toml_string(v)
+    if isinstance(v, list | tuple | dict) and _depth >= MAX_DEPTH:
+        if strict:
+            raise ValueError(f"nested more than {MAX_DEPTH} levels deep")
+        return "..."
     if isinstance(v, list | tuple):
-        return "[" + ", ".join(toml_value(x, strict) for x in v) + "]"
+        return "[" + ", ".join(toml_value(x, strict, _depth + 1) for x in v) + "]"
     if isinstance(v, dict):
         if not v:
             return "{}"
-        items = (f"{toml_key(str(k))} = {toml_value(x, strict)}" for k, x in v.items())
+        items = (f"{toml_key(str(k))} = {toml_value(x, strict, _depth + 1)}"
+                 for k, x in v.items())
         return "{ " + ", ".join(items) + " }"
     if strict:
         raise TypeError(f"no TOML form for {type(v).__name__} {v!r}")
@@ -297,8 +316,22 @@ def toml_value(v: Any, strict: bool = True) -> str:
 
 
 def short_value(v: Any, limit: int = 80) -> str:
-    s = toml_value(v, strict=False)
+    s = toml_value(_shortened(v, limit), strict=False)
     return s if len(s) <= limit else s[: limit - 3] + "..."
+
+
+def _shortened(v: Any, limit: int, depth: int = 0) -> Any:
+    """`v` with at most `limit` items per array or table and strings cut to `limit`
+    characters: a message shows 80 characters, so a 10 MB value need not be written out."""
+    if isinstance(v, str):
+        return v[: limit + 1]
+    if depth >= MAX_DEPTH:
+        return v
+    if isinstance(v, list | tuple):
+        return [_shortened(x, limit, depth + 1) for x in v[:limit]]
+    if isinstance(v, dict):
+        return {k: _shortened(x, limit, depth + 1) for k, x in list(v.items())[:limit]}
+    return v
 
 
 # --- reading TOML text --------------------------------------------------------------------
@@ -307,9 +340,18 @@ _AT = re.compile(r"^(.*) \(at line (\d+), column (\d+)\)$", re.S)
 
 
 def parse_toml_text(text: str, source: str) -> dict:
-    """tomllib.loads, a syntax error becoming a LessonError with line and column."""
+    """tomllib.loads, a syntax error becoming a LessonError with line and column; also
+    refused: a byte-order mark, integers too long to convert, nesting deeper than
+    MAX_DEPTH."""
+    if text.startswith("\ufeff"):
+        raise LessonError(source, "", MISSING, "the file starts with a UTF-8 byte-order mark "
+                          "(BOM); TOML files have none: save it as UTF-8 without BOM",
+                          line=1, column=1)
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
+    except RecursionError:
+        raise LessonError(source, "", MISSING, f"invalid TOML: nested more than {MAX_DEPTH} "
+                          "levels deep") from None
     except tomllib.TOMLDecodeError as e:
         msg = str(e)
         m = _AT.match(msg)
@@ -322,25 +364,86 @@ def parse_toml_text(text: str, source: str) -> dict:
         raise LessonError(
             source, "", MISSING, f"invalid TOML: {msg}", line=line, column=column
         ) from None
+    except ValueError as e:  # tomllib's int() of a number with thousands of digits
+        m = re.search("[0-9_]{" + str(sys.get_int_max_str_digits()) + ",}", text)
+        where = {}
+        if m:
+            before = text[: m.start()]
+            where = {"line": before.count("\n") + 1,
+                     "column": m.start() - (before.rfind("\n") + 1) + 1}
+        reason = (f"a number of {len(m.group())} digits: at most "
+                  f"{sys.get_int_max_str_digits()}" if m else f"invalid TOML: {e}")
+        raise LessonError(source, "", MISSING, reason, **where) from None
+    key_path = _too_deep(data)
+    if key_path is not None:
+        raise LessonError(source, key_path, MISSING,
+                          f"nested more than {MAX_DEPTH} levels deep; no key of a lesson is")
+    return data
+
+
+def _too_deep(data: Any) -> str | None:
+    """The key path of the first value nested deeper than MAX_DEPTH, or None (iterative:
+    a deep value must not exhaust the stack that this check protects)."""
+    stack: list[tuple[Any, str, int]] = [(data, "", 0)]
+    while stack:
+        v, kp, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            return kp
+        if isinstance(v, dict):
+            stack.extend((x, _k(kp, str(k)), depth + 1) for k, x in v.items())
+        elif isinstance(v, list):
+            stack.extend((x, _i(kp, i), depth + 1) for i, x in enumerate(v))
+    return None
+
+
+MAX_LESSON_BYTES = 1 << 20  # the largest lesson is ~9 KB; /dev/zero must not fill memory
 
 
 def _display(path: Path) -> str:
-    if path.is_absolute():
-        try:
-            return path.relative_to(Path.cwd()).as_posix()
-        except ValueError:
-            pass
+    """The path as the caller gave it (a user's absolute path keeps its leading slash)."""
     return path.as_posix()
+
+
+def read_regular_file(path: Path, source: str, limit: int, what: str = "file") -> bytes:
+    """The bytes of `path`, which must be a regular file of at most `limit` bytes: checked
+    before opening, so a FIFO or a device neither hangs nor fills memory."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise LessonError(source, "", MISSING, f"cannot read the {what}: no such file") from None
+    except OSError as e:
+        raise LessonError(source, "", MISSING, f"cannot read the {what}: {e.strerror or e}"
+                          ) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise LessonError(source, "", MISSING, f"not a regular file ({_file_kind(st.st_mode)})")
+    if st.st_size > limit:
+        raise LessonError(source, "", MISSING, f"{st.st_size} bytes: a {what} may have at most "
+                          f"{limit} bytes")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(limit + 1)
+    except OSError as e:
+        raise LessonError(source, "", MISSING, f"cannot read the {what}: {e.strerror or e}"
+                          ) from None
+    if len(raw) > limit:  # it grew after the stat
+        raise LessonError(source, "", MISSING, f"a {what} may have at most {limit} bytes")
+    return raw
+
+
+def _file_kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a plain file"
 
 
 def load_lesson(path: str | Path) -> Lesson:
     """Read and validate a lesson file; a LessonError names the file, key path and reason."""
     p = Path(path)
     source = _display(p)
-    try:
-        raw = p.read_bytes()
-    except OSError as e:
-        raise LessonError(source, "", MISSING, f"cannot read the file: {e.strerror or e}") from None
+    raw = read_regular_file(p, source, MAX_LESSON_BYTES, "lesson file")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
@@ -465,15 +568,19 @@ class _Ctx:
         raise LessonError(self.source, key_path, value, reason)
 
     def existing_file(self, kp: str, name: str, what: str) -> Path:
-        """`name` resolved against the lesson's folder; it must be a file."""
+        """`name` made absolute against the lesson's folder; it must be a regular file (or
+        a link to one). Links are kept, not resolved: the name's suffix is what says OBJ."""
         p = Path(name).expanduser()
         try:
-            p = (p if p.is_absolute() else self.base_dir / p).resolve()
-            ok = p.is_file()
-        except (OSError, RuntimeError, ValueError):
-            ok = False
-        if not ok:
+            p = Path(os.path.abspath(p if p.is_absolute() else self.base_dir / p))
+            st = os.stat(p)
+        except FileNotFoundError:
             self.fail(kp, name, f"no such {what}: {p.as_posix()}")
+        except (OSError, RuntimeError, ValueError) as e:
+            self.fail(kp, name, f"cannot read the {what} {p.as_posix()}: "
+                      f"{getattr(e, 'strerror', None) or e}")
+        if not stat.S_ISREG(st.st_mode):
+            self.fail(kp, name, f"not a regular file ({_file_kind(st.st_mode)}): {p.as_posix()}")
         return p
 
     # -- shapes and types
@@ -505,6 +612,8 @@ class _Ctx:
             self.fail(kp, v, "is too large to be a number GL can use")
         if not math.isfinite(x):
             self.fail(kp, v, "must be finite (NaN and Inf are not values GL can use)")
+        if abs(x) > FLOAT32_MAX:
+            self.fail(kp, v, f"must be within +-{FLOAT32_MAX:.7g}: GL floats are 32-bit")
         return x
 
     def integer(self, kp: str, v: Any) -> int:
