@@ -19,7 +19,7 @@ from pathlib import Path
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 LESSONS_DIR = PROJECT_ROOT / "lessons"
 RENDERERS = ("cpu", "gpu", "fixed")
-COMMANDS = ("render", "compare", "report", "stability", "lessons", "view")
+COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep")
 
 
 class UsageError(Exception):
@@ -157,6 +157,9 @@ def build_parser() -> argparse.ArgumentParser:
     lessons = sub.add_parser("lessons", help="list the lessons")
     lessons.set_defaults(func=cmd_lessons)
     _add_optional_commands(sub)
+    from .sweep_cmd import register as register_sweep  # noqa: PLC0415
+
+    register_sweep(sub)
     return parser
 
 

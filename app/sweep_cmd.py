@@ -1,0 +1,193 @@
+"""`argitasuna sweep`: a lesson value moving, as an animation or a contact sheet.
+
+    argitasuna sweep 07 --set objects[0].material.shininess=1:128:log --frames 24 -o m.gif
+    argitasuna sweep 17 --variant 1 --set fog.density=0:0.3 --frames 12 --sheet 4x3 -o f.png
+
+Everything is checked before the first frame is rendered (the keys and every frame's value
+by the lesson loader, the output's name and format), and the output is written whole or
+not at all.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+import time
+from pathlib import Path
+
+from .sweep import SweepError, label_text, make_sweep, parse_set, sweep_to_toml
+from .sweep_write import ANIMATIONS, contact_sheet, draw_label, write_animation
+
+_GRID = re.compile(r"(\d+)[xX](\d+)")
+
+
+def _make_renderer(kind: str):
+    """The renderer factory, wherever it lives now (app.renderers, earlier app.cli)."""
+    try:
+        from .renderers import make_renderer  # noqa: PLC0415
+    except ImportError:
+        from .cli import make_renderer  # noqa: PLC0415
+    return make_renderer(kind)
+
+
+def pick_variant(lesson, text: str | None):
+    """The scene of variant `text` (its index in [[variants]], from 0 as in the key path
+    variants[N], or its label in either language), or the lesson's scene for None."""
+    from .cli import UsageError  # noqa: PLC0415
+
+    if text is None:
+        return lesson.scene, None
+    if lesson is None or not lesson.variants:
+        where = lesson.slug if lesson is not None else "a screenshot"
+        raise UsageError(f"--variant {text}: {where} has no [[variants]]")
+    n = len(lesson.variants)
+    if text.strip().isdigit():
+        i = int(text)
+        if i >= n:
+            raise UsageError(f"--variant {text}: {lesson.slug} has {n} variants "
+                             f"(0..{n - 1}, as variants[N] in the lesson file)")
+        return lesson.variants[i].scene, i
+    for i, v in enumerate(lesson.variants):
+        if text.strip().casefold() in (v.label.casefold(), v.label_en.casefold()):
+            return v.scene, i
+    labels = "; ".join(f"{i}: {v.label}" for i, v in enumerate(lesson.variants))
+    raise UsageError(f"--variant {text!r}: no such variant of {lesson.slug} ({labels})")
+
+
+def _shown(path: Path) -> str:
+    """The path as the loader's errors name it: relative to the working folder if inside."""
+    try:
+        return path.absolute().relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return path.as_posix()
+
+
+def parse_fps(text: str) -> float:
+    import argparse  # noqa: PLC0415
+
+    try:
+        fps = float(text)
+    except ValueError:
+        fps = float("nan")
+    if not 0.1 <= fps <= 100:  # GIF counts in 1/100 s
+        raise argparse.ArgumentTypeError(f"{text!r}: frames per second must be in [0.1, 100]")
+    return fps
+
+
+def parse_grid(text: str) -> tuple[int, int]:
+    import argparse  # noqa: PLC0415
+
+    m = _GRID.fullmatch(text.strip())
+    if not m or not (1 <= int(m.group(1)) <= 64 and 1 <= int(m.group(2)) <= 64):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected COLSxROWS, e.g. 4x3 (1..64 each)")
+    return int(m.group(1)), int(m.group(2))
+
+
+def _check_output(out: Path, sheet, force: bool) -> None:
+    from .cli import UsageError  # noqa: PLC0415
+
+    ext = out.suffix.lower()
+    if sheet is not None and ext != ".png":
+        raise UsageError(f"{out}: a contact sheet (--sheet) is written as a .png file")
+    if ext not in ANIMATIONS:
+        raise UsageError(f"{out}: the output must end in .gif, .webp or .png (animated PNG), "
+                         "or be a .png with --sheet")
+    if out.is_dir():
+        raise UsageError(f"{out}: is a folder; give a file name")
+    if out.exists() and not force:
+        raise UsageError(f"{out} exists; not overwriting it (use --force)")
+    parent = next((p for p in out.absolute().parents if p.exists()), None)
+    if parent is not None and not parent.is_dir():
+        raise UsageError(f"{out}: {parent} is not a folder")
+
+
+def cmd_sweep(args) -> int:
+    from .cli import UsageError, load_target, resolve_lesson  # noqa: PLC0415
+    from .core.scene_io import scene_to_toml  # noqa: PLC0415
+
+    path = resolve_lesson(args.lesson)
+    scene, lesson = load_target(path)
+    base, variant = pick_variant(lesson, args.variant)
+    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    out = Path(args.output)
+    _check_output(out, args.sheet, args.force)
+    try:
+        sets = [parse_set(text) for text in args.set]
+        frames = args.frames
+        if frames is None:
+            if args.sheet is None:
+                raise SweepError("--frames N is needed (or --sheet COLSxROWS, which fills it)")
+            frames = args.sheet[0] * args.sheet[1]
+        if args.sheet is not None and frames > args.sheet[0] * args.sheet[1]:
+            cols, rows = args.sheet
+            raise SweepError(f"--frames {frames} do not fit --sheet {cols}x{rows} "
+                             f"({cols * rows} cells)")
+        source = _shown(path)
+        sweep = make_sweep(base, sets, frames, source)
+    except SweepError as e:
+        raise UsageError(str(e)) from None
+    if len(set(sweep.values)) < sweep.frames:
+        print(f"sweep: only {len(set(sweep.values))} different values in {sweep.frames} frames "
+              "(integers); repeated frames are merged in an animation", file=sys.stderr)
+
+    # render, one renderer for all frames (a kept cpu renderer only re-shades)
+    renderer = _make_renderer(args.renderer)
+    images, t0 = [], time.perf_counter()
+    try:
+        for k, (values, scene_k) in enumerate(zip(sweep.values, sweep.scenes, strict=True)):
+            frame = renderer.render(scene_k, size)
+            shown = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))
+            print(f"sweep: frame {k + 1}/{sweep.frames}  {shown}  {frame.seconds * 1000:.0f} ms",
+                  file=sys.stderr, flush=True)
+            images.append(frame.rgba8)
+    finally:
+        close = getattr(renderer, "close", None)
+        if close is not None:
+            close()
+    seconds = time.perf_counter() - t0
+
+    labels = [label_text(sweep.sets, v, args.lang) for v in sweep.values]
+    about = {"lesson": lesson.path.name if lesson is not None else str(path),
+             "variant": variant, "renderer": args.renderer, "size": list(size)}
+    text = {"argitasuna-scene": scene_to_toml(sweep.scenes[0]),
+            "argitasuna-renderer": args.renderer,
+            "argitasuna-sweep": sweep_to_toml(sweep, **about)}
+    if args.sheet is not None:
+        from .core.frame import write_png_atomic  # noqa: PLC0415
+
+        sheet = contact_sheet(images, *args.sheet, captions=labels if args.label else None)
+        write_png_atomic(out, sheet, text, overwrite=args.force)
+        shape = f"a {args.sheet[0]}x{args.sheet[1]} sheet, {sheet.shape[1]}x{sheet.shape[0]}"
+    else:
+        if args.label:
+            images = [draw_label(im, lab) for im, lab in zip(images, labels, strict=True)]
+        write_animation(out, images, args.fps, text, overwrite=args.force)
+        shape = f"{args.fps:g} frames/s"
+    w, h = size
+    print(f"{out}: {sweep.frames} frames, {w}x{h} each, {shape}, {args.renderer}, "
+          f"{seconds:.1f} s")
+    return 0
+
+
+def register(sub) -> None:
+    from .cli import RENDERERS, parse_size  # noqa: PLC0415
+
+    p = sub.add_parser("sweep", help="a value moving: an animation or a contact sheet")
+    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=FROM:TO[:lin|log]",
+                   help="a key path as in the lesson file, e.g. "
+                        "objects[0].material.shininess=1:128:log; several move together")
+    p.add_argument("--frames", type=int, help="how many frames (default: the sheet's cells)")
+    p.add_argument("-o", "--output", required=True,
+                   help=".gif, .webp, .png (animated PNG), or .png with --sheet")
+    p.add_argument("--renderer", choices=RENDERERS, default="cpu")
+    p.add_argument("--size", type=parse_size,
+                   help="WIDTHxHEIGHT of a frame (default: the lesson's)")
+    p.add_argument("--variant", help="start from the lesson's variant N (from 0) or label")
+    p.add_argument("--label", action="store_true", help="write the moving value(s) on each frame")
+    p.add_argument("--lang", choices=("eu", "en"), default="eu", help="the label's language")
+    p.add_argument("--sheet", type=parse_grid, metavar="COLSxROWS",
+                   help="one PNG contact sheet instead of an animation")
+    p.add_argument("--fps", type=parse_fps, default=8.0, help="frames per second (default 8)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p.set_defaults(func=cmd_sweep)
