@@ -16,8 +16,9 @@ import sys
 import time
 from pathlib import Path
 
-PROJECT_ROOT = Path(__file__).resolve().parent.parent
-LESSONS_DIR = PROJECT_ROOT / "lessons"
+from .resources import lessons_dir
+
+LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel carries
 RENDERERS = ("cpu", "gpu", "fixed")
 COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep")
 
@@ -134,9 +135,19 @@ def cmd_view(args) -> int:
     return run_viewer(target, presentation=args.presentation)
 
 
+def _version() -> str:
+    from importlib import metadata  # noqa: PLC0415
+
+    try:
+        return metadata.version("argitasuna")
+    except metadata.PackageNotFoundError:  # run from a checkout that was never installed
+        return "(not installed)"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="argitasuna", description="Argitasuna: OpenGL-ren "
                                      "argiztatze klasikoa ikasteko / learning classic lighting")
+    parser.add_argument("--version", action="version", version=f"argitasuna {_version()}")
     sub = parser.add_subparsers(dest="command")
 
     view = sub.add_parser("view", help="the viewer (the default command)")
@@ -175,7 +186,7 @@ def _add_optional_commands(sub) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or (argv[0] not in COMMANDS and argv[0] not in ("-h", "--help")):
+    if not argv or (argv[0] not in COMMANDS and argv[0] not in ("-h", "--help", "--version")):
         argv = ["view", *argv]
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -187,6 +198,11 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, LessonError, MeshError, FileExistsError) as e:
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader went away (`argitasuna lessons | head`): end quietly, as Unix tools do.
+        # Point stdout at /dev/null so the interpreter's last flush finds no pipe either.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141  # 128 + SIGPIPE, what a shell reports for a tool killed by the signal
     except OSError as e:
         print(f"argitasuna: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
         return 2

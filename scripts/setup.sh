@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Everything Argitasuna needs on a fresh machine: a virtual environment with the package,
 # and with --test what the tests need besides (pytest, hypothesis; Xvfb for the one test
-# that opens a real window). Safe to run again: it only adds what is missing.
+# that opens a real window). Safe to run again: it only adds what is missing. Package
+# versions come from constraints.txt (what the tests last passed with).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,7 +15,11 @@ if [[ ! -x .venv/bin/python ]]; then
 fi
 extras="report"
 [[ $want_tests == 1 ]] && extras="test,report"
-.venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".[${extras}]"
+# The versions the tests passed with (constraints.txt); ARGITASUNA_NEWEST=1 lifts the pins
+# to try the newest releases pyproject.toml allows.
+pins=(-c constraints.txt)
+[[ "${ARGITASUNA_NEWEST:-}" == 1 ]] && pins=()
+.venv/bin/python -m pip install --quiet --disable-pip-version-check "${pins[@]}" -e ".[${extras}]"
 
 if [[ $want_tests == 1 ]] && ! command -v Xvfb >/dev/null 2>&1; then
     if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then

@@ -14,9 +14,10 @@ import math
 import tomllib
 from pathlib import Path
 
+from ..resources import materials_path
 from .model import Material
 
-MATERIALS_PATH = Path(__file__).resolve().parents[2] / "assets" / "materials.toml"
+MATERIALS_PATH = materials_path()  # assets/materials.toml, in a checkout or a wheel
 
 _COLOR_KEYS = ("ambient", "diffuse", "specular")
 _KEYS = frozenset({"name_eu", "name_en", *_COLOR_KEYS, "shininess"})

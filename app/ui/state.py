@@ -10,11 +10,11 @@ from pathlib import Path
 
 from ..core.features import Features
 from ..core.model import Scene
+from ..resources import lessons_dir
 from .i18n import strings
 from .panels.widgets import Widgets
 
-PROJECT_ROOT = Path(__file__).resolve().parents[2]
-LESSONS_DIR = PROJECT_ROOT / "lessons"
+LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel carries
 
 # Panels that edit the scene (the left column) and those that explain it (below the views).
 EDIT_PANELS: tuple[str, ...] = ("shading", "lights", "light_model", "material", "blend", "fog")
