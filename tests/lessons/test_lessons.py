@@ -111,10 +111,11 @@ def test_errata_are_named_where_the_lecture_is_taught(slug):
     assert not le.scene.lecture_form, f"{slug}: the lesson's own scene computes OpenGL's form"
 
 
-def test_blinn_lesson_keeps_gl_form_and_says_how_to_switch():
+def test_blinn_lesson_shows_the_lectures_form_as_its_last_picture():
+    # Issue 11: the student no longer edits the lesson file to see E1; a variant shows it.
     le = lesson("08-blinn-erdibidea")
-    assert all("E1" not in v.scene.lecture_form for v in le.variants)
-    assert 'lecture_form = ["E1"]' in le.text
+    assert [("E1" in v.scene.lecture_form) for v in le.variants] == [False, False, False, True]
+    assert 'lecture_form = ["E1"]' not in le.text
 
 
 def test_scanline_lesson_shows_its_pixels():
@@ -259,7 +260,12 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
         feat("gouraud", DIR1),
         [feat("flat", DIR1), feat("gouraud", DIR1), feat("phong", DIR1)],
     ),
-    "03-gouraud-eskaneatzea": (feat("gouraud", "lighting n_point=3"), []),
+    "03-gouraud-eskaneatzea": (
+        feat("gouraud", "lighting n_point=3"),
+        [feat("gouraud", "lighting n_point=3"),
+         "shading=gouraud specular=blinn interpolation=screen lighting n_point=3",
+         feat("gouraud", "lighting n_point=3")],
+    ),
     "04-phong-normalak": (feat("phong", DIR1), [feat("gouraud", DIR1), feat("phong", DIR1)]),
     "05-ingurune-argia": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 2),
     "06-isla-barreiatua": (
@@ -268,11 +274,12 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     ),
     "07-ispilu-isla-phong": (
         feat("phong", DIR1, "phong"),
-        [feat("phong", DIR1, "phong")] * 3,
+        [feat("phong", DIR1, "phong")] * 3 + [feat("phong", DIR1 + " lecture_form=E2", "phong")],
     ),
     "08-blinn-erdibidea": (
         feat("phong", DIR1),
-        [feat("phong", DIR1, "phong"), feat("phong", DIR1), feat("phong", DIR1)],
+        [feat("phong", DIR1, "phong"), feat("phong", DIR1), feat("phong", DIR1),
+         feat("phong", DIR1 + " lecture_form=E1")],
     ),
     "09-argi-motak": (
         feat("phong", "lighting n_point=1"),

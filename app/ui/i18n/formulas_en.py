@@ -64,13 +64,16 @@ STRINGS: dict[str, str] = {
     "E1_note": "The lecture writes {lecture}; OpenGL computes {gl}. The lecture's form does not "
     "depend on the normal {n}: with a directional light the same highlight shows everywhere.",
     "E2_note": "The lecture writes {lecture}; OpenGL computes {gl}. As written, an even {m} "
-    "gives highlights on the back side too, and a fractional {m} gives NaN (a power of a "
+    "gives a highlight on the dark, unlit side too (a bright rim), and a fractional {m} gives NaN (a power of a "
     "negative number); CPU and GPU disagree.",
     # Attenuation
     "attenuation_text": "{dist}: the distance between the light's position {pos} and the point "
     "{p}; {sc}, {sl} and {sq}: constant, linear and quadratic attenuation.",
     "E4_note": "The lecture sets the rule {rule}; OpenGL has no such rule (the default is "
-    "(1, 0, 0)). A small sum amplifies the light near the source: with {sc}, ten times.",
+    "(1, 0, 0)). A small sum amplifies the light near the source: with {sc}, ten times. At the "
+    "source itself (distance 0) d = 1/s_c; with s_c = 0 it is undefined (∞), and the "
+    "computation floors the denominator at 10⁻⁶ so as not to divide by zero: hence a large "
+    "finite number such as d = 1000000.",
     "E4_status": "The rule takes no part in the computation: this scene uses the coefficients "
     "as they are.",
     "E4_ok": "{sum}: the lecture's rule holds; at the source itself {d}.",

@@ -57,7 +57,7 @@ STRINGS: dict[str, str] = {
     "ambient_text": "{a}: ingurune argi orokorra (*global ambient light*); {m}: materialaren "
     "ingurune-koefizientea; {s}: argiaren ingurune intentsitatea. {x} eragileak osagai "
     "bakoitza biderkatzen du.",
-    "emission_text": "{m}: objektuak berak igortzen duen argia ({gl}); ez du argi iturririk "
+    "emission_text": "{m}: objektuak berak igortzen duen argia ({gl}); ez du argi-iturririk "
     "behar.",
     "inactive_emission": "Materialak ez du igorpenik: {m}.",
     # Diffuse
@@ -74,14 +74,17 @@ STRINGS: dict[str, str] = {
     "E1_note": "Apunteek {lecture} idazten dute; OpenGL-k {gl} kalkulatzen du. Apunteen forma "
     "ez dago {n} normalaren menpe: argi norabidedun batekin distira bera ageri da nonahi.",
     "E2_note": "Apunteek {lecture} idazten dute; OpenGL-k {gl} kalkulatzen du. Idatzi bezala, "
-    "{m} bikoitia denean atzeko aldean ere distirak agertzen dira, eta {m} zatikia denean NaN "
+    "{m} bikoitia denean alde ilunean ere distira agertzen da (argiak jotzen ez duen aldeko "
+    "ertz distiratsu bat), eta {m} zatikia denean NaN "
     "ateratzen da (zenbaki negatibo baten berreketa); CPUa eta GPUa ez datoz bat.",
     # Attenuation
     "attenuation_text": "{dist}: argiaren {pos} posizioaren eta {p} puntuaren arteko "
     "distantzia; {sc}, {sl} eta {sq}: ahuldura konstantea, lineala eta koadratikoa.",
     "E4_note": "Apunteek {rule} baldintza jartzen dute; OpenGL-k ez du baldintzarik (lehenetsia "
     "(1, 0, 0) da). Batura txiki batek argia handitu egiten du iturritik hurbil: {sc} bada, "
-    "10 aldiz.",
+    "10 aldiz. Iturrian bertan (distantzia 0) d = 1/s_c da; s_c = 0 denean ez dago "
+    "definituta (∞), eta kalkuluak izendatzailea 10⁻⁶-n mugatzen du zeroz ez zatitzeko: "
+    "horregatik agertzen da d = 1000000 bezalako zenbaki finitu handi bat.",
     "E4_status": "Baldintza hori ez da kalkuluaren parte: eszena honek koefizienteak diren "
     "bezala erabiltzen ditu.",
     "E4_ok": "{sum}: apunteen baldintza betetzen da; iturrian bertan {d}.",
@@ -133,7 +136,7 @@ STRINGS: dict[str, str] = {
     "lanbroaren koefizientea, [0, 1] tartera mugatua.",
     "fog_z_eye_z": "{z}: ikuspuntuarekiko sakonera, begiaren espazioko |z| (Mesa-k bezala).",
     "fog_z_radial": "{z}: ikuspunturainoko distantzia erradiala, {p}.",
-    "fog_gl": "OpenGL-k {gl} idazten du, non {rel}.",
+    "fog_gl": "OpenGL-k {gl} kalkulatzen du, non {rel}.",
     "fog_linear_ok": "Modu linealean apunteen {phi} OpenGL-renarekin bat dator.",
     "E3_note": "Apunteek {lecture} idazten dute, lanbroaren kolorearen pisu gisa; OpenGL-k {gl} "
     "erabiltzen du, pixelaren kolorearen pisu gisa. Idatzi bezala alderantziz dago: hurbileko "
@@ -143,7 +146,7 @@ STRINGS: dict[str, str] = {
     "blend_text": "Iturria (*source*) {src}: kolore berria; xedea (*destination*) {dst}: "
     "dagoeneko pantailan dagoen kolorea; {sigma} eta {delta}: iturriko eta xedeko "
     "nahasmen-faktoreak.",
-    "blend_clamp": "Emaitza [0, 1] tartera mugatzen da eta 8 bitean gordetzen da.",
+    "blend_clamp": "Emaitza [0, 1] tartera mugatzen da eta 8 bitetan gordetzen da.",
     "blend_object": "**{name}** objektua, {gl}:",
     "blend_order": "Objektu gardenak marrazteko ordena oso garrantzitsua da: lehenik opakoak, "
     "gero {gl} eta gardenak atzetik aurrera.",

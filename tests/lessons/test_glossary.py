@@ -1,0 +1,85 @@
+"""docs/GLOSSARY.md: the viewer's Basque strings and the lessons' Basque texts use the chosen
+spelling of each term, never a rejected one."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from app.cli import LESSONS_DIR
+from app.core.lesson import load_lesson
+from app.ui.i18n.formulas_eu import STRINGS as FORMULAS_EU
+from app.ui.i18n.ui_eu import STRINGS as UI_EU
+
+GLOSSARY = Path(__file__).resolve().parents[2] / "docs" / "GLOSSARY.md"
+
+
+def glossary_rows() -> list[tuple[str, list[str], list[str], list[str]]]:
+    """(row name, chosen spellings, scopes, rejected spellings) for each table row."""
+    rows = []
+    for line in GLOSSARY.read_text(encoding="utf-8").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) != 5 or cells[0] in ("Euskara", "") or set(cells[0]) <= set("-"):
+            continue
+        chosen = [c.strip() for c in re.split(r",|\(", cells[0]) if c.strip(" )")]
+        chosen = [c.strip(" )") for c in chosen]
+        scopes = [s.strip() for s in cells[3].split(",")]
+        rejected = [r.strip() for r in cells[4].split(";") if r.strip()]
+        rows.append((cells[0], chosen, scopes, rejected))
+    return rows
+
+
+ROWS = glossary_rows()
+
+
+def lesson_texts() -> dict[str, str]:
+    out = {}
+    for path in sorted(LESSONS_DIR.glob("*.toml")):
+        le = load_lesson(path)
+        parts = [le.title, le.text, *(v.label for v in le.variants)]
+        if le.exercise is not None:
+            parts += [le.exercise.hint, le.exercise.answer]
+        out[path.stem] = "\n".join(parts)
+    return out
+
+
+def offending(text: str, chosen: list[str], rejected: list[str]) -> list[str]:
+    """The rejected spellings found in `text` once every chosen spelling is blanked out."""
+    for c in sorted(chosen, key=len, reverse=True):
+        text = re.sub(re.escape(c), " ", text, flags=re.IGNORECASE)
+    return [r for r in rejected
+            if re.search(rf"(?<![\w-]){re.escape(r)}(?![\w-])", text, flags=re.IGNORECASE)]
+
+
+def test_the_glossary_has_the_terms_of_the_lectures_material_list():
+    names = [row[0] for row in ROWS]
+    for term in ("ingurunea", "isla barreiatua", "ispilu-isla", "igorpena",
+                 "itzaldura konstantea"):
+        assert term in names
+    assert all(row[2] for row in ROWS) and len(ROWS) >= 15
+
+
+@pytest.mark.parametrize("row", ROWS, ids=[r[0] for r in ROWS])
+def test_ui_strings_use_the_chosen_term(row):
+    _, chosen, _, rejected = row
+    bad = {key: found for key, text in {**UI_EU, **FORMULAS_EU}.items()
+           if (found := offending(text, chosen, rejected))}
+    assert not bad, f"rejected spellings in the viewer's Basque strings: {bad}"
+
+
+@pytest.mark.parametrize("row", [r for r in ROWS if "ikasgaiak" in r[2]],
+                         ids=[r[0] for r in ROWS if "ikasgaiak" in r[2]])
+def test_lesson_texts_use_the_chosen_term(row):
+    _, chosen, _, rejected = row
+    bad = {slug: found for slug, text in lesson_texts().items()
+           if (found := offending(text, chosen, rejected))}
+    assert not bad, f"rejected spellings in the lessons: {bad}"
+
+
+def test_the_check_catches_a_rejected_spelling():
+    assert offending("Giroa eta isla barreiatua", ["ingurunea"], ["giroa"]) == ["giroa"]
+    assert offending("Isla barreiatua", ["isla barreiatua"], ["barreiatua"]) == []
+    assert offending("Barreiatua", ["isla barreiatua"], ["barreiatua"]) == ["barreiatua"]
+    assert offending("silueta lauak", ["itzaldura konstantea"], ["laua"]) == []
