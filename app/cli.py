@@ -62,14 +62,9 @@ def load_target(path: Path):
     from .core.lesson import load_lesson  # noqa: PLC0415
 
     if path.suffix.lower() == ".png":
-        from .core.frame import read_png  # noqa: PLC0415
-        from .core.scene_io import scene_from_toml  # noqa: PLC0415
+        from .core.scene_io import read_scene_png  # noqa: PLC0415
 
-        _, text = read_png(path)
-        if "argitasuna-scene" not in text:
-            raise UsageError(f"{path}: this PNG holds no Argitasuna scene (no 'argitasuna-scene'"
-                             " text chunk); only screenshots exported by Argitasuna do")
-        return scene_from_toml(text["argitasuna-scene"], source=str(path)), None
+        return read_scene_png(path)[0], None
     lesson = load_lesson(path)
     return lesson.scene, lesson
 
@@ -89,8 +84,7 @@ def make_renderer(kind: str):
 
 
 def cmd_render(args) -> int:
-    from .core.frame import write_png_atomic  # noqa: PLC0415
-    from .core.scene_io import scene_to_toml  # noqa: PLC0415
+    from .core.scene_io import write_scene_png  # noqa: PLC0415
 
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
@@ -109,9 +103,8 @@ def cmd_render(args) -> int:
     else:
         frame = make_renderer(args.renderer).render(scene, size)
         rgba8, seconds, shown = frame.rgba8, frame.seconds, "the lesson's scene"
-    write_png_atomic(out, rgba8, {"argitasuna-scene": scene_to_toml(scene),
-                                  "argitasuna-renderer": args.renderer},
-                     overwrite=args.force)
+    write_scene_png(out, rgba8, scene, {"argitasuna-renderer": args.renderer},
+                    overwrite=args.force)
     w, h = size
     print(f"{out}: {shown}, {w}x{h} each, {args.renderer}, {seconds * 1000:.1f} ms")
     return 0
@@ -157,7 +150,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     render = sub.add_parser("render", help="render a lesson to PNG without a window")
     render.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
-    render.add_argument("-o", "--output", required=True, help="output .png")
+    render.add_argument("-o", "--output", required=True,
+                        help="output .png (missing folders are created)")
     render.add_argument("--renderer", choices=RENDERERS, default="cpu")
     render.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     render.add_argument("--force", action="store_true", help="overwrite an existing file")
@@ -192,10 +186,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     from .core.lesson import LessonError  # noqa: PLC0415
     from .core.mesh import MeshError  # noqa: PLC0415
+    from .core.output import OutputError, check_output  # noqa: PLC0415
 
     try:
+        if getattr(args, "output", None):  # every command's -o, before any work
+            check_output(args.output, folder=not Path(args.output).suffix)
         return int(args.func(args) or 0)
-    except (UsageError, LessonError, MeshError, FileExistsError) as e:
+    except (UsageError, LessonError, MeshError, FileExistsError, OutputError) as e:
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
     except BrokenPipeError:

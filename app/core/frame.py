@@ -8,7 +8,6 @@ depth where the renderer has it.
 from __future__ import annotations
 
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -39,40 +38,50 @@ def to_unorm8(rgba: np.ndarray) -> np.ndarray:
     return x.astype(np.uint8)
 
 
+MAX_READ_PIXELS = 8192 * 8192  # the largest picture the CLI renders
+
+
 def write_png_atomic(path: str | Path, rgba8: np.ndarray, text: dict[str, str] | None = None,
                      overwrite: bool = True) -> Path:
-    """Write the whole file or nothing: a temporary file in the same folder, then a rename.
+    """Write the whole file or nothing (`output.atomic_write`: a temporary file in the same
+    folder, then a rename; the umask's mode; no temporary file left by SIGINT/SIGTERM).
     With overwrite=False an existing file is an error, never silently replaced."""
     from PIL import Image, PngImagePlugin  # noqa: PLC0415  (Pillow only where PNGs are written)
 
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise FileExistsError(f"{path} exists; not overwriting it")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from .output import atomic_write  # noqa: PLC0415
+
     info = PngImagePlugin.PngInfo()
     for key, value in (text or {}).items():
         info.add_itxt(key, value)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            Image.fromarray(np.ascontiguousarray(rgba8), "RGBA").save(fh, "PNG", pnginfo=info)
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            os.link(tmp, path)  # fails if the name was taken meanwhile
-            os.unlink(tmp)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    image = Image.fromarray(np.ascontiguousarray(rgba8), "RGBA")
+    return atomic_write(path, lambda fh: image.save(fh, "PNG", pnginfo=info), overwrite)
 
 
 def read_png(path: str | Path) -> tuple[np.ndarray, dict[str, str]]:
-    """RGBA8 pixels and the PNG's text chunks."""
+    """RGBA8 pixels and the PNG's text chunks. A file that is no PNG, is cut short, has
+    more than MAX_READ_PIXELS pixels or a text chunk too large to inflate is a LessonError
+    naming it (the project's one error for bad input files)."""
     from PIL import Image  # noqa: PLC0415
 
-    with Image.open(path) as im:
-        text = dict(getattr(im, "text", {}) or {})
-        rgba = np.asarray(im.convert("RGBA"))
+    from .lesson import MISSING, LessonError  # noqa: PLC0415
+
+    def fail(reason: str) -> LessonError:
+        return LessonError(str(path), "", MISSING, reason)
+
+    if not os.path.isfile(path):
+        raise fail("no such file" if not os.path.lexists(path) else "not a regular file")
+    try:
+        with Image.open(path, formats=["PNG"]) as im:  # Pillow refuses > 2 * 89M pixels here
+            w, h = im.size  # from the header: nothing decoded yet
+            if w * h > MAX_READ_PIXELS:
+                raise fail(f"{w}x{h} pixels: at most {MAX_READ_PIXELS} pixels "
+                           "(8192x8192) are read")
+            text = dict(getattr(im, "text", {}) or {})
+            rgba = np.asarray(im.convert("RGBA"))
+    except Image.DecompressionBombError:
+        raise fail(f"more than {MAX_READ_PIXELS} pixels (8192x8192): not read") from None
+    except (OSError, ValueError, SyntaxError, EOFError) as e:
+        if isinstance(e, LessonError):
+            raise
+        raise fail(f"not a readable PNG file: {e}") from None
     return rgba, text

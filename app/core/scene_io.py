@@ -16,15 +16,33 @@ blending, no `back_material` the front one, no `color_material` none.
 
 `scene_from_dict` / `scene_from_toml` go through the lesson loader's validation: bad data is
 a `LessonError` naming `source`, the key path and the reason.
+
+Screenshots carry their scene: `write_scene_png` and `read_scene_png` are the one writer
+and reader of PNG files with an embedded scene (the CLI's render and the viewer's
+screenshots both use them).
+
+    write_scene_png("shot.png", rgba8, scene, {"argitasuna-view": "gpu"})
+    scene, text = read_scene_png("shot.png")
+
+The scene is the iTXt chunk SCENE_KEY. OBJ mesh paths in it are relative to the PNG's
+folder where they can be (a folder of screenshots and meshes moves as a whole), and
+MESHES_KEY keeps each one's absolute path, the fallback when the PNG moves alone. The
+reader reads the text chunks only, never the pixels: a screenshot cut short after its
+scene still opens, and a header claiming 60000x60000 pixels costs nothing. Anything
+wrong with the file is a LessonError naming it.
 """
 
 from __future__ import annotations
 
+import os
+import stat
+import struct
+import zlib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .lesson import LessonError, parse_scene, parse_toml_text, toml_key, toml_value
+from .lesson import MISSING, LessonError, parse_scene, parse_toml_text, toml_key, toml_value
 from .model import Light, Material, Object, Scene
 
 _LIGHT_DEFAULTS = Light()
@@ -201,8 +219,175 @@ def scene_from_toml(
     return scene_from_dict(parse_toml_text(text, source), source, base_dir)
 
 
+# --- PNG files that carry their scene ------------------------------------------------------
+
+SCENE_KEY = "argitasuna-scene"
+MESHES_KEY = "argitasuna-meshes"  # TOML: paths = [absolute path of each object's OBJ, or ""]
+MAX_TEXT_BYTES = 4 << 20  # one text chunk, inflated; a scene's TOML is a few KB
+MAX_TEXT_TOTAL = 16 << 20  # all text chunks of one file together
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_TEXT_CHUNKS = (b"tEXt", b"zTXt", b"iTXt")
+
+
+def _is_obj(mesh: Any) -> bool:
+    return isinstance(mesh, str) and mesh.lower().endswith(".obj")
+
+
+def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, str]:
+    """`text` as written into the PNG at `png_path`: the scene's OBJ paths relative to the
+    PNG's folder, and MESHES_KEY with their absolute paths (the fallback)."""
+    if SCENE_KEY not in text:
+        return dict(text)
+    data = parse_toml_text(text[SCENE_KEY], f"<{SCENE_KEY}>")
+    folder = os.path.abspath(Path(png_path).parent)
+    absolute = []
+    for o in data.get("objects", []):
+        mesh = o.get("mesh") if isinstance(o, dict) else None
+        absolute.append(mesh if _is_obj(mesh) and os.path.isabs(mesh) else "")
+        if absolute[-1]:
+            try:
+                o["mesh"] = Path(os.path.relpath(mesh, folder)).as_posix()
+            except ValueError:  # another drive (Windows): only the absolute path works
+                pass
+    if not any(absolute):
+        return dict(text)
+    return {**text, SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data),
+            MESHES_KEY: dumps_toml({"paths": absolute})}
+
+
+def write_scene_png(path: str | Path, rgba8, scene: Scene | None = None,
+                    text: dict[str, str] | None = None, overwrite: bool = True) -> Path:
+    """Write `rgba8` with `scene` (or the SCENE_KEY already in `text`) embedded, atomically
+    (`write_png_atomic`; overwrite=False: an existing file is a FileExistsError)."""
+    from .frame import write_png_atomic  # noqa: PLC0415
+
+    chunks = dict(text or {})
+    if scene is not None:
+        chunks[SCENE_KEY] = scene_to_toml(scene)
+    return write_png_atomic(path, rgba8, embed_scene_text(chunks, path), overwrite=overwrite)
+
+
+def png_text(path: str | Path) -> tuple[dict[str, str], bool]:
+    """The text chunks of the PNG at `path` and whether the file ends early (no IEND),
+    read chunk by chunk without decoding pixels. A LessonError names the file when it is no
+    PNG, not a regular file, or a text chunk is damaged or larger than MAX_TEXT_BYTES."""
+    source = str(path)
+
+    def fail(reason: str) -> LessonError:
+        return LessonError(source, "", MISSING, reason)
+
+    try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            raise fail("not a regular file")
+        fh = open(path, "rb")  # noqa: SIM115  (closed below)
+    except FileNotFoundError:
+        raise fail("no such file") from None
+    except OSError as e:
+        raise fail(f"cannot read the file: {e.strerror or e}") from None
+    text: dict[str, str] = {}
+    total = 0
+    with fh:
+        if fh.read(8) != PNG_SIGNATURE:
+            raise fail("not a PNG file (it does not start with the PNG signature)")
+        while True:
+            head = fh.read(8)
+            if len(head) < 8:
+                return text, True
+            length, kind = struct.unpack(">I4s", head)
+            if kind == b"IEND":
+                return text, False
+            if kind not in _TEXT_CHUNKS:
+                fh.seek(length + 4, os.SEEK_CUR)  # the pixels are not read
+                continue
+            name = kind.decode("ascii")
+            if length > MAX_TEXT_BYTES or total + length > MAX_TEXT_TOTAL:
+                raise fail(f"a {name} chunk of {length} bytes: text chunks may have at most "
+                           f"{MAX_TEXT_BYTES} bytes each, {MAX_TEXT_TOTAL} in all")
+            data, crc = fh.read(length), fh.read(4)
+            if len(crc) < 4:
+                return text, True  # cut inside this chunk: the chunks before it stand
+            if zlib.crc32(kind + data) != struct.unpack(">I", crc)[0]:
+                raise fail(f"a {name} chunk is damaged (its CRC does not match)")
+            key, value = _text_chunk(kind, data, fail)
+            total += len(value)
+            if total > MAX_TEXT_TOTAL:
+                raise fail(f"the text chunks inflate to more than {MAX_TEXT_TOTAL} bytes")
+            text.setdefault(key, value)
+
+
+def _text_chunk(kind: bytes, data: bytes, fail) -> tuple[str, str]:
+    """(keyword, text) of a tEXt, zTXt or iTXt chunk; compressed text inflated to at most
+    MAX_TEXT_BYTES (a small chunk can inflate to gigabytes)."""
+    key, sep, rest = data.partition(b"\0")
+    name = kind.decode("ascii")
+    if not sep or not 1 <= len(key) <= 79:
+        raise fail(f"a {name} chunk has no valid keyword")
+    keyword = key.decode("latin-1")
+    compressed, encoding = False, "latin-1"
+    if kind == b"zTXt":
+        compressed, rest = True, rest[1:]
+    elif kind == b"iTXt":
+        if len(rest) < 2:
+            raise fail(f"the {name} chunk {keyword!r} is cut short")
+        compressed, encoding = rest[0] == 1, "utf-8"
+        parts = rest[2:].split(b"\0", 2)  # language tag, translated keyword, text
+        if len(parts) < 3:
+            raise fail(f"the {name} chunk {keyword!r} is cut short")
+        rest = parts[2]
+    if compressed:
+        inflater = zlib.decompressobj()
+        try:
+            rest = inflater.decompress(rest, MAX_TEXT_BYTES + 1)
+        except zlib.error:
+            raise fail(f"the {name} chunk {keyword!r} does not inflate (damaged)") from None
+        if len(rest) > MAX_TEXT_BYTES or inflater.unconsumed_tail:
+            raise fail(f"the {name} chunk {keyword!r} inflates to more than "
+                       f"{MAX_TEXT_BYTES} bytes")
+    try:
+        return keyword, rest.decode(encoding)
+    except UnicodeDecodeError:
+        raise fail(f"the {name} chunk {keyword!r} is not {encoding.upper()} text") from None
+
+
+def read_scene_png(path: str | Path) -> tuple[Scene, dict[str, str]]:
+    """The scene embedded in the PNG at `path`, and all its text chunks. OBJ paths resolve
+    against the PNG's folder, then fall back to the absolute path in MESHES_KEY; every
+    problem is a LessonError naming the file."""
+    text, truncated = png_text(path)
+    source = str(path)
+    if SCENE_KEY not in text:
+        why = ("it ends before any 'argitasuna-scene' text chunk (truncated)" if truncated
+               else f"this PNG holds no Argitasuna scene (no '{SCENE_KEY}' text chunk); only "
+               "screenshots exported by Argitasuna do")
+        raise LessonError(source, "", MISSING, why)
+    scene_source = f"{source} [{SCENE_KEY}]"
+    data = parse_toml_text(text[SCENE_KEY], scene_source)
+    folder = Path(os.path.abspath(Path(path).parent))
+    fallback: list = []
+    if MESHES_KEY in text:
+        fallback = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]").get("paths", [])
+    objects = data.get("objects") if isinstance(data, dict) else None
+    for i, o in enumerate(objects if isinstance(objects, list) else []):
+        mesh = o.get("mesh") if isinstance(o, dict) else None
+        if not _is_obj(mesh) or (folder / mesh).is_file():
+            continue
+        old = fallback[i] if i < len(fallback) and isinstance(fallback[i], str) else ""
+        if old and os.path.isabs(old) and Path(old).is_file():
+            o["mesh"] = old
+            continue
+        tried = os.path.normpath(folder / mesh)
+        if old:
+            tried += f" (from the PNG's folder) nor {old} (where it was when the PNG was written)"
+        raise LessonError(scene_source, f"objects[{i}].mesh", mesh, f"no such OBJ file: {tried}")
+    return scene_from_dict(data, scene_source, folder), text
+
+
 __all__ = [
+    "MESHES_KEY",
+    "SCENE_KEY",
     "LessonError",
+    "read_scene_png",
+    "write_scene_png",
     "canonical_scene",
     "dumps_toml",
     "scene_from_dict",

@@ -3,22 +3,22 @@
 Each file gets an iTXt chunk 'argitasuna-scene' with `scene_to_toml(scene)`, so
 `argitasuna SHOT.png` opens the same scene again, plus 'argitasuna-view' (window, gpu, cpu,
 diff or fixed) and 'argitasuna-lesson' (the lesson file's name, for its text and panels).
-Writes are atomic (`write_png_atomic`) and never replace a file: the name is the first free
+Files are written and read by `scene_io.write_scene_png` / `read_scene_png` (the one
+PNG-with-scene format: OBJ paths relative to the PNG, the text chunks read without the
+pixels). Writes are atomic and never replace a file: the name is the first free
 `<stem>-NNN.png`, and a name taken meanwhile by another writer moves on to the next one.
 """
 
 from __future__ import annotations
 
-import os
 import re
 from pathlib import Path
 
 import numpy as np
 
-from ..core.frame import read_png, write_png_atomic
 from ..core.model import Scene
+from ..core.scene_io import SCENE_KEY, read_scene_png, write_scene_png
 
-SCENE_KEY = "argitasuna-scene"
 VIEW_KEY = "argitasuna-view"
 LESSON_KEY = "argitasuna-lesson"
 MAX_TRIES = 10000
@@ -67,22 +67,14 @@ def save(folder: Path, stem: str, rgba8: np.ndarray, text: dict[str, str]) -> Pa
     for _ in range(MAX_TRIES):
         path = numbered_path(folder, stem, start)
         try:
-            written = write_png_atomic(path, rgba8, text=text, overwrite=False)
+            return write_scene_png(path, rgba8, text=text, overwrite=False)
         except FileExistsError:  # someone took the name between the check and the link
             start = int(path.stem.rsplit("-", 1)[1]) + 1
-            continue
-        os.chmod(written, 0o644)  # a picture to share, not a private temporary file
-        return written
     raise FileExistsError(f"{folder}: no free name for {stem}-NNN.png")
 
 
 def load(path: Path | str) -> tuple[Scene, str | None, str | None]:
-    """(scene, lesson file name or None, view or None) of a screenshot; a PNG without an
-    embedded scene is a ValueError, a bad scene a LessonError."""
-    from ..core.scene_io import scene_from_toml  # noqa: PLC0415
-
-    _, text = read_png(path)
-    if SCENE_KEY not in text:
-        raise ValueError(f"{path}: no '{SCENE_KEY}' text chunk: not an Argitasuna screenshot")
-    scene = scene_from_toml(text[SCENE_KEY], source=f"{path} [{SCENE_KEY}]")
+    """(scene, lesson file name or None, view or None) of a screenshot; a file that is no
+    PNG, has no embedded scene or a bad one is a LessonError naming it."""
+    scene, text = read_scene_png(path)
     return scene, text.get(LESSON_KEY), text.get(VIEW_KEY)
