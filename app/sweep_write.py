@@ -17,38 +17,17 @@ so an integer sweep with repeated values has fewer frames than asked, and looks 
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from xml.sax.saxutils import escape
 
 import numpy as np
 
+from .core.output import atomic_write
+from .core.scene_io import embed_scene_text
+
 ANIMATIONS = (".gif", ".webp", ".png")
 GAP = 4  # pixels between two cells of a sheet, as between a lesson's variants
 XMP_NS = "https://argitasuna.eus/ns/1.0/"
-
-
-def _atomic(path: Path, overwrite: bool, write) -> Path:
-    """`write(file object)` into a temporary file beside `path`, then a rename: the whole
-    file or nothing, and an existing file only replaced with overwrite=True."""
-    if path.exists() and not overwrite:
-        raise FileExistsError(f"{path} exists; not overwriting it (use --force)")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-        if overwrite:
-            os.replace(tmp, path)
-        else:
-            os.link(tmp, path)  # fails if the name was taken meanwhile
-            os.unlink(tmp)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
 
 
 def xmp_packet(text: dict[str, str]) -> bytes:
@@ -91,7 +70,7 @@ def write_animation(path: str | Path, images: list[np.ndarray], fps: float,
                 {"argitasuna-sweep": text.get("argitasuna-sweep", "")})}
         else:
             info = PngImagePlugin.PngInfo()
-            for key, value in text.items():
+            for key, value in embed_scene_text(text, path).items():  # OBJ paths as render
                 info.add_itxt(key, value, zip=True)
             options = {"pnginfo": info, "default_image": False}
     fmt = {".gif": "GIF", ".webp": "WEBP", ".png": "PNG"}[ext]
@@ -100,7 +79,7 @@ def write_animation(path: str | Path, images: list[np.ndarray], fps: float,
         frames[0].save(fh, fmt, save_all=True, append_images=frames[1:], duration=duration,
                        loop=0, **options)
 
-    return _atomic(path, overwrite, write)
+    return atomic_write(path, write, overwrite=overwrite)  # whole file or nothing
 
 
 # --- pictures ---------------------------------------------------------------------------------

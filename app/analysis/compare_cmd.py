@@ -106,6 +106,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("compare", help="all renderers against the cpu reference")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
-    p.add_argument("-o", "--output", help="folder for the images and heat maps")
+    p.add_argument("-o", "--output", help="folder for the images and heat maps "
+                   "(missing folders are created)")
     p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.set_defaults(func=cmd_compare)

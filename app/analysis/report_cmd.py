@@ -28,7 +28,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("report", help="error against run time of every shading method")
     p.add_argument("-o", "--output", default="report", help="folder for the CSV, Markdown "
-                   "and plots (default: ./report)")
+                   "and plots (default: ./report; missing folders are created)")
     p.add_argument("--quick", action="store_true", help="a reduced run (64x64, few "
                    "tessellations), for tests")
     p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default 256x256)")

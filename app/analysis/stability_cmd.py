@@ -27,7 +27,7 @@ def cmd_stability(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("stability", help="the stiff and extreme cases through every renderer")
     p.add_argument("-o", "--output", default="stability", help="folder for the Markdown, CSV "
-                   "and images (default: ./stability)")
+                   "and images (default: ./stability; missing folders are created)")
     p.add_argument("--case", action="append", help="run only this case (repeatable)")
     p.add_argument("--skip", action="append", choices=("gpu", "fixed"),
                    help="leave a renderer out (repeatable)")

@@ -22,8 +22,9 @@ from pathlib import Path
 from typing import BinaryIO
 
 
-class OutputError(Exception):
-    """An output that cannot be written: one line naming the user's path."""
+class OutputError(OSError):
+    """An output that cannot be written: one line naming the user's path (an OSError, so
+    callers that catch OSError still do)."""
 
 
 def _reason(e: OSError) -> str:
@@ -111,7 +112,7 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None],
     except BaseException as e:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        if isinstance(e, OSError) and not isinstance(e, FileExistsError):
+        if isinstance(e, OSError) and not isinstance(e, FileExistsError | OutputError):
             raise OutputError(f"{path}: cannot be written: {_reason(e)}") from None
         raise
     finally:
