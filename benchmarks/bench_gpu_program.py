@@ -1,0 +1,204 @@
+"""The project's gpu programs against a minimal hand-written one (a benchmark that prints numbers).
+
+    .venv/bin/python benchmarks/bench_gpu_program.py [--repeats N] [--rounds R] [--size WxH]
+
+One run, one context kind (EGL, here Mesa llvmpipe), the same mesh for every program: an
+icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point light, Blinn.
+
+- minimal: a hand-written moderngl program, per-pixel Blinn-Phong with one point light as
+  plain uniforms: what a student would write first. It computes GL's equation for this scene
+  (a_glob m_amb + m_amb s_amb + (n.l) m_diff s_diff + f (n.h)^m m_spec s_spec, infinite viewer),
+  so its image is the project's Phong image; the script checks that before timing.
+- project phong / gouraud: GpuRenderer.time_frame on the same scene (its specialized program,
+  uniform blocks, the per-frame uploads: what the viewer pays per frame).
+
+Each is perf_counter around clear + draw + ctx.finish(), after warm-up (TECH-NOTES: GL timer
+queries are useless on llvmpipe). The programs take turns in R rounds of N frames each, so a
+busy neighbour on the machine slows all of them alike; the median over all frames is printed,
+with the per-round medians' spread. Target (issue 13): project Phong <= 1.1x minimal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from app.core.mesh import build_mesh  # noqa: E402
+from app.core.model import Camera, Light, Material, Object, Scene, Shading  # noqa: E402
+from app.core.spaces import (  # noqa: E402
+    clip_from_view,
+    normal_matrix,
+    view_from_world,
+    world_from_object,
+)
+from app.gpu.renderer import GpuRenderer  # noqa: E402
+
+MESH = ("icosphere", (("subdivisions", 5),))  # 20 * 4^5 = 20 480 triangles
+
+MINIMAL_VS = """
+#version 330 core
+uniform mat4 u_mvp;
+uniform mat4 u_mv;
+uniform mat3 u_nm;
+in vec3 in_position;
+in vec3 in_normal;
+out vec3 v_p;
+out vec3 v_n;
+void main() {
+    v_p = (u_mv * vec4(in_position, 1.0)).xyz;
+    v_n = u_nm * in_normal;
+    gl_Position = u_mvp * vec4(in_position, 1.0);
+}
+"""
+
+MINIMAL_FS = """
+#version 330 core
+uniform vec3 u_light_pos;      // eye space
+uniform vec3 u_ambient;        // a_glob m_amb + m_amb s_amb
+uniform vec3 u_diffuse;        // m_diff s_diff
+uniform vec3 u_specular;       // m_spec s_spec
+uniform float u_shininess;
+in vec3 v_p;
+in vec3 v_n;
+out vec4 f_color;
+void main() {
+    vec3 n = normalize(v_n);
+    vec3 l = normalize(u_light_pos - v_p);
+    vec3 v = vec3(0.0, 0.0, 1.0);
+    float nl = dot(n, l);
+    vec3 h = normalize(l + v);
+    float spec = nl > 0.0 ? pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
+    vec3 c = u_ambient + max(nl, 0.0) * u_diffuse + spec * u_specular;
+    f_color = vec4(clamp(c, 0.0, 1.0), 1.0);
+}
+"""
+
+
+def scene(model: str) -> Scene:
+    material = Material(ambient=(0.2, 0.1, 0.05, 1.0), diffuse=(0.8, 0.5, 0.2, 1.0),
+                        specular=(0.9, 0.9, 0.9, 1.0), shininess=32.0)
+    light = Light(type="point", position=(2.0, 3.0, 4.0), ambient=(0.1, 0.1, 0.1, 1.0))
+    return Scene(camera=Camera(eye=(0.0, 0.0, 3.2)), shading=Shading(model=model),
+                 lights=(light,), objects=(Object(mesh=MESH[0], mesh_params=MESH[1],
+                                                  material=material),),
+                 background=(0.1, 0.1, 0.1, 1.0))
+
+
+class Minimal:
+    """The hand-written program, its mesh and its framebuffer, in the renderer's context."""
+
+    def __init__(self, ctx, s: Scene, size: tuple[int, int]):
+        self.ctx, self.scene = ctx, s
+        mesh = build_mesh(*MESH)
+        self.program = ctx.program(vertex_shader=MINIMAL_VS, fragment_shader=MINIMAL_FS)
+        vbo = ctx.buffer(np.concatenate([mesh.positions, mesh.normals], axis=1)
+                         .astype("f4").tobytes())
+        ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype="i4").tobytes())
+        self.vao = ctx.vertex_array(self.program, [(vbo, "3f 3f", "in_position", "in_normal")],
+                                    index_buffer=ibo, index_element_size=4)
+        self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)],
+                                   depth_attachment=ctx.depth_renderbuffer(size))
+        self.size = size
+
+    def draw(self) -> None:
+        ctx, s, p = self.ctx, self.scene, self.program
+        obj, light = s.objects[0], s.lights[0]
+        m = obj.material
+        view = view_from_world(s.camera)
+        mv = view @ world_from_object(obj)
+        mvp = clip_from_view(s.camera, self.size[0] / self.size[1]) @ mv
+        p["u_mvp"].write(mvp.T.astype("f4").tobytes())
+        p["u_mv"].write(mv.T.astype("f4").tobytes())
+        p["u_nm"].write(normal_matrix(mv).T.astype("f4").tobytes())
+        p["u_light_pos"].value = tuple((view @ np.array([*light.position, 1.0]))[:3])
+        amb = (np.array(s.light_model.ambient[:3]) + np.array(light.ambient[:3])) \
+            * np.array(m.ambient[:3])
+        p["u_ambient"].value = tuple(amb)
+        p["u_diffuse"].value = tuple(np.array(m.diffuse[:3]) * np.array(light.diffuse[:3]))
+        p["u_specular"].value = tuple(np.array(m.specular[:3]) * np.array(light.specular[:3]))
+        p["u_shininess"].value = m.shininess
+        self.fbo.use()
+        self.fbo.viewport = (0, 0, *self.size)
+        self.fbo.clear(*s.background, depth=1.0)
+        ctx.enable(ctx.DEPTH_TEST)
+        self.vao.render()
+        ctx.disable(ctx.DEPTH_TEST)
+
+    def image(self) -> np.ndarray:
+        self.draw()
+        rgba = np.frombuffer(self.fbo.read(components=4), np.uint8)
+        return rgba.reshape(self.size[1], self.size[0], 4)[::-1]
+
+    def frame_seconds(self, repeats: int) -> list[float]:
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            self.draw()
+            self.ctx.finish()
+            times.append(time.perf_counter() - t0)
+        return times
+
+
+def project_frames(renderer: GpuRenderer, s: Scene, size, repeats: int) -> list[float]:
+    """Frame seconds of the project's renderer (the loop of GpuRenderer.time_frame, every
+    frame kept)."""
+    fbo = renderer._framebuffer(size, "f1")
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        renderer._draw(s, fbo, None)
+        renderer.ctx.finish()
+        times.append(time.perf_counter() - t0)
+    return times
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=40, help="frames per round")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--size", default="512x512")
+    args = ap.parse_args()
+    size = tuple(int(v) for v in args.size.lower().split("x"))
+
+    renderer = GpuRenderer()
+    phong, gouraud = scene("phong"), scene("gouraud")
+    with renderer.current():
+        minimal = Minimal(renderer.ctx, phong, size)
+        ours = renderer.render(phong, size).rgba8
+        diff = np.abs(minimal.image().astype(int) - ours.astype(int)).max()
+        print(f"minimal vs project Phong image: max |difference| {diff}/255 "
+              "(the same equation, so the same image)")
+        runs = {"minimal (hand-written)": lambda n: minimal.frame_seconds(n),
+                "project gpu, Phong": lambda n: project_frames(renderer, phong, size, n),
+                "project gpu, Gouraud": lambda n: project_frames(renderer, gouraud, size, n)}
+        for run in runs.values():  # warm-up: compile, upload, first draws
+            run(5)
+        times: dict[str, list[float]] = {name: [] for name in runs}
+        round_medians: dict[str, list[float]] = {name: [] for name in runs}
+        for _ in range(args.rounds):
+            for name, run in runs.items():
+                t = run(args.repeats)
+                times[name] += t
+                round_medians[name].append(statistics.median(t))
+    renderer.release()
+
+    base = statistics.median(times["minimal (hand-written)"])
+    print(f"{size[0]}x{size[1]}, icosphere 20 480 triangles, one point light, Blinn; median of "
+          f"{args.rounds} x {args.repeats} frames (draw + finish)")
+    print(f"{'program':24s} {'ms':>7s} {'x minimal':>10s} {'round medians (ms)':>30s}")
+    for name in runs:
+        ms = 1000 * statistics.median(times[name])
+        rounds = " ".join(f"{1000 * r:.2f}" for r in round_medians[name])
+        print(f"{name:24s} {ms:7.2f} {ms / (1000 * base):10.2f}   {rounds}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
