@@ -153,10 +153,10 @@ def cmd_sweep(args) -> int:
             "argitasuna-renderer": args.renderer,
             "argitasuna-sweep": sweep_to_toml(sweep, **about)}
     if args.sheet is not None:
-        from .core.frame import write_png_atomic  # noqa: PLC0415
+        from .core.scene_io import write_scene_png  # noqa: PLC0415
 
         sheet = contact_sheet(images, *args.sheet, captions=labels if args.label else None)
-        write_png_atomic(out, sheet, text, overwrite=args.force)
+        write_scene_png(out, sheet, None, text, overwrite=args.force)
         shape = f"a {args.sheet[0]}x{args.sheet[1]} sheet, {sheet.shape[1]}x{sheet.shape[0]}"
     else:
         if args.label:

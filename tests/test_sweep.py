@@ -26,7 +26,7 @@ from app.sweep import (
     sweep_from_toml,
     sweep_to_toml,
 )
-from app.sweep_write import GAP, _atomic, read_xmp
+from app.sweep_write import GAP, read_xmp, write_animation
 
 ROOT = Path(__file__).resolve().parent.parent
 L07 = ROOT / "lessons" / "07-ispilu-isla-phong.toml"
@@ -264,12 +264,10 @@ def test_an_existing_output_is_kept_unless_forced(tmp_path):
 
 
 def test_a_failed_write_leaves_nothing(tmp_path):
-    def write(fh):
-        fh.write(b"half a file")
-        raise OSError("disk full")
-
-    with pytest.raises(OSError, match="disk full"):
-        _atomic(tmp_path / "x.gif", False, write)
+    # Pillow refuses a 70000-pixel-wide GIF (its sizes are 16-bit) in the middle of writing
+    wide = np.zeros((1, 70000, 4), np.uint8)
+    with pytest.raises(OverflowError):
+        write_animation(tmp_path / "x.gif", [wide, wide + 1], 8, {})
     assert os.listdir(tmp_path) == []
 
 
