@@ -85,11 +85,46 @@ def write_animation(path: str | Path, images: list[np.ndarray], fps: float,
 # --- pictures ---------------------------------------------------------------------------------
 
 
-def _font(px: int):
+def _font_files() -> list[Path]:
+    """TrueType fonts with Greek (the labels' λ): the viewer's Roboto (imgui_bundle ships it),
+    then DejaVu Sans where the system has it."""
+    import importlib.util  # noqa: PLC0415
+
+    files = []
+    spec = importlib.util.find_spec("imgui_bundle")
+    if spec is not None and spec.origin:
+        fonts = Path(spec.origin).parent / "assets" / "fonts"
+        files.append(fonts / "Roboto" / "Roboto-Regular.ttf")
+    files.append(Path("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"))
+    return [f for f in files if f.is_file()]
+
+
+def _covers(font, text: str) -> bool:
+    """Whether `font` has a glyph for every character of `text` (a missing one draws the
+    same box as a private-use code point)."""
+    from PIL import Image, ImageDraw  # noqa: PLC0415
+
+    def ink(ch: str) -> bytes:
+        im = Image.new("L", (2 * font.size, 2 * font.size))
+        ImageDraw.Draw(im).text((0, 0), ch, font=font, fill=255)
+        return im.tobytes()
+
+    missing = ink("\U0010fffd")
+    return all(ch.isascii() or ink(ch) != missing for ch in set(text) if not ch.isspace())
+
+
+def _font(px: int, text: str = ""):
     from PIL import ImageFont  # noqa: PLC0415
 
+    for f in _font_files():
+        try:
+            font = ImageFont.truetype(str(f), px)
+        except OSError:
+            continue
+        if _covers(font, text):
+            return font
     try:
-        return ImageFont.load_default(size=px)  # Pillow's own TrueType font (FreeType)
+        return ImageFont.load_default(size=px)  # Pillow's own TrueType font (no Greek)
     except (TypeError, OSError, ImportError):
         return ImageFont.load_default()
 
@@ -104,7 +139,7 @@ def draw_label(rgba: np.ndarray, text: str, px: int | None = None) -> np.ndarray
     from PIL import Image, ImageDraw  # noqa: PLC0415
 
     im = Image.fromarray(np.ascontiguousarray(rgba), "RGBA")
-    font = _font(px or font_size(im.height))
+    font = _font(px or font_size(im.height), text)
     pad = max(2, (px or font_size(im.height)) // 3)
     overlay = Image.new("RGBA", im.size, (0, 0, 0, 0))
     draw = ImageDraw.Draw(overlay)
@@ -125,7 +160,7 @@ def contact_sheet(images: list[np.ndarray], cols: int, rows: int,
         raise ValueError(f"{len(images)} frames do not fit a {cols}x{rows} sheet")
     h, w = images[0].shape[:2]
     px = font_size(h)
-    font = _font(px)
+    font = _font(px, "".join(captions or ()))
     lines = max((c.count("\n") + 1 for c in captions), default=0) if captions else 0
     cap_h = (lines * round(px * 1.25) + px // 2) if lines else 0
     cell_h = h + cap_h

@@ -26,7 +26,7 @@ from app.sweep import (
     sweep_from_toml,
     sweep_to_toml,
 )
-from app.sweep_write import GAP, read_xmp, write_animation
+from app.sweep_write import GAP, _covers, _font, read_xmp, write_animation
 
 ROOT = Path(__file__).resolve().parent.parent
 L07 = ROOT / "lessons" / "07-ispilu-isla-phong.toml"
@@ -138,6 +138,13 @@ def test_labels_name_the_value_in_basque_and_english():
     eu = "distira m = 16\nlanbroaren dentsitatea λ = 0.125"
     assert label_text(sets, (16.0, 0.125), "eu") == eu
     assert label_text(sets, (16.0, 0.125), "en") == "shininess m = 16\nfog density λ = 0.125"
+
+
+def test_the_label_font_has_the_lectures_greek():
+    # Pillow's own font has no λ and would draw a box: the viewer's Roboto (or DejaVu) does
+    font = _font(20, "lanbroaren dentsitatea λ = 0.1")
+    assert _covers(font, "λ")
+    assert not _covers(font, "\U0010fffd\u4e2d")  # the check can tell a missing glyph
 
 
 # --- the command and its files -----------------------------------------------------------------
