@@ -140,8 +140,8 @@ def cmd_sweep(args) -> int:
             print(f"sweep: frame {k + 1}/{sweep.frames}  {shown}  {frame.seconds * 1000:.0f} ms",
                   file=sys.stderr, flush=True)
             images.append(frame.rgba8)
-    finally:
-        close = getattr(renderer, "close", None)
+    finally:  # gpu contexts and the fixed renderer's worker are let go of at once
+        close = getattr(renderer, "close", None) or getattr(renderer, "release", None)
         if close is not None:
             close()
     seconds = time.perf_counter() - t0

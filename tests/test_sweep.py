@@ -150,10 +150,22 @@ def test_the_label_font_has_the_lectures_greek():
 # --- the command and its files -----------------------------------------------------------------
 
 
-def test_the_frames_of_a_sweep_equal_render_of_the_three_scenes(tmp_path):
+def _gl_or_skip():
+    try:
+        from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+        GpuRenderer().release()
+    except Exception as exc:  # no EGL / no Mesa on this machine
+        pytest.skip(f"no headless OpenGL context: {exc}")
+
+
+@pytest.mark.parametrize("renderer", ["cpu", "gpu"])
+def test_the_frames_of_a_sweep_equal_render_of_the_three_scenes(tmp_path, renderer):
+    if renderer != "cpu":
+        _gl_or_skip()
     out = tmp_path / "m.png"
     r = run("sweep", "07", "--set", f"{SHININESS}=5:80:log", "--frames", "3",
-            "--size", "64x48", "-o", str(out))
+            "--size", "64x48", "--renderer", renderer, "-o", str(out))
     assert r.returncode == 0, r.stderr
     assert r.stderr.count("sweep: frame") == 3  # progress, one line a frame
     frames = frames_of(out)
@@ -165,7 +177,8 @@ def test_the_frames_of_a_sweep_equal_render_of_the_three_scenes(tmp_path):
         scene = shininess_scene(lesson.scene, m)
         write_png_atomic(shot, np.zeros((1, 1, 4), np.uint8),
                          {"argitasuna-scene": scene_to_toml(scene)})
-        r = run("render", str(shot), "--size", "64x48", "-o", str(rendered))
+        r = run("render", str(shot), "--size", "64x48", "--renderer", renderer,
+                "-o", str(rendered))
         assert r.returncode == 0, r.stderr
         assert np.array_equal(frames[k], frames_of(rendered)[0]), f"frame {k}, m = {m}"
     # the file opens like any exported PNG: its scene is the first frame's

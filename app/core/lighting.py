@@ -251,6 +251,39 @@ class LightingOptions:
 
 
 @dataclass(frozen=True, eq=False)
+class LightTerms:
+    """One light's terms at N points, as `light` computed and added them (the inspector's
+    record reads these; nothing re-evaluates them)."""
+
+    index: int  # GL_LIGHT<index>
+    type: str
+    l: np.ndarray  # (N, 3) unit, towards the light
+    distance: np.ndarray  # (N,) |s_pos - p|, inf for a directional light
+    d: np.ndarray  # (N,) attenuation, 1 where there is none
+    spot_cos: np.ndarray | None  # (N,) -l . s_dir for a spotlight, else None
+    c_spot: np.ndarray  # (N,) 1 where there is no spotlight
+    n_dot_l: np.ndarray  # (N,) n . l as it is (before max(., 0))
+    i_amb: np.ndarray  # (N, 3)
+    i_diff: np.ndarray  # (N, 3)
+    i_spec: np.ndarray  # (N, 3)
+    h: np.ndarray | None  # (N, 3) Blinn's halfway vector, or None
+    r: np.ndarray | None  # (N, 3) Phong's reflected vector, or None
+    primary: np.ndarray  # (N, 3) this light's share of the primary colour
+    secondary: np.ndarray  # (N, 3) and of the secondary (specular) colour
+
+
+@dataclass(frozen=True, eq=False)
+class Terms:
+    """Every term of the equation at N points, for the pixel inspector."""
+
+    a_glob: np.ndarray  # (3,) a_glob (x) m_amb
+    m_emi: np.ndarray  # (3,)
+    n: np.ndarray  # (N, 3)
+    v: np.ndarray  # (N, 3)
+    lights: tuple[LightTerms, ...]
+
+
+@dataclass(frozen=True, eq=False)
 class Lit:
     """The result of lighting N points: primary (emission, ambients, diffuse) and secondary
     (specular) RGB, alpha, and, when asked for, every term per light for the inspector."""
@@ -258,7 +291,7 @@ class Lit:
     primary: np.ndarray  # (N, 3)
     secondary: np.ndarray  # (N, 3)
     alpha: np.ndarray  # (N,)
-    terms: dict | None = None
+    terms: Terms | None = None
 
     @property
     def rgb(self) -> np.ndarray:
@@ -272,6 +305,22 @@ def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
     return np.broadcast_to(np.array([0.0, 0.0, 1.0], dtype=_float_type(p_eye)), p_eye.shape)
 
 
+def light_share(amb, diff, spec, att, spot, lecture_e5: bool) -> tuple[np.ndarray, np.ndarray]:
+    """One light's (primary, secondary) share of i_tot; att (d) and spot (c_spot) are (N,)
+    arrays, or None where they are 1.
+    GL:              att spot (i_amb + i_diff) and att spot i_spec
+    lecture (E5):    c_spot (i_amb + d i_diff) and c_spot d i_spec"""
+    if att is None and spot is None:  # d = c_spot = 1: nothing to scale
+        return amb + diff, spec
+    if lecture_e5:
+        count = len(att if spot is None else spot)
+        c = np.ones(count, dtype=diff.dtype) if spot is None else spot
+        a = np.ones(count, dtype=diff.dtype) if att is None else att
+        return c[:, None] * (amb + a[:, None] * diff), (c * a)[:, None] * spec
+    k = (att if spot is None else spot if att is None else att * spot)[:, None]
+    return k * (amb + diff), k * spec
+
+
 def light(
     p_eye: np.ndarray,
     n: np.ndarray,
@@ -282,7 +331,8 @@ def light(
     breakdown: bool = False,
 ) -> Lit:
     """Light N eye-space points with unit normals n (zero normals light only the ambient,
-    emission and, in the lecture's forms, what does not depend on n)."""
+    emission and, in the lecture's forms, what does not depend on n).
+    breakdown=True keeps every term (`Lit.terms`) for the pixel inspector."""
     lecture = options.lecture_form
     count = len(p_eye)
     t = _float_type(p_eye, n)  # float64, or float32 / float16 for the precision study
@@ -295,9 +345,7 @@ def light(
     primary = np.empty((count, 3), dtype=t)
     primary[:] = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
     secondary = np.zeros((count, 3), dtype=t)
-    terms: dict = {"m_emi": m_emi(m_e), "a_glob": a_glob(light_model.ambient, m_amb),
-                   "n": n, "v": np.broadcast_to(v, p_eye.shape), "lights": []} \
-        if breakdown else None
+    per_light: list[LightTerms] = []
     i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
     e_spec = "E2" if options.specular == "phong" else "E1"
     for el in lights:
@@ -319,32 +367,29 @@ def light(
         amb = i_amb(m_amb, li.ambient)  # (3,): the same at every point
         diff = i_diff(n, l_vec, m_diff, li.diffuse, "E7" in lecture)
         spec = i_spec(n, l_vec, v, m, m_spec, li.specular, e_spec in lecture)
-        if att is None and spot is None:  # d = c_spot = 1: nothing to scale
-            primary += amb
-            primary += diff
-            secondary += spec
-        elif "E5" in lecture:  # i_tot = c_spot (i_amb + d (i_diff + i_spec))
-            c = np.ones(count, dtype=t) if spot is None else spot
-            a = np.ones(count, dtype=t) if att is None else att
-            primary += c[:, None] * (amb + a[:, None] * diff)
-            secondary += (c * a)[:, None] * spec
-        else:  # GL: att spot (ambient + diffuse + specular)
-            k = (att if spot is None else spot if att is None else att * spot)[:, None]
-            primary += k * (amb + diff)
-            secondary += k * spec
+        share_p, share_s = light_share(amb, diff, spec, att, spot, "E5" in lecture)
+        primary += share_p
+        secondary += share_s
         if breakdown:
             l_all = np.broadcast_to(l_vec, p_eye.shape)
             v_all = np.broadcast_to(v, p_eye.shape)
-            terms["lights"].append(
-                {"index": el.index, "type": li.type, "l": l_all, "distance": dist,
-                 "d": np.ones(count, dtype=t) if att is None else att,
-                 "c_spot": np.ones(count, dtype=t) if spot is None else spot,
-                 "n_dot_l": dot(n, l_all), "i_amb": np.broadcast_to(amb, (count, 3)),
-                 "i_diff": diff, "i_spec": np.broadcast_to(spec, (count, 3)),
-                 **({"r": reflect(n, l_all)} if options.specular == "phong"
-                    else {"h": halfway(l_all, v_all)[0]})}
-            )
+            ones = np.ones(count, dtype=t)
+            per_light.append(LightTerms(
+                index=el.index, type=li.type, l=l_all, distance=dist,
+                d=ones if att is None else att,
+                spot_cos=(dot(-l_all, np.asarray(el.spot_direction, t)) if spot is not None
+                          else None),
+                c_spot=ones if spot is None else spot, n_dot_l=dot(n, l_all),
+                i_amb=np.broadcast_to(amb, (count, 3)), i_diff=np.broadcast_to(diff, (count, 3)),
+                i_spec=np.broadcast_to(spec, (count, 3)),
+                h=None if options.specular == "phong" else halfway(l_all, v_all)[0],
+                r=reflect(n, l_all) if options.specular == "phong" else None,
+                primary=np.broadcast_to(share_p, (count, 3)),
+                secondary=np.broadcast_to(share_s, (count, 3))))
     alpha = np.full(count, float(m_diff[3]), dtype=t)
+    terms = (Terms(a_glob(light_model.ambient, m_amb), m_emi(m_e),
+                   np.asarray(n), np.broadcast_to(v, p_eye.shape), tuple(per_light))
+             if breakdown else None)
     return Lit(primary, secondary, alpha, terms)
 
 

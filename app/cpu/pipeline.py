@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import lighting as lt
-from ..core.blend import blend, quantize
+from ..core.blend import blend, blend_factor
 from ..core.features import Features
 from ..core.fog import apply_fog, fog_factor, phi_lecture
 from ..core.frame import Frame, to_unorm8
@@ -34,6 +34,7 @@ from ..core.spaces import (
     window_from_ndc,
     world_from_object,
 )
+from . import record as rec
 from .raster import rasterize_edges, rasterize_scanline, signed_area2
 
 # --- Geometry: everything that does not depend on lights, materials or fog -----------------
@@ -482,9 +483,11 @@ class CpuRenderer:
                       "triangle_ids": triangles, "layer_object_ids": layers[0],
                       "layer_triangle_ids": layers[1]})
 
-    def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> dict | None:
-        """Every term at pixel (x, y) (row 0 at the top) for each fragment that reaches the
-        colour buffer there, in order: what the pixel inspector shows."""
+    def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int
+                ) -> rec.PixelRecord | None:
+        """How pixel (x, y) (row 0 at the top) got its colour: a record per fragment that
+        reaches the colour buffer there, in write order, from the same lighting and
+        interpolation the renderer shades with (app/cpu/record.py). None off the image."""
         geo = self.geometry(scene, size)
         width, height = size
         if not (0 <= x < width and 0 <= y < height):
@@ -493,58 +496,130 @@ class CpuRenderer:
         at = np.flatnonzero(ops.pixel == y * width + x)
         lights = lt.eye_lights(scene) if scene.lighting else []
         options = lt.LightingOptions.from_scene(scene)
-        dst = quantize(np.asarray(scene.background, dtype=np.float64))[None]
+        background = to_unorm8(np.asarray(scene.background, dtype=np.float64))
+        buffer = background
         fragments = []
-        for i in at:
-            g = geo.objects[ops.obj[i]]
-            fr = geo.fragments[ops.obj[i]]
-            obj = scene.objects[ops.obj[i]]
-            part = np.flatnonzero(fr.sel == i)
-            w = ops.w[i]
-            p, n = fr.p_eye[part[0]], fr.n_eye[part[0]]
-            entry: dict = {"object": int(ops.obj[i]), "name": obj.name or obj.mesh,
-                           "triangle": int(ops.tri[i]), "weights": w, "depth": float(ops.depth[i]),
-                           "front": bool(ops.front[i]), "p_eye": p}
-            with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-                color = _fragment_colors(scene, obj, g, fr, lights, options, part)[0]
-                if scene.lighting:
-                    front_mat, back_mat = lt.resolve_materials(obj)
-                    flip = scene.light_model.two_side and not ops.front[i]
-                    lit = lt.light(p[None], -n[None] if flip else n[None],
-                                   back_mat if flip else front_mat, lights, scene.light_model,
-                                   options, breakdown=True)
-                    # The equation evaluated at this pixel: the colour itself under Phong
-                    # shading; under flat and Gouraud, what per-pixel lighting would give.
-                    entry["terms"] = lit.terms
-                    entry["terms_give_color"] = scene.shading.model == "phong"
-                    if scene.shading.model != "phong":
-                        # What the colour is made of: the lit colours of the triangle's
-                        # vertices (clamped), and the weights (or the provoking vertex).
-                        vidx = fr.vidx[part[0]]
-                        vn = -g.n_eye[vidx] if flip else g.n_eye[vidx]
-                        vlit = lt.light(g.p_eye[vidx], vn, back_mat if flip else front_mat,
-                                        lights, scene.light_model, options, breakdown=True)
-                        entry["vertex_terms"] = vlit.terms
-                        entry["vertex_colors"] = lt.lit_color(vlit, options.separate_specular)
-                        entry["provoking_vertex"] = 2 if scene.shading.model == "flat" else None
-                entry["color_before_fog"] = color
-                if scene.fog is not None:
-                    z = _fog_distance(scene, fr, part)
-                    entry["fog_z"] = float(z[0])
-                    entry["fog_f"] = float(fog_factor(scene.fog, z)[0])
-                    if scene.lecture("E3"):
-                        entry["fog_phi"] = float(phi_lecture(scene.fog, z)[0])
-                    color = apply_fog(color[None], scene.fog, z, scene.lecture("E3"))[0]
-                entry["src"] = color
-                entry["dst"] = dst[0]
-                b = obj.blend
-                result = quantize(blend(color[None], dst, b.src, b.dst) if b else color[None])
-                entry["blend"] = (b.src, b.dst) if b else None
-                entry["result"] = result[0]
-                dst = result
-            fragments.append(entry)
-        return {"x": x, "y": y, "fragments": fragments,
-                "rgba8": to_unorm8(dst[0]) if len(at) else to_unorm8(dst[0])}
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            for i in at:
+                f = _inspect_fragment(scene, geo, int(i), lights, options, buffer, (x, y))
+                buffer = f.blend.rgba8
+                fragments.append(f)
+        return rec.PixelRecord(x, y, tuple(size), background, tuple(fragments))
+
+
+def _window_corners(scene: Scene, size: tuple[int, int], p_eye: np.ndarray):
+    """The (3, 2) window positions of a triangle's eye-space corners as the rasterizer
+    computes them, or None when the near or far plane clips the triangle."""
+    width, height = size
+    clip = homogeneous(clip_from_view(scene.camera, width / height), p_eye)
+    if ((clip[:, 2] + clip[:, 3]) < 0).any() or ((clip[:, 3] - clip[:, 2]) < 0).any():
+        return None
+    window = window_from_ndc(width, height)
+    ndc = clip[:, :3] / clip[:, 3:4]
+    return (ndc @ window[:3, :3].T + window[:3, 3])[:, :2]
+
+
+def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
+                      dst8: np.ndarray, pixel: tuple[int, int]) -> rec.FragmentRecord:
+    """The record of op i: the lighting `_fragment_colors` does for it, kept term by term."""
+    ops = geo.ops
+    oi = int(ops.obj[i])
+    g, fr, obj = geo.objects[oi], geo.fragments[oi], scene.objects[oi]
+    k = int(np.flatnonzero(fr.sel == i)[0])
+    vidx, w, front = fr.vidx[k], fr.w[k], bool(fr.front[k])
+    model = scene.shading.model
+    lighting = vertex_lighting = vertex_values = scan = provoking = flat_at = None
+    note = None
+    if not scene.lighting:
+        color = np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1)
+        note = "unlit"
+    else:
+        mat_front, mat_back = lt.resolve_materials(obj)
+        flip = scene.light_model.two_side and not front  # back faces: back material, -n
+        material = mat_back if flip else mat_front
+
+        def lit_points(p, n):
+            return lt.light(p, n, material, lights, scene.light_model, options, breakdown=True)
+
+        if model == "phong":
+            p = fr.p_eye[k:k + 1]
+            n = -fr.n_eye[k:k + 1] if flip else fr.n_eye[k:k + 1]
+            lighting = rec.lighting_at(lit_points(p, n), 0, p[0], material, options)
+            color = lighting.color
+        elif model == "flat" and scene.lecture("E8"):
+            pts = g.p_eye[vidx]
+            fn = normalize(np.cross(pts[1] - pts[0], pts[2] - pts[0])[None])
+            centre = pts.mean(axis=0)[None]
+            lighting = rec.lighting_at(lit_points(centre, -fn if flip else fn), 0, centre[0],
+                                       material, options)
+            color, flat_at = lighting.color, "centroid"
+        else:
+            vn = -g.n_eye[vidx] if flip else g.n_eye[vidx]
+            vlit = lit_points(g.p_eye[vidx], vn)
+            corners = tuple(rec.lighting_at(vlit, c, g.p_eye[vidx[c]], material, options)
+                            for c in range(3))
+            if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
+                provoking, flat_at = 2, "provoking"
+                lighting = corners[2]
+                color = lighting.color
+            else:
+                vertex_lighting = corners
+                if options.separate_specular:  # primary and secondary interpolated apart
+                    vertex_values = np.stack([np.concatenate([
+                        np.clip(c.primary, 0, 1) + np.clip(c.secondary, 0, 1),
+                        [np.clip(c.alpha, 0, 1)]]) for c in corners])
+                else:
+                    vertex_values = np.stack([c.color for c in corners])
+                if options.separate_specular:
+                    primary = lt.lit_color(lt.Lit(vlit.primary, 0 * vlit.secondary, vlit.alpha),
+                                           False)
+                    color = primary[0] * w[0] + primary[1] * w[1] + primary[2] * w[2]
+                    sec = np.clip(vlit.secondary, 0.0, 1.0)
+                    color[:3] = np.clip(color[:3] + (sec[0] * w[0] + sec[1] * w[1]
+                                                     + sec[2] * w[2]), 0.0, 1.0)
+                else:
+                    colors = np.stack([c.color for c in corners])
+                    color = colors[0] * w[0] + colors[1] * w[1] + colors[2] * w[2]
+        if model in ("gouraud", "phong"):
+            xy = _window_corners(scene, geo.size, g.p_eye[vidx])
+            values = vertex_values if model == "gouraud" else (
+                -g.n_eye[vidx] if flip else g.n_eye[vidx])
+            if xy is None:
+                note = "clipped"
+            else:
+                scan = rec.scanline(xy, values, pixel[0] + 0.5, pixel[1] + 0.5,
+                                    "I" if model == "gouraud" else "N")
+                note = None if scan is not None else "degenerate"
+        else:
+            note = "flat"
+    color = np.asarray(color, dtype=np.float64)
+    fog = None
+    after = color
+    if scene.fog is not None:
+        z = _fog_distance(scene, fr, np.array([k]))
+        after = apply_fog(color[None], scene.fog, z, scene.lecture("E3"))[0]
+        fog = rec.FogRecord(scene.fog.distance, float(z[0]), float(fog_factor(scene.fog, z)[0]),
+                            float(phi_lecture(scene.fog, z)[0]) if scene.lecture("E3") else None,
+                            np.asarray(scene.fog.color, dtype=np.float64), after)
+    dst = dst8 / 255.0
+    b = obj.blend
+    if b is None:
+        blend_rec = rec.BlendRecord(None, None, after, dst, None, None, after, to_unorm8(after))
+    else:
+        src = np.clip(after, 0.0, 1.0)[None]
+        result = blend(after[None], dst[None], b.src, b.dst)[0]
+        blend_rec = rec.BlendRecord(b.src, b.dst, after, dst,
+                                    blend_factor(b.src, src, dst[None])[0],
+                                    blend_factor(b.dst, src, dst[None])[0], result,
+                                    to_unorm8(result))
+    return rec.FragmentRecord(
+        layer=int(ops.layer[i]), object=oi, name=obj.name or obj.mesh,
+        triangle=int(ops.tri[i]), vertices=tuple(int(v) for v in vidx), front=front,
+        depth=float(ops.depth[i]), p_eye=np.array(fr.p_eye[k]), shading=model,
+        interpolation=scene.shading.interpolation, weights=np.array(w), lit=scene.lighting,
+        lighting=lighting, flat_at=flat_at, provoking=provoking,
+        vertex_lighting=vertex_lighting, vertex_values=vertex_values, scanline=scan,
+        scanline_note=note, color=color, fog=fog, blend=blend_rec)
 
 
 def render(scene: Scene, size: tuple[int, int] = (512, 512), rasterizer: str = "edge") -> Frame:

@@ -1175,7 +1175,7 @@ class ViewerApp:
         elif name == "formula":
             # the pixel's numbers: the fragment that was written last there (the top one)
             data = self.inspector_data()
-            frags = data.terms.get("fragments") if data.terms and not data.pending else None
+            frags = data.terms.fragments if data.terms and not data.pending else None
             entry = frags[-1] if frags else None
             p = data.pixel
             key = (p.x, p.y) if entry is not None else None

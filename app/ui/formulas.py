@@ -12,9 +12,10 @@ E1..E8) a short note says what the lecture writes, what OpenGL computes, why it 
 which of the two this scene computes.
 
 Values come from `app.core.lighting`: the material products from its term functions
-(`a_glob`, `i_amb`, ...) and, for a pixel, the breakdown that `light(..., breakdown=True)`
-returns (`CpuRenderer.inspect(...)["fragments"][k]["terms"]`); `pixel_sum` adds those terms
-the way `light` does, so the printed sum is the pixel's colour before clamping.
+(`a_glob`, `i_amb`, ...) and, for a pixel, the record of how the cpu renderer made it
+(`CpuRenderer.inspect(...).fragments[k]`, app/cpu/record.py): the lighting's terms and each
+light's share as `light` added them, the scanline numbers under Gouraud and Phong, fog and
+blending. Nothing here adds terms up on its own: `pixel_sum` reads the shares.
 
 `formula_plain(...)` gives the same content as Unicode text (i_tot = a_glob ⊗ m_amb + ...),
 for when MicroTeX cannot run; `render_formula(markdown)` draws either.
@@ -319,15 +320,11 @@ def _v3(x) -> np.ndarray:
     return np.asarray(x, dtype=np.float64).reshape(-1)[:3]
 
 
-def _s(x) -> float:
-    return float(np.asarray(x, dtype=np.float64).reshape(-1)[0])
-
-
 @dataclass(frozen=True, eq=False)
 class LightSum:
     index: int
     type: str
-    primary: np.ndarray  # c_spot (i_amb + d i_diff) or c_spot d (i_amb + i_diff)
+    primary: np.ndarray  # c_spot d (i_amb + i_diff), or the lecture's c_spot (i_amb + d i_diff)
     secondary: np.ndarray  # c_spot d i_spec
 
     @property
@@ -337,40 +334,29 @@ class LightSum:
 
 @dataclass(frozen=True, eq=False)
 class PixelSum:
-    """i_tot at one pixel from `light(..., breakdown=True)`'s terms, summed as `light` does."""
+    """i_tot at one point, from the record's pieces: a_glob (x) m_amb, m_emi and each
+    light's share as `lighting.light` added it."""
 
     a_glob: np.ndarray
     m_emi: np.ndarray
     lights: tuple[LightSum, ...]
-
-    @property
-    def primary(self) -> np.ndarray:
-        return self.a_glob + self.m_emi + sum((s.primary for s in self.lights), np.zeros(3))
-
-    @property
-    def secondary(self) -> np.ndarray:
-        return sum((s.secondary for s in self.lights), np.zeros(3))
+    primary: np.ndarray  # the shading code's own sums, before clamping
+    secondary: np.ndarray
+    color: np.ndarray  # (4,) after clamping
 
     @property
     def total(self) -> np.ndarray:
-        """The pixel's colour before clamping (GL clamps primary and secondary apart when
+        """The colour before clamping (GL clamps primary and secondary apart when
         GL_SEPARATE_SPECULAR_COLOR is on; their sum is this either way)."""
         return self.primary + self.secondary
 
 
-def pixel_sum(terms: dict, lecture_form: frozenset[str] | set[str] = frozenset()) -> PixelSum:
-    """Add the per-light terms of one pixel: GL's att spot (amb + diff + spec), or the
-    lecture's c_spot (i_amb + d (i_diff + i_spec)) when E5 is in `lecture_form`."""
-    parts = []
-    for t in terms["lights"]:
-        spot, att = _s(t["c_spot"]), _s(t["d"])
-        amb, diff, spec = _v3(t["i_amb"]), _v3(t["i_diff"]), _v3(t["i_spec"])
-        if "E5" in lecture_form:
-            primary, secondary = spot * (amb + att * diff), spot * att * spec
-        else:
-            primary, secondary = att * spot * (amb + diff), att * spot * spec
-        parts.append(LightSum(int(t["index"]), str(t["type"]), primary, secondary))
-    return PixelSum(_v3(terms["a_glob"]), _v3(terms["m_emi"]), tuple(parts))
+def pixel_sum(lighting) -> PixelSum:
+    """The sum of one point's lighting record (`app.cpu.record.Lighting`), read from it."""
+    parts = tuple(LightSum(li.index, li.type, li.primary, li.secondary)
+                  for li in lighting.lights)
+    return PixelSum(lighting.a_glob, lighting.m_emi, parts, lighting.primary,
+                    lighting.secondary, lighting.color)
 
 
 # --- What the formula shows --------------------------------------------------------------------
@@ -385,18 +371,18 @@ class _Ctx:
     material: Material | None
     lights: list  # (index, Light)
     eye: dict  # index -> lt.EyeLight
-    terms: dict | None
-    entry: dict | None
+    terms: object | None  # app.cpu.record.Lighting: the equation that made the pixel
+    entry: object | None  # app.cpu.record.FragmentRecord
     asked: set = field(default_factory=set)  # the parts named (drawn: `parts`)
 
     def lecture(self, e: str) -> bool:
         return self.scene.lecture(e)
 
-    def light_terms(self, index: int) -> dict | None:
+    def light_terms(self, index: int):
         if self.terms is None:
             return None
-        for t in self.terms["lights"]:
-            if int(t["index"]) == index:
+        for t in self.terms.lights:
+            if t.index == index:
                 return t
         return None
 
@@ -415,19 +401,19 @@ def _parts(which, lesson) -> tuple[set[str], set[str]]:
 
 def _context(scene: Scene, lang: str, pixel_terms, which, lesson, obj: int | None) -> _Ctx:
     s = strings("formulas", lang)
-    entry = None
-    terms = pixel_terms
-    if isinstance(pixel_terms, dict) and "lights" not in pixel_terms and (
-            "terms" in pixel_terms or "object" in pixel_terms):
-        entry, terms = pixel_terms, pixel_terms.get("terms")
+    entry, terms = None, None
+    if pixel_terms is not None and hasattr(pixel_terms, "lights"):  # one Lighting record
+        terms = pixel_terms
+    elif pixel_terms is not None:  # a FragmentRecord
+        entry, terms = pixel_terms, pixel_terms.lighting
         if obj is None:
-            obj = int(entry.get("object", 0))
+            obj = entry.object
     asked, drawn = _parts(which, lesson)
     material = None
     if scene.objects and scene.lighting:
         o = scene.objects[min(max(obj or 0, 0), len(scene.objects) - 1)]
         front, back = lt.resolve_materials(o)
-        flip = entry is not None and scene.light_model.two_side and not entry.get("front", True)
+        flip = entry is not None and scene.light_model.two_side and not entry.front
         material = back if flip else front
     lights = [(i, li) for i, li in enumerate(scene.lights) if li.enabled] if scene.lighting else []
     eye = {el.index: el for el in lt.eye_lights(scene)} if lights else {}
@@ -465,6 +451,17 @@ def _values_label(ctx: _Ctx) -> Block:
 
 def _pixel_label(ctx: _Ctx) -> Block:
     return _p(ctx, "pixel_label")
+
+
+def _point_label(ctx: _Ctx) -> Block:
+    """Where the lighting of the pixel's record was evaluated: at the pixel (Phong), at the
+    provoking vertex or at the centroid (flat)."""
+    e = ctx.entry
+    if e is not None and e.flat_at == "provoking":
+        return _p(ctx, "at_provoking", k=M(f"{e.provoking + 1}", f"{e.provoking + 1}"))
+    if e is not None and e.flat_at == "centroid":
+        return _p(ctx, "at_centroid")
+    return _pixel_label(ctx)
 
 
 # --- Lighting ------------------------------------------------------------------------------
@@ -518,6 +515,8 @@ def _lighting_blocks(ctx: _Ctx) -> list[Block]:
         blocks.append(_p(ctx, "color_material", gl=Code("glColorMaterial")))
     if ctx.terms is not None:
         blocks += _pixel_total(ctx)
+    elif ctx.entry is not None and ctx.entry.vertex_lighting is not None:
+        blocks += _gouraud_vertices(ctx)
     return blocks
 
 
@@ -530,9 +529,9 @@ def _e5_note(ctx: _Ctx) -> Block:
 
 
 def _pixel_total(ctx: _Ctx) -> list[Block]:
-    ps = pixel_sum(ctx.terms, ctx.scene.lecture_form)
-    blocks = [_pixel_label(ctx), _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(ctx.terms["n"])),
-                                    v=cat(V, EQ, rgb(ctx.terms["v"])))]
+    ps = pixel_sum(ctx.terms)
+    blocks = [_point_label(ctx), _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(ctx.terms.n)),
+                                    v=cat(V, EQ, rgb(ctx.terms.v)))]
     shown = [rgb(ps.a_glob)] + ([rgb(ps.m_emi)] if ctx.feats.emission else [])
     for part in ps.lights:
         t = ctx.light_terms(part.index)
@@ -540,14 +539,14 @@ def _pixel_total(ctx: _Ctx) -> list[Block]:
               else Light(type=part.type))  # terms from another scene: still add them up
         spot, att = li.is_spot, li.has_attenuation
         factors, inner = _per_light(ctx, spot, att)
-        vals = {C_SPOT.tex: num(_s(t["c_spot"]), trim=False), D.tex: num(_s(t["d"]), trim=False)}
+        vals = {C_SPOT.tex: num(t.c_spot, trim=False), D.tex: num(t.d, trim=False)}
         sym = cat(*(x + " " for x in factors), bpar(inner)) if factors else inner
         if att and ctx.lecture("E5"):
-            subst_inner = cat(rgb(t["i_amb"]), PLUS, vals[D.tex], TIMES,
-                              bpar(cat(rgb(t["i_diff"]), PLUS, rgb(t["i_spec"]))))
+            subst_inner = cat(rgb(t.i_amb), PLUS, vals[D.tex], TIMES,
+                              bpar(cat(rgb(t.i_diff), PLUS, rgb(t.i_spec))))
             subst_factors = [vals[C_SPOT.tex]] if spot else []
         else:
-            subst_inner = cat(rgb(t["i_amb"]), PLUS, rgb(t["i_diff"]), PLUS, rgb(t["i_spec"]))
+            subst_inner = cat(rgb(t.i_amb), PLUS, rgb(t.i_diff), PLUS, rgb(t.i_spec))
             subst_factors = [vals[x.tex] for x in factors]
         subst = (cat(join(subst_factors, TIMES), TIMES, bpar(subst_inner)) if subst_factors
                  else subst_inner)
@@ -556,10 +555,10 @@ def _pixel_total(ctx: _Ctx) -> list[Block]:
         shown.append(rgb(part.rgb))
     blocks.append(_p(ctx, "pixel_sum"))
     blocks.append(_eq(cat(I_TOT, EQ, join(shown, PLUS), EQ, rgb(ps.total))))
-    if ctx.scene.shading.model != "phong":
-        blocks.append(_p(ctx, f"pixel_{ctx.scene.shading.model}"))
-    if ctx.entry is not None and "color_before_fog" in ctx.entry:
-        blocks.append(_p(ctx, "pixel_clamped", c=rgb(ctx.entry["color_before_fog"])))
+    if ctx.entry is not None:
+        blocks.append(_p(ctx, "pixel_clamped", c=rgb(ctx.entry.color)))
+    else:
+        blocks.append(_p(ctx, "pixel_clamped", c=rgb(ps.color)))
     return blocks
 
 
@@ -606,8 +605,8 @@ def _diffuse_blocks(ctx: _Ctx) -> list[Block]:
         t = ctx.light_terms(index)
         if t is not None:
             blocks.append(_pixel_label(ctx))
-            blocks.append(_eq(cat(N_DOT_L, EQ, num(_s(t["n_dot_l"]), trim=False), SPACE, I_DIFF,
-                                  EQ, rgb(t["i_diff"]))))
+            blocks.append(_eq(cat(N_DOT_L, EQ, num(t.n_dot_l, trim=False), SPACE, I_DIFF,
+                                  EQ, rgb(t.i_diff))))
     return blocks
 
 
@@ -653,20 +652,20 @@ def _specular_blocks(ctx: _Ctx) -> list[Block]:
         blocks.append(_eq(cat(I_SPEC, EQ, k, " ", rgb(mat.specular), OT, rgb(li.specular), EQ,
                               k, " ", rgb(product))))
         t = ctx.light_terms(index)
-        if t is not None and ("r" if phong else "h") in t:
-            n = _v3(ctx.terms["n"])
+        if t is not None and (t.r if phong else t.h) is not None:
+            n = _v3(ctx.terms.n)
             blocks.append(_pixel_label(ctx))
             if phong:
-                r = _v3(t["r"])
+                r = _v3(t.r)
                 dots = cat(R, EQ, rgb(r), SPACE, R_DOT_V, EQ,
-                           num(float(lt.dot(r, _v3(ctx.terms["v"]))), trim=False))
+                           num(float(lt.dot(r, _v3(ctx.terms.v))), trim=False))
             else:
-                h = _v3(t["h"])
-                second = (cat(H_DOT_V, EQ, num(float(lt.dot(h, _v3(ctx.terms["v"]))), False))
+                h = _v3(t.h)
+                second = (cat(H_DOT_V, EQ, num(float(lt.dot(h, _v3(ctx.terms.v))), False))
                           if ctx.lecture("E1") else cat(N_DOT_H, EQ, num(float(lt.dot(n, h)),
                                                                          trim=False)))
                 dots = cat(H, EQ, rgb(h), SPACE, second)
-            blocks.append(_eq(cat(dots, SPACE, I_SPEC, EQ, rgb(t["i_spec"]))))
+            blocks.append(_eq(cat(dots, SPACE, I_SPEC, EQ, rgb(t.i_spec))))
     return blocks
 
 
@@ -700,8 +699,8 @@ def _attenuation_blocks(ctx: _Ctx) -> list[Block]:
         t = ctx.light_terms(index)
         if t is not None:
             blocks.append(_pixel_label(ctx))
-            blocks.append(_eq(cat(DIST, EQ, num(_s(t["distance"]), trim=False), SPACE, D, EQ,
-                                  num(_s(t["d"]), trim=False))))
+            blocks.append(_eq(cat(DIST, EQ, num(t.distance, trim=False), SPACE, D, EQ,
+                                  num(t.d, trim=False))))
     return blocks
 
 
@@ -733,11 +732,10 @@ def _spot_blocks(ctx: _Ctx) -> list[Block]:
                               num(li.spot_exponent), SPACE, S_CUT, EQ,
                               num(li.spot_cutoff) + M(r"^{\circ}", "°"))))
         t = ctx.light_terms(index)
-        if t is not None and index in ctx.eye:
-            cos_dir = float(lt.dot(-_v3(t["l"]), ctx.eye[index].spot_direction))
+        if t is not None and t.spot_cos is not None:
             blocks.append(_pixel_label(ctx))
-            blocks.append(_eq(cat(SPOT_COS, EQ, num(cos_dir, trim=False), SPACE, C_SPOT, EQ,
-                                  num(_s(t["c_spot"]), trim=False))))
+            blocks.append(_eq(cat(SPOT_COS, EQ, num(t.spot_cos, trim=False), SPACE, C_SPOT, EQ,
+                                  num(t.c_spot, trim=False))))
     return blocks
 
 
@@ -800,6 +798,73 @@ def _scanline_blocks(ctx: _Ctx, title: bool = True) -> list[Block]:
     if title:
         blocks.append(_p(ctx, "scanline_incremental"))
         blocks.append(_eq(_incremental(quantity)))
+    blocks += _scanline_numbers(ctx)
+    return blocks
+
+
+def _q(quantity: str, k: str) -> M:
+    return M(rf"\mathbf{{N}}_{{{k}}}", f"N_{k}") if quantity == "N" else M(f"I_{{{k}}}", f"I_{k}")
+
+
+def _val(quantity: str, v) -> M:
+    """A scanline value: RGBA for a colour (alpha too: it is interpolated), xyz for N."""
+    return _rgba(v) if quantity == "I" else rgb(v)
+
+
+def _scanline_numbers(ctx: _Ctx) -> list[Block]:
+    """Lesson 03's slide with the pixel's numbers, from its record."""
+    e = ctx.entry
+    if e is None or e.shading == "flat" or not e.lit:
+        return []
+    sl = e.scanline
+    if sl is None:
+        return [_pixel_label(ctx), _p(ctx, f"scan_none_{e.scanline_note}")]
+    q = sl.quantity
+    y, x = (lambda k: M(f"y_{{{k}}}", f"y_{k}")), (lambda k: M(f"x_{{{k}}}", f"x_{k}"))
+    blocks = [_pixel_label(ctx), _p(ctx, "scan_vertices_" + q)]
+    for k in range(3):
+        blocks.append(_eq(cat(_q(q, str(k + 1)), EQ, _val(q, sl.values[k]), SPACE, x(k + 1), EQ,
+                              num(sl.x[k], trim=False), SPACE, y(k + 1), EQ,
+                              num(sl.y[k], trim=False))))
+    a0, a1 = sl.edge_a
+    blocks.append(_p(ctx, "scan_line", ys=cat(M("y_{s}", "y_s"), EQ, num(sl.y_s, trim=False)),
+                     edge=M(f"{a0}{a1}", f"{a0}{a1}")))
+    blocks.append(_eq(cat(x("a"), EQ, num(sl.x_a, trim=False), SPACE, _q(q, "a"), EQ,
+                          _val(q, sl.i_a))))
+    blocks.append(_eq(cat(x("b"), EQ, num(sl.x_b, trim=False), SPACE, _q(q, "b"), EQ,
+                          _val(q, sl.i_b))))
+    blocks.append(_eq(cat(x("p"), EQ, num(sl.x_p, trim=False), SPACE, _q(q, "p"), EQ,
+                          _val(q, sl.i_p))))
+    delta = M(r"\Delta \mathbf{N}", "ΔN") if q == "N" else M(r"\Delta I", "ΔI")
+    blocks.append(_p(ctx, "scan_step", d=cat(delta, EQ, _val(q, sl.d_i)),
+                     n=M(str(sl.steps), str(sl.steps)),
+                     x0=cat(M("x", "x"), EQ, num(sl.x_start, trim=False)),
+                     got=_val(q, sl.i_stepped)))
+    if e.interpolation == "perspective":
+        w = M("w", "w")
+        lam = M(r"\lambda", "λ")
+        blocks.append(_p(ctx, "scan_perspective_" + q, w=cat(w, EQ, rgb(e.weights)),
+                         lam=cat(lam, EQ, rgb(sl.lam)),
+                         v=_val(q, e._interpolated()), d=_val(q, e.perspective_difference)))
+    else:
+        blocks.append(_p(ctx, "scan_screen_" + q, v=_val(q, sl.i_p)))
+    if q == "N" and e.lighting is not None:
+        blocks.append(_p(ctx, "scan_phong_n", n=cat(N, EQ, rgb(e.lighting.n))))
+    return blocks
+
+
+def _gouraud_vertices(ctx: _Ctx) -> list[Block]:
+    """Under Gouraud, the lighting happens at the vertices: i_tot at each and the colour I_k
+    it gives (clamped), numbered as the scanline numbers them (1 = top) when it can."""
+    e = ctx.entry
+    order = e.scanline.order if e.scanline is not None else (0, 1, 2)
+    blocks = [_p(ctx, "gouraud_no_lighting")]
+    for rank, corner in enumerate(order):
+        v = e.vertex_lighting[corner]
+        k = rank + 1
+        blocks.append(_eq(cat(M(rf"\mathbf{{i}}_{{\text{{tot}},{k}}}", f"i_tot,{k}"), EQ,
+                              rgb(v.total), SPACE, M(f"I_{{{k}}}", f"I_{k}"), EQ,
+                              _rgba(e.vertex_values[corner]))))
     return blocks
 
 
@@ -860,15 +925,14 @@ def _fog_blocks(ctx: _Ctx) -> list[Block]:
         vals = cat(LAMBDA, EQ, num(fog.density))
     blocks.append(_eq(cat(C_FOG, EQ, rgb(fog.color), SPACE, vals)))
     e = ctx.entry
-    if e is not None and "fog_z" in e:
-        phi = e.get("fog_phi", 1.0 - e["fog_f"])
-        before = _v3(e["color_before_fog"])
+    if e is not None and e.fog is not None:
+        phi = e.fog.phi if e.fog.phi is not None else 1.0 - e.fog.f
         blocks.append(_pixel_label(ctx))
-        blocks.append(_eq(cat(M("z", "z"), EQ, num(e["fog_z"], trim=False), SPACE, PHI, EQ,
+        blocks.append(_eq(cat(M("z", "z"), EQ, num(e.fog.z, trim=False), SPACE, PHI, EQ,
                               num(phi, trim=False))))
-        blocks.append(_eq(cat(C_P2, EQ, par(cat("1", MINUS, num(phi, trim=False))), rgb(before),
+        blocks.append(_eq(cat(C_P2, EQ, par(cat("1", MINUS, num(phi, trim=False))), rgb(e.color),
                               PLUS, num(phi, trim=False), " ", rgb(fog.color), EQ,
-                              rgb(e["src"]))))
+                              rgb(e.fog.after))))
     return blocks
 
 
@@ -949,19 +1013,24 @@ def _blend_blocks(ctx: _Ctx) -> list[Block]:
     if any(o.blend is not None for o in ctx.scene.objects):
         blocks.append(_p(ctx, "blend_order", gl=Code("glDepthMask(GL_FALSE)")))
     e = ctx.entry
-    if e is not None and e.get("blend"):
+    if e is not None and e.blend.src_factor is not None:
+        b = e.blend
         blocks.append(_pixel_label(ctx))
-        blocks.append(_eq(cat(M(r"\text{src}", "src"), EQ, _rgba(e["src"]), SPACE,
-                              M(r"\text{dst}", "dst"), EQ, _rgba(e["dst"]), SPACE,
+        blocks.append(_eq(cat(M(r"\text{src}", "src"), EQ, _rgba(b.src), SPACE,
+                              M(r"\text{dst}", "dst"), EQ, _rgba(b.dst), SPACE,
                               tx(ctx.s["result"]), EQ,
-                              _rgba(e["result"]))))
+                              _rgba(b.result))))
+        blocks.append(_eq(cat(SIGMA, EQ, _rgba(b.sigma), SPACE, DELTA, EQ, _rgba(b.delta), SPACE,
+                              M(r"\text{RGBA8}", "RGBA8"), EQ,
+                              M(str(tuple(int(c) for c in b.rgba8)),
+                                str(tuple(int(c) for c in b.rgba8))))))
     return blocks
 
 
 def _rgba(c) -> M:
     v = np.asarray(c, dtype=np.float64).reshape(-1)[:4]
     s = ", ".join(_fmt(x) for x in v)
-    return M(f"({s})", f"({s})")
+    return M(f"({s})", f"({s.replace('-', '−')})")
 
 
 # --- The API -----------------------------------------------------------------------------------

@@ -17,8 +17,8 @@ from .scenes import BLACK, CENTRE, SIZE, facing_triangle_scene, white_light
 def centre_color(scene: Scene, size=SIZE, at=CENTRE) -> np.ndarray:
     """The float colour that reaches the buffer at a pixel (before 8-bit rounding)."""
     info = CpuRenderer().inspect(scene, size, *at)
-    assert info["fragments"], "nothing drawn at the pixel"
-    return info["fragments"][-1]["src"]
+    assert info.fragments, "nothing drawn at the pixel"
+    return info.fragments[-1].blend.src
 
 
 def test_centre_pixel_of_a_lit_sphere_is_kd_times_intensity_times_cos_theta():

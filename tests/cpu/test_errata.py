@@ -20,7 +20,7 @@ WHITE = (1.0, 1.0, 1.0, 1.0)
 
 
 def at_centre(scene: Scene) -> np.ndarray:
-    return CpuRenderer().inspect(scene, SIZE, *CENTRE)["fragments"][-1]["src"]
+    return CpuRenderer().inspect(scene, SIZE, *CENTRE).fragments[-1].blend.src
 
 
 def test_e1_lecture_blinn_h_dot_v_ignores_the_normal():

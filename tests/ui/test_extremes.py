@@ -4,6 +4,7 @@ views, the inspector, the formula, the GL code or the statistics."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import replace
 
@@ -42,6 +43,8 @@ EXTREMES = [
 
 
 def _numbers(o):
+    if dataclasses.is_dataclass(o) and not isinstance(o, type):  # the pixel record
+        o = {f.name: getattr(o, f.name) for f in dataclasses.fields(o)}
     if isinstance(o, dict):
         for v in o.values():
             yield from _numbers(v)

@@ -264,15 +264,15 @@ def rgb_tuples(line: str) -> list[np.ndarray]:
 def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
     scene = pixel_scene(lecture)
     info = CpuRenderer().inspect(scene, (33, 33), 14, 13)
-    entry = info["fragments"][-1]  # the front face, the one left in the buffer
-    terms = entry["terms"]
-    before = np.asarray(entry["color_before_fog"])[:3]
+    entry = info.fragments[-1]  # the front face, the one left in the buffer
+    terms = entry.lighting
+    before = np.asarray(entry.color)[:3]
     assert before.max() < 1.0  # nothing clamped: the sum must be the colour itself
 
     # The function that builds the numbers, against the renderer and against lighting.light.
-    ps = pixel_sum(terms, scene.lecture_form)
+    ps = pixel_sum(terms)
     assert np.allclose(ps.total, before, atol=1e-9)
-    lit = lt.light(np.asarray(entry["p_eye"])[None], np.asarray(terms["n"]).reshape(1, 3),
+    lit = lt.light(np.asarray(entry.p_eye)[None], np.asarray(terms.n).reshape(1, 3),
                    scene.objects[0].material, lt.eye_lights(scene), scene.light_model,
                    lt.LightingOptions.from_scene(scene))
     assert np.allclose(ps.total, lit.rgb[0], atol=1e-12)
@@ -292,9 +292,9 @@ def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
         at = next(i for i, line in enumerate(lines) if line.startswith(label))
         assert np.allclose(rgb_tuples(lines[at + 1])[-1], light_sum.rgb, atol=5e-4 + 1e-9)
     # The terms printed for each light are the breakdown's own.
-    for t in terms["lights"]:
-        assert f"c_spot = {float(np.ravel(t['c_spot'])[0]):.3f}" in plain or t["type"] != "spot"
-        assert f"d = {float(np.ravel(t['d'])[0]):.3f}" in plain or t["type"] == "directional"
+    for t in terms.lights:
+        assert f"c_spot = {t.c_spot:.3f}" in plain or t.type != "spot"
+        assert f"d = {t.d:.3f}" in plain or t.type == "directional"
     # The whole fragment entry also works, and the Markdown carries the same numbers.
     md = formula_markdown(scene, pixel_terms=entry)
     assert md.plain.count(fm.rgb(before).txt) >= 2  # the sum and the clamped colour
@@ -304,10 +304,10 @@ def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
 def test_pixel_with_fog_and_blend_entry():
     scene = replace(pixel_scene(), fog=Fog(mode="exp", density=0.2, color=(0.5, 0.5, 0.5, 1.0)))
     scene = replace(scene, objects=(replace(scene.objects[0], blend=Blend("SRC_ALPHA", "ONE")),))
-    entry = CpuRenderer().inspect(scene, (33, 33), 16, 16)["fragments"][-1]
+    entry = CpuRenderer().inspect(scene, (33, 33), 16, 16).fragments[-1]
     plain = formula_plain(scene, pixel_terms=entry)
-    assert f"φ = {1.0 - entry['fog_f']:.3f}" in plain
-    assert fm.rgb(entry["src"]).txt in plain  # c'_p after fog
+    assert f"φ = {1.0 - entry.fog.f:.3f}" in plain
+    assert fm.rgb(entry.fog.after).txt in plain  # c'_p after fog
     assert "emaitza = (" in plain
 
 
@@ -375,13 +375,19 @@ def _microtex():
 def test_microtex_draws_every_formula_without_errors():
     """MicroTeX draws what it does not understand (an unknown command) in red: none here."""
     mt = _microtex()
-    entry = CpuRenderer().inspect(pixel_scene(), (33, 33), 14, 13)["fragments"][-1]
+    entry = CpuRenderer().inspect(pixel_scene(), (33, 33), 14, 13).fragments[-1]
+    gouraud = replace(pixel_scene(), shading=Shading(model="gouraud"))
+    g_entry = CpuRenderer().inspect(gouraud, (33, 33), 14, 13).fragments[-1]
+    for lang in ("eu", "en"):  # the scanline numbers of a Gouraud pixel
+        snippets_g = latex_snippets(formula_markdown(gouraud, lang=lang, which=fm.PARTS,
+                                                     pixel_terms=g_entry))
+        assert any("x_{a}" in t for t in snippets_g)
     scenes = [pixel_scene(), pixel_scene(("E1", "E5", "E6", "E7")),
               replace(pixel_scene(), shading=Shading(model="flat", specular="phong"),
                       fog=Fog(mode="exp2"), lecture_form=frozenset({"E2", "E3", "E8"})),
               replace(spot_scene(fog=Fog(mode="linear", distance="radial")),
                       objects=(Object(blend=Blend("SRC_ALPHA_SATURATE", "ONE_MINUS_DST_ALPHA")),))]
-    snippets: set[str] = set()
+    snippets: set[str] = set(snippets_g)
     for scene in scenes:
         for lang in ("eu", "en"):
             snippets |= latex_snippets(formula_markdown(scene, lang=lang, which=fm.PARTS,

@@ -145,10 +145,10 @@ def test_the_inspector_shows_the_terms_at_the_pointed_pixel(app):
     assert wait_until(app, lambda: app.inspector_data().terms is not None)
     data = app.inspector_data()
     assert data.pixel.view == "cpu"
-    frags = data.terms["fragments"]
-    assert len(frags) == 1 and "terms" in frags[0]
-    lit = frags[0]["terms"]["lights"][0]
-    assert {"l", "h", "n_dot_l", "i_amb", "i_diff", "i_spec"} <= set(lit)
+    frags = data.terms.fragments
+    assert len(frags) == 1 and frags[0].lighting is not None
+    lit = frags[0].lighting.lights[0]
+    assert lit.h is not None and np.isfinite([lit.n_dot_l, *lit.l, *lit.i_diff]).all()
     assert np.abs(data.gpu.astype(int) - data.cpu.astype(int)).max() <= 3
     # the formula panel now carries this pixel's numbers
     assert wait_until(app, lambda: app.formula._key[-1] == (data.pixel.x, data.pixel.y))

@@ -138,4 +138,30 @@ STRINGS: dict[str, str] = {
     "blend_order": "The order in which transparent objects are drawn matters: opaque ones "
     "first, then {gl} and the transparent ones back to front.",
     "inactive_blend": "Blending is off ({gl}).",
+    # The pixel record (issue 10): where the numbers come from
+    "at_provoking": "**At the provoking vertex** (the triangle's vertex {k}; GL takes the last, "
+    "and the whole triangle has its colour):",
+    "at_centroid": "**At the triangle's centroid**, with the face normal (E8, the lecture's flat "
+    "shading):",
+    "gouraud_no_lighting": "With Gouraud shading there is no lighting computation inside the "
+    "triangle: the equation is solved at the vertices and their colours are interpolated.",
+    "scan_vertices_I": "The vertices' colours, sorted by screen y (1 = top):",
+    "scan_vertices_N": "The vertices' normals, sorted by screen y (1 = top):",
+    "scan_line": "The scan line {ys}; point a on edge {edge}, point b on edge 13:",
+    "scan_step": "Incrementally, {d}: {n} steps from the pixel at {x0}, reaching {got}.",
+    "scan_perspective_I": "Interpolation is perspective-correct: the pixel's weights are {w}, "
+    "the screen-space ones {lam}; the colour is {v}, and its difference from the screen-space "
+    "formula {d}.",
+    "scan_perspective_N": "Interpolation is perspective-correct: the pixel's weights are {w}, "
+    "the screen-space ones {lam}; the normal is {v}, and its difference from the screen-space "
+    "formula {d}.",
+    "scan_screen_I": "Screen-space interpolation: {v} is the pixel's colour before fog.",
+    "scan_screen_N": "Screen-space interpolation: {v} is the pixel's normal before "
+    "normalizing.",
+    "scan_phong_n": "Normalized, {n}; the lighting equation is solved at this pixel with that "
+    "normal.",
+    "scan_none_clipped": "The near or far plane clips the triangle: its screen corners are not "
+    "the original vertices, so the scanline numbers are not shown.",
+    "scan_none_degenerate": "The triangle is a line at this pixel (x_a = x_b): the scanline "
+    "formulas divide by zero.",
 }

@@ -151,4 +151,29 @@ STRINGS: dict[str, str] = {
     "blend_order": "Objektu gardenak marrazteko ordena oso garrantzitsua da: lehenik opakoak, "
     "gero {gl} eta gardenak atzetik aurrera.",
     "inactive_blend": "Nahasketa desgaituta dago ({gl}).",
+    # The pixel record (issue 10): where the numbers come from
+    "at_provoking": "**Erpin eragilean** (triangeluaren {k}. erpina; GL-k azkena hartzen du, "
+    "eta triangelu osoak haren kolorea du):",
+    "at_centroid": "**Triangeluaren zentroidean**, aurpegiaren normalarekin (E8, irakasgaiaren "
+    "itzaldura konstantea):",
+    "gouraud_no_lighting": "Gouraud itzalduran triangelu barruan ez da argiztapenik "
+    "kalkulatzen: ekuazioa erpinetan ebazten da, eta haien koloreak interpolatzen dira.",
+    "scan_vertices_I": "Erpinetako koloreak, pantailako y-ren arabera ordenatuta (1 = goian):",
+    "scan_vertices_N": "Erpinetako normalak, pantailako y-ren arabera ordenatuta (1 = goian):",
+    "scan_line": "Eskaneatze-lerroa {ys}; a puntua {edge} ertzean, b puntua 13 ertzean:",
+    "scan_step": "Gehikuntzaz, {d}: {x0} pixeletik {n} pauso, eta balio hau lortzen da: {got}.",
+    "scan_perspective_I": "Interpolazioa perspektiba zuzenduarekin egiten da: pixelaren "
+    "pisuak {w} dira, pantailakoak {lam}; kolorea {v}, eta pantailako formularekiko aldea {d}.",
+    "scan_perspective_N": "Interpolazioa perspektiba zuzenduarekin egiten da: pixelaren "
+    "pisuak {w} dira, pantailakoak {lam}; normala {v}, eta pantailako formularekiko aldea {d}.",
+    "scan_screen_I": "Pantaila-espazioko interpolazioa: {v} da pixelaren kolorea, lanbroa "
+    "baino lehen.",
+    "scan_screen_N": "Pantaila-espazioko interpolazioa: {v} da pixelaren normala, "
+    "normalizatu aurretik.",
+    "scan_phong_n": "Normalizatuta, {n}; argiztapen-ekuazioa pixel honetan ebazten da normal "
+    "horrekin.",
+    "scan_none_clipped": "Hurbileko edo urruneko planoak triangelua mozten du: pantailako "
+    "erpinak ez dira jatorrizkoak, eta eskaneatze-lerroaren zenbakiak ez dira erakusten.",
+    "scan_none_degenerate": "Triangelua lerro bat da pixel honetan (x_a = x_b): "
+    "eskaneatze-lerroaren formulak zeroz zatitzen dira.",
 }

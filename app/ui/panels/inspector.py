@@ -1,7 +1,16 @@
-"""The pixel inspector: at the pixel under the mouse (or pinned with a click) every term the
-cpu reference computed there (`CpuRenderer.inspect`): n, v, per light l, r or h, n·l, d,
-c_spot, i_amb, i_diff, i_spec; a_glob, m_emi; the fog factor; the blend inputs and result;
-beside the gpu pixel and the difference."""
+"""The pixel inspector: how the pixel under the mouse (or pinned with a click) got its
+colour, read from the cpu reference's record of the computation (`CpuRenderer.inspect`,
+app/cpu/record.py); nothing here computes a term. Per fragment:
+
+- Phong: the scanline of the normals (N_1, N_2, N_3, N_a, N_b, N_p), n = N_p / |N_p|, then
+  the lighting at the pixel (per light l, h or r, n·l, d, c_spot, i_amb, i_diff, i_spec);
+- Gouraud: no lighting inside the triangle: the vertices' colours I_1, I_2, I_3 (sorted by
+  screen y, 1 at the top) and lesson 03's slide (y_s, x_a, x_b, I_a, I_b, x_p, I_p, ΔI and
+  the value stepping reaches), with a small diagram of the triangle, the scan line, x_a,
+  x_b and the pixel;
+- flat: the provoking vertex (or, under E8, the centroid) and its lighting;
+- fog, the blend inputs and the 8-bit result; beside the gpu pixel and the difference.
+"""
 
 from __future__ import annotations
 
@@ -18,7 +27,7 @@ from ..state import PanelContext, Pixel
 class InspectorData:
     pixel: Pixel | None = None
     pinned: bool = False
-    terms: dict | None = None  # CpuRenderer.inspect's result for this pixel
+    terms: object | None = None  # app.cpu.record.PixelRecord for this pixel
     pending: bool = False  # the cpu reference has not answered for this pixel yet
     gpu: np.ndarray | None = None  # (4,) uint8
     cpu: np.ndarray | None = None  # (4,) uint8
@@ -26,6 +35,8 @@ class InspectorData:
 
 def num(x) -> str:
     x = float(x)
+    if math.isnan(x):
+        return "NaN"
     if math.isinf(x):
         return "∞" if x > 0 else "-∞"
     if abs(x) < 5e-6:  # rounding noise of a zero
@@ -42,55 +53,159 @@ def rgba8(v) -> str:
     return "(" + ", ".join(str(int(c)) for c in np.asarray(v).reshape(-1)) + ")"
 
 
-def first(v):
-    """Terms come per point (arrays of length 1): the one value."""
-    a = np.asarray(v)
-    return a[0] if a.ndim and a.shape[0] == 1 else a
+def _lighting_rows(li, tr) -> list[tuple[str, str]]:
+    rows = [("n", vec(li.n)), ("v", vec(li.v)), ("a_glob ⊗ m_amb", vec(li.a_glob)),
+            ("m_emi", vec(li.m_emi))]
+    for t in li.lights:
+        j = t.index
+        rows.append((f"  GL_LIGHT{j}", tr(t.type)))
+        rows.append((f"  l{j}", vec(t.l)))
+        if t.r is not None:
+            rows.append((f"  r{j}", vec(t.r)))
+        if t.h is not None:
+            rows.append((f"  h{j}", vec(t.h)))
+        rows.append((f"  n·l{j}", num(t.n_dot_l)))
+        if t.type != "directional":
+            rows.append((f"  dist{j}", num(t.distance)))
+            rows.append((f"  d{j}", num(t.d)))
+        if t.spot_cos is not None:
+            rows.append((f"  -l·s_dir{j}", num(t.spot_cos)))
+            rows.append((f"  c_spot{j}", num(t.c_spot)))
+        rows.append((f"  i_amb{j}", vec(t.i_amb)))
+        rows.append((f"  i_diff{j}", vec(t.i_diff)))
+        rows.append((f"  i_spec{j}", vec(t.i_spec)))
+        rows.append((f"  {tr('insp_share')}{j}", vec(t.primary + t.secondary)))
+    rows.append(("i_tot", vec(li.total)))
+    if li.separate_specular:
+        rows.append((tr("insp_secondary"), vec(li.secondary)))
+    rows.append((tr("insp_clamped"), vec(li.color)))
+    return rows
 
 
-def term_lines(terms: dict, lang: str, tr) -> list[tuple[str, str]]:
+def _scanline_rows(f, tr) -> list[tuple[str, str]]:
+    s = f.scanline
+    q = s.quantity
+    rows = [(tr("insp_scanline"), tr(f"insp_scanline_{q}"))]
+    for k in range(3):
+        rows.append((f"{q}_{k + 1}", vec(s.values[k])))
+        rows.append((f"  (x_{k + 1}, y_{k + 1})", vec((s.x[k], s.y[k]))))
+    a0, a1 = s.edge_a
+    rows += [("y_s", num(s.y_s)),
+             (f"x_a ({a0}{a1})", num(s.x_a)), (f"{q}_a", vec(s.i_a)),
+             ("x_b (13)", num(s.x_b)), (f"{q}_b", vec(s.i_b)),
+             ("x_p", num(s.x_p)), (f"{q}_p", vec(s.i_p)),
+             (f"Δ{q}", vec(s.d_i)),
+             (tr("insp_steps").format(n=s.steps, x=num(s.x_start)), vec(s.i_stepped))]
+    if f.interpolation == "perspective":
+        rows.append((tr("insp_weights"), vec(f.weights)))
+        rows.append((tr("insp_weights_screen"), vec(s.lam)))
+        rows.append((tr("insp_perspective_diff"), vec(f.perspective_difference)))
+    return rows
+
+
+def fragment_lines(f, tr) -> list[tuple[str, str]]:
+    """(name, value) rows for one fragment record."""
+    rows: list[tuple[str, str]] = []
+    rows.append((tr("insp_shading"), f"{tr('shading_' + f.shading)}, "
+                 f"{tr('interp_' + f.interpolation)}"))
+    if not f.lit:
+        rows.append((tr("insp_unlit"), vec(f.color)))
+    elif f.shading == "gouraud":
+        rows.append((tr("insp_gouraud"), ""))
+        order = f.scanline.order if f.scanline is not None else (0, 1, 2)
+        for rank, corner in enumerate(order):
+            v = f.vertex_lighting[corner]
+            rows.append((f"  i_tot,{rank + 1}", vec(v.total)))
+        if f.scanline is not None:
+            rows += _scanline_rows(f, tr)
+        else:
+            rows.append((tr("insp_scanline"), tr(f"insp_none_{f.scanline_note}")))
+    elif f.shading == "phong":
+        if f.scanline is not None:
+            rows += _scanline_rows(f, tr)
+        rows.append((tr("insp_at_pixel"), ""))
+        rows += _lighting_rows(f.lighting, tr)
+    else:
+        where = (tr("insp_provoking").format(k=f.provoking + 1) if f.flat_at == "provoking"
+                 else tr("insp_centroid"))
+        rows.append((where, ""))
+        rows += _lighting_rows(f.lighting, tr)
+    rows.append((tr("insp_color"), vec(f.color)))
+    if f.fog is not None:
+        rows.append(("z_fog", num(f.fog.z)))
+        rows.append((tr("fog_factor"), num(f.fog.f)))
+        if f.fog.phi is not None:
+            rows.append(("φ", num(f.fog.phi)))
+        rows.append((tr("insp_after_fog"), vec(f.fog.after)))
+    b = f.blend
+    if b.src_factor is not None:
+        rows.append(("glBlendFunc", f"GL_{b.src_factor}, GL_{b.dst_factor}"))
+        rows.append((tr("blend_src"), vec(b.src)))
+        rows.append((tr("blend_dst"), vec(b.dst)))
+        rows.append(("σ, δ", f"{vec(b.sigma)}, {vec(b.delta)}"))
+    rows.append((tr("blend_result"), f"{vec(b.result)} → {rgba8(b.rgba8)}"))
+    return rows
+
+
+def term_lines(record, lang: str, tr) -> list[tuple[str, str]]:
     """(name, value) rows for one inspect() result; the same rows the test checks."""
     rows: list[tuple[str, str]] = []
-    for k, frag in enumerate(terms.get("fragments", [])):
-        face = tr("front_face") if frag.get("front", True) else tr("back_face")
-        rows.append((f"— {tr('fragment')} {k}", f"{frag.get('name', '')}, {face}, "
-                     f"z = {num(frag.get('depth', 0.0))}"))
-        t = frag.get("terms")
-        if t:
-            rows.append(("n", vec(first(t["n"]))))
-            rows.append(("v", vec(first(t["v"]))))
-            rows.append(("a_glob (x) m_amb", vec(t["a_glob"])))
-            rows.append(("m_emi", vec(t["m_emi"])))
-            for li in t.get("lights", []):
-                j = li["index"]
-                rows.append((f"  GL_LIGHT{j}", tr(li["type"])))
-                rows.append((f"  l{j}", vec(first(li["l"]))))
-                if "r" in li:
-                    rows.append((f"  r{j}", vec(first(li["r"]))))
-                if "h" in li:
-                    rows.append((f"  h{j}", vec(first(li["h"]))))
-                rows.append((f"  n·l{j}", num(first(li["n_dot_l"]))))
-                if li["type"] != "directional":
-                    rows.append((f"  dist{j}", num(first(li["distance"]))))
-                    rows.append((f"  d{j}", num(first(li["d"]))))
-                if li["type"] == "spot":
-                    rows.append((f"  c_spot{j}", num(first(li["c_spot"]))))
-                rows.append((f"  i_amb{j}", vec(first(li["i_amb"]))))
-                rows.append((f"  i_diff{j}", vec(first(li["i_diff"]))))
-                rows.append((f"  i_spec{j}", vec(first(li["i_spec"]))))
-        if "fog_f" in frag:
-            rows.append((tr("before_fog"), vec(frag["color_before_fog"])))
-            rows.append(("z_fog", num(frag["fog_z"])))
-            rows.append((tr("fog_factor"), num(frag["fog_f"])))
-            if "fog_phi" in frag:
-                rows.append(("φ", num(frag["fog_phi"])))
-        if frag.get("blend"):
-            src, dst = frag["blend"]
-            rows.append(("glBlendFunc", f"GL_{src}, GL_{dst}"))
-            rows.append((tr("blend_src"), vec(frag["src"])))
-            rows.append((tr("blend_dst"), vec(frag["dst"])))
-        rows.append((tr("blend_result"), vec(frag["result"])))
+    for k, f in enumerate(record.fragments):
+        face = tr("front_face") if f.front else tr("back_face")
+        rows.append((f"— {tr('fragment')} {k}", f"{f.name}, {face}, z = {num(f.depth)}"))
+        rows += fragment_lines(f, tr)
     return rows
+
+
+# --- Lesson 03's slide ---------------------------------------------------------------------
+
+
+def diagram_geometry(scanline, box: tuple[float, float]):
+    """The slide's drawing in a box of (width, height) pixels: the triangle's corners 1, 2,
+    3, the scan line's ends, x_a, x_b and the pixel, as box coordinates (y down). The
+    triangle is scaled to fit with a margin, keeping its shape."""
+    xs, ys = np.array(scanline.x), np.array(scanline.y)
+    w, h = box
+    margin = 14.0
+    span = max(xs.max() - xs.min(), ys.max() - ys.min(), 1e-9)
+    scale = min((w - 2 * margin) / span, (h - 2 * margin) / span)
+    cx = margin + (w - 2 * margin - (xs.max() - xs.min()) * scale) / 2
+
+    def at(x, y):
+        return (cx + (x - xs.min()) * scale, margin + (y - ys.min()) * scale)
+
+    corners = [at(x, y) for x, y in zip(xs, ys, strict=True)]
+    return {"corners": corners, "a": at(scanline.x_a, scanline.y_s),
+            "b": at(scanline.x_b, scanline.y_s), "p": at(scanline.x_p, scanline.y_s),
+            "line": (at(min(xs.min(), scanline.x_a, scanline.x_b), scanline.y_s),
+                     at(max(xs.max(), scanline.x_a, scanline.x_b), scanline.y_s))}
+
+
+def draw_diagram(scanline, width: float) -> None:
+    """The triangle with vertices 1, 2, 3, the scan line y_s, x_a, x_b and the pixel x_p,
+    drawn with the window's draw list (the lecture's slide, with this pixel's triangle)."""
+    height = min(width * 0.75, 220.0)
+    origin = imgui.get_cursor_screen_pos()
+    g = diagram_geometry(scanline, (width, height))
+    dl = imgui.get_window_draw_list()
+
+    def p(xy):
+        return imgui.ImVec2(origin.x + xy[0], origin.y + xy[1])
+
+    col = imgui.get_color_u32
+    white, grey = col(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), col(imgui.ImVec4(0.6, 0.6, 0.6, 1.0))
+    yellow, red = col(imgui.ImVec4(1.0, 0.85, 0.2, 1.0)), col(imgui.ImVec4(1.0, 0.35, 0.3, 1.0))
+    c = [p(v) for v in g["corners"]]
+    dl.add_triangle(c[0], c[1], c[2], white, 1.5)
+    for k, v in enumerate(c):
+        dl.add_text(imgui.ImVec2(v.x + 4, v.y - 14 if k == 0 else v.y), white, str(k + 1))
+    dl.add_line(p(g["line"][0]), p(g["line"][1]), grey, 1.0)
+    dl.add_text(imgui.ImVec2(p(g["line"][0]).x - 2, p(g["line"][0]).y - 15), grey, "y_s")
+    for key, label, colour in (("a", "a", yellow), ("b", "b", yellow), ("p", "p", red)):
+        v = p(g[key])
+        dl.add_circle_filled(v, 4.0 if key == "p" else 3.0, colour)
+        dl.add_text(imgui.ImVec2(v.x - 4, v.y + 4), colour, label)
+    imgui.dummy(imgui.ImVec2(width, height))
 
 
 def draw(pc: PanelContext, data: InspectorData) -> bool:
@@ -116,9 +231,12 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     if data.pending or data.terms is None:
         imgui.text_disabled(tr("computing"))
         return unpin
-    frags = data.terms.get("fragments", [])
+    frags = data.terms.fragments
     if not frags:
         imgui.text_disabled(tr("background"))
+    top = frags[-1] if frags else None
+    if top is not None and top.scanline is not None:
+        draw_diagram(top.scanline, max(min(imgui.get_content_region_avail().x, 320.0), 120.0))
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if frags and imgui.begin_table("inspector.terms", 2, flags):
         for name, value in term_lines(data.terms, pc.ui.lang, tr):
