@@ -129,6 +129,8 @@ class ViewerApp:
 
         self.ctx = moderngl.create_context()
         self.closed = False
+        self.gl_errors: list[tuple[str, str]] = []  # (where, error): see _check_gl
+        self._toggle_fullscreen = False  # F11 was pressed
         self._setup_imgui()
         self._setup_views(fixed)
         # The lesson list shows titles: read the other lessons off the UI thread.
@@ -301,21 +303,23 @@ class ViewerApp:
             GpuView,
             ImageTexture,
             RenderWorker,
+            Retired,
             make_cpu_renderer,
             make_fixed_renderer,
         )
 
-        self.gpu = GpuView(self.ctx)
-        self.cpu_tex = ImageTexture(self.ctx)
-        self.diff_tex = ImageTexture(self.ctx)
-        self.fixed_tex = ImageTexture(self.ctx)
+        self.retired = Retired()  # textures replaced this frame: released after drawing
+        self.gpu = GpuView(self.ctx, self.retired)
+        self.cpu_tex = ImageTexture(self.ctx, retired=self.retired)
+        self.diff_tex = ImageTexture(self.ctx, retired=self.retired)
+        self.fixed_tex = ImageTexture(self.ctx, retired=self.retired)
         self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
         self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
             else None
         # exercise mode: the attempt judged on a thread of its own, the two pictures shown
         self.exercise = ExerciseChecker()
-        self.target_tex = ImageTexture(self.ctx)
-        self.attempt_tex = ImageTexture(self.ctx)
+        self.target_tex = ImageTexture(self.ctx, retired=self.retired)
+        self.attempt_tex = ImageTexture(self.ctx, retired=self.retired)
         self._target_shown = None  # the lesson whose target is in target_tex
         self._attempt_shown = None  # the Check whose picture is in attempt_tex
         self.writer = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-png")
@@ -366,6 +370,9 @@ class ViewerApp:
         self.window.dispatch_events()
         if self.closed:
             return False
+        if self._toggle_fullscreen:
+            self._toggle_fullscreen = False
+            self.toggle_fullscreen()
         self._poll_workers()
         if not force and not self._needs_frame():
             self.skipped_frames += 1
@@ -392,6 +399,8 @@ class ViewerApp:
         self.ctx.viewport = (0, 0, fb_w, fb_h)
         self.ctx.clear(*self.clear_color)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+        self.retired.flush()  # imgui has drawn the textures this frame named
+        self._check_gl("frame")
         if self._shot_window_pending is not None:
             self._read_window_shot()
         self.window.flip()
@@ -409,6 +418,16 @@ class ViewerApp:
     FRAMES_AFTER_EVENT = 3
     PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn frames
     MAX_IDLE_SECONDS = 0.5  # redraw at least this often, whatever happens
+
+    def _check_gl(self, where: str) -> None:
+        """A GL error left by this frame is a bug of ours: say where, once per place, and
+        clear it. pyglet checks glGetError after each of its own calls and would raise it
+        from the next one (a resize's glViewport), closing the window in front of a class."""
+        error = self.ctx.error
+        if error != "GL_NO_ERROR":
+            self.gl_errors.append((where, error))
+            if len(self.gl_errors) <= 3:
+                print(f"argitasuna: {error} left by the {where} (a bug)", file=sys.stderr)
 
     def _mark_dirty(self, *args) -> None:
         self._dirty = self.FRAMES_AFTER_EVENT
@@ -442,6 +461,7 @@ class ViewerApp:
         imgui.backends.opengl3_shutdown()
         self.implot.destroy_context(self.implot_ctx)
         imgui.destroy_context(self.imgui_ctx)
+        self.retired.flush()
         self.gpu.release()
         for t in (self.cpu_tex, self.diff_tex, self.fixed_tex, self.target_tex, self.attempt_tex):
             t.release()
@@ -460,6 +480,9 @@ class ViewerApp:
         handled = self._pyglet.event.EVENT_HANDLED
         if symbol == key.F5:
             self.ui.presentation = not self.ui.presentation
+            return handled
+        if symbol == key.F11:  # after this frame's events: pyglet remakes the X window
+            self._toggle_fullscreen = True
             return handled
         if symbol == key.F12:
             self.screenshot()
@@ -482,6 +505,23 @@ class ViewerApp:
             self.reset()
             return handled
         return None
+
+    def toggle_fullscreen(self) -> None:
+        """F11: the whole screen and back to the window's size before. A headless window
+        has no screen to fill."""
+        if self.headless:
+            return
+        window = self.window
+        window.set_fullscreen(not window.fullscreen)
+        # pyglet makes a new X window: the keys held now (F11 itself) are released on the
+        # old one, so pyglet would take the next F11 for auto-repeat (its pressed_keys) and
+        # imgui would think it still held. Release them here.
+        held = getattr(window, "pressed_keys", None)
+        if held:
+            for symbol in list(held):
+                window.dispatch_event("on_key_release", symbol, 0)
+            held.clear()
+        self._mark_dirty()
 
     # --- workers -------------------------------------------------------------------------------
 

@@ -311,12 +311,48 @@ def diff_heatmap(a: np.ndarray, b: np.ndarray, scale: int | None = None) -> Diff
 # --- Textures and the gpu view ---------------------------------------------------------------
 
 
+class Retired:
+    """GL objects replaced during a frame, released once that frame has been drawn.
+
+    imgui's draw list names textures by their GL id: a view window added this frame still
+    names the old texture when a resize (or a new cpu size) replaces it later in the same
+    frame. Deleted at once, the old id is no longer a texture name, and imgui's draw binds
+    it: GL_INVALID_OPERATION, left for pyglet's next checked call (its glViewport on the
+    next resize raised GLException 0x1282 and closed the window), or, when the freed id is
+    reused by another texture (a font atlas grown for new glyphs), that texture drawn in
+    the view for a frame. So the old objects live until `flush`, after imgui has drawn."""
+
+    def __init__(self) -> None:
+        self._objects: list = []
+
+    def later(self, obj) -> None:
+        if obj is not None:
+            self._objects.append(obj)
+
+    def flush(self) -> None:
+        objects, self._objects = self._objects, []
+        for obj in objects:
+            obj.release()
+
+    def __len__(self) -> int:
+        return len(self._objects)
+
+
+def _release(obj, retired: Retired | None) -> None:
+    if retired is not None:
+        retired.later(obj)
+    elif obj is not None:
+        obj.release()
+
+
 class ImageTexture:
     """A moderngl texture showing an RGBA8 image (row 0 at the top) in imgui. Row 0 of the
-    image goes into row 0 of the texture, which imgui's default uv puts at the top."""
+    image goes into row 0 of the texture, which imgui's default uv puts at the top. A
+    texture replaced by one of a new size goes to `retired` (see Retired)."""
 
-    def __init__(self, ctx, size: tuple[int, int] = (1, 1)):
+    def __init__(self, ctx, size: tuple[int, int] = (1, 1), retired: Retired | None = None):
         self.ctx = ctx
+        self.retired = retired
         self.size = (max(1, int(size[0])), max(1, int(size[1])))
         self.texture = self._make(self.size)
         self.has_image = False
@@ -334,7 +370,7 @@ class ImageTexture:
     def upload(self, rgba8: np.ndarray) -> None:
         h, w = rgba8.shape[:2]
         if (w, h) != self.size:
-            self.texture.release()
+            _release(self.texture, self.retired)
             self.size = (w, h)
             self.texture = self._make(self.size)
         self.texture.write(np.ascontiguousarray(rgba8, dtype=np.uint8).tobytes())
@@ -350,10 +386,11 @@ class ImageTexture:
 
 class GpuView:
     """The gpu renderer drawing into a framebuffer that imgui shows; redrawn only when the
-    Scene or the size changes."""
+    Scene or the size changes. The framebuffer replaced by a new size goes to `retired`."""
 
-    def __init__(self, ctx):
+    def __init__(self, ctx, retired: Retired | None = None):
         self.ctx = ctx
+        self.retired = retired
         self.renderer = None
         self.error: str | None = None
         try:
@@ -374,7 +411,7 @@ class GpuView:
         size = (max(1, int(size[0])), max(1, int(size[1])))
         if self.size == size:
             return
-        self.release()
+        self.release(self.retired)
         self.size = size
         import moderngl  # noqa: PLC0415
 
@@ -422,10 +459,9 @@ class GpuView:
         data = self.fbo.read(viewport=(x, h - 1 - y, 1, 1), components=4, alignment=1)
         return np.frombuffer(data, np.uint8).copy()
 
-    def release(self) -> None:
+    def release(self, retired: Retired | None = None) -> None:
         for obj in (self.fbo, self.texture, self.depth):
-            if obj is not None:
-                obj.release()
+            _release(obj, retired)
         self.fbo = self.texture = self.depth = None
         self.size = None
 

@@ -52,7 +52,7 @@ def xvfb_display():
     if exe is None:
         pytest.skip("Xvfb is not installed (apt-get install xvfb); .ci/run installs it")
     read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([exe, "-displayfd", str(write_fd), "-screen", "0", "1280x720x24",
+    proc = subprocess.Popen([exe, "-displayfd", str(write_fd), "-screen", "0", "1920x1080x24",
                              "-nolisten", "tcp"], pass_fds=(write_fd,),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_fd)
@@ -99,3 +99,132 @@ def test_the_viewer_opens_a_real_window_draws_and_its_screenshot_shows_the_panel
     cpu = region("view.cpu")
     assert np.abs(gpu.mean() - cpu.mean()) < 3
 
+
+
+# A lecturer's session in a real X window: resizes from outside (xdotool, as a window manager
+# or a hand does; pyglet's own set_size where xdotool is missing), F11, the clicker's
+# PageDown through every lesson and back. Keys go through the X server (xdotool's XTEST) or,
+# without xdotool, through pyglet's event dispatch.
+CLASSROOM = textwrap.dedent(r"""
+    import json, shutil, subprocess, sys, time
+    from app.ui.app import ViewerApp
+
+    app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
+    xdotool = shutil.which("xdotool")
+    def wid():  # pyglet makes a new X window for fullscreen and back
+        return str(app.window._window)
+    key_mod = app._pyglet.window.key
+    log = {"resizes": [], "during_cpu": 0, "after_lesson_change": 0, "xdotool": bool(xdotool)}
+
+    def pump(frames=3):
+        for _ in range(frames):
+            app.step(force=True)
+            time.sleep(0.01)
+
+    def wait(cond, timeout=20.0):
+        end = time.perf_counter() + timeout
+        while time.perf_counter() < end:
+            app.step(force=True)
+            if cond():
+                return True
+            time.sleep(0.01)
+        return False
+
+    def resize(w, h):
+        if xdotool:
+            subprocess.run([xdotool, "windowsize", wid(), str(w), str(h)], check=True)
+        else:
+            app.window.set_size(w, h)
+        ok = wait(lambda: tuple(app.window.get_size()) == (w, h))
+        pump(2)
+        log["resizes"].append([w, h, ok, list(app.render_size)])
+
+    def press(name):
+        if xdotool:
+            # through the X server's keyboard (XTEST) into the focused window
+            subprocess.run([xdotool, "windowfocus", wid()], check=True)
+            subprocess.run([xdotool, "key", name], check=True)
+        else:
+            symbol = getattr(key_mod, name.upper())
+            app.window.dispatch_event("on_key_press", symbol, 0)
+
+    pump(5)
+    app.goto(10)  # lesson 11, the spotlight: the report's case
+    pump(3)
+    sizes = [(640, 480), (800, 600), (1920, 1080), (1024, 768), (640, 480), (1280, 720),
+             (1600, 900), (700, 520), (1366, 768), (1920, 1080), (800, 600), (1280, 720)]
+    for k, (w, h) in enumerate(sizes):
+        if k % 3 == 1:  # right after a lesson change
+            index = app.deck.index
+            press("Next")
+            wait(lambda: app.deck.index != index, 10)
+            log["after_lesson_change"] += 1
+        elif k % 3 == 2:  # while the cpu reference renders the new size or scene
+            app.step(force=True)
+            if not app.cpu_worker.idle:
+                log["during_cpu"] += 1
+        resize(w, h)
+    app.wait_cpu(30)
+
+    press("F11")
+    log["fullscreen_on"] = wait(lambda: app.window.fullscreen, 10) and wait(
+        lambda: tuple(app.window.get_size()) == (1920, 1080), 10)
+    pump(3)
+    press("F11")
+    log["fullscreen_off"] = wait(lambda: not app.window.fullscreen, 10) and wait(
+        lambda: tuple(app.window.get_size()) == (1280, 720), 10)
+    log["size_after_fullscreen"] = list(app.window.get_size())
+    pump(3)
+
+    app.goto(0)
+    pump(2)
+    seen = [app.deck.index]
+    for _ in range(len(app.deck) - 1):
+        index = app.deck.index
+        press("Next")
+        wait(lambda: app.deck.index != index, 10)
+        pump(1)
+        seen.append(app.deck.index)
+    for _ in range(len(app.deck) - 1):
+        index = app.deck.index
+        press("Prior")
+        wait(lambda: app.deck.index != index, 10)
+        pump(1)
+        seen.append(app.deck.index)
+    log["seen"] = seen
+    log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
+    app.wait_cpu(30)
+    future = app.screenshot("window")
+    app.step(force=True)
+    log["shot"] = str(future.result(timeout=30))
+    log["gl_errors"] = app.gl_errors
+    log["lessons"] = len(app.deck)
+    app.close()
+    print(json.dumps(log))
+""")
+
+
+def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window_alive(
+        xvfb_display, tmp_path):
+    env = dict(os.environ, DISPLAY=xvfb_display)
+    env.pop("PYOPENGL_PLATFORM", None)
+    done = subprocess.run([sys.executable, "-c", CLASSROOM, str(tmp_path)], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=600, check=False)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "Traceback" not in done.stderr, done.stderr[-3000:]
+    assert "GL_INVALID" not in done.stderr, done.stderr[-3000:]
+    log = json.loads(done.stdout.strip().splitlines()[-1])
+    assert log["gl_errors"] == []
+    assert len(log["resizes"]) >= 10
+    assert all(ok for _, _, ok, _ in log["resizes"]), log["resizes"]
+    sizes = {(w, h) for w, h, _, _ in log["resizes"]}
+    assert (640, 480) in sizes and (1920, 1080) in sizes
+    assert log["after_lesson_change"] >= 3
+    assert log["during_cpu"] >= 1, "no resize came while the cpu reference was rendering"
+    assert log["fullscreen_on"] and log["fullscreen_off"], log["size_after_fullscreen"]
+    n = log["lessons"]
+    assert log["seen"] == list(range(n)) + list(range(n - 2, -1, -1))
+    assert log["errors"] == {}
+    rgba, _ = read_png(log["shot"])
+    assert rgba.shape == (720, 1280, 4)
+    assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"
