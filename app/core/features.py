@@ -1,10 +1,11 @@
 """The smallest set of capabilities a scene uses.
 
 `Features` is hashable: the gpu renderer compiles one program per value (a `#define` block
-generated from it), the cpu renderer skips the terms it leaves out, the viewer shows only
-the panels and formula terms it names. Colours and intensities are not features, so
-dragging a slider never changes it; only a term switching on (attenuation leaving (1,0,0),
-emission leaving black, a light changing type) selects another, cached, program.
+app/gpu/programs.py makes from its fields), the cpu renderer skips the terms it leaves out,
+the viewer shows only the panels and formula terms it names. Colours and intensities are
+not features, so dragging a slider never changes it; only a term switching on (attenuation
+leaving (1,0,0), emission leaving black, a light changing type) selects another, cached,
+program.
 """
 
 from __future__ import annotations
@@ -81,37 +82,6 @@ class Features:
             emission=True,
             separate_specular=True,
         )
-
-    def defines(self) -> dict[str, int]:
-        """The preprocessor symbols for GLSL: only those that are on."""
-        d: dict[str, int] = {
-            f"SHADING_{self.shading.upper()}": 1,
-            f"SPECULAR_{self.specular.upper()}": 1,
-            "N_DIRECTIONAL": self.n_directional,
-            "N_POINT": self.n_point,
-            "N_SPOT": self.n_spot,
-        }
-        if self.interpolation == "screen":
-            d["INTERPOLATION_SCREEN"] = 1
-        for name in (
-            "lighting",
-            "attenuation",
-            "blending",
-            "two_side",
-            "local_viewer",
-            "color_material",
-            "emission",
-            "separate_specular",
-            "fog_radial",
-        ):
-            if getattr(self, name):
-                d[name.upper()] = 1
-        if self.fog is not None:
-            d["FOG"] = 1
-            d[f"FOG_{self.fog.upper()}"] = 1
-        for erratum in sorted(self.lecture_form):
-            d[f"LECTURE_{erratum}"] = 1
-        return d
 
     def describe(self) -> str:
         """One line for logs and the viewer: only what is on."""

@@ -3,7 +3,7 @@
 Each program is one .glsl file in app/gpu/glsl with `#if defined VERTEX_SHADER ...
 #elif defined FRAGMENT_SHADER ...` sections. `#include "x.glsl"` lines are replaced by the
 file's text (plain text inclusion, recursively), and right after the `#version` line comes
-the block generated from `Features.defines()` plus the stage's symbol:
+the block generated from the Features fields (`program_key`) plus the stage's symbol:
 
     #version 330 core
     #define SHADING_GOURAUD 1
@@ -18,7 +18,10 @@ GLSL compiler does, for tests and for showing students the code their scene runs
 
 from __future__ import annotations
 
+import functools
 import re
+from collections import OrderedDict
+from dataclasses import fields
 from pathlib import Path
 
 import moderngl
@@ -53,10 +56,55 @@ def load(name: str, _seen: tuple[str, ...] = ()) -> str:
     return "\n".join(lines)
 
 
+# A frozenset field's elements become PREFIX_ELEMENT symbols.
+_SET_PREFIX = {"lecture_form": "LECTURE"}
+
+
+def all_defines(features: Features) -> dict[str, int]:
+    """Every preprocessor symbol a Features value stands for, made from its fields alone
+    (so a new field needs no line here): a true bool `two_side` -> TWO_SIDE; an int
+    `n_point` -> N_POINT with its value; a str `shading` -> SHADING_PHONG; an optional str
+    `fog` -> FOG and FOG_EXP2; a set `lecture_form` -> LECTURE_E1, ... ."""
+    d: dict[str, int] = {}
+    for f in fields(features):
+        value, name = getattr(features, f.name), f.name.upper()
+        if isinstance(value, bool):
+            if value:
+                d[name] = 1
+        elif isinstance(value, int):
+            d[name] = value
+        elif isinstance(value, str):
+            if f.default is None:  # optional: the capability, then which one
+                d[name] = 1
+            d[f"{name}_{value.upper()}"] = 1
+        elif isinstance(value, frozenset):
+            prefix = _SET_PREFIX.get(f.name, name)
+            d.update((f"{prefix}_{element}".upper(), 1) for element in sorted(value))
+    return d
+
+
+@functools.cache
+def glsl_symbols() -> frozenset[str]:
+    """The identifiers the .glsl files use (in #if lines or in code; comments left out)."""
+    words: set[str] = set()
+    for path in GLSL_DIR.glob("*.glsl"):
+        words.update(_WORD.findall(_COMMENT.sub("", path.read_text(encoding="utf-8"))))
+    return frozenset(words)
+
+
+@functools.lru_cache(maxsize=1024)
+def program_key(features: Features) -> tuple[tuple[str, int], ...]:
+    """The defines of `features` that some .glsl reads: what changes the compiled text.
+    Features values that differ only elsewhere (blending, the lecture's E4: decided on the
+    CPU) compile the same program and share one."""
+    read = glsl_symbols()
+    return tuple((name, value) for name, value in all_defines(features).items() if name in read)
+
+
 def define_block(features: Features, stage: str) -> str:
     """The generated `#define` lines for one stage."""
-    defines = {**features.defines(), stage: 1}
-    return "\n".join(f"#define {name} {value}" for name, value in defines.items())
+    defines = (*program_key(features), (stage, 1))
+    return "\n".join(f"#define {name} {value}" for name, value in defines)
 
 
 def stage_source(features: Features, stage: str) -> str:
@@ -70,32 +118,51 @@ def stage_source(features: Features, stage: str) -> str:
     return f"{first}\n{define_block(features, stage)}\n{rest}"
 
 
-class ProgramCache:
-    """One compiled program per Features value; `compiles` counts the compilations, so a
-    test can check that dragging a slider never compiles anything."""
+# How many compiled programs stay cached (each a few hundred kB in llvmpipe); a session
+# that walks through light types and switches does not keep every one it met.
+PROGRAM_CACHE_SIZE = 64
 
-    def __init__(self, ctx: moderngl.Context):
+
+class ProgramCache:
+    """One compiled program per program key (`program_key`: the define block, so Features
+    values that compile the same text share one), the least recently used released beyond
+    PROGRAM_CACHE_SIZE. `compiles` counts the compilations, so a test can check that
+    dragging a slider never compiles anything; `on_release(program)` is called before a
+    program is released (the renderer drops the vertex arrays made for it)."""
+
+    def __init__(self, ctx: moderngl.Context, on_release=None):
         self.ctx = ctx
-        self._programs: dict[Features, moderngl.Program] = {}
+        self._programs: OrderedDict[tuple, moderngl.Program] = OrderedDict()
+        self._on_release = on_release
         self.compiles = 0
 
     def __len__(self) -> int:
         return len(self._programs)
 
     def __contains__(self, features: Features) -> bool:
-        return features in self._programs
+        return program_key(features) in self._programs
 
     def get(self, features: Features) -> moderngl.Program:
-        program = self._programs.get(features)
+        key = program_key(features)
+        program = self._programs.get(key)
         if program is None:
             program = compile_program(self.ctx, features)
-            self._programs[features] = program
+            self._programs[key] = program
             self.compiles += 1
+            while len(self._programs) > PROGRAM_CACHE_SIZE:
+                self._release(self._programs.popitem(last=False)[1])
+        else:
+            self._programs.move_to_end(key)
         return program
+
+    def _release(self, program: moderngl.Program) -> None:
+        if self._on_release is not None:
+            self._on_release(program)
+        program.release()
 
     def release(self) -> None:
         for program in self._programs.values():
-            program.release()
+            self._release(program)
         self._programs.clear()
 
 

@@ -16,8 +16,10 @@ import contextlib
 import ctypes
 import functools
 import math
+import os
 import statistics
 import time
+from collections import OrderedDict
 
 import moderngl
 import numpy as np
@@ -221,9 +223,29 @@ def pack_light_model(scene: Scene) -> np.ndarray:
 # --- The renderer ----------------------------------------------------------------------------
 
 
+# How many meshes stay uploaded once no object draws them (each mesh_params value is one).
+MESH_CACHE_SIZE = 32
+
+
+def _mesh_key(obj: Object, faces: bool) -> tuple:
+    """What a mesh upload depends on: the mesh, its parameters, the vertex layout, and for
+    an OBJ file its modification time and size (an edited file is read again)."""
+    stamp = None
+    if obj.mesh.lower().endswith(".obj"):
+        with contextlib.suppress(OSError):  # a missing file: build_mesh says so
+            st = os.stat(obj.mesh)
+            stamp = (st.st_mtime_ns, st.st_size)
+    return (obj.mesh, obj.mesh_params, faces, stamp)
+
+
 class _Mesh:
     def __init__(self, vbo: moderngl.Buffer, ibo: moderngl.Buffer | None, attributes, count):
         self.vbo, self.ibo, self.attributes, self.count = vbo, ibo, attributes, count
+
+    def release(self) -> None:
+        self.vbo.release()
+        if self.ibo is not None:
+            self.ibo.release()
 
 
 class GpuRenderer:
@@ -235,19 +257,21 @@ class GpuRenderer:
     def __init__(self, ctx: moderngl.Context | None = None):
         self._own_ctx = ctx is None
         self.ctx = ctx if ctx is not None else _standalone_context()
-        self.programs = ProgramCache(self.ctx)
-        self._meshes: dict[tuple, _Mesh] = {}
-        self._vaos: dict[tuple, moderngl.VertexArray] = {}
+        self.programs = ProgramCache(self.ctx, on_release=self._forget_program)
+        # Both bounded (least recently drawn first out), so a session of edits to mesh_params
+        # or light types holds no more GPU memory at its end than at its start.
+        self._meshes: OrderedDict[tuple, _Mesh] = OrderedDict()
+        self._vaos: dict[tuple, moderngl.VertexArray] = {}  # (mesh key, program glo)
         self._ubos: dict[str, moderngl.Buffer] = {}
         self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
 
     # -- resources --
 
-    def _mesh(self, obj: Object, faces: bool) -> _Mesh:
-        key = (obj.mesh, obj.mesh_params, faces)
+    def _mesh(self, key: tuple, obj: Object, faces: bool) -> _Mesh:
         mesh = self._meshes.get(key)
         if mesh is not None:
+            self._meshes.move_to_end(key)
             return mesh
         m = build_mesh(obj.mesh, obj.mesh_params)
         if faces:
@@ -267,11 +291,12 @@ class GpuRenderer:
         self.mesh_uploads += 1
         return mesh
 
-    def _vao(self, program: moderngl.Program, obj: Object, faces: bool) -> moderngl.VertexArray:
-        key = (obj.mesh, obj.mesh_params, faces, program.glo)
+    def _vao(self, program: moderngl.Program, mesh_key: tuple, obj: Object,
+             faces: bool) -> moderngl.VertexArray:
+        mesh = self._mesh(mesh_key, obj, faces)
+        key = (mesh_key, program.glo)
         vao = self._vaos.get(key)
         if vao is None:
-            mesh = self._mesh(obj, faces)
             used = [a for a in mesh.attributes if a in program]
             fmt = " ".join("3f" if a in program else "12x" for a in mesh.attributes)
             content = [(mesh.vbo, fmt, *used)]
@@ -282,6 +307,23 @@ class GpuRenderer:
                 vao = self.ctx.vertex_array(program, content)
             self._vaos[key] = vao
         return vao
+
+    def _trim_meshes(self, in_use: set[tuple]) -> None:
+        """Release the least recently drawn meshes (and their vertex arrays) beyond
+        MESH_CACHE_SIZE; the ones the frame just drew stay whatever their number."""
+        while len(self._meshes) > MESH_CACHE_SIZE:
+            key = next(iter(self._meshes))
+            if key in in_use:
+                break
+            mesh = self._meshes.pop(key)
+            for vao_key in [k for k in self._vaos if k[0] == key]:
+                self._vaos.pop(vao_key).release()
+            mesh.release()
+
+    def _forget_program(self, program: moderngl.Program) -> None:
+        """The program cache is about to release `program`: its vertex arrays go first."""
+        for vao_key in [k for k in self._vaos if k[1] == program.glo]:
+            self._vaos.pop(vao_key).release()
 
     def _upload(self, block: str, record: np.ndarray) -> None:
         data = record.tobytes()
@@ -371,6 +413,7 @@ class GpuRenderer:
         view = view_from_world(scene.camera)
         clip_view = clip_from_view(scene.camera, width / height)
         faces = uses_face_attributes(features)
+        in_use = set()
         for obj in scene.objects:
             view_obj = view @ world_from_object(obj)
             _set(program, "u_clip_from_object", _mat4(clip_view @ view_obj))
@@ -392,8 +435,11 @@ class GpuRenderer:
                 ctx.blend_func = (BLEND_FACTORS[obj.blend.src], BLEND_FACTORS[obj.blend.dst])
             else:
                 ctx.disable(moderngl.BLEND)
-            self._vao(program, obj, faces).render(moderngl.TRIANGLES)
+            mesh_key = _mesh_key(obj, faces)
+            in_use.add(mesh_key)
+            self._vao(program, mesh_key, obj, faces).render(moderngl.TRIANGLES)
 
+        self._trim_meshes(in_use)
         framebuffer.depth_mask = True
         ctx.disable(moderngl.BLEND)
         ctx.disable(moderngl.DEPTH_TEST)
@@ -451,9 +497,7 @@ class GpuRenderer:
             for vao in self._vaos.values():
                 vao.release()
             for mesh in self._meshes.values():
-                mesh.vbo.release()
-                if mesh.ibo is not None:
-                    mesh.ibo.release()
+                mesh.release()
             for buf in self._ubos.values():
                 buf.release()
             self._vaos.clear()

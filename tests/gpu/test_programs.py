@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import itertools
 import re
-from dataclasses import replace
+from dataclasses import fields, replace
 
+import moderngl
 import pytest
 
 from app.core.features import Features
@@ -25,12 +26,16 @@ from app.core.model import (
     Scene,
     Shading,
 )
+from app.gpu import programs
 from app.gpu.layout import lights_block
 from app.gpu.programs import (
     ProgramCache,
+    all_defines,
     define_block,
+    glsl_symbols,
     preprocess,
     preprocessed_source,
+    program_key,
     stage_source,
 )
 
@@ -288,6 +293,101 @@ def test_slider_changes_do_not_recompile_or_reupload_meshes(ctx):
     assert renderer.programs.compiles == compiles + 1 and renderer.mesh_uploads == uploads
     renderer.render(moved, (16, 16))
     assert renderer.programs.compiles == compiles + 1  # back to a cached one
+    renderer.release()
+
+
+# --- The program key ----------------------------------------------------------------------------
+
+
+def test_every_features_field_makes_a_define():
+    """The define list is made from the fields: changing any field of a Features value
+    changes the symbols it stands for (a new field cannot be forgotten)."""
+    base = Features()
+    changed = {"shading": "phong", "specular": "phong", "interpolation": "screen",
+               "lighting": False, "n_directional": 1, "n_point": 2, "n_spot": 3,
+               "fog": "exp", "lecture_form": frozenset({"E1"})}
+    for f in fields(Features):
+        value = changed.get(f.name, True)
+        other = replace(base, **{f.name: value})
+        assert all_defines(other) != all_defines(base), f"{f.name} makes no define"
+    assert all_defines(replace(base, fog="exp2"))["FOG_EXP2"] == 1
+    assert all_defines(replace(base, n_point=2))["N_POINT"] == 2
+
+
+def test_the_key_holds_only_what_some_glsl_reads():
+    """BLENDING (blending is GL state, set by the renderer) and LECTURE_E4 (a rule on the
+    CPU side) are read by no .glsl: toggling them compiles nothing new."""
+    f = Features(n_point=1, attenuation=True)
+    for other in (replace(f, blending=True), replace(f, lecture_form=frozenset({"E4"}))):
+        assert program_key(other) == program_key(f)
+    assert program_key(replace(f, lecture_form=frozenset({"E5"}))) != program_key(f)
+    for name, _ in program_key(Features.everything("phong")):
+        assert name in glsl_symbols()
+    assert "BLENDING" not in dict(program_key(Features.everything()))
+
+
+def test_features_that_compile_the_same_text_share_one_program(ctx):
+    cache = ProgramCache(ctx)
+    f = Features(n_directional=1)
+    p = cache.get(f)
+    assert cache.get(replace(f, blending=True)) is p
+    assert cache.get(replace(f, lecture_form=frozenset({"E4"}))) is p
+    assert cache.compiles == 1 and replace(f, blending=True) in cache
+    cache.release()
+
+
+def test_the_program_cache_is_bounded(ctx, monkeypatch):
+    monkeypatch.setattr(programs, "PROGRAM_CACHE_SIZE", 3)
+    released = []
+    cache = ProgramCache(ctx, on_release=released.append)
+    first = cache.get(Features(n_directional=1))
+    for n in range(2, 7):
+        cache.get(Features(n_directional=n))
+    assert len(cache) == 3 and cache.compiles == 6
+    assert first in released and len(released) == 3
+    assert Features(n_directional=6) in cache and Features(n_directional=1) not in cache
+    cache.release()
+    assert len(released) == 6
+
+
+# --- The mesh cache ------------------------------------------------------------------------------
+
+
+def test_mesh_params_edits_keep_meshes_and_vertex_arrays_bounded(ctx):
+    """Each mesh_params value is another mesh; a slider over them must not pile up
+    uploads (issue 12: 2000 edits left 749 meshes and 875 vertex arrays)."""
+    from app.gpu.renderer import MESH_CACHE_SIZE, GpuRenderer  # noqa: PLC0415
+
+    renderer = GpuRenderer(ctx)
+    scene = make_scene()
+    obj = scene.objects[0]
+    first = None
+    for k in range(MESH_CACHE_SIZE + 20):
+        params = (("rings", 4 + k % 50), ("segments", 6 + k))
+        renderer.render(replace(scene, objects=(replace(obj, mesh_params=params),)), (8, 8))
+        if first is None:
+            first = next(iter(renderer._meshes.values()))
+        assert len(renderer._meshes) <= MESH_CACHE_SIZE
+        assert len(renderer._vaos) <= MESH_CACHE_SIZE
+    assert renderer.mesh_uploads == MESH_CACHE_SIZE + 20
+    assert isinstance(first.vbo.mglo, moderngl.InvalidObject), "an evicted mesh was not released"
+    # every mesh of one frame stays, however many it has
+    many = tuple(replace(obj, mesh_params=(("rings", 4), ("segments", 100 + k)))
+                 for k in range(MESH_CACHE_SIZE + 2))
+    frame = renderer.render(replace(scene, objects=many), (8, 8))
+    assert len(renderer._meshes) == MESH_CACHE_SIZE + 2 and frame.rgba8.any()
+    renderer.release()
+
+
+def test_a_released_program_takes_its_vertex_arrays_along(ctx, monkeypatch):
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    monkeypatch.setattr(programs, "PROGRAM_CACHE_SIZE", 2)
+    renderer = GpuRenderer(ctx)
+    for lights in [(1, 0, 0), (0, 1, 0), (0, 0, 1), (2, 0, 0), (1, 0, 0)]:
+        frame = renderer.render(make_scene(lights=lights), (8, 8))
+        assert frame.rgba8.any()
+        assert len(renderer.programs) <= 2 and len(renderer._vaos) <= 2
     renderer.release()
 
 
