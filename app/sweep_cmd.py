@@ -103,7 +103,6 @@ def _check_output(out: Path, sheet, force: bool) -> None:
 
 def cmd_sweep(args) -> int:
     from .cli import UsageError, load_target, resolve_lesson  # noqa: PLC0415
-    from .core.scene_io import scene_to_toml  # noqa: PLC0415
 
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
@@ -130,43 +129,64 @@ def cmd_sweep(args) -> int:
         print(f"sweep: only {len(set(sweep.values))} different values in {sweep.frames} frames "
               "(integers); repeated frames are merged in an animation", file=sys.stderr)
 
-    # render, one renderer for all frames (a kept cpu renderer only re-shades)
-    renderer = _make_renderer(args.renderer)
-    images, t0 = [], time.perf_counter()
-    try:
-        for k, (values, scene_k) in enumerate(zip(sweep.values, sweep.scenes, strict=True)):
-            frame = renderer.render(scene_k, size)
-            shown = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))
-            print(f"sweep: frame {k + 1}/{sweep.frames}  {shown}  {frame.seconds * 1000:.0f} ms",
-                  file=sys.stderr, flush=True)
-            images.append(frame.rgba8)
-    finally:  # gpu contexts and the fixed renderer's worker are let go of at once
-        close = getattr(renderer, "close", None) or getattr(renderer, "release", None)
-        if close is not None:
-            close()
-    seconds = time.perf_counter() - t0
+    def progress(k: int, values, seconds: float) -> None:
+        shown = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))
+        print(f"sweep: frame {k + 1}/{sweep.frames}  {shown}  {seconds * 1000:.0f} ms",
+              file=sys.stderr, flush=True)
 
-    labels = [label_text(sweep.sets, v, args.lang) for v in sweep.values]
     about = {"lesson": lesson.path.name if lesson is not None else str(path),
-             "variant": variant, "renderer": args.renderer, "size": list(size)}
-    text = {"argitasuna-scene": scene_to_toml(sweep.scenes[0]),
-            "argitasuna-renderer": args.renderer,
-            "argitasuna-sweep": sweep_to_toml(sweep, **about)}
-    if args.sheet is not None:
-        from .core.scene_io import write_scene_png  # noqa: PLC0415
-
-        sheet = contact_sheet(images, *args.sheet, captions=labels if args.label else None)
-        write_scene_png(out, sheet, None, text, overwrite=args.force)
-        shape = f"a {args.sheet[0]}x{args.sheet[1]} sheet, {sheet.shape[1]}x{sheet.shape[0]}"
-    else:
-        if args.label:
-            images = [draw_label(im, lab) for im, lab in zip(images, labels, strict=True)]
-        write_animation(out, images, args.fps, text, overwrite=args.force)
-        shape = f"{args.fps:g} frames/s"
+             "variant": variant}
+    t0 = time.perf_counter()
+    shape = export_sweep(sweep, out, renderer=args.renderer, size=size, label=args.label,
+                         lang=args.lang, fps=args.fps, sheet=args.sheet, about=about,
+                         overwrite=args.force, progress=progress)
+    seconds = time.perf_counter() - t0
     w, h = size
     print(f"{out}: {sweep.frames} frames, {w}x{h} each, {shape}, {args.renderer}, "
           f"{seconds:.1f} s")
     return 0
+
+
+def render_frames(sweep, renderer: str, size, progress=None) -> list:
+    """Each frame's RGBA8, one renderer for all of them (a kept cpu renderer only re-shades
+    when the geometry stays); `progress(k, values, seconds)` after each frame."""
+    r = _make_renderer(renderer)
+    images = []
+    try:
+        for k, (values, scene_k) in enumerate(zip(sweep.values, sweep.scenes, strict=True)):
+            frame = r.render(scene_k, tuple(size))
+            images.append(frame.rgba8)
+            if progress is not None:
+                progress(k, values, frame.seconds)
+    finally:  # gpu contexts and the fixed renderer's worker are let go of at once
+        close = getattr(r, "close", None) or getattr(r, "release", None)
+        if close is not None:
+            close()
+    return images
+
+
+def export_sweep(sweep, out: Path, *, renderer: str = "cpu", size=(512, 512),
+                 label: bool = False, lang: str = "eu", fps: float = 8.0, sheet=None,
+                 about: dict | None = None, overwrite: bool = False, progress=None) -> str:
+    """Render the sweep and write it to `out` (an animation by its extension, or the
+    COLSxROWS `sheet`), the scene and the sweep embedded; the command and the viewer's
+    dialog both write through here. Returns a few words on what was written."""
+    from .core.scene_io import scene_to_toml, write_scene_png  # noqa: PLC0415
+
+    images = render_frames(sweep, renderer, size, progress)
+    labels = [label_text(sweep.sets, v, lang) for v in sweep.values]
+    about = {**(about or {}), "renderer": renderer, "size": list(size)}
+    text = {"argitasuna-scene": scene_to_toml(sweep.scenes[0]),
+            "argitasuna-renderer": renderer,
+            "argitasuna-sweep": sweep_to_toml(sweep, **about)}
+    if sheet is not None:
+        picture = contact_sheet(images, *sheet, captions=labels if label else None)
+        write_scene_png(out, picture, None, text, overwrite=overwrite)
+        return f"a {sheet[0]}x{sheet[1]} sheet, {picture.shape[1]}x{picture.shape[0]}"
+    if label:
+        images = [draw_label(im, lab) for im, lab in zip(images, labels, strict=True)]
+    write_animation(out, images, fps, text, overwrite=overwrite)
+    return f"{fps:g} frames/s"
 
 
 def register(sub) -> None:
