@@ -49,8 +49,13 @@ def offending(text: str, chosen: list[str], rejected: list[str]) -> list[str]:
     """The rejected spellings found in `text` once every chosen spelling is blanked out."""
     for c in sorted(chosen, key=len, reverse=True):
         text = re.sub(re.escape(c), " ", text, flags=re.IGNORECASE)
-    return [r for r in rejected
-            if re.search(rf"(?<![\w-]){re.escape(r)}(?![\w-])", text, flags=re.IGNORECASE)]
+    found = []
+    for r in rejected:
+        stem, prefix = (r[:-1], True) if r.endswith("*") else (r, False)
+        end = r"[\w-]*" if prefix else r"(?![\w-])"  # "*": any suffix (Basque declines)
+        if re.search(rf"(?<![\w-]){re.escape(stem)}{end}", text, flags=re.IGNORECASE):
+            found.append(r)
+    return found
 
 
 def test_the_glossary_has_the_terms_of_the_lectures_material_list():
@@ -83,3 +88,5 @@ def test_the_check_catches_a_rejected_spelling():
     assert offending("Isla barreiatua", ["isla barreiatua"], ["barreiatua"]) == []
     assert offending("Barreiatua", ["isla barreiatua"], ["barreiatua"]) == ["barreiatua"]
     assert offending("silueta lauak", ["itzaldura konstantea"], ["laua"]) == []
+    assert offending("perspektiba zuzenduarekin", [], ["perspektiba zuzendu*"]) == [
+        "perspektiba zuzendu*"]

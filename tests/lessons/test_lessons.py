@@ -258,7 +258,8 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     "01-argiztatzea": (feat("gouraud", DIR1), [feat("gouraud"), feat("gouraud", DIR1)]),
     "02-itzaldura-ereduak": (
         feat("gouraud", DIR1),
-        [feat("flat", DIR1), feat("gouraud", DIR1), feat("phong", DIR1)],
+        [feat("flat", DIR1), feat("gouraud", DIR1), feat("phong", DIR1),
+         feat("flat", DIR1 + " lecture_form=E8")],
     ),
     "03-gouraud-eskaneatzea": (
         feat("gouraud", "lighting n_point=3"),
@@ -289,7 +290,8 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     "10-ahuldura": (
         feat("gouraud", "lighting n_point=1 attenuation emission"),
         [feat("gouraud", "lighting n_point=1 emission"),
-         feat("gouraud", "lighting n_point=1 attenuation emission")],
+         feat("gouraud", "lighting n_point=1 attenuation emission"),
+         feat("gouraud", "lighting n_point=1 emission")],
     ),
     "11-argi-fokua": (
         feat("phong", "lighting n_spot=1"),
@@ -298,7 +300,8 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     ),
     "12-ekuazio-osoa": (
         feat("phong", "lighting n_spot=1 attenuation emission"),
-        [feat("phong", "lighting n_spot=1 attenuation emission")] * 4,
+        [feat("phong", "lighting n_spot=1 attenuation emission")] * 5
+        + [feat("phong", "lighting n_spot=1 attenuation emission lecture_form=E5")],
     ),
     "13-opengl-argiak": (
         feat("gouraud", "lighting n_directional=3 two_side local_viewer"),
@@ -420,3 +423,110 @@ def test_exercise_error_sees_a_material_change_after_the_same_geometry():
 def test_exercise_error_needs_an_exercise():
     with pytest.raises(ValueError, match="no exercise"):
         exercise_error(lesson("01-argiztatzea"), lesson("01-argiztatzea").scene)
+
+
+# --- exercises that teach (issue 11) -----------------------------------------------------------
+
+
+def _attenuation(le, s_c, s_l, s_q):
+    light = replace(le.scene.lights[0], constant_attenuation=s_c, linear_attenuation=s_l,
+                    quadratic_attenuation=s_q)
+    return replace(le.scene, lights=(light, *le.scene.lights[1:]))
+
+
+def test_attenuation_exercise_is_well_posed():
+    """s_c and s_l are given; on a 0.05 grid only the stated s_q passes. With all three
+    unknown several triples pass, and the text says so (and names three that do)."""
+    le = lesson("10-ahuldura")
+    ex = le.exercise
+    s_c, s_l, s_q = ex.target.lights[0].attenuation
+    assert f"$s_c = {s_c}$ eta $s_l = {s_l}$" in le.text and f"$s_q = {s_q}$" in ex.answer
+    passing = [q / 20 for q in range(21)
+               if exercise_error(le, _attenuation(le, s_c, s_l, q / 20)) <= ex.tolerance]
+    assert passing == [s_q]
+    for triple in ((0.2, 0.55, 0.25), (0.3, 0.45, 0.25), (0.35, 0.35, 0.3)):
+        assert "(" + ", ".join(map(str, triple)) + ")" in le.text
+        assert exercise_error(le, _attenuation(le, *triple)) <= ex.tolerance, triple
+
+
+def test_coloured_light_exercise_needs_more_than_a_pixel_read_off():
+    """06: the light is not white, so the brightest pixel minus the ambient is m_diff ⊗ s_diff,
+    not m_diff; the answer's arithmetic matches the target's brightest pixel."""
+    le = lesson("06-isla-barreiatua")
+    s_diff = np.array(le.scene.lights[0].diffuse[:3])
+    assert not np.allclose(s_diff, 1.0)
+    frame = make_cpu().render(le.exercise.target, le.size).rgba8[..., :3].astype(float) / 255
+    brightest = frame.reshape(-1, 3)[frame.sum(axis=2).argmax()]
+    m_diff = np.array(le.exercise.target.objects[0].material.diffuse[:3])
+    assert np.allclose((brightest - 0.2) / s_diff, m_diff, atol=0.03)
+    assert np.abs(brightest - 0.2 - m_diff).max() > 0.1, "a plain read-off would still work"
+    assert "(0.4, 0.6, 0.6)" in le.exercise.answer
+
+
+def test_materials_exercise_starts_from_gold_and_the_hint_names_no_metal():
+    le = lesson("14-materialak")
+    assert le.scene.objects[0].material.name == "gold"
+    for word in ("kobre", "copper", "gorrixk", "letoia", "brontzea"):
+        assert word not in le.exercise.hint.lower()
+
+
+# --- every erratum as a picture (issue 11) ---------------------------------------------------
+
+VISIBLE = 20  # 1/255: a difference one sees
+VISIBLE_SHARE = 0.01  # of the pixels
+
+# Where each erratum is seen at a glance (docs/LESSONS.md says the same).
+ERRATA_PICTURES = {
+    "E1": "08-blinn-erdibidea",
+    "E2": "07-ispilu-isla-phong",
+    "E3": "17-lanbroa",
+    "E5": "12-ekuazio-osoa",
+    "E6": "11-argi-fokua",
+    "E7": "06-isla-barreiatua",
+    "E8": "02-itzaldura-ereduak",
+}
+
+
+def make_cpu():
+    from app.cli import make_renderer  # noqa: PLC0415
+
+    return make_renderer("cpu")
+
+
+def visible_share(a, b) -> float:
+    d = np.abs(a[..., :3].astype(int) - b[..., :3].astype(int)).max(axis=2)
+    return float((d > VISIBLE).mean())
+
+
+def test_every_erratum_has_a_picture():
+    from app.core.model import ERRATA  # noqa: PLC0415
+
+    assert set(ERRATA_PICTURES) | {"E4"} == set(ERRATA)
+
+
+@pytest.mark.parametrize("erratum", sorted(ERRATA_PICTURES))
+def test_each_erratum_has_a_variant_visibly_unlike_gl(erratum):
+    le = lesson(ERRATA_PICTURES[erratum])
+    shown = [v for v in le.variants if erratum in v.scene.lecture_form]
+    assert shown, f"{le.slug}: no variant computes the lecture's {erratum}"
+    for v in shown:
+        gl = replace(v.scene, lecture_form=v.scene.lecture_form - {erratum})
+        share = visible_share(make_cpu().render(v.scene, le.size).rgba8,
+                              make_cpu().render(gl, le.size).rgba8)
+        assert share >= VISIBLE_SHARE, (
+            f"{le.slug} [{v.label}]: only {share:.2%} of the pixels differ from GL's by more "
+            f"than {VISIBLE}/255")
+
+
+def test_e4_the_lectures_rule_does_not_bound_the_light():
+    """E4 is a rule, not a formula: (0, 0, 1) obeys s_c + s_l + s_q <= 1, yet near the light
+    it gives more light than d = 1 (the same light with (1, 0, 0)), visibly."""
+    le = lesson("10-ahuldura")
+    physical, unit = (next(v for v in le.variants if v.scene.lights[0].attenuation == k
+                           and v.scene.lights[0].diffuse == le.scene.lights[0].diffuse)
+                      for k in ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0)))
+    assert sum(physical.scene.lights[0].attenuation) <= 1
+    a = make_cpu().render(physical.scene, le.size).rgba8[..., :3].astype(int)
+    b = make_cpu().render(unit.scene, le.size).rgba8[..., :3].astype(int)
+    brighter = ((a - b).max(axis=2) > VISIBLE).mean()
+    assert brighter >= VISIBLE_SHARE, f"d > 1 shows on only {brighter:.2%} of the pixels"

@@ -64,8 +64,8 @@ STRINGS: dict[str, str] = {
     "E1_note": "The lecture writes {lecture}; OpenGL computes {gl}. The lecture's form does not "
     "depend on the normal {n}: with a directional light the same highlight shows everywhere.",
     "E2_note": "The lecture writes {lecture}; OpenGL computes {gl}. As written, an even {m} "
-    "gives a highlight on the dark, unlit side too (a bright rim), and a fractional {m} gives NaN (a power of a "
-    "negative number); CPU and GPU disagree.",
+    "gives a highlight on the dark, unlit side too (a bright rim), and a fractional {m} "
+    "gives NaN (a power of a negative number); CPU and GPU disagree.",
     # Attenuation
     "attenuation_text": "{dist}: the distance between the light's position {pos} and the point "
     "{p}; {sc}, {sl} and {sq}: constant, linear and quadratic attenuation.",

@@ -160,11 +160,11 @@ STRINGS: dict[str, str] = {
     "kalkulatzen: ekuazioa erpinetan ebazten da, eta haien koloreak interpolatzen dira.",
     "scan_vertices_I": "Erpinetako koloreak, pantailako y-ren arabera ordenatuta (1 = goian):",
     "scan_vertices_N": "Erpinetako normalak, pantailako y-ren arabera ordenatuta (1 = goian):",
-    "scan_line": "Eskaneatze-lerroa {ys}; a puntua {edge} ertzean, b puntua 13 ertzean:",
+    "scan_line": "Ekorketa-lerroa {ys}; a puntua {edge} ertzean, b puntua 13 ertzean:",
     "scan_step": "Gehikuntzaz, {d}: {x0} pixeletik {n} pauso, eta balio hau lortzen da: {got}.",
-    "scan_perspective_I": "Interpolazioa perspektiba zuzenduarekin egiten da: pixelaren "
+    "scan_perspective_I": "Interpolazio perspektiba-zuzena: pixelaren "
     "pisuak {w} dira, pantailakoak {lam}; kolorea {v}, eta pantailako formularekiko aldea {d}.",
-    "scan_perspective_N": "Interpolazioa perspektiba zuzenduarekin egiten da: pixelaren "
+    "scan_perspective_N": "Interpolazio perspektiba-zuzena: pixelaren "
     "pisuak {w} dira, pantailakoak {lam}; normala {v}, eta pantailako formularekiko aldea {d}.",
     "scan_screen_I": "Pantaila-espazioko interpolazioa: {v} da pixelaren kolorea, lanbroa "
     "baino lehen.",
@@ -173,7 +173,7 @@ STRINGS: dict[str, str] = {
     "scan_phong_n": "Normalizatuta, {n}; argiztapen-ekuazioa pixel honetan ebazten da normal "
     "horrekin.",
     "scan_none_clipped": "Hurbileko edo urruneko planoak triangelua mozten du: pantailako "
-    "erpinak ez dira jatorrizkoak, eta eskaneatze-lerroaren zenbakiak ez dira erakusten.",
+    "erpinak ez dira jatorrizkoak, eta ekorketa-lerroaren zenbakiak ez dira erakusten.",
     "scan_none_degenerate": "Triangelua lerro bat da pixel honetan (x_a = x_b): "
-    "eskaneatze-lerroaren formulak zeroz zatitzen dira.",
+    "ekorketa-lerroaren formulak zeroz zatitzen dira.",
 }
