@@ -93,14 +93,14 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None],
     path = Path(path)
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path} exists; not overwriting it")
+    # SIGTERM becomes SystemExit before the temporary file exists, so no moment has a file
+    # that the signal would leave behind (signal handlers can be set in the main thread only)
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGTERM, _on_sigterm) if main else None
+    tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as e:
-        raise OutputError(f"{path}: cannot be written: {_reason(e)}") from None
-    main = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGTERM, _on_sigterm) if main else None
-    try:
         os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as fh:
             write(fh)
@@ -110,7 +110,7 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None],
             os.link(tmp, path)  # fails if the name was taken meanwhile
             os.unlink(tmp)
     except BaseException as e:
-        if os.path.exists(tmp):
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
         if isinstance(e, OSError) and not isinstance(e, FileExistsError | OutputError):
             raise OutputError(f"{path}: cannot be written: {_reason(e)}") from None
