@@ -25,6 +25,7 @@ from .spaces import normalize, view_from_world
 HALFWAY_EPS = 1e-12  # |l + v|^2 below this: l = -v, the halfway vector is undefined
 ATTENUATION_FLOOR = 1e-6  # k0 + k1 d + k2 d^2 is never taken below this (no inf)
 NORMAL_FLOOR = 1e-12  # an interpolated normal shorter than this is treated as zero
+DIRECTION_FLOOR = 1e-30  # a vector shorter than this normalizes to zero, not NaN
 
 # Every function keeps the float type of its vector inputs (float64, float32 or float16), so
 # the report can measure what the same equation gives in each; colours given as tuples are
@@ -47,7 +48,7 @@ def _floor(value: float, dtype) -> float:
     return max(value, float(np.finfo(dtype).tiny))
 
 
-def _normalize(v: np.ndarray, floor: float = 1e-30) -> np.ndarray:
+def _normalize(v: np.ndarray, floor: float = DIRECTION_FLOOR) -> np.ndarray:
     """spaces.normalize in v's own float type: a zero vector stays zero instead of NaN."""
     length = np.sqrt(np.sum(v * v, axis=-1, keepdims=True))
     return v / np.maximum(length, _floor(floor, v.dtype))
