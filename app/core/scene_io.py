@@ -366,6 +366,7 @@ def read_scene_png(path: str | Path) -> tuple[Scene, dict[str, str]]:
     fallback: list = []
     if MESHES_KEY in text:
         fallback = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]").get("paths", [])
+        fallback = fallback if isinstance(fallback, list) else []
     objects = data.get("objects") if isinstance(data, dict) else None
     for i, o in enumerate(objects if isinstance(objects, list) else []):
         mesh = o.get("mesh") if isinstance(o, dict) else None
