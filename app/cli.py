@@ -20,7 +20,7 @@ from .resources import lessons_dir
 
 LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel carries
 RENDERERS = ("cpu", "gpu", "fixed")
-COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep")
+COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep", "inspect")
 
 
 class UsageError(Exception):
@@ -69,6 +69,37 @@ def load_target(path: Path):
     return lesson.scene, lesson
 
 
+def add_variant_argument(parser) -> None:
+    parser.add_argument("--variant", help="one of the lesson's variants, by index (0 is the "
+                        "first) or label (default: the lesson's own scene)")
+
+
+def pick_variant(path: Path, scene, lesson, variant: str | None):
+    """(scene, label): the lesson's scene, or the variant `variant` names by index, by
+    label (Basque or English, case ignored) or by the one label it begins."""
+    if variant is None:
+        return scene, None
+    variants = lesson.variants if lesson is not None else ()
+    if not variants:
+        raise UsageError(f"{path}: --variant {variant}: this file has no [[variants]]")
+    known = ", ".join(f"{k} {v.label!r}" for k, v in enumerate(variants))
+    if variant.strip().isdigit():
+        k = int(variant)
+        if k >= len(variants):
+            raise UsageError(f"{path}: --variant {variant}: no such variant (0..{len(variants) - 1}"
+                             f": {known})")
+        return variants[k].scene, variants[k].label
+    want = variant.strip().casefold()
+    for v in variants:
+        if want in (v.label.casefold(), v.label_en.casefold()):
+            return v.scene, v.label
+    starts = [v for v in variants if want and (v.label.casefold().startswith(want)
+                                               or v.label_en.casefold().startswith(want))]
+    if len(starts) == 1:  # "Phong" for "Phong (pixel bakoitzean)"
+        return starts[0].scene, starts[0].label
+    raise UsageError(f"{path}: --variant {variant!r}: no such variant (known: {known})")
+
+
 def make_renderer(kind: str):
     if kind == "cpu":
         from .cpu.pipeline import CpuRenderer  # noqa: PLC0415
@@ -88,6 +119,9 @@ def cmd_render(args) -> int:
 
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
+    if args.variant is not None and args.variants:
+        raise UsageError("--variant and --variants: pick one variant or all of them")
+    scene, _ = pick_variant(path, scene, lesson, args.variant)
     size = args.size or (lesson.size if lesson is not None else (512, 512))
     out = Path(args.output)
     if out.suffix.lower() != ".png":
@@ -157,6 +191,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--force", action="store_true", help="overwrite an existing file")
     render.add_argument("--variants", action="store_true",
                         help="all the lesson's variants side by side (its reference picture)")
+    add_variant_argument(render)
     render.set_defaults(func=cmd_render)
 
     lessons = sub.add_parser("lessons", help="list the lessons")
@@ -165,6 +200,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .sweep_cmd import register as register_sweep  # noqa: PLC0415
 
     register_sweep(sub)
+    from .inspect_cmd import register as register_inspect  # noqa: PLC0415
+
+    register_inspect(sub)
     return parser
 
 

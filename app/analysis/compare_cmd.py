@@ -68,12 +68,13 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
 
 
 def cmd_compare(args) -> int:
-    from ..cli import load_target, resolve_lesson  # noqa: PLC0415
+    from ..cli import load_target, pick_variant, resolve_lesson  # noqa: PLC0415
     from ..core.frame import write_png_atomic  # noqa: PLC0415
     from .metrics import Metrics, heat_map  # noqa: PLC0415
 
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
+    scene, _ = pick_variant(path, scene, lesson, args.variant)
     size = args.size or (lesson.size if lesson is not None else (512, 512))
     result = run_compare(scene, size)
     print(f"{path.name} at {size[0]}x{size[1]}: against the cpu reference, in 1/255 units "
@@ -102,11 +103,12 @@ def cmd_compare(args) -> int:
 
 
 def register(sub) -> None:
-    from ..cli import parse_size  # noqa: PLC0415
+    from ..cli import add_variant_argument, parse_size  # noqa: PLC0415
 
     p = sub.add_parser("compare", help="all renderers against the cpu reference")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
     p.add_argument("-o", "--output", help="folder for the images and heat maps "
                    "(missing folders are created)")
     p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
+    add_variant_argument(p)
     p.set_defaults(func=cmd_compare)

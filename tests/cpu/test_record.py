@@ -10,13 +10,17 @@ the pixel was lit with.
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from app.cli import lesson_paths
-from app.core.frame import to_unorm8
+from app.core.frame import read_png, to_unorm8
 from app.core.lesson import load_lesson
 from app.core.model import ERRATA, Shading
 from app.cpu import record as rec
@@ -181,3 +185,45 @@ def test_flat_shading_reports_the_provoking_vertex_colour():
 def test_off_the_image_there_is_no_record():
     le = load_lesson(LESSONS[0])
     assert CpuRenderer().inspect(le.scene, SIZE, SIZE[0], 0) is None
+
+
+# --- argitasuna inspect ----------------------------------------------------------------------
+
+
+def _run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "app", *args], capture_output=True, text=True,
+                          timeout=120, cwd=Path(__file__).resolve().parents[2])
+
+
+@pytest.mark.parametrize("lesson, variant", [("03", None), ("16", None), ("02", "Phong")])
+def test_inspect_command_gives_the_rendered_pixel(tmp_path, lesson, variant):
+    """`argitasuna inspect --json` as a subprocess: its rgba8 is the pixel `argitasuna render`
+    wrote into the PNG, for the same lesson, variant and size."""
+    pick = ["--variant", variant] if variant else []
+    png = tmp_path / "out.png"
+    done = _run("render", lesson, "-o", str(png), "--size", "48x36", *pick)
+    assert done.returncode == 0, done.stderr
+    rgba8, _ = read_png(png)
+    ys, xs = np.nonzero(rgba8[..., :3].sum(axis=2) != rgba8[0, 0, :3].sum())
+    assert len(xs), "the render drew nothing"
+    for x, y in ((xs[len(xs) // 2], ys[len(ys) // 2]), (xs[0], ys[0]), (0, 0)):
+        done = _run("inspect", lesson, "--pixel", f"{x},{y}", "--size", "48x36", "--json", *pick)
+        assert done.returncode == 0, done.stderr
+        got = json.loads(done.stdout)
+        assert got["rgba8"] == rgba8[y, x].tolist(), (x, y)
+        assert got["variant"] == (None if variant is None else got["variant"])
+        for f in got["fragments"]:
+            assert {"object", "shading", "interpolation", "color", "scanline"} <= set(f)
+            if f["shading"] == "gouraud" and f["scanline"] is not None:
+                assert {"I1", "I2", "I3", "y1", "y2", "y3", "ys", "xa", "xb", "xp", "Ia", "Ib",
+                        "Ip", "dI"} <= set(f["scanline"])
+
+
+def test_inspect_command_refuses_bad_input_in_one_line():
+    for args, words in ((("03", "--pixel", "99,0"), "outside the"),
+                        (("03", "--pixel", "1;2"), "expected X,Y"),
+                        (("02", "--pixel", "1,2", "--variant", "9"), "no such variant"),
+                        (("02", "--pixel", "1,2", "--variant", "nonesuch"), "known: 0 ")):
+        done = _run("inspect", *args)
+        assert done.returncode == 2 and words in done.stderr, (args, done.stderr)
+        assert "Traceback" not in done.stderr
