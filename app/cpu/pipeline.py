@@ -35,7 +35,8 @@ from ..core.spaces import (
     world_from_object,
 )
 from . import record as rec
-from .raster import rasterize_edges, rasterize_scanline, signed_area2
+from .clip import DEPTH_PLANES, MESA_PLANES, clip_triangles, window32
+from .raster import Fragments, rasterize_edges, rasterize_scanline, signed_area2, snap_gl
 
 # --- Geometry: everything that does not depend on lights, materials or fog -----------------
 
@@ -105,51 +106,15 @@ class GeometryPass:
     covered: int  # fragments rasterized before depth testing
 
 
-def geometry_key(scene: Scene, size: tuple[int, int], rasterizer: str) -> tuple:
+def geometry_key(scene: Scene, size: tuple[int, int], rasterizer: str,
+                 snap: bool = True) -> tuple:
     """What the geometry pass depends on; equal keys let `shade` reuse a pass."""
     objs = tuple(
         (o.mesh, o.mesh_params, o.translate, o.rotate, o.scale, o.blend is None, o.depth_mask,
          o.depth_test)
         for o in scene.objects
     )
-    return (scene.camera, objs, tuple(size), scene.shading.interpolation, rasterizer)
-
-
-def _clip_triangles(clip: np.ndarray, tris: np.ndarray):
-    """Clip against the near (z >= -w) and far (z <= w) planes. Returns, per output
-    triangle, the source triangle and its vertices as weights (3, 3) over the source's
-    vertices (clipping interpolates linearly in clip space, as GL does)."""
-    c = clip[tris]  # (T, 3, 4)
-    near = c[..., 2] + c[..., 3]
-    far = c[..., 3] - c[..., 2]
-    inside = (near >= 0) & (far >= 0)
-    all_in = inside.all(axis=1)
-    src = [np.flatnonzero(all_in)]
-    weights = [np.broadcast_to(np.identity(3), (len(src[0]), 3, 3))]
-    extra_src, extra_w = [], []
-    for t in np.flatnonzero(~all_in):
-        poly = [np.identity(3)[k] for k in range(3)]
-        for dist_fn in (lambda q: q[2] + q[3], lambda q: q[3] - q[2]):
-            out = []
-            for i in range(len(poly)):
-                a, b = poly[i], poly[(i + 1) % len(poly)]
-                da, db = dist_fn(a @ c[t]), dist_fn(b @ c[t])
-                if da >= 0:
-                    out.append(a)
-                if (da >= 0) != (db >= 0):
-                    s = da / (da - db)
-                    out.append(a + s * (b - a))
-            poly = out
-            if len(poly) < 3:
-                break
-        # Fan the clipped polygon from its first vertex (GL's order for a polygon).
-        for k in range(1, len(poly) - 1):
-            extra_src.append(t)
-            extra_w.append(np.stack([poly[0], poly[k], poly[k + 1]]))
-    if extra_src:
-        src.append(np.asarray(extra_src))
-        weights.append(np.asarray(extra_w))
-    return np.concatenate(src).astype(np.int64), np.concatenate(weights)
+    return (scene.camera, objs, tuple(size), scene.shading.interpolation, rasterizer, snap)
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,6 +130,7 @@ class _Raster:
     wv: np.ndarray | None  # (T', 3, 3) clipped vertices as source weights; None: unclipped
     clip_w: np.ndarray  # (T', 3) clip-space w of the vertices
     front: np.ndarray  # (T',) bool, front facing (GL_CCW)
+    wv_screen: np.ndarray | None = None  # wv for screen-linear (noperspective) attributes
 
     def weights(self, sel, perspective: bool) -> np.ndarray:
         """Interpolation weights over the source triangle's vertices for fragments `sel`."""
@@ -172,36 +138,88 @@ class _Raster:
         if perspective:  # divide by each vertex's clip w, then renormalize
             lam = lam / self.clip_w[t]
             lam = lam / lam.sum(axis=1, keepdims=True)
-        return lam if self.wv is None else np.einsum("fj,fjk->fk", lam, self.wv[t])
+        if self.wv is None:
+            return lam
+        return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
 
 
-def _rasterize_object(mesh: Mesh, clip: np.ndarray, window: np.ndarray, size, rasterizer: str,
-                      seq_base: int) -> _Raster:
+def screen_weights(wv: np.ndarray, source_w: np.ndarray) -> np.ndarray:
+    """Clip-space weights of clipped vertices (T', 3, 3) -> their weights in screen space
+    over the source's projected vertices: a point sum_k wv_k C_k projects to
+    sum_k (wv_k w_k / sum_j wv_j w_j) (C_k / w_k). Screen-linear attributes of a new
+    vertex are interpolated with these (Mesa's t_nopersp in draw_pipe_clip.c)."""
+    s = wv * source_w[:, None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return s / s.sum(axis=2, keepdims=True)
+
+
+@dataclass(frozen=True, eq=False)
+class Rasterized:
+    """Clip-space triangles clipped and rasterized (`rasterize_clip`)."""
+
+    src: np.ndarray  # (T',) source triangle of each piece
+    wv: np.ndarray | None  # (T', 3, 3) piece vertices as weights over the source's; None: identity
+    win: np.ndarray  # (T', 3, 3) float64 window positions of the piece vertices (rows down)
+    clip: np.ndarray  # (T', 3, 4) float64 clip positions of the piece vertices
+    fragments: Fragments  # .tri indexes the pieces; .lam weighs the piece vertices
+    front: np.ndarray  # (T',) bool, front facing (GL_CCW)
+
+
+def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str = "edge",
+                   snap: bool = True) -> Rasterized:
+    """Clip (T, 3, 4) clip-space triangles and rasterize them.
+
+    With snap (the default: GL's behaviour on llvmpipe) coverage and facing are Mesa's:
+    its clipper in float32, x and y included, then vertices snapped to 1/256 pixel
+    (app.cpu.clip, app.cpu.raster). Without it (and for the scanline rasterizer, the
+    lecture's exact algorithm) coverage is exact float64 edge functions on triangles
+    clipped only at the near and far planes. Weights and depth are float64 either way:
+    a piece cut off only at the window's border keeps its source triangle's own vertices
+    for them (the cut changes the covered pixels, not the plane being interpolated)."""
     width, height = size
-    src, wv = _clip_triangles(clip, mesh.triangles)
-    clipped = len(src) != len(mesh.triangles) or not np.array_equal(src, np.arange(len(src)))
-    cv = clip[mesh.triangles[src]]  # (T', 3, 4)
-    if clipped:
-        cv = np.einsum("tjk,tkc->tjc", wv, cv)
-    ndc = cv[..., :3] / cv[..., 3:4]
+    snap = snap and rasterizer != "scanline"
+    cl = clip_triangles(clip_tris, MESA_PLANES if snap else DEPTH_PLANES)
+    cv = clip_tris[cl.src]
+    wv = None
+    if not cl.unclipped:
+        d = np.stack([cv[..., 2] + cv[..., 3], cv[..., 3] - cv[..., 2]])
+        cut = (d < 0).any(axis=(0, 2))  # pieces of triangles the near or far plane cuts
+        if cut.any():
+            wv = np.where(cut[:, None, None], cl.weights, np.identity(3))
+            cv = np.einsum("tjk,tkc->tjc", wv, cv)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ndc = cv[..., :3] / cv[..., 3:4]
+    window = window_from_ndc(width, height)
     win = ndc @ window[:3, :3].T + window[:3, 3]
     xy = win[..., :2]
+    fixed = snap_gl(window32(cl.clip32, width, height), height) if snap else None
     if rasterizer == "scanline":
         frags = rasterize_scanline(xy, width, height)
     else:
-        frags = rasterize_edges(xy, width, height)
+        frags = rasterize_edges(xy, width, height, fixed=fixed)
+    front = signed_area2(fixed if fixed is not None else xy) < 0
+    return Rasterized(cl.src, wv, win, cv, frags, front)
+
+
+def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap: bool,
+                      seq_base: int) -> _Raster:
+    width, _ = size
+    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap)
+    frags = r.fragments
     t = frags.tri
-    z = np.einsum("fk,fk->f", frags.lam, win[t, :, 2])
+    z = np.einsum("fk,fk->f", frags.lam, r.win[t, :, 2])
+    ws = None if r.wv is None else screen_weights(r.wv, clip[mesh.triangles[r.src]][..., 3])
     # GL processes triangles in order, clipped pieces in place of their source
-    return _Raster(t, frags.y * width + frags.x, frags.lam, z, seq_base + t, src,
-                   wv if clipped else None, cv[..., 3], signed_area2(xy) < 0)
+    return _Raster(t, frags.y * width + frags.x, frags.lam, z, seq_base + t, r.src,
+                   r.wv, r.clip[..., 3], r.front, ws)
 
 
-def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge") -> GeometryPass:
+def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge",
+                   snap: bool = True) -> GeometryPass:
+    """The geometry pass; `snap` as in `rasterize_clip` (False: exact coverage)."""
     width, height = size
     view = view_from_world(scene.camera)
     clip_view = clip_from_view(scene.camera, width / height)
-    window = window_from_ndc(width, height)
     perspective = scene.shading.interpolation == "perspective"
     objects: list[ObjectGeometry] = []
     rasters: list[_Raster] = []
@@ -213,7 +231,7 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
         clip = homogeneous(clip_view, p_eye)
-        r = _rasterize_object(mesh, clip, window, size, rasterizer, seq_base)
+        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base)
         seq_base += len(r.src)
         rasters.append(r)
     covered = sum(len(r.pixel) for r in rasters)
@@ -457,15 +475,16 @@ class CpuRenderer:
     """Renders scenes, keeping the last geometry pass so a change of lights, materials or
     fog only re-shades."""
 
-    def __init__(self, rasterizer: str = "edge"):
+    def __init__(self, rasterizer: str = "edge", snap: bool = True):
         self.rasterizer = rasterizer
+        self.snap = snap  # Mesa's coverage (True) or exact float64 edge functions
         self._key: tuple | None = None
         self._geometry: GeometryPass | None = None
 
     def geometry(self, scene: Scene, size: tuple[int, int]) -> GeometryPass:
-        key = geometry_key(scene, size, self.rasterizer)
+        key = geometry_key(scene, size, self.rasterizer, self.snap)
         if key != self._key or self._geometry is None:
-            self._geometry = build_geometry(scene, size, self.rasterizer)
+            self._geometry = build_geometry(scene, size, self.rasterizer, self.snap)
             self._key = key
         return self._geometry
 
@@ -622,6 +641,7 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
         scanline_note=note, color=color, fog=fog, blend=blend_rec)
 
 
-def render(scene: Scene, size: tuple[int, int] = (512, 512), rasterizer: str = "edge") -> Frame:
+def render(scene: Scene, size: tuple[int, int] = (512, 512), rasterizer: str = "edge",
+           snap: bool = True) -> Frame:
     """One-shot cpu render."""
-    return CpuRenderer(rasterizer).render(scene, size)
+    return CpuRenderer(rasterizer, snap).render(scene, size)

@@ -7,6 +7,12 @@ triangle whose interior lies to its right, or below for a horizontal edge (the t
 rule), so two triangles sharing an edge never both cover a pixel and leave none uncovered.
 
 - `rasterize_edges`: edge functions E_ab(p), vectorized over all triangles; the fast path.
+  With snap=True it decides coverage the way Mesa's llvmpipe does (see `snap_window`):
+  vertices rounded to a grid of 1/256 pixel, edge functions in exact integers, and
+  llvmpipe's fill convention for the framebuffers GL renders into off screen (a horizontal
+  edge owns its centres when the triangle lies *above* it in the image). The weights stay
+  the exact float64 ones of the unsnapped vertices, as llvmpipe's attribute setup uses the
+  unsnapped positions.
 - `rasterize_scanline`: the lecture's algorithm, row by row:
 
       I_a = (I_1 (y - y_2) + I_2 (y_1 - y)) / (y_1 - y_2)
@@ -64,14 +70,67 @@ def _pixel_range(lo: np.ndarray, hi: np.ndarray, limit: int) -> tuple[np.ndarray
     return first.astype(np.int64), last.astype(np.int64)
 
 
-def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20) -> Fragments:
+# llvmpipe's sub-pixel precision (lp_rast.h): FIXED_ORDER = 8 bits, 1/256 of a pixel.
+FIXED_ORDER = 8
+FIXED_ONE = 1 << FIXED_ORDER
+# Beyond this (in pixels from the origin) a snapped edge function could overflow int64;
+# such triangles are left to the exact float64 path (GL's clipper never hands llvmpipe
+# vertices this far out: its guard band is far smaller).
+SNAP_LIMIT = float(1 << 28)
+
+
+def snap_gl(window_gl: np.ndarray, height: int) -> np.ndarray:
+    """(..., 2) float32 GL window positions (y up) -> int64 positions on llvmpipe's grid in
+    1/256 pixel, rows from the top, pixel (x, y)'s centre at (256 x, 256 y).
+
+    llvmpipe (lp_setup_tri.c, calc_fixed_position) subtracts the half-pixel offset in
+    float32 and rounds (x - 0.5) * 256 to the nearest integer, ties to even
+    (_mm_cvtps_epi32); GL's row j is row H - 1 - j from the top."""
+    half, one = np.float32(0.5), np.float32(FIXED_ONE)
+    with np.errstate(invalid="ignore", over="ignore"):
+        f = np.rint((window_gl.astype(np.float32) - half) * one)
+    f = np.where(np.isfinite(f), f, 0.0).astype(np.int64)
+    return np.stack([f[..., 0], (height - 1) * FIXED_ONE - f[..., 1]], axis=-1)
+
+
+def snap_window(xy: np.ndarray, height: int) -> np.ndarray:
+    """`snap_gl` of (T, 3, 2) window positions with rows from the top, taken to float32
+    as a GL window position (y = H - row) first."""
+    gl = np.stack([xy[..., 0], height - xy[..., 1]], axis=-1).astype(np.float32)
+    return snap_gl(gl, height)
+
+
+def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20,
+                    snap: bool = False, fixed: np.ndarray | None = None) -> Fragments:
     """All pixels covered by (T, 3, 2) triangles, grouped by bounding-box size (use
-    `.sorted()` for triangle order). Zero-area triangles cover nothing."""
+    `.sorted()` for triangle order). Zero-area triangles cover nothing; with snap=True,
+    those whose snapped area is zero, as in llvmpipe. `fixed` gives the snapped positions
+    (from `snap_gl`) instead of snapping `xy` here; it implies snap."""
     xy = np.asarray(xy, dtype=np.float64)
     area = signed_area2(xy)
-    keep = np.flatnonzero(np.isfinite(area) & (area != 0.0))
+    finite = np.isfinite(area)
+    snap = snap or fixed is not None
+    if snap:
+        snapped = finite & (np.abs(xy).max(axis=(1, 2), initial=0.0) < SNAP_LIMIT)
+        if fixed is None:
+            fixed = np.zeros(xy.shape, dtype=np.int64)
+            fixed[snapped] = snap_window(xy[snapped], height)
+        fixed = np.where(snapped[:, None, None], fixed, 0)
+        fixed_area = signed_area2(fixed)
+        covers = np.where(snapped, fixed_area != 0, finite & (area != 0.0))
+    else:
+        snapped = np.zeros(len(xy), dtype=bool)
+        covers = finite & (area != 0.0)
+    keep = np.flatnonzero(covers)
     x0, x1 = _pixel_range(xy[keep, :, 0].min(axis=1), xy[keep, :, 0].max(axis=1), width)
     y0, y1 = _pixel_range(xy[keep, :, 1].min(axis=1), xy[keep, :, 1].max(axis=1), height)
+    if snap:  # the snapped box: the centres 256 x within [min, max] of the fixed positions
+        s = snapped[keep]
+        fk = fixed[keep[s]]
+        x0[s] = np.maximum(-(-fk[..., 0].min(axis=1) // FIXED_ONE), 0)
+        x1[s] = np.minimum(fk[..., 0].max(axis=1) // FIXED_ONE, width - 1)
+        y0[s] = np.maximum(-(-fk[..., 1].min(axis=1) // FIXED_ONE), 0)
+        y1[s] = np.minimum(fk[..., 1].max(axis=1) // FIXED_ONE, height - 1)
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
     visible = (bw > 0) & (bh > 0)
     keep, x0, y0, bw, bh = keep[visible], x0[visible], y0[visible], bw[visible], bh[visible]
@@ -86,8 +145,10 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
         per_chunk = max(chunk // (kw * kh), 1)
         for start in range(0, len(members), per_chunk):
             m = members[start:start + per_chunk]
-            parts.append(_cover_dense(xy[keep[m]], keep[m], area[keep[m]], x0[m], y0[m],
-                                      bw[m], bh[m], kw, kh))
+            t = keep[m]
+            parts.append(_cover_dense(xy[t], t, area[t], x0[m], y0[m], bw[m], bh[m], kw, kh,
+                                      fixed[t] if snap else None,
+                                      snapped[t] if snap else None))
     if not parts:
         z = np.zeros(0, dtype=np.int64)
         return Fragments(z, z, z, np.zeros((0, 3)))
@@ -104,8 +165,19 @@ def _box_size(n: np.ndarray) -> np.ndarray:
     return _BOX_SIZES[np.searchsorted(_BOX_SIZES, np.maximum(n, 1))]
 
 
-def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int) -> Fragments:
-    """Evaluate the three edge functions at every centre of (T, kh, kw) padded boxes."""
+def _bottom_left(a: np.ndarray, b: np.ndarray, sign: np.ndarray) -> np.ndarray:
+    """llvmpipe's ownership of centres exactly on edge a -> b in an off-screen GL
+    framebuffer: left edges (inward normal to the right) and, for a horizontal edge, the
+    one below the triangle in the image (inward normal up; GL's y-up bottom edge)."""
+    gx = -(b[:, 1] - a[:, 1]) * sign
+    gy = (b[:, 0] - a[:, 0]) * sign
+    return (gx > 0) | ((gx == 0) & (gy < 0))
+
+
+def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int,
+                 fixed=None, snapped=None) -> Fragments:
+    """Evaluate the three edge functions at every centre of (T, kh, kw) padded boxes:
+    exactly in int64 on the snapped positions where `snapped`, else in float64."""
     cols = np.arange(kw)[None, None, :]
     rows = np.arange(kh)[None, :, None]
     px = x0[:, None, None] + cols
@@ -118,12 +190,63 @@ def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int) -> Fragmen
     for p, q in ((xy[:, 1], xy[:, 2]), (xy[:, 2], xy[:, 0]), (xy[:, 0], xy[:, 1])):
         ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
         e = ex * (cy - p[:, 1, None, None]) - ey * (cx - p[:, 0, None, None])
-        se = e * sign[:, None, None]
-        inside &= (se > 0) | ((se == 0) & _top_left(p, q, sign)[:, None, None])
         lam.append(e)
+    if fixed is None or snapped.all():
+        if fixed is None:
+            inside &= _covers_float(xy, lam, sign)
+        else:
+            inside &= _covers_fixed(fixed, px, py)
+    else:
+        s = snapped[:, None, None]
+        inside &= np.where(s, _covers_fixed(fixed, px, py), _covers_float(xy, lam, sign))
     t, r, c = np.nonzero(inside)
-    weights = np.stack([e[t, r, c] for e in lam], axis=1) / area[t, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        weights = np.stack([e[t, r, c] for e in lam], axis=1) / area[t, None]
+    if fixed is not None:
+        # A sliver can be flat in float64 yet not once snapped (or flip): take its weights
+        # from the snapped triangle, so they still sum to one.
+        bad = ~np.isfinite(weights).all(axis=1) | (np.sign(area[t]) != _fixed_sign(fixed)[t])
+        if bad.any():
+            weights[bad] = _fixed_weights(fixed[t[bad]], px[t[bad], 0, c[bad]],
+                                          py[t[bad], r[bad], 0])
     return Fragments(tri_ids[t], px[t, 0, c], py[t, r, 0], weights)
+
+
+def _covers_float(xy, lam, sign) -> np.ndarray:
+    ok = True
+    for (p, q), e in zip(((xy[:, 1], xy[:, 2]), (xy[:, 2], xy[:, 0]), (xy[:, 0], xy[:, 1])),
+                         lam, strict=True):
+        se = e * sign[:, None, None]
+        ok = ok & ((se > 0) | ((se == 0) & _top_left(p, q, sign)[:, None, None]))
+    return ok
+
+
+def _fixed_sign(fixed: np.ndarray) -> np.ndarray:
+    return np.sign(signed_area2(fixed))
+
+
+def _covers_fixed(fixed: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
+    """Coverage of pixel centres (256 px, 256 py) by snapped triangles, exact in int64."""
+    sx, sy = px * FIXED_ONE, py * FIXED_ONE
+    sign = _fixed_sign(fixed)
+    ok = True
+    for p, q in ((fixed[:, 1], fixed[:, 2]), (fixed[:, 2], fixed[:, 0]),
+                 (fixed[:, 0], fixed[:, 1])):
+        ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
+        se = (ex * (sy - p[:, 1, None, None]) - ey * (sx - p[:, 0, None, None])) \
+            * sign[:, None, None]
+        ok = ok & ((se > 0) | ((se == 0) & _bottom_left(p, q, sign)[:, None, None]))
+    return ok
+
+
+def _fixed_weights(fixed: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Barycentric weights at centres (x, y) of snapped (F, 3, 2) triangles."""
+    f = fixed.astype(np.float64) / FIXED_ONE
+    area = signed_area2(f)
+    out = []
+    for p, q in ((f[:, 1], f[:, 2]), (f[:, 2], f[:, 0]), (f[:, 0], f[:, 1])):
+        out.append((q[:, 0] - p[:, 0]) * (y - p[:, 1]) - (q[:, 1] - p[:, 1]) * (x - p[:, 0]))
+    return np.stack(out, axis=1) / area[:, None]
 
 
 def rasterize_scanline(
