@@ -8,6 +8,8 @@ depth where the renderer has it.
 from __future__ import annotations
 
 import os
+import struct
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -80,7 +82,8 @@ def read_png(path: str | Path) -> tuple[np.ndarray, dict[str, str]]:
             rgba = np.asarray(im.convert("RGBA"))
     except Image.DecompressionBombError:
         raise fail(f"more than {MAX_READ_PIXELS} pixels (8192x8192): not read") from None
-    except (OSError, ValueError, SyntaxError, EOFError) as e:
+    except (OSError, ValueError, SyntaxError, EOFError, IndexError, struct.error,
+            zlib.error) as e:  # what Pillow's PNG decoder raises for damaged files
         if isinstance(e, LessonError):
             raise
         raise fail(f"not a readable PNG file: {e}") from None

@@ -301,13 +301,13 @@ def png_text(path: str | Path) -> tuple[dict[str, str], bool]:
                 continue
             name = kind.decode("ascii")
             if length > MAX_TEXT_BYTES or total + length > MAX_TEXT_TOTAL:
-                raise fail(f"a {name} chunk of {length} bytes: text chunks may have at most "
+                raise fail(f"a text chunk ({name}) of {length} bytes: text chunks may have at most "
                            f"{MAX_TEXT_BYTES} bytes each, {MAX_TEXT_TOTAL} in all")
             data, crc = fh.read(length), fh.read(4)
             if len(crc) < 4:
                 return text, True  # cut inside this chunk: the chunks before it stand
             if zlib.crc32(kind + data) != struct.unpack(">I", crc)[0]:
-                raise fail(f"a {name} chunk is damaged (its CRC does not match)")
+                raise fail(f"a text chunk ({name}) is damaged (its CRC does not match)")
             key, value = _text_chunk(kind, data, fail)
             total += len(value)
             if total > MAX_TEXT_TOTAL:
@@ -321,7 +321,7 @@ def _text_chunk(kind: bytes, data: bytes, fail) -> tuple[str, str]:
     key, sep, rest = data.partition(b"\0")
     name = kind.decode("ascii")
     if not sep or not 1 <= len(key) <= 79:
-        raise fail(f"a {name} chunk has no valid keyword")
+        raise fail(f"a text chunk ({name}) has no valid keyword")
     keyword = key.decode("latin-1")
     compressed, encoding = False, "latin-1"
     if kind == b"zTXt":
