@@ -263,6 +263,12 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
             raise SweepError(f"--set {sets[i].key}: given twice")
     if not 2 <= frames <= MAX_FRAMES:
         raise SweepError(f"--frames {frames}: must be in [2, {MAX_FRAMES}]")
+    for s in sets:  # parse_set checks these too; a SweepSet built by hand (the viewer) may not
+        if s.spacing not in SPACINGS:
+            raise SweepError(f"{s.key}: spacing {s.spacing!r} must be lin or log")
+        if s.spacing == "log" and not (s.start > 0 and s.end > 0):
+            raise SweepError(f"{s.key}: log spacing needs FROM and TO > 0 (v = a (b/a)^t), "
+                             f"not {format_value(s.start)} and {format_value(s.end)}")
     data = scene_to_dict(base)
     for ends in ((s.start for s in sets), (s.end for s in sets)):
         apply_values(data, sets, tuple(ends), source)

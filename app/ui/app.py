@@ -294,6 +294,10 @@ class ViewerApp:
         self.md = Markdown()
         self.md.setup()
         self.widgets = Widgets()
+        from .panels.sweep_dialog import SweepDialog  # noqa: PLC0415
+
+        self.sweep_dialog = SweepDialog()  # a slider's right click: "Sweep this value..."
+        self.widgets.on_context = self.sweep_dialog.context_menu
 
     def _setup_views(self, fixed: bool) -> None:
         from .exercise import ExerciseChecker  # noqa: PLC0415
@@ -457,6 +461,7 @@ class ViewerApp:
         imgui = self.imgui
         self.exercise.close()
         self._stats_pool.shutdown(wait=True)
+        self.sweep_dialog.close()
         self.md.shutdown()
         imgui.backends.opengl3_shutdown()
         self.implot.destroy_context(self.implot_ctx)
@@ -840,6 +845,7 @@ class ViewerApp:
         self._edit_column()
         self._views_window(visible)
         self._info_panels()
+        self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
 
     def visible_views(self) -> list[str]:
         v = [name for name in VIEWS if self.ui.views.get(name)]

@@ -36,6 +36,9 @@ class Widgets:
     rects: dict[str, Rect] = field(default_factory=dict)
     values: dict[str, object] = field(default_factory=dict)
     inject: dict[str, object] = field(default_factory=dict)
+    # called right after each slider and drag (wid, value, lo, hi): the viewer's right-click
+    # "Sweep this value..." (panels/sweep_dialog.py); None: no menu
+    on_context: object = None
 
     def begin_frame(self) -> None:
         self.rects.clear()
@@ -63,13 +66,19 @@ class Widgets:
         if log:
             flags |= imgui.SliderFlags_.logarithmic
         changed, v = imgui.slider_float(self.label(text, wid), float(value), lo, hi, fmt, flags)
-        return self._float_result(wid, changed, v, value, lo, hi)
+        return self._context(wid, lo, hi, self._float_result(wid, changed, v, value, lo, hi))
 
     def drag(self, wid: str, text: str, value: float, lo: float, hi: float,
              speed: float = 0.01, fmt: str = "%.3f") -> tuple[bool, float]:
         changed, v = imgui.drag_float(self.label(text, wid), float(value), speed, lo, hi, fmt,
                                       imgui.SliderFlags_.always_clamp)
-        return self._float_result(wid, changed, v, value, lo, hi)
+        return self._context(wid, lo, hi, self._float_result(wid, changed, v, value, lo, hi))
+
+    def _context(self, wid: str, lo: float, hi: float, result: tuple[bool, float]):
+        """The item's right-click menu (while it is still the last item), then `result`."""
+        if self.on_context is not None:
+            self.on_context(wid, result[1], lo, hi)
+        return result
 
     def _float_result(self, wid: str, changed: bool, v: float, value: float, lo: float,
                       hi: float) -> tuple[bool, float]:

@@ -1,0 +1,215 @@
+"""The viewer's "Sweep this value...": a slider's right-click menu opens a small dialog
+(from, to, frames, lin/log, format, label) that writes the animation next to the
+screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_cmd).
+
+Hooks (the viewer's, two lines):
+
+    Widgets.slider / Widgets.drag, after the imgui call:
+        if self.on_context is not None: self.on_context(wid, value, lo, hi)
+    ViewerApp, once:      self.widgets.on_context = self.sweep_dialog.context_menu
+    ViewerApp._gui, each frame, after the panels:
+        self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
+
+Only sliders whose value is a lesson key path get the menu item (`key_path`); the file is
+rendered by the cpu renderer in a worker thread (the viewer's GL contexts belong to the
+main thread), so the window keeps drawing while it is written.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import re
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from ...core.model import Scene
+
+FORMATS = ("gif", "png", "webp", "sheet")  # .png: animated PNG; sheet: one PNG contact sheet
+_LIGHT = re.compile(r"light(\d+)\.(spot_exponent|spot_cutoff|constant_attenuation|"
+                    r"linear_attenuation|quadratic_attenuation)")
+_FOG = re.compile(r"fog\.(density|start|end)")
+MAX_TRIES = 10000
+POPUP = "###sweep_dialog"  # the id; the title goes before the ###
+
+
+def key_path(wid: str, scene: Scene, selected_object: int = 0, edit_back: bool = False
+             ) -> str | None:
+    """The lesson key path a slider's widget id edits, or None for one that is no single
+    lesson value (blend.alpha is the diffuse colour's alpha, say)."""
+    if wid == "material.shininess":
+        i = min(max(selected_object, 0), len(scene.objects) - 1)
+        obj = scene.objects[i]
+        back = edit_back and scene.light_model.two_side and obj.back_material is not None
+        return f"objects[{i}].{'back_material' if back else 'material'}.shininess"
+    m = _LIGHT.fullmatch(wid)
+    if m and int(m.group(1)) < len(scene.lights):
+        return f"lights[{m.group(1)}].{m.group(2)}"
+    m = _FOG.fullmatch(wid)
+    if m and scene.fog is not None:
+        return f"fog.{m.group(1)}"
+    return None
+
+
+@dataclass(frozen=True)
+class SweepRequest:
+    """What the dialog asks for."""
+
+    key: str
+    start: float
+    end: float
+    frames: int = 16
+    spacing: str = "lin"
+    fmt: str = "gif"
+    label: bool = True
+
+
+def free_path(folder: Path, stem: str, ext: str) -> Path:
+    """The first `<stem>-NNN<ext>` in `folder` that does not exist yet."""
+    for n in range(1, MAX_TRIES + 1):
+        p = Path(folder) / f"{stem}-{n:03d}{ext}"
+        if not p.exists():
+            return p
+    raise FileExistsError(f"{folder}: no free name for {stem}-NNN{ext}")
+
+
+def sheet_grid(frames: int) -> tuple[int, int]:
+    """Columns and rows for a sheet of `frames` cells: about 4 wide, never more rows
+    than needed."""
+    cols = min(frames, 4)
+    return cols, -(-frames // cols)
+
+
+def write_request(req: SweepRequest, scene: Scene, folder: Path, stem: str,
+                  size: tuple[int, int], lang: str = "eu", lesson_name: str | None = None
+                  ) -> Path:
+    """Validate, render and write `req` for `scene` under a new numbered name in `folder`
+    (never replacing a file). LessonError / SweepError for a value the loader refuses."""
+    from ...sweep import SweepSet, make_sweep, parse_key_path  # noqa: PLC0415
+    from ...sweep_cmd import export_sweep  # noqa: PLC0415
+
+    s = SweepSet(req.key, parse_key_path(req.key), req.start, req.end, req.spacing)
+    sweep = make_sweep(scene, [s], req.frames, lesson_name or "<viewer>")
+    ext = ".png" if req.fmt == "sheet" else f".{req.fmt}"
+    sheet = sheet_grid(req.frames) if req.fmt == "sheet" else None
+    for _ in range(MAX_TRIES):
+        out = free_path(folder, f"{stem}-sweep", ext)
+        try:
+            export_sweep(sweep, out, renderer="cpu", size=size, label=req.label, lang=lang,
+                         sheet=sheet, about={"lesson": lesson_name}, overwrite=False)
+            return out
+        except FileExistsError:  # another writer took the name meanwhile: the next one
+            continue
+    raise FileExistsError(f"{folder}: no free name for {stem}-sweep-NNN{ext}")
+
+
+class SweepDialog:
+    """The right-click menu item and the dialog; one per viewer."""
+
+    def __init__(self) -> None:
+        self.request: SweepRequest | None = None  # the dialog's fields while it is open
+        self.lo, self.hi = 0.0, 1.0
+        self.lang = "eu"
+        self.future: concurrent.futures.Future | None = None
+        self.error = ""
+        self.written: Path | None = None
+        self._close = False
+        self._pending: tuple[str, float, float, float] | None = None
+        self._pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-sweep")
+
+    # -- the hook on each slider
+
+    def context_menu(self, wid: str, value: float, lo: float, hi: float) -> None:
+        """Call right after a slider: its right-click menu, with "Sweep this value..."."""
+        from imgui_bundle import imgui  # noqa: PLC0415
+
+        from ..state import tr  # noqa: PLC0415
+
+        if wid.startswith("sweep."):  # the dialog's own fields
+            return
+        if imgui.begin_popup_context_item(f"ctx##{wid}"):
+            if imgui.menu_item(tr("sweep_value", self.lang), "", False)[0]:
+                self._pending = (wid, float(value), float(lo), float(hi))
+            imgui.end_popup()
+
+    def open(self, wid: str, value: float, lo: float, hi: float) -> None:
+        """What the menu item does (tests call it directly)."""
+        self._pending = (wid, float(value), float(lo), float(hi))
+
+    # -- the dialog, each frame
+
+    def _finish(self, say) -> None:
+        """Collect the worker's result: the path (the dialog closes) or the error line."""
+        if self.future is None or not self.future.done():
+            return
+        try:
+            self.written = self.future.result()
+            if say is not None:
+                from ..state import tr  # noqa: PLC0415
+
+                say(tr("sweep_written", self.lang, path=str(self.written)))
+            self._close = True
+        except Exception as e:  # noqa: BLE001  (the loader's one line, shown in the dialog)
+            self.error = str(e)
+        self.future = None
+
+    def draw(self, w, scene: Scene, ui, lesson=None, say=None) -> None:
+        from imgui_bundle import imgui  # noqa: PLC0415
+
+        from ..state import tr  # noqa: PLC0415
+
+        self.lang = ui.lang
+        if self._pending is not None:
+            wid, _value, lo, hi = self._pending
+            self._pending = None
+            key = key_path(wid, scene, ui.selected_object, getattr(ui, "edit_back", False))
+            if key is not None and self.future is None:
+                self.request = SweepRequest(key, lo, hi)  # the slider's whole range at first
+                self.lo, self.hi = lo, hi
+                self.error, self._close = "", False
+                imgui.open_popup(POPUP)
+        self._finish(say)
+        if self.request is None:
+            return
+        opened = imgui.begin_popup_modal(tr("sweep_value", ui.lang) + POPUP, None,
+                                         imgui.WindowFlags_.always_auto_resize)
+        if not (opened[0] if isinstance(opened, tuple) else opened):
+            self.request = None  # closed by imgui (Escape)
+            return
+        if self._close:
+            self.request = None
+            imgui.close_current_popup()
+            imgui.end_popup()
+            return
+        r, lang = self.request, ui.lang
+        imgui.text(r.key)
+        _, start = w.drag("sweep.from", tr("sweep_from", lang), r.start, self.lo, self.hi)
+        _, end = w.drag("sweep.to", tr("sweep_to", lang), r.end, self.lo, self.hi)
+        _, frames = w.slider_int("sweep.frames", tr("sweep_frames", lang), r.frames, 2, 64)
+        _, spacing = w.choice("sweep.spacing", tr("sweep_spacing", lang), r.spacing,
+                              ("lin", "log"), ("lin", "log"))
+        _, fmt = w.choice("sweep.format", tr("sweep_format", lang), r.fmt, FORMATS,
+                          ("GIF", "APNG", "WebP", tr("sweep_sheet", lang)))
+        _, label = w.checkbox("sweep.label", tr("sweep_label", lang), r.label)
+        self.request = r = replace(r, start=start, end=end, frames=frames, spacing=spacing,
+                                   fmt=fmt, label=label)
+        if self.error:
+            imgui.push_text_wrap_pos(imgui.get_font_size() * 30)
+            imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.4, 1.0), self.error)
+            imgui.pop_text_wrap_pos()
+        if self.future is not None:
+            imgui.text(tr("saving", lang))
+        elif w.button("sweep.write", tr("sweep_write", lang)):
+            self.error = ""
+            size = tuple(lesson.size) if lesson is not None else (512, 512)
+            stem = lesson.slug if lesson is not None else "argitasuna"
+            name = lesson.path.name if lesson is not None else None
+            self.future = self._pool.submit(write_request, r, scene, Path(ui.shot_dir), stem,
+                                            size, lang, name)
+        imgui.same_line()
+        if w.button("sweep.cancel", tr("sweep_cancel", lang)):
+            self.request = None
+            imgui.close_current_popup()
+        imgui.end_popup()
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True)
