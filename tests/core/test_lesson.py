@@ -721,6 +721,67 @@ def test_lesson_error_is_one_line_picklable_and_a_value_error():
     assert str(e) == "x.toml: a.b: multi line"
 
 
+# --- inputs at the edges (issue 12) -------------------------------------------------------
+
+
+def test_numbers_beyond_a_gl_float_are_refused_naming_the_key():
+    err = parse_error(with_("lights", [{"diffuse": [1e300, 1, 1]}]))
+    assert_names(err, "proba.toml", "lights[0].diffuse[0]", "1e+300")
+    assert "32-bit" in str(err)
+    ok = parse(with_("lights", [{"diffuse": [3.4e38, 1, 1]}]))  # the largest GLfloat range
+    assert ok.scene.lights[0].diffuse[0] == 3.4e38
+
+
+def test_a_value_nested_too_deep_and_a_huge_integer_are_shown_short():
+    deep: object = 1
+    for _ in range(2000):  # deeper than Python's recursion limit
+        deep = {"a": deep}
+    err = parse_error(with_("background", deep))
+    msg = assert_names(err, "proba.toml", "background", None)
+    assert len(msg) < 300
+    err = parse_error(with_("lesson.size", [10 ** 5000, 1]))
+    assert "lesson.size[0] = <an integer of about 5000 digits>" in str(err)
+
+
+def test_bom_long_integers_and_deep_nesting_in_the_text(tmp_path):
+    text = '[lesson]\ntitle = "x"\n\n[[objects]]\nmesh = "sphere"\n'
+    cases = {
+        "bom.toml": ("\ufeff" + text, "line 1, column 1: the file starts with a UTF-8 "
+                     "byte-order mark"),
+        "int.toml": (text + "[camera]\nfov_y = " + "1" * 5000 + "\n",
+                     "line 7, column 9: a number of 5000 digits: at most 4300"),
+        "deep.toml": ("x = " + "[" * 40 + "]" * 40 + "\n" + text,
+                      "x[0][0][0]"),
+    }
+    for name, (body, words) in cases.items():
+        (tmp_path / name).write_text(body, encoding="utf-8")
+        err = pytest.raises(LessonError, load_lesson, tmp_path / name).value
+        assert str(err).startswith(f"{tmp_path / name}: ") and words in str(err), str(err)
+
+
+def test_the_lesson_path_must_be_a_regular_file_of_bounded_size(tmp_path):
+    import os  # noqa: PLC0415
+
+    os.mkfifo(tmp_path / "pipe.toml")
+    err = pytest.raises(LessonError, load_lesson, tmp_path / "pipe.toml").value
+    assert str(err) == f"{tmp_path}/pipe.toml: not a regular file (a FIFO)"
+    err = pytest.raises(LessonError, load_lesson, Path("/dev/zero")).value
+    assert str(err) == "/dev/zero: not a regular file (a character device)"
+    (tmp_path / "big.toml").write_bytes(b"#" * (2 << 20))
+    err = pytest.raises(LessonError, load_lesson, tmp_path / "big.toml").value
+    assert "2097152 bytes: a lesson file may have at most 1048576 bytes" in str(err)
+
+
+def test_an_obj_link_keeps_its_name_and_a_folder_is_not_a_file(tmp_path):
+    (tmp_path / "suzanne.data").write_bytes((DATA.parent / "pyramid.obj").read_bytes())
+    (tmp_path / "good-link.obj").symlink_to("suzanne.data")
+    lesson = parse(with_("objects", [{"mesh": "good-link.obj"}]), base_dir=tmp_path)
+    assert lesson.scene.objects[0].mesh == (tmp_path / "good-link.obj").as_posix()
+    (tmp_path / "dir.obj").mkdir()
+    err = parse_error(with_("objects", [{"mesh": "dir.obj"}]), base_dir=tmp_path)
+    assert str(err).endswith(f"not a regular file (a folder): {tmp_path}/dir.obj")
+
+
 # --- nothing but LessonError escapes, nothing half-read comes back -------------------------
 
 toml_scalars = st.one_of(
