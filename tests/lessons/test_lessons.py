@@ -39,6 +39,7 @@ SLUGS = (
     "02-itzaldura-ereduak",
     "03-gouraud-eskaneatzea",
     "04-phong-normalak",
+    "04b-normalak",
     "05-ingurune-argia",
     "06-isla-barreiatua",
     "07-ispilu-isla-phong",
@@ -72,8 +73,9 @@ def parity_size(size: tuple[int, int]) -> tuple[int, int]:
 # --- loading, texts -------------------------------------------------------------------------
 
 
-def test_the_lessons_are_the_seventeen_of_issue_5():
+def test_the_lessons_are_the_seventeen_of_issue_5_and_the_normals_of_issue_11():
     assert tuple(sorted(p.stem for p in LESSONS_DIR.glob("*.toml"))) == SLUGS
+    assert len(SLUGS) == 18
 
 
 @pytest.mark.parametrize("slug", SLUGS)
@@ -268,6 +270,7 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
          feat("gouraud", "lighting n_point=3")],
     ),
     "04-phong-normalak": (feat("phong", DIR1), [feat("gouraud", DIR1), feat("phong", DIR1)]),
+    "04b-normalak": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 3),
     "05-ingurune-argia": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 2),
     "06-isla-barreiatua": (
         feat("gouraud", DIR1),
@@ -530,3 +533,34 @@ def test_e4_the_lectures_rule_does_not_bound_the_light():
     b = make_cpu().render(unit.scene, le.size).rgba8[..., :3].astype(int)
     brighter = ((a - b).max(axis=2) > VISIBLE).mean()
     assert brighter >= VISIBLE_SHARE, f"d > 1 shows on only {brighter:.2%} of the pixels"
+
+
+# --- the normals lesson (issue 11: the missing slide) ----------------------------------------
+
+
+def test_normals_lesson_sorts_after_phong_and_old_numbers_still_resolve():
+    from app.cli import resolve_lesson  # noqa: PLC0415
+
+    assert SLUGS.index("04b-normalak") == SLUGS.index("04-phong-normalak") + 1
+    assert resolve_lesson("04b").stem == "04b-normalak"
+    for number, slug in (("4", "04-phong-normalak"), ("04", "04-phong-normalak"),
+                         ("5", "05-ingurune-argia"), ("17", "17-lanbroa")):
+        assert resolve_lesson(number).stem == slug
+
+
+def test_normals_lesson_shows_face_and_averaged_vertex_normals_under_gl_smooth():
+    from app.core.mesh import build_mesh, vertex_normals  # noqa: PLC0415
+
+    le = lesson("04b-normalak")
+    face, averaged, cube = (v.scene for v in le.variants)
+    assert {s.shading.model for s in (face, averaged, cube)} == {"gouraud"}
+    assert dict(face.objects[0].mesh_params)["smooth"] is False
+    assert face.objects[0].mesh == averaged.objects[0].mesh == "icosphere"
+    # the "averaged" normals are what the text says: the area-weighted mean of the faces
+    m = build_mesh(averaged.objects[0].mesh, averaged.objects[0].mesh_params)
+    assert np.allclose(m.normals, vertex_normals(m.positions, m.triangles), atol=1e-9)
+    # and one sees the difference: facets against a smooth surface
+    share = visible_share(make_cpu().render(face, le.size).rgba8,
+                          make_cpu().render(averaged, le.size).rgba8)
+    assert share >= 0.05, f"face and vertex normals differ on only {share:.1%} of the pixels"
+    assert "glNormal" in le.text and "GL_SMOOTH" in le.text and "glNormal" in le.text_en
