@@ -20,6 +20,7 @@ from .resources import lessons_dir
 
 LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel carries
 RENDERERS = ("cpu", "gpu", "fixed")
+FOLDER_OUTPUTS = ("compare", "report", "stability")  # -o is a folder; elsewhere a file name
 COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep", "inspect")
 
 
@@ -228,7 +229,8 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         if getattr(args, "output", None):  # every command's -o, before any work
-            check_output(args.output, folder=not Path(args.output).suffix)
+            folder = args.command in FOLDER_OUTPUTS or not Path(args.output).suffix
+            check_output(args.output, folder=folder)
         return int(args.func(args) or 0)
     except (UsageError, LessonError, MeshError, FileExistsError, OutputError) as e:
         print(f"argitasuna: {e}", file=sys.stderr)
