@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.model import Scene
+from .edits import Edits
 from .state import (
     EDIT_PANELS,
     INFO_PANELS,
@@ -115,6 +116,7 @@ class ViewerApp:
         self.lesson = None
         self.lesson_error: str | None = None
         self.scene = Scene()
+        self.edits = Edits()  # each lesson's edited Scene and its undo / redo
         self._open_target(target)
 
         self._pyglet = pyglet = _import_pyglet(headless)
@@ -204,9 +206,11 @@ class ViewerApp:
         if lesson is None:
             self.lesson_error = self.deck.errors.get(self.deck.paths[index])
             return False
+        if self.lesson is not None:  # the lesson left keeps its edits (until Reset)
+            self.edits.track(self.lesson.path, self.lesson.scene, self.scene, False)
         self.lesson = lesson
         self.lesson_error = None
-        self.scene = lesson.scene
+        self.scene = self.edits.scene_for(lesson.path, lesson.scene)
         ui = self.ui
         ui.open_panels = panels_for(lesson.scene, tuple(lesson.panels))
         ui.selected_light = ui.selected_object = 0
@@ -229,8 +233,36 @@ class ViewerApp:
         self.goto(self.deck.step(-1))
 
     def reset(self) -> None:
+        """The lesson's own Scene again (one undo step brings the edits back)."""
         if self.lesson is not None:
             self.scene = self.lesson.scene
+
+    def forget_edits(self) -> None:
+        """Every lesson back to its own Scene, no undo history: a new session."""
+        self.edits.forget()
+        if self.lesson is not None:
+            self.scene = self.lesson.scene
+
+    def _edits_key(self) -> Path | None:
+        return self.lesson.path if self.lesson is not None else None
+
+    def _track_edits(self, gesture: bool) -> None:
+        original = self.lesson.scene if self.lesson is not None else self.scene
+        self.edits.track(self._edits_key(), original, self.scene, gesture)
+
+    def undo(self) -> bool:
+        self._track_edits(False)
+        scene = self.edits.undo(self._edits_key())
+        if scene is not None:
+            self.scene = scene
+        return scene is not None
+
+    def redo(self) -> bool:
+        self._track_edits(False)
+        scene = self.edits.redo(self._edits_key())
+        if scene is not None:
+            self.scene = scene
+        return scene is not None
 
     def set_scene(self, scene: Scene) -> None:
         self.scene = scene
@@ -396,6 +428,8 @@ class ViewerApp:
             imgui.pop_font()
         if self.scene is not before and self.scene != before:
             self.scene_changed_at = time.perf_counter()
+        # one undo step per gesture: a slider held (an active item) keeps adding to it
+        self._track_edits(imgui.is_any_item_active())
         self._render_views()
         imgui.render()
         fb_w, fb_h = self.window.get_framebuffer_size()
@@ -492,22 +526,41 @@ class ViewerApp:
         if symbol == key.F12:
             self.screenshot()
             return handled
+        if symbol == key.ESCAPE and self.imgui.get_io().want_text_input:
+            return None  # imgui's: it leaves the text field
         if symbol == key.ESCAPE:  # never close the window by accident in front of a class
             self.ui.presentation = False
             return handled
         if symbol == key.Q and modifiers & key.MOD_CTRL:
             self.closed = True
             return handled
-        if self.imgui.get_io().want_text_input:
-            return None  # the keys belong to the text field being edited
-        if symbol in (key.PAGEDOWN, key.RIGHT, key.DOWN):
+        # the clicker's keys always turn the page
+        if symbol == key.PAGEDOWN:
             self.next_lesson()
             return handled
-        if symbol in (key.PAGEUP, key.LEFT, key.UP):
+        if symbol == key.PAGEUP:
             self.prev_lesson()
             return handled
-        if symbol == key.HOME and modifiers & key.MOD_CTRL:
+        imgui = self.imgui
+        if imgui.get_io().want_text_input:
+            return None  # the keys belong to the text field being edited (its own undo)
+        ctrl = modifiers & key.MOD_CTRL
+        if ctrl and symbol == key.Z:
+            (self.redo if modifiers & key.MOD_SHIFT else self.undo)()
+            return handled
+        if ctrl and symbol == key.Y:
+            self.redo()
+            return handled
+        if symbol == key.HOME and ctrl:
             self.reset()
+            return handled
+        if imgui.is_any_item_active() or imgui.is_any_item_focused():
+            return None  # a widget held or focused gets the arrows
+        if symbol in (key.RIGHT, key.DOWN):
+            self.next_lesson()
+            return handled
+        if symbol in (key.LEFT, key.UP):
+            self.prev_lesson()
             return handled
         return None
 

@@ -64,6 +64,7 @@ def app(viewer):
     viewer.ui.lang = "eu"
     viewer.ui.pinned = viewer.ui.hover = None
     viewer.widgets.inject.clear()
+    viewer.forget_edits()  # each test starts from the lessons' own scenes
     if len(viewer.deck):
         viewer.goto(0)
     viewer.step()

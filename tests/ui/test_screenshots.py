@@ -67,7 +67,7 @@ def test_opening_a_screenshot_restores_its_scene(app, tmp_path):
     show(app, edited_scene(app), {"lights"})
     wanted = app.scene
     path = app.screenshot("gpu", (32, 32)).result(timeout=30)
-    app.goto(0)
+    app.reset()  # (a lesson change keeps the edit now)
     assert app.scene != wanted
     app._open_target(str(path))
     assert app.scene == wanted
