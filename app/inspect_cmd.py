@@ -6,7 +6,9 @@ The JSON has, at the top, `rgba8` (what the cpu renderer writes at the pixel), a
 fragment in write order `object`, `shading`, `interpolation`, `color` (RGBA before fog and
 blending), `lighting` (the equation where it was evaluated), for Gouraud and Phong a
 `scanline` object (I1, I2, I3, y1, y2, y3, ys, xa, xb, xp, Ia, Ib, Ip, dI, ...; under
-Phong the I's are the normals N), `fog` and `blend`. Infinite or NaN numbers are null.
+Phong the I's are the normals N; positions in GL window coordinates, y up from the bottom
+edge, so y1 >= y2 >= y3 with vertex 1 at the top), `fog` and `blend`. Infinite or NaN
+numbers are null.
 """
 
 from __future__ import annotations

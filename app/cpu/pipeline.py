@@ -527,15 +527,17 @@ class CpuRenderer:
 
 
 def _window_corners(scene: Scene, size: tuple[int, int], p_eye: np.ndarray):
-    """The (3, 2) window positions of a triangle's eye-space corners as the rasterizer
-    computes them, or None when the near or far plane clips the triangle."""
+    """The (3, 2) GL window positions (y up from the bottom edge, as the lecture writes
+    them) of a triangle's eye-space corners, from the rasterizer's window transform (rows
+    from the top), or None when the near or far plane clips the triangle."""
     width, height = size
     clip = homogeneous(clip_from_view(scene.camera, width / height), p_eye)
     if ((clip[:, 2] + clip[:, 3]) < 0).any() or ((clip[:, 3] - clip[:, 2]) < 0).any():
         return None
     window = window_from_ndc(width, height)
     ndc = clip[:, :3] / clip[:, 3:4]
-    return (ndc @ window[:3, :3].T + window[:3, 3])[:, :2]
+    xy = (ndc @ window[:3, :3].T + window[:3, 3])[:, :2]
+    return np.stack([xy[:, 0], height - xy[:, 1]], axis=1)
 
 
 def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
@@ -606,7 +608,7 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
             if xy is None:
                 note = "clipped"
             else:
-                scan = rec.scanline(xy, values, pixel[0] + 0.5, pixel[1] + 0.5,
+                scan = rec.scanline(xy, values, pixel[0] + 0.5, geo.size[1] - (pixel[1] + 0.5),
                                     "I" if model == "gouraud" else "N")
                 note = None if scan is not None else "degenerate"
         else:

@@ -129,13 +129,15 @@ def lighting_at(lit: lt.Lit, k: int, p, material: Material, options: lt.Lighting
 @dataclass(frozen=True, eq=False)
 class Scanline:
     """The scanline formulas at one pixel, for I (vertex colours, Gouraud) or N (vertex
-    normals, Phong). Vertices 1, 2, 3 are the triangle's sorted by screen y, 1 at the top;
-    edge a is 1-2 above vertex 2 and 2-3 below it, edge b is 1-3."""
+    normals, Phong). Positions are GL window coordinates as the lecture writes them: x to
+    the right, y up from the image's bottom edge, pixel centres at k + 0.5. Vertices 1, 2, 3
+    are the triangle's sorted by y from the top (y_1 >= y_2 >= y_3); edge a is 1-2 above
+    vertex 2 and 2-3 below it, edge b is 1-3."""
 
     quantity: str  # "I" or "N"
     order: tuple[int, int, int]  # the triangle corner (0, 1, 2) that is vertex 1, 2, 3
     x: tuple[float, float, float]  # x_1, x_2, x_3 (window, pixels)
-    y: tuple[float, float, float]  # y_1, y_2, y_3 (rows down)
+    y: tuple[float, float, float]  # y_1 >= y_2 >= y_3 (y up)
     values: np.ndarray  # (3, K) I_1, I_2, I_3 (or N_1, N_2, N_3)
     y_s: float  # the scan line through the pixel's centre
     x_p: float  # the pixel's centre
@@ -171,17 +173,17 @@ def _lerp(q1, q2, z1: float, z2: float, z: float):
 
 def scanline(xy: np.ndarray, values: np.ndarray, x_p: float, y_s: float,
              quantity: str = "I") -> Scanline | None:
-    """Lesson 03's formulas for the pixel centre (x_p, y_s) of the triangle with window
-    corners xy (3, 2) and per-corner values (3, K). None where the formulas divide by zero
-    (the scan line misses the triangle, or x_a = x_b)."""
+    """Lesson 03's formulas for the pixel centre (x_p, y_s) of the triangle with GL window
+    corners xy (3, 2) (y up) and per-corner values (3, K). None where the formulas divide
+    by zero (the scan line misses the triangle, or x_a = x_b)."""
     xy = np.asarray(xy, dtype=np.float64)
     values = np.asarray(values, dtype=np.float64)
-    order = np.argsort(xy[:, 1], kind="stable")  # as the rasterizer's scanline path sorts
+    order = np.argsort(-xy[:, 1], kind="stable")  # top first, as the rasterizer's scanline
     (x1, y1), (x2, y2), (x3, y3) = (tuple(float(c) for c in xy[k]) for k in order)
     q1, q2, q3 = values[order]
-    if not (y1 <= y_s <= y3) or y3 == y1:
+    if not (y3 <= y_s <= y1) or y3 == y1:
         return None
-    if y_s < y2:
+    if y_s > y2:
         edge_a = (1, 2)
         x_a, i_a = _lerp(x1, x2, y1, y2, y_s), _lerp(q1, q2, y1, y2, y_s)
     elif y3 != y2:

@@ -96,7 +96,7 @@ def _check_scanline(f: rec.FragmentRecord):
     s = f.scanline
     (y1, y2, y3), (x1, x2, x3) = s.y, s.x
     i1, i2, i3 = s.values
-    assert y1 <= y2 <= y3 and y1 <= s.y_s <= y3
+    assert y1 >= y2 >= y3 and y1 >= s.y_s >= y3  # GL's window y, up: 1 at the top
     if s.edge_a == (1, 2):  # I_a = I_1 + (I_2 - I_1)(y_s - y_1)/(y_2 - y_1)
         assert _close(s.i_a, i1 + (i2 - i1) * (s.y_s - y1) / (y2 - y1))
         assert _close(s.x_a, x1 + (x2 - x1) * (s.y_s - y1) / (y2 - y1))

@@ -1,7 +1,8 @@
 """The formula overlay: the lecture's equation for what is on screen, with the live values
 (and, when a pixel is inspected, that pixel's terms) substituted. The text comes from
 `app.ui.formulas.formula_markdown`; this panel only shows it, cached until the Scene, the
-lesson, the language or the inspected pixel change."""
+lesson, the language or the inspected pixel change. With a Gouraud or Phong pixel inspected,
+lesson 03's slide follows: the pixel's triangle with the scan line, x_a, x_b and x_p."""
 
 from __future__ import annotations
 
@@ -27,6 +28,7 @@ class FormulaText:
         self.stale = False
         self.text = ""
         self.error: str | None = None
+        self.entry = None  # the pixel's FragmentRecord the text was made with, or None
         try:
             from ..formulas import formula_markdown  # noqa: PLC0415
 
@@ -50,6 +52,7 @@ class FormulaText:
             self.stale = True  # the same lesson and language, new numbers: soon
             return self.text
         self._key, self._at, self.stale = key, now, False
+        self.entry = pixel_terms
         if self._fn is None:
             self.text = ""
         else:
@@ -71,3 +74,9 @@ def draw(pc: PanelContext, formula: FormulaText, text: str, md: Markdown) -> Non
     if not md.latex:
         imgui.text_disabled(pc.tr("formula_plain"))
     md.render_formula(text)
+    scan = getattr(formula.entry, "scanline", None)
+    if scan is not None:
+        from .inspector import draw_diagram  # noqa: PLC0415
+
+        imgui.separator()
+        draw_diagram(scan, max(min(imgui.get_content_region_avail().x, 360.0), 120.0))

@@ -162,8 +162,9 @@ def term_lines(record, lang: str, tr) -> list[tuple[str, str]]:
 
 def diagram_geometry(scanline, box: tuple[float, float]):
     """The slide's drawing in a box of (width, height) pixels: the triangle's corners 1, 2,
-    3, the scan line's ends, x_a, x_b and the pixel, as box coordinates (y down). The
-    triangle is scaled to fit with a margin, keeping its shape."""
+    3, the scan line's ends, x_a, x_b and the pixel, as box coordinates (y down; the
+    record's y is GL's, up). The triangle is scaled to fit with a margin, keeping its
+    shape."""
     xs, ys = np.array(scanline.x), np.array(scanline.y)
     w, h = box
     margin = 14.0
@@ -172,7 +173,7 @@ def diagram_geometry(scanline, box: tuple[float, float]):
     cx = margin + (w - 2 * margin - (xs.max() - xs.min()) * scale) / 2
 
     def at(x, y):
-        return (cx + (x - xs.min()) * scale, margin + (y - ys.min()) * scale)
+        return (cx + (x - xs.min()) * scale, margin + (ys.max() - y) * scale)
 
     corners = [at(x, y) for x, y in zip(xs, ys, strict=True)]
     return {"corners": corners, "a": at(scanline.x_a, scanline.y_s),
@@ -237,13 +238,36 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     top = frags[-1] if frags else None
     if top is not None and top.scanline is not None:
         draw_diagram(top.scanline, max(min(imgui.get_content_region_avail().x, 320.0), 120.0))
-    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
-    if frags and imgui.begin_table("inspector.terms", 2, flags):
-        for name, value in term_lines(data.terms, pc.ui.lang, tr):
-            imgui.table_next_row()
-            imgui.table_next_column()
-            imgui.text(name)
-            imgui.table_next_column()
-            imgui.text(value)
-        imgui.end_table()
+    if frags:
+        _draw_rows(term_lines(data.terms, pc.ui.lang, tr))
     return unpin
+
+
+def _draw_rows(rows: list[tuple[str, str]]) -> None:
+    """Name and value in a two-column table; a row without a value is a heading, wrapped
+    across the panel between tables."""
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
+    width = imgui.get_font_size() * 9.0
+    table = 0
+    open_ = False
+    for name, value in rows:
+        if value == "":
+            if open_:
+                imgui.end_table()
+                open_ = False
+            imgui.text_wrapped(name)
+            continue
+        if not open_:
+            open_ = imgui.begin_table(f"inspector.terms.{table}", 2, flags)
+            table += 1
+            if not open_:
+                continue
+            imgui.table_setup_column("name", imgui.TableColumnFlags_.width_fixed, width)
+            imgui.table_setup_column("value", imgui.TableColumnFlags_.width_stretch)
+        imgui.table_next_row()
+        imgui.table_next_column()
+        imgui.text(name)
+        imgui.table_next_column()
+        imgui.text(value)
+    if open_:
+        imgui.end_table()
