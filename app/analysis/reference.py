@@ -33,7 +33,7 @@ def _renderer(kind: str, slot: str = ""):
     targets have slots of their own so that they do not evict each other's pass."""
     key = f"{kind}:{slot}"
     if key not in _renderers:
-        from ..cli import make_renderer  # noqa: PLC0415
+        from ..renderers import make_renderer  # noqa: PLC0415
 
         _renderers[key] = make_renderer(kind)
     return _renderers[key]
