@@ -102,17 +102,10 @@ def pick_variant(path: Path, scene, lesson, variant: str | None):
 
 
 def make_renderer(kind: str):
-    if kind == "cpu":
-        from .cpu.pipeline import CpuRenderer  # noqa: PLC0415
+    """app/renderers.py's factory (kept here for callers of app.cli.make_renderer)."""
+    from .renderers import make_renderer as make  # noqa: PLC0415
 
-        return CpuRenderer()
-    if kind == "gpu":
-        from .gpu.renderer import GpuRenderer  # noqa: PLC0415
-
-        return GpuRenderer()
-    from .fixed.renderer import FixedRenderer  # noqa: PLC0415
-
-    return FixedRenderer()
+    return make(kind)
 
 
 def cmd_render(args) -> int:
