@@ -115,8 +115,8 @@ def careful_light(scene: Scene, material: Material, p: np.ndarray, n: np.ndarray
             s_dir = view[:3, :3] @ np.array(light.spot_direction, dtype=np.float64)
             s_dir /= np.linalg.norm(s_dir)
             cos_dir = -(l_vec @ s_dir)
-            if light.spot_cutoff != 180.0:
-                inside = cos_dir >= math.cos(math.radians(light.spot_cutoff))
+            if light.has_cone:
+                inside = cos_dir >= light.cos_cutoff
                 spot = np.where(inside, np.maximum(cos_dir, 0.0) ** light.spot_exponent
                                 if light.spot_exponent else 1.0, 0.0)
         n_l = np.sum(n * l_vec, axis=1)

@@ -92,6 +92,7 @@ from .model import (
     INTERPOLATIONS,
     LIGHT_TYPES,
     MAX_LIGHTS,
+    NO_CONE,
     SHADING_MODELS,
     SOURCE_ONLY_FACTORS,
     SPECULAR_MODELS,
@@ -849,7 +850,7 @@ def _light(ctx: _Ctx, kp: str, v: Any, index: int) -> Light:
         )
     if "spot_cutoff" in t:
         c = ctx.number(_k(kp, "spot_cutoff"), t["spot_cutoff"])
-        if not (0.0 <= c <= 90.0 or c == 180.0):
+        if not (0.0 <= c <= 90.0 or c == NO_CONE):
             ctx.fail(
                 _k(kp, "spot_cutoff"),
                 t["spot_cutoff"],

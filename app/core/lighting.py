@@ -14,12 +14,11 @@ the lecture writes a different formula (SEMANTICS.md, E1..E8); the default is Op
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .model import ColorMaterial, Light, LightModel, Material, Object, Scene
+from .model import ColorMaterial, Light, LightModel, Material, Object, Scene, spot_cos_cutoff
 from .spaces import normalize, view_from_world
 
 HALFWAY_EPS = 1e-12  # |l + v|^2 below this: l = -v, the halfway vector is undefined
@@ -157,14 +156,16 @@ def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
 
 def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False) -> np.ndarray:
     """c_spot = max(-l . s_dir, 0)^s_exp inside the cone (-l . s_dir >= cos(cutoff)),
-    0 outside, 1 when cutoff = 180 (GL). lecture=True (E6): no cone at all."""
+    0 outside, 1 with no cone (cutoff = model.NO_CONE, GL). lecture=True (E6): no cone at
+    all."""
     cos_dir = dot(-l, np.asarray(s_dir, dtype=_float_type(l)))
-    if cutoff_deg == 180.0 and not lecture:
+    cos_cut = spot_cos_cutoff(cutoff_deg)
+    if cos_cut <= -1.0 and not lecture:
         return np.ones(cos_dir.shape, dtype=cos_dir.dtype)
     c = spec_pow(np.maximum(cos_dir, 0.0), s_exp)
     if lecture:
         return c
-    return np.where(cos_dir >= math.cos(math.radians(cutoff_deg)), c, 0.0)
+    return np.where(cos_dir >= cos_cut, c, 0.0)
 
 
 def attenuation_gain_at_source(s_c: float, s_l: float, s_q: float) -> float:

@@ -9,6 +9,7 @@ Angles are in degrees, colours are RGBA in [0, 1] (light colours may exceed 1, a
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -69,6 +70,14 @@ ERRATA: dict[str, str] = {
     "E8": "flat: the face normal instead of the last vertex",
 }
 
+NO_CONE = 180.0  # GL_SPOT_CUTOFF's one value outside [0, 90]: no cone, c_spot = 1 (GL 2.1, 2.14.1)
+
+
+def spot_cos_cutoff(cutoff_deg: float) -> float:
+    """cos(s_cut), the form every test of the cone uses (pbrt's cosFalloffEnd); -1 for
+    NO_CONE, which every direction passes."""
+    return -1.0 if cutoff_deg == NO_CONE else math.cos(math.radians(cutoff_deg))
+
 
 @dataclass(frozen=True)
 class Light:
@@ -98,6 +107,15 @@ class Light:
         # GL has no spot type: a positional light with cutoff != 180 is a spotlight. Ours
         # is explicit so that a point light never computes c_spot.
         return self.type == "spot"
+
+    @property
+    def has_cone(self) -> bool:
+        """A cutoff cone is set (GL_SPOT_CUTOFF != 180)."""
+        return self.spot_cutoff != NO_CONE
+
+    @property
+    def cos_cutoff(self) -> float:
+        return spot_cos_cutoff(self.spot_cutoff)
 
     @property
     def attenuation(self) -> tuple[float, float, float]:

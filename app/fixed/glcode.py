@@ -26,7 +26,7 @@ import numpy as np
 
 from ..core import spaces
 from ..core.mesh import build_mesh
-from ..core.model import MAX_LIGHTS, Light, Material, Object, Scene, default_light
+from ..core.model import MAX_LIGHTS, NO_CONE, Light, Material, Object, Scene, default_light
 
 MAX_SHININESS = 128.0  # GL's range for GL_SHININESS and GL_SPOT_EXPONENT is [0, 128]
 
@@ -235,10 +235,10 @@ def _light_calls(
         cutoff = _f(light.spot_cutoff)
         if lecture["E6"]:
             cutoff = 90.0 if exponent > 0.0 else 180.0
-        elif cutoff != 180.0:
+        elif light.has_cone:
             cutoff = _clamped(calls, f"{name} spot_cutoff", cutoff, 0.0, 90.0)
     else:  # point and directional lights are never spots
-        direction, exponent, cutoff = (0.0, 0.0, -1.0), 0.0, 180.0
+        direction, exponent, cutoff = (0.0, 0.0, -1.0), 0.0, NO_CONE
     for pname, value in (
         ("GL_SPOT_DIRECTION", direction),
         ("GL_SPOT_EXPONENT", exponent),

@@ -15,7 +15,6 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import functools
-import math
 import os
 import statistics
 import time
@@ -172,9 +171,7 @@ def pack_lights(scene: Scene, features: Features) -> np.ndarray:
         if kind == "spot":
             rec["spot_direction"] = el.spot_direction
             rec["spot_exponent"] = light.spot_exponent
-            rec["spot_cos_cutoff"] = (
-                -1.0 if light.spot_cutoff == 180.0 else math.cos(math.radians(light.spot_cutoff))
-            )
+            rec["spot_cos_cutoff"] = light.cos_cutoff  # -1: no cone
     return block
 
 

@@ -723,10 +723,10 @@ def _spot_blocks(ctx: _Ctx) -> list[Block]:
         if not li.is_spot:
             continue
         blocks.append(_light_label(ctx, index, li))
-        if li.spot_cutoff == 180.0 and not ctx.lecture("E6"):
+        if not li.has_cone and not ctx.lecture("E6"):
             blocks.append(_eq(cat(C_SPOT, EQ, "1", SPACE, S_CUT, EQ, "180°")))
         else:
-            cut = num(math.cos(math.radians(li.spot_cutoff)))
+            cut = num(li.cos_cutoff)
             blocks.append(_eq(_spot_equation(ctx, num(li.spot_exponent), cut)))
         blocks.append(_eq(cat(S_DIR, EQ, rgb(li.spot_direction), SPACE, S_EXP, EQ,
                               num(li.spot_exponent), SPACE, S_CUT, EQ,

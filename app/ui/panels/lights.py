@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from ...core.model import LIGHT_TYPES, MAX_LIGHTS, Light, Scene
+from ...core.model import LIGHT_TYPES, MAX_LIGHTS, NO_CONE, Light, Scene
 from ..state import PanelContext
 
 _DEFAULT = Light()
@@ -144,11 +144,10 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
                               0.0, SPOT_EXPONENT_MAX, "%.1f")
         if changed:
             light = replace(light, spot_exponent=x)
-        no_cone = light.spot_cutoff == 180.0
-        changed, no_cone = w.checkbox(f"{p}.no_cone", tr("no_cone"), no_cone)
+        changed, no_cone = w.checkbox(f"{p}.no_cone", tr("no_cone"), not light.has_cone)
         if changed:
-            light = replace(light, spot_cutoff=180.0 if no_cone else 45.0)
-        if light.spot_cutoff != 180.0:
+            light = replace(light, spot_cutoff=NO_CONE if no_cone else 45.0)
+        if light.has_cone:
             changed, x = w.slider(f"{p}.spot_cutoff", tr("spot_cutoff"), light.spot_cutoff,
                                   0.0, SPOT_CUTOFF_MAX, "%.1f°")
             if changed:
