@@ -20,7 +20,6 @@ compiled OpenGL 3 renderer (TECH-NOTES.md).
 
 from __future__ import annotations
 
-import collections
 import concurrent.futures
 import os
 import sys
@@ -29,29 +28,23 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
 from ..core.model import Scene
 from .edits import Edits
 from .state import (
     EDIT_PANELS,
-    INFO_PANELS,
     LESSONS_DIR,
     VIEWS,
     LessonDeck,
     PanelContext,
-    Pixel,
     UiState,
     both,
     panels_for,
-    tr,
 )
 
 DEFAULT_WINDOW = (1280, 720)
 PRESENTATION_FONT_SCALE = 1.5
 BASE_FONT_SIZE = 16.0
-SHOT_SIZES: tuple[tuple[int, int], ...] = ((512, 512), (1024, 1024), (1280, 720),
-                                           (1920, 1080), (3840, 2160))
+
 
 
 class TargetError(Exception):
@@ -152,18 +145,8 @@ class ViewerApp:
             on_resize=dirty, on_expose=dirty, on_activate=dirty,
         )
         self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close)
-        from ..analysis.report import FrameTimes  # noqa: PLC0415
-
-        self.times = FrameTimes(self.PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
-        self.last_shot: concurrent.futures.Future | None = None
-        self._shot_window_pending: concurrent.futures.Future | None = None
-        self._messages: collections.deque = collections.deque()
-        self._requested: tuple | None = None
-        self._fixed_requested: tuple | None = None
-        self._inspect_requested: tuple | None = None
-        self._drag_start: tuple[float, float] | None = None
         self._layout = None
 
     # --- targets and lessons -------------------------------------------------------------
@@ -332,50 +315,30 @@ class ViewerApp:
         self.widgets.on_context = self.sweep_dialog.context_menu
 
     def _setup_views(self, fixed: bool) -> None:
-        from .exercise import ExerciseChecker  # noqa: PLC0415
+        from .files import Files  # noqa: PLC0415
         from .panels.formula import FormulaText  # noqa: PLC0415
         from .panels.glcode import GlCode  # noqa: PLC0415
-        from .views import (  # noqa: PLC0415
-            GpuView,
-            ImageTexture,
-            RenderWorker,
-            Retired,
-            make_cpu_renderer,
-            make_fixed_renderer,
-        )
+        from .viewset import ViewSet  # noqa: PLC0415
 
-        self.retired = Retired()  # textures replaced this frame: released after drawing
-        self.gpu = GpuView(self.ctx, self.retired)
-        self.cpu_tex = ImageTexture(self.ctx, retired=self.retired)
-        self.diff_tex = ImageTexture(self.ctx, retired=self.retired)
-        self.fixed_tex = ImageTexture(self.ctx, retired=self.retired)
-        self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
-        self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
-            else None
-        # exercise mode: the attempt judged on a thread of its own, the two pictures shown
-        self.exercise = ExerciseChecker()
-        self.target_tex = ImageTexture(self.ctx, retired=self.retired)
-        self.attempt_tex = ImageTexture(self.ctx, retired=self.retired)
-        self._target_shown = None  # the lesson whose target is in target_tex
-        self._attempt_shown = None  # the Check whose picture is in attempt_tex
-        self.writer = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-png")
-        self.cpu_shown = None  # the Result in cpu_tex
-        self.fixed_shown = None
-        self.diff = None  # DiffResult in diff_tex
-        self._diff_key: tuple | None = None
-        self._diff_gpu = None  # the gpu view read back for the difference (RGBA8)
-        self._live = None  # LiveError of the gpu view against the cpu reference
-        self._live_key: tuple | None = None  # the difference it is for
-        self._live_job: tuple | None = None  # (key, Future) computing it off the UI thread
-        self._stats_pool = concurrent.futures.ThreadPoolExecutor(
-            1, thread_name_prefix="argitasuna-stats")
-        self.inspect_result: tuple | None = None
-        self._gpu_pixel_key: tuple | None = None
-        self._gpu_pixel = None
+        self.views = ViewSet(self.ctx, fixed)  # renderers, workers, textures, difference
+        self.files = Files()  # screenshots
         self.formula = FormulaText()
         self.glcode = GlCode()
-        self._fixed_notes_key = None
-        self._fixed_notes: list[str] = []
+
+    # What the views own, under the names the tests and benchmarks know.
+    gpu = property(lambda self: self.views.gpu)
+    cpu_worker = property(lambda self: self.views.cpu_worker)
+    fixed_worker = property(lambda self: self.views.fixed_worker)
+    exercise = property(lambda self: self.views.exercise)
+    times = property(lambda self: self.views.times)
+    cpu_shown = property(lambda self: self.views.cpu_shown)
+    fixed_shown = property(lambda self: self.views.fixed_shown)
+    diff = property(lambda self: self.views.diff)
+    inspect_result = property(lambda self: self.views.inspect_result)
+    target_tex = property(lambda self: self.views.target_tex)
+    attempt_tex = property(lambda self: self.views.attempt_tex)
+    retired = property(lambda self: self.views.retired)
+    last_shot = property(lambda self: self.files.last_shot)
 
     # --- the frame loop --------------------------------------------------------------------
 
@@ -437,10 +400,11 @@ class ViewerApp:
         self.ctx.viewport = (0, 0, fb_w, fb_h)
         self.ctx.clear(*self.clear_color)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
-        self.retired.flush()  # imgui has drawn the textures this frame named
+        self.views.retired.flush()  # imgui has drawn the textures this frame named
         self._check_gl("frame")
-        if self._shot_window_pending is not None:
-            self._read_window_shot()
+        if self.files.window_pending is not None:
+            self.files.read_window(self.ctx, (fb_w, fb_h))
+            self.say(self.ui.tr("saving"))
         self.window.flip()
         self.times.add("frame", time.perf_counter() - t0)
         self._dirty = max(self._dirty - 1, 0)
@@ -454,7 +418,6 @@ class ViewerApp:
     # Frames after an input event: imgui settles hover, active and release states over a
     # couple of frames.
     FRAMES_AFTER_EVENT = 3
-    PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn frames
     MAX_IDLE_SECONDS = 0.5  # redraw at least this often, whatever happens
 
     def _check_gl(self, where: str) -> None:
@@ -475,7 +438,7 @@ class ViewerApp:
                 self.deck.index)
 
     def _needs_frame(self) -> bool:
-        if self._dirty > 0 or self.widgets.inject or self._shot_window_pending is not None:
+        if self._dirty > 0 or self.widgets.inject or self.files.window_pending is not None:
             return True
         if self.imgui.get_io().want_text_input or self.formula.stale:  # a blinking cursor,
             return True  # or the formula's newest numbers
@@ -488,22 +451,15 @@ class ViewerApp:
             return
         self._finished = True
         self.closed = True
-        for worker in (self.cpu_worker, self.fixed_worker):
-            if worker is not None:
-                worker.close()
-        self.writer.shutdown(wait=True)
+        self.views.close_workers()
+        self.files.close()
         imgui = self.imgui
-        self.exercise.close()
-        self._stats_pool.shutdown(wait=True)
         self.sweep_dialog.close()
         self.md.shutdown()
         imgui.backends.opengl3_shutdown()
         self.implot.destroy_context(self.implot_ctx)
         imgui.destroy_context(self.imgui_ctx)
-        self.retired.flush()
-        self.gpu.release()
-        for t in (self.cpu_tex, self.diff_tex, self.fixed_tex, self.target_tex, self.attempt_tex):
-            t.release()
+        self.views.release()
         _ = self.ctx.error  # pyglet checks glGetError when it lets the context go
         self.window.close()
 
@@ -588,46 +544,19 @@ class ViewerApp:
         return self._layout.render if self._layout is not None else (256, 256)
 
     def cpu_current(self) -> bool:
-        r = self.cpu_shown
-        return r is not None and r.frame is not None and r.matches(self.scene, self.render_size)
+        return self.views.cpu_current(self.scene, self.render_size)
 
     def fixed_current(self) -> bool:
-        r = self.fixed_shown
-        return r is not None and r.frame is not None and r.matches(self.scene, self.render_size)
+        return self.views.fixed_current(self.scene, self.render_size)
 
     def diff_current(self) -> bool:
-        return self.diff is not None and self._diff_key == self._diff_key_now()
-
-    def _diff_key_now(self):
-        if not self.cpu_current() or self.gpu.scene is None:
-            return None
-        if not (self.gpu.scene is self.scene or self.gpu.scene == self.scene):
-            return None
-        return (id(self.cpu_shown), self.gpu.draws)
+        return self.views.diff_current(self.scene, self.render_size)
 
     def fixed_applies(self) -> bool:
-        return not self.fixed_notes()
+        return self.views.fixed_applies(self.scene)
 
     def fixed_notes(self) -> list[str]:
-        from .views import fixed_notes  # noqa: PLC0415
-
-        key = self.scene
-        if key is not self._fixed_notes_key:
-            self._fixed_notes_key = key
-            self._fixed_notes = fixed_notes(self.scene)
-        return self._fixed_notes
-
-    def fixed_note_text(self) -> str:
-        """Why the fixed-function view is not shown, in words."""
-        parts = []
-        for note in self.fixed_notes():
-            if note.startswith("fixed_lecture:"):
-                parts.append(self.ui.tr("fixed_lecture") + note.split(":", 1)[1])
-            elif note.startswith("error:"):
-                parts.append(note.split(":", 1)[1])
-            else:
-                parts.append(self.ui.tr(note))
-        return self.ui.tr("view_fixed") + ": " + "; ".join(parts)
+        return self.views.fixed_notes(self.scene)
 
     STATUS_SECONDS = 6.0  # how long a message stays in the menu bar
 
@@ -637,126 +566,23 @@ class ViewerApp:
         self._status_at = time.perf_counter()
 
     def _poll_workers(self) -> None:
-        r = self.cpu_worker.poll()
-        if r is not None:
+        if self.views.poll(self.scene, self.render_size, self.lesson):
             self._dirty = max(self._dirty, 1)
-            if r.frame is not None:
-                self.cpu_tex.upload(r.frame.rgba8)
-                self.times.add("cpu", r.frame.seconds)
-            self.cpu_shown = r
-            self._update_diff()
-        if self.fixed_worker is not None:
-            r = self.fixed_worker.poll()
-            if r is not None:
-                self._dirty = max(self._dirty, 1)
-                if r.frame is not None:
-                    self.fixed_tex.upload(r.frame.rgba8)
-                self.fixed_shown = r
-        got = self.cpu_worker.poll_inspect()
-        if got is not None:
-            self.inspect_result = got
-            self._dirty = max(self._dirty, 1)
-        if self.exercise.poll():
-            self._dirty = max(self._dirty, 1)
-        job = self._live_job
-        if job is not None and job[1].done():
-            self._live_job = None
-            try:
-                self._live, self._live_key = job[1].result(), job[0]
-            except Exception as e:  # noqa: BLE001  (the numbers are missing, nothing else)
-                self._live, self._live_key = None, None
-                self.say(f"live_error: {type(e).__name__}: {e}")
-            self._dirty = max(self._dirty, 1)
-        self._show_exercise()
-        while self._messages:
-            self.say(self._messages.popleft())
-
-    def _update_diff(self) -> None:
-        from .views import diff_heatmap  # noqa: PLC0415
-
-        key = self._diff_key_now()
-        if key is None or key == self._diff_key:
-            return
-        self._diff_gpu = self.gpu.read()
-        self.diff = diff_heatmap(self._diff_gpu, self.cpu_shown.frame.rgba8)
-        self.diff_tex.upload(self.diff.rgba8)
-        self._diff_key = key
-
-    def _show_exercise(self) -> None:
-        """The exercise's pictures into their textures once they are rendered: the target
-        once per lesson, the attempt after each judgement."""
-        lesson = self.lesson
-        if lesson is None or lesson.exercise is None:
-            return
-        if self._target_shown is not lesson:
-            got = self.exercise.target(lesson)
-            if got is not None:
-                self.target_tex.has_image = False
-                if got[0] is not None:
-                    self.target_tex.upload(got[0])
-                self._target_shown = lesson
-        c = self.exercise.latest
-        if c is not None and c is not self._attempt_shown and c.lesson is lesson:
-            if c.attempt is not None:
-                self.attempt_tex.upload(c.attempt)
-            self._attempt_shown = c
+        for queue in (self.views.messages, self.files.messages):
+            while queue:
+                self.say(queue.popleft())
 
     def exercise_status(self):
         """The exercise's ExerciseStatus for the scene on screen (None without one)."""
-        return self.exercise.status(self.lesson, self.scene)
+        return self.views.exercise.status(self.lesson, self.scene)
 
     def live_error(self):
-        """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
-        None while the cpu view is not current for the scene on screen or the numbers for
-        it are still being computed. Once per difference, when asked (the statistics
-        panel), on a thread: it takes milliseconds a frame cannot spare."""
-        from ..analysis.report import live_error  # noqa: PLC0415
-
-        if not self.diff_current() or self._diff_gpu is None:
-            return None
-        key = self._diff_key
-        if self._live_key == key:
-            return self._live
-        if self._live_job is None or self._live_job[0] != key:
-            # the arrays are never written again: _update_diff makes new ones
-            self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
-                                                           self.cpu_shown.frame))
-        return None
+        return self.views.live_error(self.scene, self.render_size)
 
     def _render_views(self) -> None:
         """After the GUI has edited the Scene: the gpu view now, the others on their threads."""
-        size = self.render_size
-        want = (self.scene, size)
-        views = self.ui.views
-        cpu_wanted = views.get("cpu") or views.get("diff")
-        if cpu_wanted and not _same(self._requested, want):
-            self.cpu_worker.request(self.scene, size)
-            self._requested = want
-        if self.fixed_worker is not None and self.ui.views.get("fixed") and self.fixed_applies():
-            if not _same(self._fixed_requested, want):
-                self.fixed_worker.request(self.scene, size)
-                self._fixed_requested = want
-        if self.gpu.draw(self.scene, size):
-            self.times.add("gpu", self.gpu.seconds)
-        self._update_diff()
-        self._request_inspect()
-        if "lesson" in self.ui.open_panels and self.lesson is not None \
-                and self.lesson.exercise is not None:
-            # judged once the cpu view has caught up (or failed, or is off): the view comes
-            # first on two cores, and a drag is judged where it stops, not all the way
-            self.exercise.prepare(self.lesson)
-            r = self.cpu_shown
-            if not cpu_wanted or (r is not None and r.matches(self.scene, size)):
-                self.exercise.request(self.lesson, self.scene)
-
-    def _request_inspect(self) -> None:
-        p = self.ui.inspected
-        if p is None:
-            return
-        key = (self.scene, self.render_size, p.x, p.y)
-        if self._inspect_requested != key:
-            self.cpu_worker.request_inspect(self.scene, self.render_size, p.x, p.y)
-            self._inspect_requested = key
+        self.views.render(self.scene, self.render_size, self.ui.views, self.lesson,
+                          "lesson" in self.ui.open_panels, self.ui.inspected)
 
     def wait_cpu(self, timeout: float = 10.0) -> bool:
         """Step until the cpu view (and the difference) is current; for tests."""
@@ -785,124 +611,80 @@ class ViewerApp:
         """Export the window (read back at the end of this frame) or one view rendered at
         `size` (default: ui.shot_size) to a new numbered PNG with the Scene embedded. The
         future gives the path; the status line says where it went."""
-        from . import screenshot as shot  # noqa: PLC0415
-
         target = target or self.ui.shot_target
-        size = tuple(size or self.ui.shot_size)
-        scene = self.scene
-        lesson_path = self.lesson.path if self.lesson is not None else None
-        text = shot.metadata(scene, target, lesson_path)
-        problem = shot.reload_problem(text)
-        folder = self.ui.shot_dir
-        base = self.lesson.slug if self.lesson is not None else "argitasuna"
-        stem = shot.slug(f"{base}-{target}")
+        future = self.files.screenshot(self.scene, self.lesson, self.ui, self.views, target,
+                                       size)
         if target != "window":  # a window shot shows this frame: no "saving" in it
             self.say(self.ui.tr("saving"))
-
-        def write(rgba8):
-            return shot.save(folder, stem, rgba8, text)
-
-        if target == "window":
-            future: concurrent.futures.Future = concurrent.futures.Future()
-            self._shot_window_pending = future
-            self._shot_window_args = (write,)
-        elif target == "gpu":
-            frame = self._gpu_frame(scene, size)
-            future = self.writer.submit(write, frame.rgba8)
-        elif target == "cpu":
-            future = self.writer.submit(lambda: write(_cpu_render(scene, size).rgba8))
-        elif target == "diff":
-            gpu_rgba = self._gpu_frame(scene, size).rgba8
-
-            def diff_job():
-                from .views import diff_heatmap  # noqa: PLC0415
-
-                return write(diff_heatmap(gpu_rgba, _cpu_render(scene, size).rgba8).rgba8)
-
-            future = self.writer.submit(diff_job)
-        elif target == "fixed":
-            if self.fixed_worker is None:
-                raise ValueError("the fixed renderer is off")
-            rendered = self.fixed_worker.submit(lambda r: r.render(scene, size))
-            future = concurrent.futures.Future()
-
-            def after_fixed(f):
-                try:
-                    future.set_result(write(f.result().rgba8))
-                except BaseException as e:  # noqa: BLE001
-                    future.set_exception(e)
-
-            rendered.add_done_callback(after_fixed)
-        else:
-            raise ValueError(f"unknown screenshot target {target!r}")
-        future.add_done_callback(lambda f: self._shot_done(f, problem))
-        self.last_shot = future
         return future
-
-    def _gpu_frame(self, scene: Scene, size):
-        """The gpu renderer's Frame of `scene` at `size`, in a framebuffer of its own."""
-        renderer = self.gpu.renderer
-        if renderer is None:
-            raise RuntimeError(self.gpu.error or "no gpu renderer")
-        try:
-            return renderer.render(scene, tuple(size))
-        finally:
-            self.ctx.screen.use()
-
-    def _read_window_shot(self) -> None:
-        future = self._shot_window_pending
-        (write,) = self._shot_window_args
-        self._shot_window_pending = None
-        fb_w, fb_h = self.window.get_framebuffer_size()
-        data = self.ctx.screen.read(viewport=(0, 0, fb_w, fb_h), components=4, alignment=1)
-        _ = self.ctx.error  # reading the default framebuffer may leave an error flag behind
-        rgba = np.frombuffer(data, np.uint8).reshape(fb_h, fb_w, 4)[::-1].copy()
-        rgba[..., 3] = 255
-        self.say(self.ui.tr("saving"))
-
-        def job():
-            try:
-                future.set_result(write(rgba))
-            except BaseException as e:  # noqa: BLE001
-                future.set_exception(e)
-
-        self.writer.submit(job)
-
-    def _shot_done(self, future: concurrent.futures.Future, problem: str | None = None) -> None:
-        try:
-            path = future.result()
-            message = tr("saved_to", self.ui.lang, path=str(path))
-            if problem:
-                message += " — " + tr("shot_no_reload", self.ui.lang, reason=problem)
-            self._messages.append(message)
-        except BaseException as e:  # noqa: BLE001
-            self._messages.append(tr("save_failed", self.ui.lang, error=str(e)))
 
     # --- the GUI -----------------------------------------------------------------------------
 
     def _gui(self) -> None:
+        from .panels import info, menu, views_window  # noqa: PLC0415
+        from .panels.lesson import lesson_title  # noqa: PLC0415
         from .views import layout  # noqa: PLC0415
 
-        imgui = self.imgui
+        imgui, ui = self.imgui, self.ui
         self.font_size = imgui.get_font_size()
-        top = self._menu_bar()
+        if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
+            ui.status = ""
+        pc = self._panel_context()
+        top, actions = menu.draw(pc, self.deck, self._fullscreen())
         w, h = self.window.get_size()
         visible = self.visible_views()
         aspect, lesson_size = 1.0, None
         if self.lesson is not None and self.lesson.size[1]:
             lesson_size = tuple(self.lesson.size)
             aspect = lesson_size[0] / lesson_size[1]
-        self._layout = layout(w, h, top, len(visible), aspect, self.ui.presentation,
+        self._layout = layout(w, h, top, len(visible), aspect, ui.presentation,
                               imgui.get_text_line_height_with_spacing(),
                               imgui.get_frame_height_with_spacing(), lesson_size)
         self._edit_column()
-        self._views_window(visible)
-        self._info_panels()
+        title = lesson_title(self.lesson, ui.lang) if self.lesson is not None \
+            else ui.tr("app_title")
+        frame = views_window.ViewsFrame(pc, self.views, self.scene, self._layout, visible,
+                                        self.lesson)
+        self.scene, shown = views_window.draw(frame, self._window, title)
+        actions += [(a,) for a in shown]
+        actions += info.draw(info.InfoFrame(pc, self.views, self.scene, self.render_size,
+                                            self.deck, self.lesson, self.lesson_error, self.md,
+                                            self.formula, self.glcode, self.mono),
+                             self._layout.bottom, self._window)
         self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
+        for action in actions:
+            self._do(*action)
+
+    def _do(self, kind: str, *args) -> None:
+        """What a menu item, a button or a panel asked for."""
+        if kind == "goto":
+            self.goto(args[0])
+        elif kind == "prev":
+            self.prev_lesson()
+        elif kind == "next":
+            self.next_lesson()
+        elif kind == "reset":
+            self.reset()
+        elif kind == "quit":
+            self.closed = True
+        elif kind == "reset_camera" and self.lesson is not None:
+            self.scene = replace(self.scene, camera=self.lesson.scene.camera)
+        elif kind == "screenshot":
+            self.screenshot()
+        elif kind == "fullscreen":
+            self._toggle_fullscreen = True
+        elif kind == "lang":
+            self.ui.lang = args[0]
+            self._set_caption()
+        elif kind == "copy":
+            self.copy_to_clipboard(args[0])
+
+    def _fullscreen(self) -> bool:
+        return bool(getattr(self.window, "fullscreen", False))
 
     def visible_views(self) -> list[str]:
         v = [name for name in VIEWS if self.ui.views.get(name)]
-        if "fixed" in v and (self.fixed_worker is None or not self.fixed_applies()):
+        if "fixed" in v and (self.views.fixed_worker is None or not self.fixed_applies()):
             v.remove("fixed")
         return v or ["gpu"]
 
@@ -915,66 +697,6 @@ class ViewerApp:
              | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings | flags)
         expanded, _ = imgui.begin(f"{title or name}###{name}", None, f)
         return expanded
-
-    def _menu_bar(self) -> float:
-        imgui, ui = self.imgui, self.ui
-        if not imgui.begin_main_menu_bar():
-            return 0.0
-        if imgui.begin_menu(ui.tr("menu_lesson")):
-            from .panels.lesson import lesson_title  # noqa: PLC0415
-
-            for i, path in enumerate(self.deck.paths):
-                lesson = self.deck.lessons.get(path)
-                name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
-                if imgui.menu_item(f"{i + 1:02d}  {name}##lesson{i}", "",
-                                   i == self.deck.index)[0]:
-                    self.goto(i)
-            imgui.separator()
-            if imgui.menu_item(ui.tr("prev_lesson"), "PgUp", False)[0]:
-                self.prev_lesson()
-            if imgui.menu_item(ui.tr("next_lesson"), "PgDn", False)[0]:
-                self.next_lesson()
-            if imgui.menu_item(ui.tr("reset_lesson"), "Ctrl+Home", False)[0]:
-                self.reset()
-            imgui.separator()
-            if imgui.menu_item(ui.tr("quit"), "Ctrl+Q", False)[0]:
-                self.closed = True
-            imgui.end_menu()
-        if imgui.begin_menu(ui.tr("menu_panels")):
-            for name in EDIT_PANELS + INFO_PANELS:
-                on = name in ui.open_panels
-                if imgui.menu_item(ui.tr(f"panel_{name}"), "", on)[0]:
-                    (ui.open_panels.discard if on else ui.open_panels.add)(name)
-            imgui.end_menu()
-        if imgui.begin_menu(ui.tr("menu_views")):
-            for name in VIEWS:
-                if imgui.menu_item(ui.tr(f"view_{name}"), "", bool(ui.views.get(name)))[0]:
-                    ui.views[name] = not ui.views.get(name)
-            imgui.separator()
-            if imgui.menu_item(ui.tr("reset_camera"), "", False)[0] and self.lesson is not None:
-                self.scene = replace(self.scene, camera=self.lesson.scene.camera)
-            imgui.end_menu()
-        if imgui.begin_menu(ui.tr("menu_display")):
-            if imgui.menu_item(ui.tr("presentation"), "F5", ui.presentation)[0]:
-                ui.presentation = not ui.presentation
-            imgui.separator()
-            for lang in ("eu", "en"):
-                if imgui.menu_item(ui.tr(f"lang_{lang}"), "", ui.lang == lang)[0]:
-                    ui.lang = lang
-                    self._set_caption()
-            imgui.end_menu()
-        if imgui.begin_menu(ui.tr("menu_screenshot")):
-            if imgui.menu_item(ui.tr("screenshot"), "F12", False)[0]:
-                self.screenshot()
-            imgui.end_menu()
-        if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
-            ui.status = ""
-        if ui.status:
-            imgui.same_line(0, 30)
-            imgui.text_disabled(ui.status)
-        height = imgui.get_window_height()
-        imgui.end_main_menu_bar()
-        return height
 
     def _panel_context(self) -> PanelContext:
         return PanelContext(self.widgets, self.ui, self.lesson)
@@ -999,341 +721,18 @@ class ViewerApp:
                     imgui.pop_id()
         imgui.end()
 
-    # --- the views ---
-
-    def _views_window(self, visible: list[str]) -> None:
-        imgui, ui = self.imgui, self.ui
-        lay = self._layout
-        title = ui.tr("app_title")
-        if self.lesson is not None:
-            from .panels.lesson import lesson_title  # noqa: PLC0415
-
-            title = f"{lesson_title(self.lesson, ui.lang)}"
-        flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
-        if self._window("views", lay.views, title, flags):
-            self._shot_toolbar()
-            iw, ih = lay.image
-            for k, name in enumerate(visible):
-                if k:
-                    imgui.same_line()
-                imgui.begin_group()
-                self._view(name, iw, ih)
-                imgui.end_group()
-        imgui.end()
-
-    def _shot_toolbar(self) -> None:
-        imgui, ui, w = self.imgui, self.ui, self.widgets
-        if w.button("shot.take", ui.tr("screenshot")):
-            self.screenshot()
-        imgui.same_line()
-        targets = ["window", *[v for v in VIEWS if v != "fixed" or self.fixed_worker]]
-        labels = [ui.tr("shot_window"), *[ui.tr(f"view_{v}") for v in targets[1:]]]
-        imgui.set_next_item_width(170)
-        _, ui.shot_target = w.choice("shot.target", "", ui.shot_target, targets, labels,
-                                     radio=False)
-        if ui.shot_target != "window":
-            imgui.same_line()
-            imgui.set_next_item_width(110)
-            sizes = list(SHOT_SIZES)
-            if self.lesson is not None and tuple(self.lesson.size) not in sizes:
-                sizes.insert(0, tuple(self.lesson.size))
-            names = [f"{a}x{b}" for a, b in sizes]
-            current = tuple(ui.shot_size) if tuple(ui.shot_size) in sizes else sizes[0]
-            changed, i = imgui.combo(f"{ui.tr('shot_size')}##shot.size", sizes.index(current),
-                                     names)
-            ui.shot_size = sizes[i]
-        imgui.same_line()
-        hint, note = self._toolbar_texts(imgui.get_content_region_avail().x)
-        if hint:
-            imgui.text_disabled(hint)
-        if note:
-            # the fixed-function view steps aside: a short note, the reasons on hover
-            if hint:
-                imgui.same_line()
-            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), note)
-            mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-            self.widgets.rects["views.fixed_note"] = (mn.x, mn.y, mx.x, mx.y)
-            self.widgets.values["views.fixed_note"] = note
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(self.fixed_note_text() + ("" if hint else
-                                                           "\n" + ui.tr("drag_hint")))
-
-    def _toolbar_texts(self, room: float) -> tuple[str, str]:
-        """The drag hint and the fixed-function note that fit in `room` pixels of the
-        toolbar: the note in full, then shorter, then the hint left out (the note's tooltip
-        says it then). Large fonts at 1280x720 do not fit the full pair."""
-        imgui, ui = self.imgui, self.ui
-        hint = ui.tr("drag_hint")
-        if not (ui.views.get("fixed") and self.fixed_worker is not None
-                and not self.fixed_applies()):
-            return hint, ""
-        full = ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)"
-        short = ui.tr("fixed_short")
-        gap = imgui.get_style().item_spacing.x
-
-        def width(*texts: str) -> float:
-            return sum(imgui.calc_text_size(t).x for t in texts) + gap * (len(texts) - 1)
-
-        for h, n in ((hint, full), (hint, short), ("", full), ("", short)):
-            if width(*(t for t in (h, n) if t)) <= room:
-                return h, n
-        return "", "(?)"
-
-    def _view(self, name: str, iw: float, ih: float) -> None:
-        imgui, ui = self.imgui, self.ui
-        imgui.text(ui.tr(f"view_{name}"))
-        pos = imgui.get_cursor_screen_pos()
-        imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
-        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-        self.widgets.rects[f"view.{name}"] = (mn.x, mn.y, mx.x, mx.y)
-        self._view_input(name, mn, iw, ih)
-        dl = imgui.get_window_draw_list()
-        p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
-        has_image = {"gpu": self.gpu.texture is not None and self.gpu.renderer is not None,
-                     "cpu": self.cpu_tex.has_image, "diff": self.diff is not None,
-                     "fixed": self.fixed_tex.has_image}[name]
-        if not has_image:  # an opaque image needs no backdrop (llvmpipe pays for each layer)
-            dl.add_rect_filled(p0, p1, imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 1.0)))
-        status, overlay = "", None
-        if name == "gpu":
-            if self.gpu.texture is not None and self.gpu.renderer is not None:
-                # the framebuffer's row 0 is the bottom: flip it with the uv
-                dl.add_image(imgui.ImTextureRef(self.gpu.texture.glo), p0, p1,
-                             imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
-                status = f"{self.gpu.seconds * 1000:.1f} ms"
-            else:
-                overlay = ui.tr("unavailable")
-                status = self.gpu.error or ""
-        elif name == "cpu":
-            if self.cpu_tex.has_image:
-                dl.add_image(imgui.ImTextureRef(self.cpu_tex.glo), p0, p1)
-            r = self.cpu_shown
-            if r is not None and r.error and r.frame is None:
-                overlay, status = ui.tr("unavailable"), r.error
-            elif not self.cpu_current():
-                overlay = ui.tr("computing")
-            else:
-                status = f"{r.frame.seconds * 1000:.0f} ms"
-        elif name == "diff":
-            if self.diff is not None:
-                dl.add_image(imgui.ImTextureRef(self.diff_tex.glo), p0, p1)
-            if not self.diff_current():
-                overlay = ui.tr("waiting_cpu")
-        elif name == "fixed":
-            if self.fixed_tex.has_image:
-                dl.add_image(imgui.ImTextureRef(self.fixed_tex.glo), p0, p1)
-            r = self.fixed_shown
-            if r is not None and r.frame is None and r.error:
-                overlay, status = ui.tr("unavailable"), r.error
-            elif not self.fixed_current():
-                overlay = ui.tr("computing")
-            else:
-                status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
-        p = ui.inspected
-        if p is not None:  # the same pixel in every view: where the inspector reads
-            self._mark_pixel(dl, pos, iw, ih, p, p.view == name)
-        if overlay:
-            pad = 4
-            dl.add_rect_filled(imgui.ImVec2(pos.x, pos.y),
-                               imgui.ImVec2(pos.x + imgui.calc_text_size(overlay).x + 2 * pad,
-                                            pos.y + imgui.get_text_line_height() + 2 * pad),
-                               imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
-            dl.add_text(imgui.ImVec2(pos.x + pad, pos.y + pad),
-                        imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)), overlay)
-        if name == "diff":
-            self._diff_scale(iw)
-        else:
-            imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
-            imgui.text_disabled(status or " ")
-            imgui.pop_text_wrap_pos()
-
-    def _mark_pixel(self, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
-        imgui = self.imgui
-        rw, rh = self.render_size
-        cx = pos.x + (p.x + 0.5) * iw / rw
-        cy = pos.y + (p.y + 0.5) * ih / rh
-        alpha = 0.9 if pointed else 0.55
-        col = imgui.get_color_u32(imgui.ImVec4(0.2, 1.0, 0.4, alpha))
-        dl.add_circle(imgui.ImVec2(cx, cy), max(5.0, 0.5 * iw / rw), col, 12, 1.5)
-
-    def _diff_scale(self, iw: float) -> None:
-        """The heat map's scale: the ramp from 0 to its top, in 1/255, and the numbers."""
-        from .views import heat_color  # noqa: PLC0415
-
-        imgui, ui = self.imgui, self.ui
-        scale = self.diff.scale if self.diff is not None else 4
-        pos = imgui.get_cursor_screen_pos()
-        dl = imgui.get_window_draw_list()
-        bar_h = 8.0
-        stops = 8
-        for k in range(stops):
-            a, b = k / stops, (k + 1) / stops
-            ca = imgui.get_color_u32(imgui.ImVec4(*heat_color(a), 1.0))
-            cb = imgui.get_color_u32(imgui.ImVec4(*heat_color(b), 1.0))
-            dl.add_rect_filled_multi_color(imgui.ImVec2(pos.x + a * iw, pos.y),
-                                           imgui.ImVec2(pos.x + b * iw, pos.y + bar_h),
-                                           ca, cb, cb, ca)
-        imgui.dummy(imgui.ImVec2(iw, bar_h))
-        # the numbers under the bar: 0, the middle and the top of the scale
-        y = imgui.get_cursor_screen_pos().y
-        col = imgui.get_color_u32(imgui.Col_.text_disabled)
-        for t, label in ((0.0, "0"), (0.5, f"{scale // 2}"), (1.0, f"{scale}/255")):
-            tw = imgui.calc_text_size(label).x
-            x = min(max(pos.x + t * iw - tw / 2, pos.x), pos.x + iw - tw)
-            dl.add_text(imgui.ImVec2(x, y), col, label)
-        imgui.dummy(imgui.ImVec2(iw, imgui.get_text_line_height()))
-        if self.diff is not None and self.diff_current():
-            imgui.text_disabled(ui.tr("diff_max", max=self.diff.max,
-                                      share=f"{self.diff.share_over_2:.2f}"))
-        else:
-            imgui.text_disabled(" ")
-
-    def _view_input(self, name: str, mn, iw: float, ih: float) -> None:
-        """Drag: orbit; wheel: zoom; hover: inspect; click without dragging: pin."""
-        from .views import ORBIT_DEG_PER_PIXEL, orbit, zoom  # noqa: PLC0415
-
-        imgui, ui = self.imgui, self.ui
-        io = imgui.get_io()
-        rw, rh = self.render_size
-        if imgui.is_item_activated():
-            self._drag_start = (io.mouse_pos.x, io.mouse_pos.y)
-        if imgui.is_item_active():
-            d = io.mouse_delta
-            if d.x or d.y:
-                cam = orbit(self.scene.camera, -d.x * ORBIT_DEG_PER_PIXEL,
-                            d.y * ORBIT_DEG_PER_PIXEL)
-                self.scene = replace(self.scene, camera=cam)
-        if imgui.is_item_hovered():
-            if io.mouse_wheel:
-                self.scene = replace(self.scene, camera=zoom(self.scene.camera, io.mouse_wheel))
-            x = int((io.mouse_pos.x - mn.x) / iw * rw)
-            y = int((io.mouse_pos.y - mn.y) / ih * rh)
-            if 0 <= x < rw and 0 <= y < rh:
-                ui.hover = Pixel(name, x, y)
-        if imgui.is_item_deactivated() and self._drag_start is not None:
-            sx, sy = self._drag_start
-            if abs(io.mouse_pos.x - sx) + abs(io.mouse_pos.y - sy) < 3 and ui.hover:
-                ui.pinned = Pixel(ui.hover.view, ui.hover.x, ui.hover.y)
-            self._drag_start = None
-
-    # --- lesson, formula, inspector, GL code, stats ---
-
-    def _info_panels(self) -> None:
-        imgui, ui = self.imgui, self.ui
-        names = [n for n in INFO_PANELS if n in ui.open_panels]
-        if not names:
-            return
-        x, y, w, h = self._layout.bottom
-        cols = names if len(names) <= 3 else names[:2] + [names[2:]]
-        widths = self._column_widths(cols, w)
-        for k, (col, cw) in enumerate(zip(cols, widths, strict=True)):
-            rect = (x, y, cw, h)
-            x += cw
-            if isinstance(col, list):
-                if self._window(f"info{k}", rect, " / ".join(ui.tr(f"panel_{n}") for n in col)):
-                    if imgui.begin_tab_bar(f"tabs{k}"):
-                        for n in col:
-                            if imgui.begin_tab_item(f"{ui.tr('panel_' + n)}###tab.{n}")[0]:
-                                self._info_panel(n)
-                                imgui.end_tab_item()
-                        imgui.end_tab_bar()
-                imgui.end()
-            else:
-                flags = self.imgui.WindowFlags_.horizontal_scrollbar if col in (
-                    "formula", "inspector") else 0
-                if self._window(f"info.{col}", rect, ui.tr(f"panel_{col}"), flags):
-                    self._info_panel(col)
-                imgui.end()
-
-    @staticmethod
-    def _column_widths(cols, w: float) -> list[float]:
-        weights = {"lesson": 1.0, "formula": 1.25, "inspector": 0.9, "glcode": 1.0, "stats": 0.8}
-        ws = [weights.get(c, 1.0) if isinstance(c, str) else 1.0 for c in cols]
-        total = sum(ws)
-        return [w * x / total for x in ws]
-
-    def _info_panel(self, name: str) -> None:
-        from .panels import formula, glcode, inspector, lesson, stats  # noqa: PLC0415
-
-        pc = self._panel_context()
-        ui = self.ui
-        if name == "lesson":
-            titles = []
-            for i, path in enumerate(self.deck.paths):
-                le = self.deck.lessons.get(path)
-                titles.append(f"{i + 1:02d} " + (lesson.lesson_title(le, ui.lang) if le else
-                                                 path.stem))
-            action = lesson.draw(pc, self.lesson, titles, self.deck.index, self.lesson_error,
-                                 self.md, self._exercise_view())
-            if action is not None:
-                kind, arg = action
-                if kind == "goto":
-                    self.goto(arg)
-                elif kind == "reset":
-                    self.reset()
-        elif name == "formula":
-            # the pixel's numbers: the fragment that was written last there (the top one)
-            data = self.inspector_data()
-            frags = data.terms.fragments if data.terms and not data.pending else None
-            entry = frags[-1] if frags else None
-            p = data.pixel
-            key = (p.x, p.y) if entry is not None else None
-            text = self.formula.get(self.scene, self.lesson, ui.lang, entry, key)
-            formula.draw(pc, self.formula, text, self.md)
-        elif name == "inspector":
-            if inspector.draw(pc, self.inspector_data()):
-                ui.pinned = None
-        elif name == "glcode":
-            text = self.glcode.get(self.scene, self.render_size)
-            if glcode.draw(pc, text, self.mono):
-                self.copy_to_clipboard(text)
-        elif name == "stats":
-            stats.draw(pc, self.stats(), self.times)
-
-    def _exercise_view(self):
-        from .panels.lesson import ExerciseView  # noqa: PLC0415
-
-        status = self.exercise_status()
-        if status is None:
-            return None
-        target = self.target_tex if self._target_shown is self.lesson and \
-            self.target_tex.has_image else None
-        attempt = self.attempt_tex if self._attempt_shown is not None and \
-            self._attempt_shown.lesson is self.lesson and self.attempt_tex.has_image else None
-        failure = None
-        got = self.exercise.target(self.lesson)
-        if got is not None:
-            failure = got[1]
-        return ExerciseView(status, target, attempt, failure)
+    # --- what the panels show, for tests and benchmarks ---
 
     def inspector_data(self):
-        from .panels.inspector import InspectorData  # noqa: PLC0415
-
         ui = self.ui
-        p = ui.inspected
-        w, h = self.render_size
-        if p is None or not (0 <= p.x < w and 0 <= p.y < h):  # the views were resized
-            return InspectorData()
-        data = InspectorData(pixel=p, pinned=ui.pinned is not None)
-        r = self.inspect_result
-        size = self.render_size
-        if r is not None and r[2] == p.x and r[3] == p.y and tuple(r[1]) == tuple(size) \
-                and (r[0] is self.scene or r[0] == self.scene):
-            data.terms = r[4]
-        else:
-            data.pending = True
-        if self.gpu.scene is not None:  # read back once per gpu draw: a read stalls llvmpipe
-            key = (self.gpu.draws, p.x, p.y)
-            if self._gpu_pixel_key != key:
-                self._gpu_pixel_key, self._gpu_pixel = key, self.gpu.pixel(p.x, p.y)
-            data.gpu = self._gpu_pixel
-        if self.cpu_current() and p.y < self.cpu_shown.frame.rgba8.shape[0] \
-                and p.x < self.cpu_shown.frame.rgba8.shape[1]:
-            data.cpu = self.cpu_shown.frame.rgba8[p.y, p.x].copy()
-        return data
+        return self.views.inspector_data(self.scene, self.render_size, ui.inspected,
+                                         ui.pinned is not None)
+
+    def stats(self) -> dict[str, str]:
+        return self.views.stats(self.scene, self.render_size, self.ui.views, self.ui.tr)
 
     def gl_renderer(self) -> str:
-        return f"{self.ctx.info.get('GL_RENDERER', '?')} ({self.ctx.info.get('GL_VERSION', '?')})"
+        return self.views.gl_renderer()
 
     def copy_to_clipboard(self, text: str) -> None:
         self.clipboard = text
@@ -1343,48 +742,3 @@ class ViewerApp:
             pass
         self.say(self.ui.tr("copied"))
 
-    def stats(self) -> dict[str, str]:
-        from ..core.features import Features  # noqa: PLC0415
-
-        out = {}
-        if self.times.series("frame").size:
-            out["frame_time"] = f"{self.times.median_ms('frame'):.1f} ms"
-        tr = self.ui.tr
-        gpu_median = self.times.median_ms("gpu")
-        out["gpu_time"] = f"{self.gpu.seconds * 1000:.2f} ms"
-        if gpu_median == gpu_median:  # not NaN: there were draws
-            out["gpu_time"] = tr("median_of", last=out["gpu_time"],
-                                 median=f"{gpu_median:.2f} ms")
-        if self.cpu_shown is not None and self.cpu_shown.frame is not None:
-            out["cpu_time"] = tr("median_of",
-                                 last=f"{self.cpu_shown.frame.seconds * 1000:.0f} ms",
-                                 median=f"{self.times.median_ms('cpu'):.0f} ms")
-        if self.fixed_shown is not None and self.fixed_shown.frame is not None:
-            out["fixed_time"] = f"{self.fixed_shown.frame.seconds * 1000:.1f} ms"
-        live = self.live_error()
-        if not (self.ui.views.get("cpu") or self.ui.views.get("diff")):
-            out["live_error"] = self.ui.tr("live_off")
-        elif live is None:
-            out["live_error"] = self.ui.tr("computing")
-        else:
-            out["live_max"] = f"{live.max_abs:.0f}/255"
-            out["live_rmse"] = f"{live.rmse:.2f}/255"
-            out["live_over_2"] = f"{live.over_2 * 100:.2f} %"
-            out["live_pixels"] = f"{live.pixels}"
-        w, h = self.render_size
-        out["view_size"] = f"{w}x{h}"
-        out["features"] = Features.from_scene(self.scene).describe()
-        return out
-
-
-def _same(a: tuple | None, b: tuple) -> bool:
-    """(scene, size) pairs: the same scene object (cheap) or an equal one, the same size."""
-    if a is None:
-        return False
-    return tuple(a[1]) == tuple(b[1]) and (a[0] is b[0] or a[0] == b[0])
-
-
-def _cpu_render(scene: Scene, size):
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
-
-    return CpuRenderer().render(scene, tuple(size))

@@ -19,7 +19,6 @@ LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel ca
 # Panels that edit the scene (the left column) and those that explain it (below the views).
 EDIT_PANELS: tuple[str, ...] = ("shading", "lights", "light_model", "material", "blend", "fog")
 INFO_PANELS: tuple[str, ...] = ("lesson", "formula", "inspector", "glcode", "stats")
-ALL_PANELS: tuple[str, ...] = EDIT_PANELS + INFO_PANELS
 VIEWS: tuple[str, ...] = ("gpu", "cpu", "diff", "fixed")
 
 
@@ -84,6 +83,7 @@ class UiState:
     show_hint: bool = False
     show_answer: bool = False
     show_target: bool = False  # the exercise's target picture beside the student's
+    drag_start: tuple[float, float] | None = None  # where a press on a view began
 
     def tr(self, key: str, **fmt: object) -> str:
         return tr(key, self.lang, **fmt)

@@ -1,0 +1,122 @@
+"""What the viewer writes: screenshots of the window or of one view (a PNG with the Scene
+in it, app/ui/screenshot.py), on a writer thread so a frame never waits for the disk.
+
+    files = Files()
+    files.screenshot(scene, lesson, ui, views, "gpu", (1920, 1080))   a Future of the path
+    files.read_window(ctx, fb_size, ui)     at the end of a frame, when a window shot waits
+    files.messages                          what to say in the status line (from any thread)
+"""
+
+from __future__ import annotations
+
+import collections
+import concurrent.futures
+
+import numpy as np
+
+from ..core.model import Scene
+from .state import tr
+
+
+class Files:
+    def __init__(self) -> None:
+        self.writer = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-png")
+        self.last_shot: concurrent.futures.Future | None = None
+        self.window_pending: concurrent.futures.Future | None = None
+        self._window_write = None
+        self.messages: collections.deque = collections.deque()
+
+    def screenshot(self, scene: Scene, lesson, ui, views, target: str | None = None,
+                   size: tuple[int, int] | None = None) -> concurrent.futures.Future:
+        """Export the window (read back at the end of this frame) or one view rendered at
+        `size` (default: ui.shot_size) to a new numbered PNG with the Scene embedded. The
+        future gives the path; `messages` gets where it went."""
+        from . import screenshot as shot  # noqa: PLC0415
+
+        target = target or ui.shot_target
+        size = tuple(size or ui.shot_size)
+        lesson_path = lesson.path if lesson is not None else None
+        text = shot.metadata(scene, target, lesson_path)
+        problem = shot.reload_problem(text)
+        folder = ui.shot_dir
+        base = lesson.slug if lesson is not None else "argitasuna"
+        stem = shot.slug(f"{base}-{target}")
+        lang = ui.lang
+
+        def write(rgba8):
+            return shot.save(folder, stem, rgba8, text)
+
+        if target == "window":
+            future: concurrent.futures.Future = concurrent.futures.Future()
+            self.window_pending = future
+            self._window_write = write
+        elif target == "gpu":
+            frame = views.gpu_frame(scene, size)
+            future = self.writer.submit(write, frame.rgba8)
+        elif target == "cpu":
+            future = self.writer.submit(lambda: write(_cpu_render(scene, size).rgba8))
+        elif target == "diff":
+            gpu_rgba = views.gpu_frame(scene, size).rgba8
+
+            def diff_job():
+                from .views import diff_heatmap  # noqa: PLC0415
+
+                return write(diff_heatmap(gpu_rgba, _cpu_render(scene, size).rgba8).rgba8)
+
+            future = self.writer.submit(diff_job)
+        elif target == "fixed":
+            if views.fixed_worker is None:
+                raise ValueError("the fixed renderer is off")
+            rendered = views.fixed_worker.submit(lambda r: r.render(scene, size))
+            future = concurrent.futures.Future()
+
+            def after_fixed(f):
+                try:
+                    future.set_result(write(f.result().rgba8))
+                except BaseException as e:  # noqa: BLE001
+                    future.set_exception(e)
+
+            rendered.add_done_callback(after_fixed)
+        else:
+            raise ValueError(f"unknown screenshot target {target!r}")
+        future.add_done_callback(lambda f: self._done(f, lang, problem))
+        self.last_shot = future
+        return future
+
+    def read_window(self, ctx, fb_size: tuple[int, int]) -> None:
+        """The window as drawn this frame, written on the writer thread."""
+        future, write = self.window_pending, self._window_write
+        self.window_pending = self._window_write = None
+        fb_w, fb_h = fb_size
+        data = ctx.screen.read(viewport=(0, 0, fb_w, fb_h), components=4, alignment=1)
+        _ = ctx.error  # reading the default framebuffer may leave an error flag behind
+        rgba = np.frombuffer(data, np.uint8).reshape(fb_h, fb_w, 4)[::-1].copy()
+        rgba[..., 3] = 255
+
+        def job():
+            try:
+                future.set_result(write(rgba))
+            except BaseException as e:  # noqa: BLE001
+                future.set_exception(e)
+
+        self.writer.submit(job)
+
+    def _done(self, future: concurrent.futures.Future, lang: str,
+              problem: str | None = None) -> None:
+        try:
+            path = future.result()
+            message = tr("saved_to", lang, path=str(path))
+            if problem:
+                message += " — " + tr("shot_no_reload", lang, reason=problem)
+            self.messages.append(message)
+        except BaseException as e:  # noqa: BLE001
+            self.messages.append(tr("save_failed", lang, error=str(e)))
+
+    def close(self) -> None:
+        self.writer.shutdown(wait=True)
+
+
+def _cpu_render(scene: Scene, size):
+    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+
+    return CpuRenderer().render(scene, tuple(size))

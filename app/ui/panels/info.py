@@ -1,0 +1,110 @@
+"""The panels that explain the Scene, below (or beside) the views: the lesson text, the
+formula with its live values, the pixel inspector, the GL code and the statistics, in
+columns; beyond three columns the last ones share tabs.
+
+    actions = draw(InfoFrame(...), rect, window)
+    actions: ("goto", i), ("reset",), ("copy", text)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from imgui_bundle import imgui
+
+from ...core.model import Scene
+from ..state import INFO_PANELS, PanelContext
+from . import formula, glcode, inspector, lesson, stats
+
+WEIGHTS = {"lesson": 1.0, "formula": 1.25, "inspector": 0.9, "glcode": 1.0, "stats": 0.8}
+
+
+@dataclass
+class InfoFrame:
+    pc: PanelContext
+    vs: object  # app.ui.viewset.ViewSet
+    scene: Scene
+    size: tuple[int, int]  # the views' render size
+    deck: object  # app.ui.state.LessonDeck
+    lesson: object | None
+    lesson_error: str | None
+    md: object  # panels.markdown.Markdown
+    formula: formula.FormulaText
+    glcode: glcode.GlCode
+    mono: object | None = None  # the monospace font
+    actions: list[tuple] = field(default_factory=list)
+
+    def inspector_data(self):
+        ui = self.pc.ui
+        return self.vs.inspector_data(self.scene, self.size, ui.inspected,
+                                      ui.pinned is not None)
+
+
+def column_widths(cols, w: float) -> list[float]:
+    ws = [WEIGHTS.get(c, 1.0) if isinstance(c, str) else 1.0 for c in cols]
+    total = sum(ws)
+    return [w * x / total for x in ws]
+
+
+def draw(f: InfoFrame, rect, window, names: list[str] | None = None) -> list[tuple]:
+    """The open info panels in `rect` (x, y, w, h); `window(name, rect, title, flags)`
+    begins a fixed-place window. `names`: these panels instead of the open ones."""
+    ui = f.pc.ui
+    if names is None:
+        names = [n for n in INFO_PANELS if n in ui.open_panels]
+    if not names:
+        return f.actions
+    x, y, w, h = rect
+    cols = names if len(names) <= 3 else names[:2] + [names[2:]]
+    widths = column_widths(cols, w)
+    for k, (col, cw) in enumerate(zip(cols, widths, strict=True)):
+        col_rect = (x, y, cw, h)
+        x += cw
+        if isinstance(col, list):
+            if window(f"info{k}", col_rect, " / ".join(ui.tr(f"panel_{n}") for n in col)):
+                if imgui.begin_tab_bar(f"tabs{k}"):
+                    for n in col:
+                        if imgui.begin_tab_item(f"{ui.tr('panel_' + n)}###tab.{n}")[0]:
+                            panel(f, n)
+                            imgui.end_tab_item()
+                    imgui.end_tab_bar()
+            imgui.end()
+        else:
+            flags = imgui.WindowFlags_.horizontal_scrollbar if col in (
+                "formula", "inspector", "glcode") else 0
+            if window(f"info.{col}", col_rect, ui.tr(f"panel_{col}"), flags):
+                panel(f, col)
+            imgui.end()
+    return f.actions
+
+
+def panel(f: InfoFrame, name: str) -> None:
+    pc, ui = f.pc, f.pc.ui
+    if name == "lesson":
+        titles = []
+        for i, path in enumerate(f.deck.paths):
+            le = f.deck.lessons.get(path)
+            titles.append(f"{i + 1:02d} " + (lesson.lesson_title(le, ui.lang) if le else
+                                             path.stem))
+        action = lesson.draw(pc, f.lesson, titles, f.deck.index, f.lesson_error, f.md,
+                             f.vs.exercise_view(f.lesson, f.scene))
+        if action is not None:
+            f.actions.append(tuple(action))
+    elif name == "formula":
+        # the pixel's numbers: the fragment that was written last there (the top one)
+        data = f.inspector_data()
+        frags = data.terms.fragments if data.terms and not data.pending else None
+        entry = frags[-1] if frags else None
+        p = data.pixel
+        key = (p.x, p.y) if entry is not None else None
+        text = f.formula.get(f.scene, f.lesson, ui.lang, entry, key)
+        formula.draw(pc, f.formula, text, f.md)
+    elif name == "inspector":
+        if inspector.draw(pc, f.inspector_data()):
+            ui.pinned = None
+    elif name == "glcode":
+        text = f.glcode.get(f.scene, f.size)
+        if glcode.draw(pc, text, f.mono):
+            f.actions.append(("copy", text))
+    elif name == "stats":
+        stats.draw(pc, f.vs.stats(f.scene, f.size, ui.views, ui.tr), f.vs.times)

@@ -1,0 +1,263 @@
+"""The views window: the screenshot toolbar, then the views side by side (gpu, cpu,
+difference, fixed function), each with its title, its status line and the inspected pixel
+marked. Dragging a view orbits the camera, the wheel zooms, hovering inspects, a click
+without dragging pins the pixel.
+
+    scene, actions = draw(ViewsFrame(pc, vs, scene, layout, visible, lesson), rect, title)
+
+`actions` holds "screenshot" when the toolbar's button was pressed. Like the edit panels,
+it returns the new Scene (a camera moved) rather than keeping one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from imgui_bundle import imgui
+
+from ...core.model import Scene
+from ..state import VIEWS, PanelContext, Pixel
+from ..views import ORBIT_DEG_PER_PIXEL, heat_color, orbit, zoom
+
+SHOT_SIZES: tuple[tuple[int, int], ...] = ((512, 512), (1024, 1024), (1280, 720),
+                                           (1920, 1080), (3840, 2160))
+
+
+@dataclass
+class ViewsFrame:
+    """What one frame's views window shows, and what it changed."""
+
+    pc: PanelContext
+    vs: object  # app.ui.viewset.ViewSet
+    scene: Scene
+    layout: object  # app.ui.views.Layout
+    visible: list[str]
+    lesson: object | None = None
+    actions: list[str] = field(default_factory=list)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.layout.render
+
+
+def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
+    """`window(name, rect, title, flags)` begins the fixed-place window (the viewer's)."""
+    flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
+    if window("views", f.layout.views, title, flags):
+        shot_toolbar(f)
+        iw, ih = f.layout.image
+        for k, name in enumerate(f.visible):
+            if k:
+                imgui.same_line()
+            imgui.begin_group()
+            view(f, name, iw, ih)
+            imgui.end_group()
+    imgui.end()
+    return f.scene, f.actions
+
+
+def fixed_note_text(f: ViewsFrame) -> str:
+    """Why the fixed-function view is not shown, in words."""
+    ui = f.pc.ui
+    parts = []
+    for note in f.vs.fixed_notes(f.scene):
+        if note.startswith("fixed_lecture:"):
+            parts.append(ui.tr("fixed_lecture") + note.split(":", 1)[1])
+        elif note.startswith("error:"):
+            parts.append(note.split(":", 1)[1])
+        else:
+            parts.append(ui.tr(note))
+    return ui.tr("view_fixed") + ": " + "; ".join(parts)
+
+
+def shot_toolbar(f: ViewsFrame) -> None:
+    ui, w = f.pc.ui, f.pc.w
+    if w.button("shot.take", ui.tr("screenshot")):
+        f.actions.append("screenshot")
+    imgui.same_line()
+    targets = ["window", *[v for v in VIEWS if v != "fixed" or f.vs.fixed_worker]]
+    labels = [ui.tr("shot_window"), *[ui.tr(f"view_{v}") for v in targets[1:]]]
+    imgui.set_next_item_width(170)
+    _, ui.shot_target = w.choice("shot.target", "", ui.shot_target, targets, labels,
+                                 radio=False)
+    if ui.shot_target != "window":
+        imgui.same_line()
+        imgui.set_next_item_width(110)
+        sizes = list(SHOT_SIZES)
+        if f.lesson is not None and tuple(f.lesson.size) not in sizes:
+            sizes.insert(0, tuple(f.lesson.size))
+        names = [f"{a}x{b}" for a, b in sizes]
+        current = tuple(ui.shot_size) if tuple(ui.shot_size) in sizes else sizes[0]
+        _, i = imgui.combo(f"{ui.tr('shot_size')}##shot.size", sizes.index(current), names)
+        ui.shot_size = sizes[i]
+    imgui.same_line()
+    hint, note = toolbar_texts(f, imgui.get_content_region_avail().x)
+    if hint:
+        imgui.text_disabled(hint)
+    if note:
+        # the fixed-function view steps aside: a short note, the reasons on hover
+        if hint:
+            imgui.same_line()
+        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), note)
+        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        w.rects["views.fixed_note"] = (mn.x, mn.y, mx.x, mx.y)
+        w.values["views.fixed_note"] = note
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(fixed_note_text(f) + ("" if hint else "\n" + ui.tr("drag_hint")))
+
+
+def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
+    """The drag hint and the fixed-function note that fit in `room` pixels of the
+    toolbar: the note in full, then shorter, then the hint left out (the note's tooltip
+    says it then). Large fonts at 1280x720 do not fit the full pair."""
+    ui = f.pc.ui
+    hint = ui.tr("drag_hint")
+    if not (ui.views.get("fixed") and f.vs.fixed_worker is not None
+            and not f.vs.fixed_applies(f.scene)):
+        return hint, ""
+    full = ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)"
+    short = ui.tr("fixed_short")
+    gap = imgui.get_style().item_spacing.x
+
+    def width(*texts: str) -> float:
+        return sum(imgui.calc_text_size(t).x for t in texts) + gap * (len(texts) - 1)
+
+    for h, n in ((hint, full), (hint, short), ("", full), ("", short)):
+        if width(*(t for t in (h, n) if t)) <= room:
+            return h, n
+    return "", "(?)"
+
+
+def view(f: ViewsFrame, name: str, iw: float, ih: float) -> None:
+    ui, vs = f.pc.ui, f.vs
+    imgui.text(ui.tr(f"view_{name}"))
+    pos = imgui.get_cursor_screen_pos()
+    imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    f.pc.w.rects[f"view.{name}"] = (mn.x, mn.y, mx.x, mx.y)
+    view_input(f, name, mn, iw, ih)
+    dl = imgui.get_window_draw_list()
+    p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
+    has_image = {"gpu": vs.gpu.texture is not None and vs.gpu.renderer is not None,
+                 "cpu": vs.cpu_tex.has_image, "diff": vs.diff is not None,
+                 "fixed": vs.fixed_tex.has_image}[name]
+    if not has_image:  # an opaque image needs no backdrop (llvmpipe pays for each layer)
+        dl.add_rect_filled(p0, p1, imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 1.0)))
+    status, overlay = "", None
+    if name == "gpu":
+        if vs.gpu.texture is not None and vs.gpu.renderer is not None:
+            # the framebuffer's row 0 is the bottom: flip it with the uv
+            dl.add_image(imgui.ImTextureRef(vs.gpu.texture.glo), p0, p1,
+                         imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+            status = f"{vs.gpu.seconds * 1000:.1f} ms"
+        else:
+            overlay = ui.tr("unavailable")
+            status = vs.gpu.error or ""
+    elif name == "cpu":
+        if vs.cpu_tex.has_image:
+            dl.add_image(imgui.ImTextureRef(vs.cpu_tex.glo), p0, p1)
+        r = vs.cpu_shown
+        if r is not None and r.error and r.frame is None:
+            overlay, status = ui.tr("unavailable"), r.error
+        elif not vs.cpu_current(f.scene, f.size):
+            overlay = ui.tr("computing")
+        else:
+            status = f"{r.frame.seconds * 1000:.0f} ms"
+    elif name == "diff":
+        if vs.diff is not None:
+            dl.add_image(imgui.ImTextureRef(vs.diff_tex.glo), p0, p1)
+        if not vs.diff_current(f.scene, f.size):
+            overlay = ui.tr("waiting_cpu")
+    elif name == "fixed":
+        if vs.fixed_tex.has_image:
+            dl.add_image(imgui.ImTextureRef(vs.fixed_tex.glo), p0, p1)
+        r = vs.fixed_shown
+        if r is not None and r.frame is None and r.error:
+            overlay, status = ui.tr("unavailable"), r.error
+        elif not vs.fixed_current(f.scene, f.size):
+            overlay = ui.tr("computing")
+        else:
+            status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
+    p = ui.inspected
+    if p is not None:  # the same pixel in every view: where the inspector reads
+        mark_pixel(f, dl, pos, iw, ih, p, p.view == name)
+    if overlay:
+        pad = 4
+        dl.add_rect_filled(imgui.ImVec2(pos.x, pos.y),
+                           imgui.ImVec2(pos.x + imgui.calc_text_size(overlay).x + 2 * pad,
+                                        pos.y + imgui.get_text_line_height() + 2 * pad),
+                           imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
+        dl.add_text(imgui.ImVec2(pos.x + pad, pos.y + pad),
+                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)), overlay)
+    if name == "diff":
+        diff_scale(f, iw)
+    else:
+        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+        imgui.text_disabled(status or " ")
+        imgui.pop_text_wrap_pos()
+
+
+def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
+    rw, rh = f.size
+    cx = pos.x + (p.x + 0.5) * iw / rw
+    cy = pos.y + (p.y + 0.5) * ih / rh
+    alpha = 0.9 if pointed else 0.55
+    col = imgui.get_color_u32(imgui.ImVec4(0.2, 1.0, 0.4, alpha))
+    dl.add_circle(imgui.ImVec2(cx, cy), max(5.0, 0.5 * iw / rw), col, 12, 1.5)
+
+
+def diff_scale(f: ViewsFrame, iw: float) -> None:
+    """The heat map's scale: the ramp from 0 to its top, in 1/255, and the numbers."""
+    ui, vs = f.pc.ui, f.vs
+    scale = vs.diff.scale if vs.diff is not None else 4
+    pos = imgui.get_cursor_screen_pos()
+    dl = imgui.get_window_draw_list()
+    bar_h = 8.0
+    stops = 8
+    for k in range(stops):
+        a, b = k / stops, (k + 1) / stops
+        ca = imgui.get_color_u32(imgui.ImVec4(*heat_color(a), 1.0))
+        cb = imgui.get_color_u32(imgui.ImVec4(*heat_color(b), 1.0))
+        dl.add_rect_filled_multi_color(imgui.ImVec2(pos.x + a * iw, pos.y),
+                                       imgui.ImVec2(pos.x + b * iw, pos.y + bar_h),
+                                       ca, cb, cb, ca)
+    imgui.dummy(imgui.ImVec2(iw, bar_h))
+    # the numbers under the bar: 0, the middle and the top of the scale
+    y = imgui.get_cursor_screen_pos().y
+    col = imgui.get_color_u32(imgui.Col_.text_disabled)
+    for t, label in ((0.0, "0"), (0.5, f"{scale // 2}"), (1.0, f"{scale}/255")):
+        tw = imgui.calc_text_size(label).x
+        x = min(max(pos.x + t * iw - tw / 2, pos.x), pos.x + iw - tw)
+        dl.add_text(imgui.ImVec2(x, y), col, label)
+    imgui.dummy(imgui.ImVec2(iw, imgui.get_text_line_height()))
+    if vs.diff is not None and vs.diff_current(f.scene, f.size):
+        imgui.text_disabled(ui.tr("diff_max", max=vs.diff.max,
+                                  share=f"{vs.diff.share_over_2:.2f}"))
+    else:
+        imgui.text_disabled(" ")
+
+
+def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
+    """Drag: orbit; wheel: zoom; hover: inspect; click without dragging: pin."""
+    ui = f.pc.ui
+    io = imgui.get_io()
+    rw, rh = f.size
+    if imgui.is_item_activated():
+        ui.drag_start = (io.mouse_pos.x, io.mouse_pos.y)
+    if imgui.is_item_active():
+        d = io.mouse_delta
+        if d.x or d.y:
+            cam = orbit(f.scene.camera, -d.x * ORBIT_DEG_PER_PIXEL, d.y * ORBIT_DEG_PER_PIXEL)
+            f.scene = replace(f.scene, camera=cam)
+    if imgui.is_item_hovered():
+        if io.mouse_wheel:
+            f.scene = replace(f.scene, camera=zoom(f.scene.camera, io.mouse_wheel))
+        x = int((io.mouse_pos.x - mn.x) / iw * rw)
+        y = int((io.mouse_pos.y - mn.y) / ih * rh)
+        if 0 <= x < rw and 0 <= y < rh:
+            ui.hover = Pixel(name, x, y)
+    if imgui.is_item_deactivated() and ui.drag_start is not None:
+        sx, sy = ui.drag_start
+        if abs(io.mouse_pos.x - sx) + abs(io.mouse_pos.y - sy) < 3 and ui.hover:
+            ui.pinned = Pixel(ui.hover.view, ui.hover.x, ui.hover.y)
+        ui.drag_start = None

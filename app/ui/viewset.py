@@ -1,0 +1,324 @@
+"""The views and what feeds them, for one viewer window: the gpu view drawn on the UI
+thread, the cpu reference and Mesa's fixed function on their worker threads, their
+textures, the difference heat map, the live error, the inspected pixel, and the exercise's
+pictures. Everything is asked for a Scene and a render size; nothing here draws imgui.
+
+    vs = ViewSet(ctx, fixed=True)
+    vs.poll(lesson)               finished frames into their textures; True: redraw
+    vs.render(scene, size, ...)   after the panels edited the Scene: gpu now, others queued
+    vs.cpu_current(scene, size)   the cpu view shows this Scene at this size
+    vs.close_workers(); vs.release()
+"""
+
+from __future__ import annotations
+
+import collections
+import concurrent.futures
+
+from ..core.model import Scene
+from .views import (
+    GpuView,
+    ImageTexture,
+    RenderWorker,
+    Retired,
+    diff_heatmap,
+    fixed_notes,
+    make_cpu_renderer,
+    make_fixed_renderer,
+)
+
+PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn frames
+
+
+class ViewSet:
+    def __init__(self, ctx, fixed: bool = True):
+        from ..analysis.report import FrameTimes  # noqa: PLC0415
+        from .exercise import ExerciseChecker  # noqa: PLC0415
+
+        self.ctx = ctx
+        self.retired = Retired()  # textures replaced this frame: released after drawing
+        self.gpu = GpuView(ctx, self.retired)
+        self.cpu_tex = ImageTexture(ctx, retired=self.retired)
+        self.diff_tex = ImageTexture(ctx, retired=self.retired)
+        self.fixed_tex = ImageTexture(ctx, retired=self.retired)
+        self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
+        self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
+            else None
+        # exercise mode: the attempt judged on a thread of its own, the two pictures shown
+        self.exercise = ExerciseChecker()
+        self.target_tex = ImageTexture(ctx, retired=self.retired)
+        self.attempt_tex = ImageTexture(ctx, retired=self.retired)
+        self.target_shown = None  # the lesson whose target is in target_tex
+        self.attempt_shown = None  # the Check whose picture is in attempt_tex
+        self.times = FrameTimes(PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
+        self.cpu_shown = None  # the Result in cpu_tex
+        self.fixed_shown = None
+        self.diff = None  # DiffResult in diff_tex
+        self._diff_key: tuple | None = None
+        self._diff_gpu = None  # the gpu view read back for the difference (RGBA8)
+        self._live = None  # LiveError of the gpu view against the cpu reference
+        self._live_key: tuple | None = None  # the difference it is for
+        self._live_job: tuple | None = None  # (key, Future) computing it off the UI thread
+        self._stats_pool = concurrent.futures.ThreadPoolExecutor(
+            1, thread_name_prefix="argitasuna-stats")
+        self.inspect_result: tuple | None = None
+        self._gpu_pixel_key: tuple | None = None
+        self._gpu_pixel = None
+        self._fixed_notes_key = None
+        self._fixed_notes: list[str] = []
+        self._requested: tuple | None = None
+        self._fixed_requested: tuple | None = None
+        self._inspect_requested: tuple | None = None
+        self.messages: collections.deque = collections.deque()  # for the status line
+
+    # --- what is current ---
+
+    def cpu_current(self, scene: Scene, size) -> bool:
+        r = self.cpu_shown
+        return r is not None and r.frame is not None and r.matches(scene, size)
+
+    def fixed_current(self, scene: Scene, size) -> bool:
+        r = self.fixed_shown
+        return r is not None and r.frame is not None and r.matches(scene, size)
+
+    def diff_current(self, scene: Scene, size) -> bool:
+        return self.diff is not None and self._diff_key == self._diff_key_now(scene, size)
+
+    def _diff_key_now(self, scene: Scene, size):
+        if not self.cpu_current(scene, size) or self.gpu.scene is None:
+            return None
+        if not (self.gpu.scene is scene or self.gpu.scene == scene):
+            return None
+        return (id(self.cpu_shown), self.gpu.draws)
+
+    def fixed_notes(self, scene: Scene) -> list[str]:
+        """Why the fixed-function view cannot draw `scene` (i18n keys); [] when it can."""
+        if scene is not self._fixed_notes_key:
+            self._fixed_notes_key = scene
+            self._fixed_notes = fixed_notes(scene)
+        return self._fixed_notes
+
+    def fixed_applies(self, scene: Scene) -> bool:
+        return not self.fixed_notes(scene)
+
+    # --- each frame ---
+
+    def poll(self, scene: Scene, size, lesson) -> bool:
+        """Finished frames into their textures; True when something new is to be shown."""
+        dirty = False
+        r = self.cpu_worker.poll()
+        if r is not None:
+            dirty = True
+            if r.frame is not None:
+                self.cpu_tex.upload(r.frame.rgba8)
+                self.times.add("cpu", r.frame.seconds)
+            self.cpu_shown = r
+            self._update_diff(scene, size)
+        if self.fixed_worker is not None:
+            r = self.fixed_worker.poll()
+            if r is not None:
+                dirty = True
+                if r.frame is not None:
+                    self.fixed_tex.upload(r.frame.rgba8)
+                self.fixed_shown = r
+        got = self.cpu_worker.poll_inspect()
+        if got is not None:
+            self.inspect_result = got
+            dirty = True
+        if self.exercise.poll():
+            dirty = True
+        job = self._live_job
+        if job is not None and job[1].done():
+            self._live_job = None
+            try:
+                self._live, self._live_key = job[1].result(), job[0]
+            except Exception as e:  # noqa: BLE001  (the numbers are missing, nothing else)
+                self._live, self._live_key = None, None
+                self.messages.append(f"live_error: {type(e).__name__}: {e}")
+            dirty = True
+        self._show_exercise(lesson)
+        return dirty
+
+    def render(self, scene: Scene, size, views: dict, lesson, judge: bool,
+               inspected) -> None:
+        """After the GUI has edited the Scene: the gpu view now, the others on their threads.
+        `judge`: the lesson panel is open, so an exercise is judged."""
+        want = (scene, size)
+        cpu_wanted = views.get("cpu") or views.get("diff")
+        if cpu_wanted and not _same(self._requested, want):
+            self.cpu_worker.request(scene, size)
+            self._requested = want
+        if self.fixed_worker is not None and views.get("fixed") and self.fixed_applies(scene):
+            if not _same(self._fixed_requested, want):
+                self.fixed_worker.request(scene, size)
+                self._fixed_requested = want
+        if self.gpu.draw(scene, size):
+            self.times.add("gpu", self.gpu.seconds)
+        self._update_diff(scene, size)
+        if inspected is not None:
+            key = (scene, size, inspected.x, inspected.y)
+            if self._inspect_requested != key:
+                self.cpu_worker.request_inspect(scene, size, inspected.x, inspected.y)
+                self._inspect_requested = key
+        if judge and lesson is not None and lesson.exercise is not None:
+            # judged once the cpu view has caught up (or failed, or is off): the view comes
+            # first on two cores, and a drag is judged where it stops, not all the way
+            self.exercise.prepare(lesson)
+            r = self.cpu_shown
+            if not cpu_wanted or (r is not None and r.matches(scene, size)):
+                self.exercise.request(lesson, scene)
+
+    def _update_diff(self, scene: Scene, size) -> None:
+        key = self._diff_key_now(scene, size)
+        if key is None or key == self._diff_key:
+            return
+        self._diff_gpu = self.gpu.read()
+        self.diff = diff_heatmap(self._diff_gpu, self.cpu_shown.frame.rgba8)
+        self.diff_tex.upload(self.diff.rgba8)
+        self._diff_key = key
+
+    def _show_exercise(self, lesson) -> None:
+        """The exercise's pictures into their textures once they are rendered: the target
+        once per lesson, the attempt after each judgement."""
+        if lesson is None or lesson.exercise is None:
+            return
+        if self.target_shown is not lesson:
+            got = self.exercise.target(lesson)
+            if got is not None:
+                self.target_tex.has_image = False
+                if got[0] is not None:
+                    self.target_tex.upload(got[0])
+                self.target_shown = lesson
+        c = self.exercise.latest
+        if c is not None and c is not self.attempt_shown and c.lesson is lesson:
+            if c.attempt is not None:
+                self.attempt_tex.upload(c.attempt)
+            self.attempt_shown = c
+
+    # --- what the panels show ---
+
+    def exercise_view(self, lesson, scene: Scene):
+        """The lesson panel's ExerciseView (None without an exercise)."""
+        from .panels.lesson import ExerciseView  # noqa: PLC0415
+
+        status = self.exercise.status(lesson, scene)
+        if status is None:
+            return None
+        target = self.target_tex if self.target_shown is lesson and \
+            self.target_tex.has_image else None
+        attempt = self.attempt_tex if self.attempt_shown is not None and \
+            self.attempt_shown.lesson is lesson and self.attempt_tex.has_image else None
+        failure = None
+        got = self.exercise.target(lesson)
+        if got is not None:
+            failure = got[1]
+        return ExerciseView(status, target, attempt, failure)
+
+    def live_error(self, scene: Scene, size):
+        """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
+        None while the cpu view is not current for `scene` or the numbers for it are still
+        being computed. Once per difference, when asked (the statistics panel), on a
+        thread: it takes milliseconds a frame cannot spare."""
+        from ..analysis.report import live_error  # noqa: PLC0415
+
+        if not self.diff_current(scene, size) or self._diff_gpu is None:
+            return None
+        key = self._diff_key
+        if self._live_key == key:
+            return self._live
+        if self._live_job is None or self._live_job[0] != key:
+            # the arrays are never written again: _update_diff makes new ones
+            self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
+                                                           self.cpu_shown.frame))
+        return None
+
+    def inspector_data(self, scene: Scene, size, pixel, pinned: bool):
+        from .panels.inspector import InspectorData  # noqa: PLC0415
+
+        p = pixel
+        w, h = size
+        if p is None or not (0 <= p.x < w and 0 <= p.y < h):  # the views were resized
+            return InspectorData()
+        data = InspectorData(pixel=p, pinned=pinned)
+        r = self.inspect_result
+        if r is not None and r[2] == p.x and r[3] == p.y and tuple(r[1]) == tuple(size) \
+                and (r[0] is scene or r[0] == scene):
+            data.terms = r[4]
+        else:
+            data.pending = True
+        if self.gpu.scene is not None:  # read back once per gpu draw: a read stalls llvmpipe
+            key = (self.gpu.draws, p.x, p.y)
+            if self._gpu_pixel_key != key:
+                self._gpu_pixel_key, self._gpu_pixel = key, self.gpu.pixel(p.x, p.y)
+            data.gpu = self._gpu_pixel
+        if self.cpu_current(scene, size) and p.y < self.cpu_shown.frame.rgba8.shape[0] \
+                and p.x < self.cpu_shown.frame.rgba8.shape[1]:
+            data.cpu = self.cpu_shown.frame.rgba8[p.y, p.x].copy()
+        return data
+
+    def stats(self, scene: Scene, size, views: dict, tr) -> dict[str, str]:
+        from ..core.features import Features  # noqa: PLC0415
+
+        times = self.times
+        out = {}
+        if times.series("frame").size:
+            out["frame_time"] = f"{times.median_ms('frame'):.1f} ms"
+        gpu_median = times.median_ms("gpu")
+        out["gpu_time"] = f"{self.gpu.seconds * 1000:.2f} ms"
+        if gpu_median == gpu_median:  # not NaN: there were draws
+            out["gpu_time"] = tr("median_of", last=out["gpu_time"],
+                                 median=f"{gpu_median:.2f} ms")
+        if self.cpu_shown is not None and self.cpu_shown.frame is not None:
+            out["cpu_time"] = tr("median_of",
+                                 last=f"{self.cpu_shown.frame.seconds * 1000:.0f} ms",
+                                 median=f"{times.median_ms('cpu'):.0f} ms")
+        if self.fixed_shown is not None and self.fixed_shown.frame is not None:
+            out["fixed_time"] = f"{self.fixed_shown.frame.seconds * 1000:.1f} ms"
+        live = self.live_error(scene, size)
+        if not (views.get("cpu") or views.get("diff")):
+            out["live_error"] = tr("live_off")
+        elif live is None:
+            out["live_error"] = tr("computing")
+        else:
+            out["live_max"] = f"{live.max_abs:.0f}/255"
+            out["live_rmse"] = f"{live.rmse:.2f}/255"
+            out["live_over_2"] = f"{live.over_2 * 100:.2f} %"
+            out["live_pixels"] = f"{live.pixels}"
+        w, h = size
+        out["view_size"] = f"{w}x{h}"
+        out["features"] = Features.from_scene(scene).describe()
+        return out
+
+    def gl_renderer(self) -> str:
+        return f"{self.ctx.info.get('GL_RENDERER', '?')} ({self.ctx.info.get('GL_VERSION', '?')})"
+
+    def gpu_frame(self, scene: Scene, size):
+        """The gpu renderer's Frame of `scene` at `size`, in a framebuffer of its own."""
+        renderer = self.gpu.renderer
+        if renderer is None:
+            raise RuntimeError(self.gpu.error or "no gpu renderer")
+        try:
+            return renderer.render(scene, tuple(size))
+        finally:
+            self.ctx.screen.use()
+
+    def close_workers(self) -> None:
+        for worker in (self.cpu_worker, self.fixed_worker):
+            if worker is not None:
+                worker.close()
+        self.exercise.close()
+        self._stats_pool.shutdown(wait=True)
+
+    def release(self) -> None:
+        """The GL objects, while the context is still current."""
+        self.retired.flush()
+        self.gpu.release()
+        for t in (self.cpu_tex, self.diff_tex, self.fixed_tex, self.target_tex, self.attempt_tex):
+            t.release()
+
+
+def _same(a: tuple | None, b: tuple) -> bool:
+    """(scene, size) pairs: the same scene object (cheap) or an equal one, the same size."""
+    if a is None:
+        return False
+    return tuple(a[1]) == tuple(b[1]) and (a[0] is b[0] or a[0] == b[0])
