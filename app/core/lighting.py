@@ -1,11 +1,13 @@
-r"""The lecture's lighting equation, term by term, vectorized over points (OpenGL 2.1, 2.14.1).
+r"""The lighting equation, term by term, vectorized over points (OpenGL 2.1, 2.14.1).
 
-    i_tot = a_glob (x) m_amb + m_emi + sum_i c_spot (i_amb + d (i_diff + i_spec))
+What it computes by default is OpenGL's equation, in the lecture's names:
 
-in the lecture's notation, which OpenGL computes as
+    i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
 
-    c = e_cm + a_cm * a_cs + sum_i att_i spot_i (a_cm * a_cli + (n (.) VP_i) d_cm * d_cli
-                                                 + f_i (n (.) h_i)^s_rm s_cm * s_cli)
+(GL's c = e_cm + a_cm * a_cs + sum_j att_j spot_j (a_cm * a_cl,j + (n (.) VP_j) d_cm * d_cl,j
++ f_j (n (.) h_j)^s_rm s_cm * s_cl,j)). The lecture writes the per-light part as
+c_spot (i_amb + d (i_diff + i_spec)), the ambient not attenuated: erratum E5, computed only
+when a scene asks for it (`light_share`).
 
 Every vector is in eye space, points are arrays of shape (N, 3), colours (3,) or (N, 3)
 RGB; alpha comes from the diffuse material alone. Each function takes `lecture=True` where
@@ -296,8 +298,13 @@ class Lit:
     terms: Terms | None = None
 
     @property
-    def rgb(self) -> np.ndarray:
+    def i_tot(self) -> np.ndarray:
+        """(N, 3) i_tot before clamping: the primary plus the secondary colour."""
         return self.primary + self.secondary
+
+    @property
+    def rgb(self) -> np.ndarray:
+        return self.i_tot
 
 
 def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
@@ -344,6 +351,8 @@ def light(
     # GL's infinite viewer and a directional light's l are one vector for every point: kept
     # as (3,) so the dots are matrix-vector products (broadcast only for the breakdown).
     v = view_vector(p_eye, True) if options.local_viewer else np.array([0.0, 0.0, 1.0], t)
+    # i_tot's primary (emission, ambients, diffuse) and secondary (specular) parts, kept
+    # apart for GL_SEPARATE_SPECULAR_COLOR: a_glob (x) m_amb + m_emi, then each light's share
     primary = np.empty((count, 3), dtype=t)
     primary[:] = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
     secondary = np.zeros((count, 3), dtype=t)
@@ -389,6 +398,8 @@ def light(
                 primary=np.broadcast_to(share_p, (count, 3)),
                 secondary=np.broadcast_to(share_s, (count, 3))))
     alpha = np.full(count, float(m_diff[3]), dtype=t)
+    # i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
+    #       = primary + secondary (Lit.i_tot)
     terms = (Terms(a_glob(light_model.ambient, m_amb), m_emi(m_e),
                    np.asarray(n), np.broadcast_to(v, p_eye.shape), tuple(per_light))
              if breakdown else None)
@@ -402,7 +413,7 @@ def lit_color(lit: Lit, separate_specular: bool) -> np.ndarray:
     if separate_specular:
         rgb = np.clip(lit.primary, 0.0, 1.0) + np.clip(lit.secondary, 0.0, 1.0)
     else:
-        rgb = lit.rgb
+        rgb = lit.i_tot
     with np.errstate(invalid="ignore"):
         rgb = np.clip(rgb, 0.0, 1.0)
     return np.concatenate([rgb, np.clip(lit.alpha, 0.0, 1.0)[:, None]], axis=1)

@@ -476,3 +476,17 @@ def test_imgui_md_renders_the_formula_offscreen_not_as_red_source():
 def test_render_formula_falls_back_to_plain_text_without_a_markdown_context():
     result = _render_offscreen("plain")
     assert not result["latex"] and result["bright"] > 20 and result["red"] == 0, result
+
+
+def test_the_lesson_loader_names_the_viewers_panels_and_formulas():
+    """A lesson's `panels` and `formula` lists are validated against app.core.lesson's
+    PANELS and FORMULAS; the viewer draws EDIT_PANELS, INFO_PANELS and formulas.PARTS.
+    They must name the same things (the statistics panel is the viewer's own: no lesson
+    opens it)."""
+    from app.core import lesson  # noqa: PLC0415
+    from app.ui import state  # noqa: PLC0415
+
+    assert set(lesson.FORMULAS) == set(fm.PARTS)
+    assert len(lesson.FORMULAS) == len(fm.PARTS)
+    assert set(lesson.PANELS) == set(state.EDIT_PANELS + state.INFO_PANELS) - {"stats"}
+    assert set(fm.DEFAULT_PARTS) <= set(fm.PARTS)
