@@ -19,6 +19,7 @@ from .sweep import SweepError, label_text, make_sweep, parse_set, sweep_to_toml
 from .sweep_write import ANIMATIONS, contact_sheet, draw_label, write_animation
 
 _GRID = re.compile(r"(\d+)[xX](\d+)")
+MAX_PIXELS = 1 << 27  # all frames together: 512 MiB of RGBA8 (copies while writing: < 2 GB)
 
 
 def _make_renderer(kind: str):
@@ -28,30 +29,6 @@ def _make_renderer(kind: str):
     except ImportError:
         from .cli import make_renderer  # noqa: PLC0415
     return make_renderer(kind)
-
-
-def pick_variant(lesson, text: str | None):
-    """The scene of variant `text` (its index in [[variants]], from 0 as in the key path
-    variants[N], or its label in either language), or the lesson's scene for None."""
-    from .cli import UsageError  # noqa: PLC0415
-
-    if text is None:
-        return lesson.scene, None
-    if lesson is None or not lesson.variants:
-        where = lesson.slug if lesson is not None else "a screenshot"
-        raise UsageError(f"--variant {text}: {where} has no [[variants]]")
-    n = len(lesson.variants)
-    if text.strip().isdigit():
-        i = int(text)
-        if i >= n:
-            raise UsageError(f"--variant {text}: {lesson.slug} has {n} variants "
-                             f"(0..{n - 1}, as variants[N] in the lesson file)")
-        return lesson.variants[i].scene, i
-    for i, v in enumerate(lesson.variants):
-        if text.strip().casefold() in (v.label.casefold(), v.label_en.casefold()):
-            return v.scene, i
-    labels = "; ".join(f"{i}: {v.label}" for i, v in enumerate(lesson.variants))
-    raise UsageError(f"--variant {text!r}: no such variant of {lesson.slug} ({labels})")
 
 
 def _shown(path: Path) -> str:
@@ -102,11 +79,11 @@ def _check_output(out: Path, sheet, force: bool) -> None:
 
 
 def cmd_sweep(args) -> int:
-    from .cli import UsageError, load_target, resolve_lesson  # noqa: PLC0415
+    from .cli import UsageError, load_target, pick_variant, resolve_lesson  # noqa: PLC0415
 
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
-    base, variant = pick_variant(lesson, args.variant)
+    base, variant = pick_variant(path, scene, lesson, args.variant)  # E's, as render's
     size = args.size or (lesson.size if lesson is not None else (512, 512))
     out = Path(args.output)
     _check_output(out, args.sheet, args.force)
@@ -121,6 +98,12 @@ def cmd_sweep(args) -> int:
             cols, rows = args.sheet
             raise SweepError(f"--frames {frames} do not fit --sheet {cols}x{rows} "
                              f"({cols * rows} cells)")
+        cells = args.sheet[0] * args.sheet[1] if args.sheet is not None else frames
+        w, h = size
+        if max(frames, cells) * w * h > MAX_PIXELS:  # every frame is held until it is written
+            raise SweepError(f"--frames {frames} of {w}x{h} is {frames * w * h / 1e6:.0f} "
+                             f"million pixels; at most {MAX_PIXELS / 1e6:.0f} million (fewer "
+                             "frames or a smaller --size)")
         source = _shown(path)
         sweep = make_sweep(base, sets, frames, source)
     except SweepError as e:
@@ -190,7 +173,7 @@ def export_sweep(sweep, out: Path, *, renderer: str = "cpu", size=(512, 512),
 
 
 def register(sub) -> None:
-    from .cli import RENDERERS, parse_size  # noqa: PLC0415
+    from .cli import RENDERERS, add_variant_argument, parse_size  # noqa: PLC0415
 
     p = sub.add_parser("sweep", help="a value moving: an animation or a contact sheet")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
@@ -203,7 +186,7 @@ def register(sub) -> None:
     p.add_argument("--renderer", choices=RENDERERS, default="cpu")
     p.add_argument("--size", type=parse_size,
                    help="WIDTHxHEIGHT of a frame (default: the lesson's)")
-    p.add_argument("--variant", help="start from the lesson's variant N (from 0) or label")
+    add_variant_argument(p)  # the scene to start from: a variant by index (from 0) or label
     p.add_argument("--label", action="store_true", help="write the moving value(s) on each frame")
     p.add_argument("--lang", choices=("eu", "en"), default="eu", help="the label's language")
     p.add_argument("--sheet", type=parse_grid, metavar="COLSxROWS",

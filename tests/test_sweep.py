@@ -244,7 +244,9 @@ def test_label_draws_the_value_in_the_top_left_corner_only(tmp_path):
     ([], "nothing to sweep"),
     (["--set", f"{SHININESS}=1:9", "--frames", "1"], "--frames 1: must be in [2, 1000]"),
     (["--set", f"{SHININESS}=1:9", "--frames", "7", "--sheet", "3x2"], "do not fit --sheet 3x2"),
-    (["--set", f"{SHININESS}=1:9", "--variant", "70"], "--variant 70: 07-ispilu-isla-phong has"),
+    (["--set", f"{SHININESS}=1:9", "--frames", "100", "--size", "2048x2048"],
+     "--frames 100 of 2048x2048 is 419 million pixels; at most 134 million"),
+    (["--set", f"{SHININESS}=1:9", "--variant", "70"], "--variant 70: no such variant (0.."),
     (["--set", f"{SHININESS}=1:9", "--variant", "m = 7"], "no such variant"),
 ])
 def test_bad_sweeps_are_refused_in_one_line_with_nothing_written(tmp_path, args, says):
@@ -299,6 +301,6 @@ def test_a_variant_is_the_start_scene(tmp_path):
     lesson = load_lesson(ROOT / "lessons" / "17-lanbroa.toml")
     with Image.open(out) as im:
         about, sweep = sweep_from_toml(im.text["argitasuna-sweep"])
-    assert about["variant"] == 1 and sweep.base == lesson.variants[1].scene
+    assert about["variant"] == lesson.variants[1].label and sweep.base == lesson.variants[1].scene
     assert [s.fog.density for s in sweep.scenes] == [0.02, 0.2]
     assert all(s.fog.mode == "exp" for s in sweep.scenes)
