@@ -99,3 +99,17 @@ def test_render_variants_puts_them_side_by_side(tmp_path):
     rgba, _ = read_png(out)
     count = len(load_lesson(ROOT / "lessons" / "02-itzaldura-ereduak.toml").variants)
     assert count >= 2 and rgba.shape[:2] == (40, 40 * count + 4 * (count - 1))
+
+
+def test_render_creates_missing_folders_and_the_file_takes_the_umask(tmp_path):
+    out = tmp_path / "new" / "deeper" / "x.png"
+    r = run("render", "02", "-o", str(out), "--size", "16x16")
+    assert r.returncode == 0, r.stderr
+    assert out.is_file() and out.stat().st_mode & 0o777 == 0o666 & ~current_umask()
+    assert sorted(p.name for p in out.parent.iterdir()) == ["x.png"]  # no temporary file
+
+
+def current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
