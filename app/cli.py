@@ -3,6 +3,7 @@
     argitasuna [LESSON | SHOT.png]          the viewer (first lesson by default)
     argitasuna render LESSON -o out.png     one image, no window needed
     argitasuna compare LESSON [-o DIR]      all renderers, a metrics table, difference images
+    argitasuna inspect LESSON --pixel X,Y   how the cpu reference made one pixel (--json)
     argitasuna report [-o DIR]              error against run time
     argitasuna stability [-o DIR]           the stiff and extreme cases
     argitasuna lessons                      the lessons, in order

@@ -227,3 +227,40 @@ def test_inspect_command_refuses_bad_input_in_one_line():
         done = _run("inspect", *args)
         assert done.returncode == 2 and words in done.stderr, (args, done.stderr)
         assert "Traceback" not in done.stderr
+
+
+# --- the gpu pixel ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def gpu():
+    pytest.importorskip("moderngl")
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    try:
+        renderer = GpuRenderer()
+    except Exception as exc:  # noqa: BLE001  (no EGL / no Mesa on this machine)
+        pytest.skip(f"no headless OpenGL context: {exc}")
+    yield renderer
+    renderer.release()
+
+
+@pytest.mark.parametrize("path", LESSONS, ids=[p.stem[:3] for p in LESSONS])
+def test_the_gpu_pixel_is_the_records_within_one_step_off_silhouettes(gpu, path):
+    """The record's rgba8 is the cpu pixel (above); the gpu's is within 1/255 of it
+    wherever coverage cannot round differently (compare's silhouette band masked), for
+    every variant and erratum switch."""
+    from app.analysis.compare_cmd import reference_band  # noqa: PLC0415
+
+    renderer = CpuRenderer()
+    rng = np.random.default_rng(7)
+    for name, scene in _scenes(path):
+        ref = renderer.render(scene, SIZE)
+        got = gpu.render(scene, SIZE).rgba8.astype(int)
+        d = np.abs(ref.rgba8.astype(int) - got).max(axis=2)
+        d[reference_band(ref)] = 0
+        assert d.max() <= 1, (name, np.argwhere(d > 1)[:5].tolist())
+        for x, y in _pixels(ref, rng)[:2]:
+            record = renderer.inspect(scene, SIZE, x, y)
+            assert np.abs(record.rgba8.astype(int) - got[y, x]).max() <= 1 or \
+                reference_band(ref)[y, x], (name, x, y)
