@@ -225,6 +225,7 @@ SCENE_KEY = "argitasuna-scene"
 MESHES_KEY = "argitasuna-meshes"  # TOML: paths = [absolute path of each object's OBJ, or ""]
 MAX_TEXT_BYTES = 4 << 20  # one text chunk, inflated; a scene's TOML is a few KB
 MAX_TEXT_TOTAL = 16 << 20  # all text chunks of one file together
+MAX_CHUNKS = 1_000_000  # an 8192x8192 screenshot has a few thousand (64 KB pixel chunks)
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _TEXT_CHUNKS = (b"tEXt", b"zTXt", b"iTXt")
 
@@ -289,7 +290,7 @@ def png_text(path: str | Path) -> tuple[dict[str, str], bool]:
     with fh:
         if fh.read(8) != PNG_SIGNATURE:
             raise fail("not a PNG file (it does not start with the PNG signature)")
-        while True:
+        for _ in range(MAX_CHUNKS):
             head = fh.read(8)
             if len(head) < 8:
                 return text, True
@@ -313,6 +314,7 @@ def png_text(path: str | Path) -> tuple[dict[str, str], bool]:
             if total > MAX_TEXT_TOTAL:
                 raise fail(f"the text chunks inflate to more than {MAX_TEXT_TOTAL} bytes")
             text.setdefault(key, value)
+    raise fail(f"more than {MAX_CHUNKS} chunks: not a PNG this program wrote")
 
 
 def _text_chunk(kind: bytes, data: bytes, fail) -> tuple[str, str]:
