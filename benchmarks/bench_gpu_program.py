@@ -1,6 +1,6 @@
 """The project's gpu programs against a minimal hand-written one (a benchmark that prints numbers).
 
-    .venv/bin/python benchmarks/bench_gpu_program.py [--repeats N] [--rounds R] [--size WxH]
+    .venv/bin/python benchmarks/bench_gpu_program.py [--frames N] [--size WxH]
 
 One run, one context kind (EGL, here Mesa llvmpipe), the same mesh for every program: an
 icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point light, Blinn.
@@ -11,11 +11,15 @@ icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point lig
   so its image is the project's Phong image; the script checks that before timing.
 - project phong / gouraud: GpuRenderer.time_frame on the same scene (its specialized program,
   uniform blocks, the per-frame uploads: what the viewer pays per frame).
+- "program only": the minimal and the project's Phong program drawn again with the uniforms
+  they already have (clear + draw + finish, no Python per frame): the shaders alone.
 
-Each is perf_counter around clear + draw + ctx.finish(), after warm-up (TECH-NOTES: GL timer
-queries are useless on llvmpipe). The programs take turns in R rounds of N frames each, so a
-busy neighbour on the machine slows all of them alike; the median over all frames is printed,
-with the per-round medians' spread. Target (issue 13): project Phong <= 1.1x minimal.
+Each frame is timed around clear + draw + ctx.finish(), after warm-up (TECH-NOTES: GL timer
+queries are useless on llvmpipe), by the wall clock and by the process's CPU time (llvmpipe's
+threads included; on a machine shared with other work the CPU time is the steadier of the
+two). The programs take turns frame by frame, so a busy neighbour slows all of them alike;
+medians over N frames each are printed, and the quartiles of the wall time.
+Target (issue 13): project Phong <= 1.1x minimal.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from app.core.features import Features  # noqa: E402
 from app.core.mesh import build_mesh  # noqa: E402
 from app.core.model import Camera, Light, Material, Object, Scene, Shading  # noqa: E402
 from app.core.spaces import (  # noqa: E402
@@ -38,7 +43,7 @@ from app.core.spaces import (  # noqa: E402
     view_from_world,
     world_from_object,
 )
-from app.gpu.renderer import GpuRenderer  # noqa: E402
+from app.gpu.renderer import GpuRenderer, _mesh_key  # noqa: E402
 
 MESH = ("icosphere", (("subdivisions", 5),))  # 20 * 4^5 = 20 480 triangles
 
@@ -131,38 +136,56 @@ class Minimal:
         self.vao.render()
         ctx.disable(ctx.DEPTH_TEST)
 
+    def draw_again(self) -> None:
+        """The same draw, uniforms as they are."""
+        self.fbo.use()
+        self.fbo.clear(*self.scene.background, depth=1.0)
+        self.ctx.enable(self.ctx.DEPTH_TEST)
+        self.vao.render()
+        self.ctx.disable(self.ctx.DEPTH_TEST)
+
     def image(self) -> np.ndarray:
         self.draw()
         rgba = np.frombuffer(self.fbo.read(components=4), np.uint8)
         return rgba.reshape(self.size[1], self.size[0], 4)[::-1]
 
-    def frame_seconds(self, repeats: int) -> list[float]:
-        times = []
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            self.draw()
-            self.ctx.finish()
-            times.append(time.perf_counter() - t0)
-        return times
+
+def timed(draw, finish) -> tuple[float, float]:
+    """(wall, CPU) seconds of one frame: draw() then finish()."""
+    w0, c0 = time.perf_counter(), time.process_time()
+    draw()
+    finish()
+    return time.perf_counter() - w0, time.process_time() - c0
 
 
-def project_frames(renderer: GpuRenderer, s: Scene, size, repeats: int) -> list[float]:
-    """Frame seconds of the project's renderer (the loop of GpuRenderer.time_frame, every
-    frame kept)."""
+def project_draw(renderer: GpuRenderer, s: Scene, size):
+    """One frame of the project's renderer into its own framebuffer (GpuRenderer.time_frame's
+    loop body): its specialized program, uniform blocks and per-frame uploads."""
     fbo = renderer._framebuffer(size, "f1")
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        renderer._draw(s, fbo, None)
-        renderer.ctx.finish()
-        times.append(time.perf_counter() - t0)
-    return times
+    return lambda: renderer._draw(s, fbo, None)
+
+
+def project_draw_again(renderer: GpuRenderer, s: Scene, size):
+    """The project's program for `s` drawn again with the uniform blocks it has (call after
+    a project_draw of `s`)."""
+    fbo = renderer._framebuffer(size, "f1")
+    obj = s.objects[0]
+    vao = renderer._vao(renderer.programs.get(Features.from_scene(s)), _mesh_key(obj, False),
+                        obj, False)
+    ctx = renderer.ctx
+
+    def draw():
+        fbo.use()
+        fbo.clear(*s.background, depth=1.0)
+        ctx.enable(ctx.DEPTH_TEST)
+        vao.render()
+        ctx.disable(ctx.DEPTH_TEST)
+    return draw
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=40, help="frames per round")
-    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--frames", type=int, default=200, help="frames per program")
     ap.add_argument("--size", default="512x512")
     args = ap.parse_args()
     size = tuple(int(v) for v in args.size.lower().split("x"))
@@ -175,28 +198,37 @@ def main() -> int:
         diff = np.abs(minimal.image().astype(int) - ours.astype(int)).max()
         print(f"minimal vs project Phong image: max |difference| {diff}/255 "
               "(the same equation, so the same image)")
-        runs = {"minimal (hand-written)": lambda n: minimal.frame_seconds(n),
-                "project gpu, Phong": lambda n: project_frames(renderer, phong, size, n),
-                "project gpu, Gouraud": lambda n: project_frames(renderer, gouraud, size, n)}
-        for run in runs.values():  # warm-up: compile, upload, first draws
-            run(5)
-        times: dict[str, list[float]] = {name: [] for name in runs}
-        round_medians: dict[str, list[float]] = {name: [] for name in runs}
-        for _ in range(args.rounds):
-            for name, run in runs.items():
-                t = run(args.repeats)
-                times[name] += t
-                round_medians[name].append(statistics.median(t))
+        runs = {"minimal (hand-written)": minimal.draw,
+                "project gpu, Phong": project_draw(renderer, phong, size),
+                "project gpu, Gouraud": project_draw(renderer, gouraud, size),
+                "program only: minimal": minimal.draw_again,
+                "program only: Phong": project_draw_again(renderer, phong, size)}
+        finish = renderer.ctx.finish
+        for draw in runs.values():  # warm-up: compile, upload, first draws
+            for _ in range(5):
+                timed(draw, finish)
+        wall: dict[str, list[float]] = {name: [] for name in runs}
+        cpu: dict[str, list[float]] = {name: [] for name in runs}
+        for _ in range(args.frames):
+            for name, draw in runs.items():
+                w, c = timed(draw, finish)
+                wall[name].append(w)
+                cpu[name].append(c)
     renderer.release()
 
-    base = statistics.median(times["minimal (hand-written)"])
-    print(f"{size[0]}x{size[1]}, icosphere 20 480 triangles, one point light, Blinn; median of "
-          f"{args.rounds} x {args.repeats} frames (draw + finish)")
-    print(f"{'program':24s} {'ms':>7s} {'x minimal':>10s} {'round medians (ms)':>30s}")
+    base_wall = statistics.median(wall["minimal (hand-written)"])
+    base_cpu = statistics.median(cpu["minimal (hand-written)"])
+    print(f"{size[0]}x{size[1]}, icosphere 20 480 triangles, one point light, Blinn; medians of "
+          f"{args.frames} frames each (draw + finish), taking turns")
+    print(f"{'program':24s} {'wall ms':>8s} {'x min':>6s} {'CPU ms':>8s} {'x min':>6s}"
+          f" {'wall quartiles':>16s}")
     for name in runs:
-        ms = 1000 * statistics.median(times[name])
-        rounds = " ".join(f"{1000 * r:.2f}" for r in round_medians[name])
-        print(f"{name:24s} {ms:7.2f} {ms / (1000 * base):10.2f}   {rounds}")
+        if name.startswith("program only: minimal"):  # its own baseline
+            base_wall, base_cpu = statistics.median(wall[name]), statistics.median(cpu[name])
+        w, c = statistics.median(wall[name]), statistics.median(cpu[name])
+        q1, _, q3 = statistics.quantiles(wall[name], n=4)
+        print(f"{name:24s} {1000 * w:8.2f} {w / base_wall:6.2f} {1000 * c:8.2f} "
+              f"{c / base_cpu:6.2f}   {1000 * q1:6.2f}-{1000 * q3:.2f}")
     return 0
 
 

@@ -17,6 +17,8 @@ std140 (GL 4.5 core, 7.6.2.2), for the types used here:
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 # GLSL type -> (numpy format, size, alignment)
@@ -65,13 +67,11 @@ def std140(members: list[Member]) -> np.dtype:
 
 # --- The structs -------------------------------------------------------------------------
 
-_COLORS: list[Member] = [("ambient", "vec4"), ("diffuse", "vec4"), ("specular", "vec4")]
-
-DIRECTIONAL_LIGHT = std140([*_COLORS, ("direction", "vec3")])  # direction: unit VP, eye space
-POINT_LIGHT = std140([*_COLORS, ("position", "vec3"), ("attenuation", "vec3")])
+# Where a light is (eye space); its colours only enter the products below.
+DIRECTIONAL_LIGHT = std140([("direction", "vec3")])  # direction: unit VP, eye space
+POINT_LIGHT = std140([("position", "vec3"), ("attenuation", "vec3")])
 SPOT_LIGHT = std140(
     [
-        *_COLORS,
         ("position", "vec3"),
         ("spot_exponent", "float"),
         ("attenuation", "vec3"),
@@ -79,27 +79,39 @@ SPOT_LIGHT = std140(
         ("spot_direction", "vec3"),
     ]
 )
-MATERIAL = std140(
-    [
-        ("ambient", "vec4"),
-        ("diffuse", "vec4"),
-        ("specular", "vec4"),
-        ("emission", "vec4"),
-        # 1 where glColorMaterial tracks (ambient, diffuse, specular, emission)
-        ("color_mask", "vec4"),
-        ("shininess", "float"),
-    ]
-)
+# Per object and light: material (x) light colours (GL's gl_FrontLightProduct).
+LIGHT_PRODUCTS = std140([("ambient", "vec4"), ("diffuse", "vec4"), ("specular", "vec4")])
+
+
+@functools.cache
+def face_products(n_lights: int) -> np.dtype:
+    """One face's FaceProducts: scene (rgb m_emi + a_glob (x) m_amb, a the diffuse alpha),
+    the shininess m, and the LightProducts of each light slot."""
+    members: list[Member] = [("scene", "vec4"), ("m", "float")]
+    if n_lights:
+        members.append(("light", LIGHT_PRODUCTS, n_lights))
+    return std140(members)
+
 
 # --- The blocks ----------------------------------------------------------------------------
 
-MATERIAL_BLOCK = std140([("front", MATERIAL), ("back", MATERIAL), ("color", "vec4")])
-LIGHT_MODEL_BLOCK = std140([("ambient", "vec4")])
+
+@functools.cache
+def material_block(n_lights: int, lighting: bool = True) -> np.dtype:
+    """The MaterialBlock of a program with this many light slots (lit), or of an unlit one
+    (glColor alone)."""
+    if not lighting:
+        return std140([("color", "vec4")])
+    face = face_products(n_lights)
+    return std140([("front", face), ("back", face), ("color", "vec4")])
+
+
 FOG_BLOCK = std140(
     [("color", "vec4"), ("density", "float"), ("start", "float"), ("end", "float")]
 )
 
 
+@functools.cache
 def lights_block(n_directional: int, n_point: int, n_spot: int) -> np.dtype:
     """The LightsBlock of a program with these array sizes (GLSL has no empty arrays:
     a kind with no lights has no member)."""
@@ -119,7 +131,6 @@ def lights_block(n_directional: int, n_point: int, n_spot: int) -> np.dtype:
 BINDINGS: dict[str, int] = {
     "LightsBlock": 0,
     "MaterialBlock": 1,
-    "LightModelBlock": 2,
     "FogBlock": 3,
 }
 

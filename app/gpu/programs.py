@@ -26,6 +26,7 @@ from pathlib import Path
 
 import moderngl
 
+from ..core import fog, lighting
 from ..core.features import Features
 from .layout import BINDINGS
 
@@ -101,10 +102,26 @@ def program_key(features: Features) -> tuple[tuple[str, int], ...]:
     return tuple((name, value) for name, value in all_defines(features).items() if name in read)
 
 
+# The guards of the equation, defined in every program from the values the cpu reference
+# uses (one place: core/lighting.py and core/fog.py), never written as literals in GLSL.
+GUARDS: dict[str, float] = {
+    "HALFWAY_EPS": lighting.HALFWAY_EPS,
+    "ATTENUATION_FLOOR": lighting.ATTENUATION_FLOOR,
+    "NORMAL_FLOOR": lighting.NORMAL_FLOOR,
+    "DIRECTION_FLOOR": lighting.DIRECTION_FLOOR,
+    "FOG_EXPONENT_CAP": fog._EXPONENT_CAP,  # noqa: SLF001  (fog.py's own cap, shared)
+}
+
+
+def guard_block() -> str:
+    """`#define NAME value` for each guard, as a GLSL float literal."""
+    return "\n".join(f"#define {name} {float(value)!r}" for name, value in GUARDS.items())
+
+
 def define_block(features: Features, stage: str) -> str:
     """The generated `#define` lines for one stage."""
     defines = (*program_key(features), (stage, 1))
-    return "\n".join(f"#define {name} {value}" for name, value in defines)
+    return "\n".join([*(f"#define {name} {value}" for name, value in defines), guard_block()])
 
 
 def stage_source(features: Features, stage: str) -> str:

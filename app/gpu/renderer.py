@@ -25,7 +25,7 @@ import numpy as np
 
 from ..core.features import Features
 from ..core.frame import Frame
-from ..core.lighting import eye_lights
+from ..core.lighting import EyeLight, a_glob, eye_lights, i_amb, m_emi, resolve_materials
 from ..core.mesh import build_mesh
 from ..core.model import Fog, Material, Object, Scene
 from ..core.spaces import clip_from_view, normal_matrix, view_from_world, world_from_object
@@ -45,15 +45,6 @@ BLEND_FACTORS: dict[str, int] = {
     "DST_COLOR": 0x0306,
     "ONE_MINUS_DST_COLOR": 0x0307,
     "SRC_ALPHA_SATURATE": 0x0308,
-}
-
-# glColorMaterial mode -> which of (ambient, diffuse, specular, emission) track the colour
-_COLOR_MASKS: dict[str, tuple[float, float, float, float]] = {
-    "ambient": (1.0, 0.0, 0.0, 0.0),
-    "diffuse": (0.0, 1.0, 0.0, 0.0),
-    "specular": (0.0, 0.0, 1.0, 0.0),
-    "emission": (0.0, 0.0, 0.0, 1.0),
-    "ambient_and_diffuse": (1.0, 1.0, 0.0, 0.0),
 }
 
 # Vertex layouts: (attribute names, each a vec3), for the mesh cache.
@@ -134,68 +125,87 @@ def uses_face_attributes(features: Features) -> bool:
 # --- Uniform block contents ------------------------------------------------------------------
 
 
-def pack_lights(scene: Scene, features: Features) -> np.ndarray:
-    """The LightsBlock record: the scene's enabled lights in eye space, by kind, in scene
-    order. Slots the program has beyond the scene's lights (a Features with more lights,
-    e.g. Features.everything) hold black lights, which add nothing."""
+_KINDS = ("directional", "point", "spot")
+
+
+def light_slots(scene: Scene, features: Features) -> list[tuple[int, EyeLight]]:
+    """(slot, light) for the scene's enabled lights in eye space: each kind's slots in scene
+    order, directional first, then point, then spot, as the program's arrays are. A
+    Features with more slots than the scene has lights (Features.everything) leaves the
+    rest neutral: no products (black) and, in LightsBlock, no attenuation and no cone."""
+    counts = {"directional": features.n_directional, "point": features.n_point,
+              "spot": features.n_spot}
+    first = {"directional": 0, "point": counts["directional"],
+             "spot": counts["directional"] + counts["point"]}
+    used = dict.fromkeys(_KINDS, 0)
+    slots = []
+    for el in eye_lights(scene) if scene.lighting else []:
+        kind = el.light.type
+        if used[kind] >= counts[kind]:
+            raise ValueError(f"the program has {counts[kind]} {kind} light slots; "
+                             "the scene has more")
+        slots.append((first[kind] + used[kind], el))
+        used[kind] += 1
+    return slots
+
+
+def pack_lights(scene: Scene, features: Features,
+                slots: list[tuple[int, EyeLight]] | None = None) -> np.ndarray:
+    """The LightsBlock record: where the scene's enabled lights are, in eye space, by kind.
+    `slots`: light_slots(scene, features), when the caller has them already."""
     block = np.zeros(1, layout.lights_block(features.n_directional, features.n_point,
                                             features.n_spot))[0]
-    slots = {"directional": features.n_directional, "point": features.n_point,
-             "spot": features.n_spot}
-    for kind, n in slots.items():
-        for k in range(n):  # neutral: black, no attenuation, no cone
-            rec = block[kind][k]
-            if kind == "directional":
-                rec["direction"] = (0.0, 0.0, 1.0)
-            else:
-                rec["attenuation"] = (1.0, 0.0, 0.0)
-            if kind == "spot":
-                rec["spot_cos_cutoff"] = -1.0
-                rec["spot_direction"] = (0.0, 0.0, -1.0)
-    used = dict.fromkeys(slots, 0)
-    for el in eye_lights(scene) if scene.lighting else []:
+    for k in range(features.n_directional):  # neutral slots: no attenuation, no cone
+        block["directional"][k]["direction"] = (0.0, 0.0, 1.0)
+    for k in range(features.n_point):
+        block["point"][k]["attenuation"] = (1.0, 0.0, 0.0)
+    for k in range(features.n_spot):
+        block["spot"][k]["attenuation"] = (1.0, 0.0, 0.0)
+        block["spot"][k]["spot_cos_cutoff"] = -1.0
+        block["spot"][k]["spot_direction"] = (0.0, 0.0, -1.0)
+    first = {"directional": 0, "point": features.n_directional,
+             "spot": features.n_directional + features.n_point}
+    for slot, el in light_slots(scene, features) if slots is None else slots:
         light = el.light
-        kind = light.type
-        if used[kind] >= slots[kind]:
-            raise ValueError(f"the program has {slots[kind]} {kind} light slots; "
-                             "the scene has more")
-        rec = block[kind][used[kind]]
-        used[kind] += 1
-        rec["ambient"], rec["diffuse"] = light.ambient, light.diffuse
-        rec["specular"] = light.specular
-        if kind == "directional":
+        rec = block[light.type][slot - first[light.type]]
+        if light.type == "directional":
             rec["direction"] = el.position
             continue
         rec["position"] = el.position
         rec["attenuation"] = light.attenuation
-        if kind == "spot":
+        if light.type == "spot":
             rec["spot_direction"] = el.spot_direction
             rec["spot_exponent"] = light.spot_exponent
             rec["spot_cos_cutoff"] = light.cos_cutoff  # -1: no cone
     return block
 
 
-def _material_record(rec, material: Material, mask) -> None:
-    rec["ambient"], rec["diffuse"] = material.ambient, material.diffuse
-    rec["specular"], rec["emission"] = material.specular, material.emission
-    rec["shininess"] = material.shininess
-    rec["color_mask"] = mask
+def _face_products(rec, m: Material, scene: Scene, slots) -> None:
+    """One face's FaceProducts from its material after glColorMaterial: the terms that do
+    not depend on the point, made by core/lighting.py's own functions."""
+    rec["scene"][:3] = m_emi(m.emission) + a_glob(scene.light_model.ambient, m.ambient)
+    rec["scene"][3] = min(max(m.diffuse[3], 0.0), 1.0)  # GL clamps the lit alpha
+    rec["m"] = m.shininess
+    for slot, el in slots:
+        light, products = el.light, rec["light"][slot]
+        products["ambient"][:3] = i_amb(m.ambient, light.ambient)
+        products["diffuse"][:3] = np.multiply(m.diffuse[:3], light.diffuse[:3])
+        products["specular"][:3] = np.multiply(m.specular[:3], light.specular[:3])
 
 
-def pack_material(obj: Object) -> np.ndarray:
-    """The MaterialBlock record of one object: front and back material, glColor, and which
-    channels glColorMaterial replaces on each face."""
-    block = np.zeros(1, layout.MATERIAL_BLOCK)[0]
-    none = (0.0, 0.0, 0.0, 0.0)
-    front_mask = back_mask = none
-    cm = obj.color_material
-    if cm is not None:
-        mask = _COLOR_MASKS[cm.mode]
-        front_mask = mask if cm.face in ("front", "front_and_back") else none
-        back_mask = mask if cm.face in ("back", "front_and_back") else none
-    _material_record(block["front"], obj.material, front_mask)
-    _material_record(block["back"], obj.back, back_mask)
+def pack_material(obj: Object, scene: Scene, features: Features,
+                  slots: list[tuple[int, EyeLight]] | None = None) -> np.ndarray:
+    """The MaterialBlock record of one object: glColor and, lit, the FaceProducts of its
+    front and back material (after glColorMaterial) with the scene's lights: m_diff (x)
+    s_diff and m_spec (x) s_spec as core/lighting.py's i_diff and i_spec group them.
+    `slots`: light_slots(scene, features), when the caller has them already."""
+    block = np.zeros(1, layout.material_block(features.n_lights, features.lighting))[0]
     block["color"] = obj.color
+    if features.lighting:
+        slots = light_slots(scene, features) if slots is None else slots
+        front, back = resolve_materials(obj)
+        _face_products(block["front"], front, scene, slots)
+        _face_products(block["back"], back, scene, slots)
     return block
 
 
@@ -211,14 +221,11 @@ def pack_fog(fog: Fog | None) -> np.ndarray:
     return block
 
 
-def pack_light_model(scene: Scene) -> np.ndarray:
-    block = np.zeros(1, layout.LIGHT_MODEL_BLOCK)[0]
-    block["ambient"] = scene.light_model.ambient
-    return block
-
-
 # --- The renderer ----------------------------------------------------------------------------
 
+
+# How many packed uniform block records are kept (a few hundred bytes each).
+RECORD_CACHE_SIZE = 256
 
 # How many meshes stay uploaded once no object draws them (each mesh_params value is one).
 MESH_CACHE_SIZE = 32
@@ -260,6 +267,7 @@ class GpuRenderer:
         self._meshes: OrderedDict[tuple, _Mesh] = OrderedDict()
         self._vaos: dict[tuple, moderngl.VertexArray] = {}  # (mesh key, program glo)
         self._ubos: dict[str, moderngl.Buffer] = {}
+        self._records: OrderedDict[tuple, bytes] = OrderedDict()  # _packed
         self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
 
@@ -322,8 +330,24 @@ class GpuRenderer:
         for vao_key in [k for k in self._vaos if k[1] == program.glo]:
             self._vaos.pop(vao_key).release()
 
-    def _upload(self, block: str, record: np.ndarray) -> None:
-        data = record.tobytes()
+    def _packed(self, key: tuple, make) -> bytes:
+        """The bytes of a uniform block record, `make()`d once per key: a frame that changes
+        nothing (the viewer redrawing, an orbit moving only the camera) packs nothing again.
+        Keys are the frozen scene values the record is made from."""
+        try:
+            data = self._records.get(key)
+        except TypeError:  # an unhashable value somewhere: pack every time
+            return make().tobytes()
+        if data is None:
+            data = make().tobytes()
+            self._records[key] = data
+            while len(self._records) > RECORD_CACHE_SIZE:
+                self._records.popitem(last=False)
+        else:
+            self._records.move_to_end(key)
+        return data
+
+    def _upload(self, block: str, data: bytes) -> None:
         buf = self._ubos.get(block)
         if buf is None or buf.size < len(data):
             if buf is not None:
@@ -399,13 +423,14 @@ class GpuRenderer:
         ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
         ctx.depth_func = "<"
 
-        # Per frame: lights in eye space, the light model, fog.
-        if features.lighting:
-            if "LightsBlock" in program:
-                self._upload("LightsBlock", pack_lights(scene, features))
-            self._upload("LightModelBlock", pack_light_model(scene))
+        # Per frame: lights in eye space, fog; per object the material's products with them.
+        slots = functools.cache(lambda: light_slots(scene, features) if features.lighting else [])
+        if features.lighting and "LightsBlock" in program:
+            self._upload("LightsBlock", self._packed(
+                ("lights", scene.lights, scene.camera, features),
+                lambda: pack_lights(scene, features, slots())))
         if features.fog is not None:
-            self._upload("FogBlock", pack_fog(scene.fog))
+            self._upload("FogBlock", pack_fog(scene.fog).tobytes())
 
         view = view_from_world(scene.camera)
         clip_view = clip_from_view(scene.camera, width / height)
@@ -420,7 +445,9 @@ class GpuRenderer:
             if faces:
                 _set(program, "u_face_normal_sign",
                      -1.0 if np.linalg.det(view_obj[:3, :3]) < 0 else 1.0)
-            self._upload("MaterialBlock", pack_material(obj))
+            self._upload("MaterialBlock", self._packed(
+                ("material", obj, scene.lights, scene.light_model, features),
+                lambda o=obj: pack_material(o, scene, features, slots())))
             if obj.depth_test:
                 ctx.enable(moderngl.DEPTH_TEST)
             else:  # and, as in GL, nothing is written to the depth buffer

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from app.gpu.programs import load
+from app.gpu.programs import guard_block, load
 
 _VERTEX = """#version 330 core
 void main() {
@@ -33,7 +33,7 @@ def probe(ctx, expr: str, defines: dict[str, int] | None = None, blocks=None,
     if program is None:
         fragment = "\n".join(
             ["#version 330 core", *(f"#define {k} {v}" for k, v in defines.items()),
-             load("lighting.glsl"), *decls, "out vec4 f_out;",
+             guard_block(), load("lighting.glsl"), *decls, "out vec4 f_out;",
              f"void main() {{ f_out = vec4({expr}); }}"]
         )
         program = ctx.program(vertex_shader=_VERTEX, fragment_shader=fragment)

@@ -44,9 +44,8 @@ def _gl_offsets(program, names: list[str]) -> list[int | None]:
 
 
 def _blocks(features: Features) -> dict[str, np.dtype]:
-    blocks = {"MaterialBlock": layout.MATERIAL_BLOCK}
+    blocks = {"MaterialBlock": layout.material_block(features.n_lights, features.lighting)}
     if features.lighting:
-        blocks["LightModelBlock"] = layout.LIGHT_MODEL_BLOCK
         if features.n_lights:
             blocks["LightsBlock"] = layout.lights_block(features.n_directional,
                                                         features.n_point, features.n_spot)
@@ -97,8 +96,12 @@ def test_std140_rules():
 
 
 def test_light_struct_sizes():
-    assert layout.DIRECTIONAL_LIGHT.itemsize == 64
-    assert layout.POINT_LIGHT.itemsize == 80
-    assert layout.SPOT_LIGHT.itemsize == 96
-    assert layout.MATERIAL.itemsize == 96
-    assert layout.MATERIAL_BLOCK.itemsize == 208
+    """Lights hold where they are; their colours are in the per-object products."""
+    assert layout.DIRECTIONAL_LIGHT.itemsize == 16
+    assert layout.POINT_LIGHT.itemsize == 32
+    assert layout.SPOT_LIGHT.itemsize == 48
+    assert layout.LIGHT_PRODUCTS.itemsize == 48
+    assert layout.face_products(0).itemsize == 32
+    assert layout.face_products(2).itemsize == 32 + 2 * 48
+    assert layout.material_block(2).itemsize == 2 * 128 + 16
+    assert layout.material_block(0, lighting=False).itemsize == 16

@@ -207,7 +207,7 @@ def test_one_directional_light_compiles_no_spot_attenuation_or_fog(gpu):
     # ... and the linked program agrees: no fog block, a lights block of one directional light
     program = gpu.programs.get(features)
     assert "FogBlock" not in program
-    assert program["LightsBlock"].size == lights_block(1, 0, 0).itemsize == 64
+    assert program["LightsBlock"].size == lights_block(1, 0, 0).itemsize == 16
 
 
 def test_the_everything_program_contains_what_the_specialized_one_leaves_out():
@@ -348,6 +348,25 @@ def test_the_program_cache_is_bounded(ctx, monkeypatch):
     assert Features(n_directional=6) in cache and Features(n_directional=1) not in cache
     cache.release()
     assert len(released) == 6
+
+
+def test_the_guards_come_from_the_cpu_reference():
+    """HALFWAY_EPS, ATTENUATION_FLOOR, ... are core/lighting.py's and core/fog.py's values,
+    defined in every program; no .glsl writes a guard as a literal of its own."""
+    from app.core import fog, lighting  # noqa: PLC0415
+
+    assert programs.GUARDS == {
+        "HALFWAY_EPS": lighting.HALFWAY_EPS, "ATTENUATION_FLOOR": lighting.ATTENUATION_FLOOR,
+        "NORMAL_FLOOR": lighting.NORMAL_FLOOR, "DIRECTION_FLOOR": lighting.DIRECTION_FLOOR,
+        "FOG_EXPONENT_CAP": fog._EXPONENT_CAP}
+    for name in programs.GUARDS:
+        assert name in glsl_symbols(), f"{name} is defined and no .glsl reads it"
+    src = stage_source(Features(n_point=1, attenuation=True), "FRAGMENT_SHADER")
+    assert f"#define HALFWAY_EPS {lighting.HALFWAY_EPS!r}" in src
+    for path in programs.GLSL_DIR.glob("*.glsl"):
+        code = programs.strip_comments(path.read_text(encoding="utf-8"))
+        literals = re.findall(r"\b\d+(?:\.\d*)?[eE][-+]?\d+\b|\b700\.0\b", code)
+        assert not literals, f"{path.name} writes guard literals {literals}"
 
 
 # --- The mesh cache ------------------------------------------------------------------------------

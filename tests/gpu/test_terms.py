@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from app.core.model import Fog
+from app.core.features import Features
+from app.core.model import Fog, Light, LightModel, Material, Object, Scene
 from app.gpu import layout
-from app.gpu.renderer import pack_fog
+from app.gpu.renderer import pack_fog, pack_material
 
 from .probe import probe
 from .scenes import unit
@@ -51,16 +52,16 @@ def test_lecture_pow_is_the_real_power(ctx, x, m, want):
 
 
 def test_i_diff_is_cosine_times_colours(ctx):
-    got = probe(ctx, "i_diff(u_n, u_l, u_m, u_s), 1.0", n=Z, l=L45, m=(0.8, 0.6, 0.4),
+    got = probe(ctx, "i_diff(u_n, u_l, u_m * u_s), 1.0", n=Z, l=L45, m=(0.8, 0.6, 0.4),
                 s=(1.0, 0.5, 0.25))
     assert close(got[:3], math.sqrt(0.5) * np.array([0.8, 0.3, 0.1]))
 
 
 def test_i_diff_is_zero_on_the_dark_side_and_negative_in_the_lecture_form(ctx):
     back = (0.0, 0.0, -1.0)
-    assert close(probe(ctx, "i_diff(u_n, u_l, u_m, u_s), 1.0", n=Z, l=back, m=ONES, s=ONES)[:3],
+    assert close(probe(ctx, "i_diff(u_n, u_l, u_m * u_s), 1.0", n=Z, l=back, m=ONES, s=ONES)[:3],
                  0.0)
-    e7 = probe(ctx, "i_diff(u_n, u_l, u_m, u_s), 1.0", {"LECTURE_E7": 1}, n=Z, l=back, m=ONES,
+    e7 = probe(ctx, "i_diff(u_n, u_l, u_m * u_s), 1.0", {"LECTURE_E7": 1}, n=Z, l=back, m=ONES,
                s=ONES)
     assert close(e7[:3], -1.0), "E7: n . l as written is -1 here"
 
@@ -69,7 +70,7 @@ def test_i_diff_is_zero_on_the_dark_side_and_negative_in_the_lecture_form(ctx):
 
 
 def test_i_spec_blinn_closed_form(ctx):
-    got = probe(ctx, "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0", n=Z, l=L45, v=Z,
+    got = probe(ctx, "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0", n=Z, l=L45, v=Z,
                 m=10.0, ms=(1.0, 0.5, 0.25), ss=ONES)
     n_h = math.cos(math.radians(22.5))  # h halves the 45 degrees between l and v
     assert close(got[:3], n_h**10 * np.array([1.0, 0.5, 0.25]), 1e-5)
@@ -79,13 +80,13 @@ def test_i_spec_blinn_pow_zero_zero(ctx):
     """n . h = 0 exactly with n . l > 0 (v below the surface) and m = 0: GL's 0^0 = 1."""
     l = (0.6, 0.0, 0.8)
     v = (0.6, 0.0, -0.8)  # h = (1, 0, 0), perpendicular to n
-    got = probe(ctx, "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0", n=Z, l=l, v=v, m=0.0,
+    got = probe(ctx, "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0", n=Z, l=l, v=v, m=0.0,
                 ms=ONES, ss=ONES)
     assert close(got[:3], 1.0)
 
 
 def test_i_spec_blinn_is_zero_when_l_is_minus_v_and_on_the_dark_side(ctx):
-    expr = "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0"
+    expr = "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0"
     minus_v = probe(ctx, expr, n=(0.0, 0.0, -1.0), l=(0.0, 0.0, -1.0), v=Z, m=0.0, ms=ONES,
                     ss=ONES)
     assert np.isfinite(minus_v).all() and close(minus_v[:3], 0.0), "l = -v: h is undefined"
@@ -94,7 +95,7 @@ def test_i_spec_blinn_is_zero_when_l_is_minus_v_and_on_the_dark_side(ctx):
 
 
 def test_i_spec_blinn_lecture_form_does_not_depend_on_n(ctx):
-    expr = "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0"
+    expr = "i_spec_blinn(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0"
     a = probe(ctx, expr, {"LECTURE_E1": 1}, n=Z, l=L45, v=Z, m=10.0, ms=ONES, ss=ONES)
     b = probe(ctx, expr, {"LECTURE_E1": 1}, n=(1.0, 0.0, 0.0), l=L45, v=Z, m=10.0, ms=ONES,
               ss=ONES)
@@ -104,14 +105,14 @@ def test_i_spec_blinn_lecture_form_does_not_depend_on_n(ctx):
 
 def test_i_spec_phong_closed_form(ctx):
     defines = {"SPECULAR_PHONG": 1}
-    expr = "i_spec_phong(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0"
+    expr = "i_spec_phong(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0"
     got = probe(ctx, expr, defines, n=Z, l=L45, v=Z, m=2.0, ms=(0.8, 0.8, 0.8), ss=ONES)
     assert close(got[:3], 0.5 * 0.8)  # r . v = cos 45 degrees
 
 
 def test_i_spec_phong_lecture_form_lights_the_back_for_even_m(ctx):
     """E2: n . l = -1, r = -n, r . v = -1: (-1)^2 = 1 is a highlight GL does not have."""
-    expr = "i_spec_phong(u_n, u_l, u_v, u_m, u_ms, u_ss), 1.0"
+    expr = "i_spec_phong(u_n, u_l, u_v, u_m, u_ms * u_ss), 1.0"
     kw = dict(n=Z, l=(0.0, 0.0, -1.0), v=Z, ms=ONES, ss=ONES)
     gl = probe(ctx, expr, {"SPECULAR_PHONG": 1}, m=2.0, **kw)
     even = probe(ctx, expr, {"SPECULAR_PHONG": 1, "LECTURE_E2": 1}, m=2.0, **kw)
@@ -163,15 +164,22 @@ def test_c_spot_lecture_form_has_no_cone(ctx):
 # --- Ambient, emission, global ambient ---------------------------------------------------------
 
 
-def test_ambient_terms(ctx):
-    block = np.zeros(1, layout.LIGHT_MODEL_BLOCK)[0]
-    block["ambient"] = (0.5, 0.25, 1.0, 1.0)
-    blocks = {"LightModelBlock": (layout.BINDINGS["LightModelBlock"], block.tobytes())}
-    got = probe(ctx, "a_glob(u_m), 1.0", blocks=blocks, m=(0.2, 0.4, 0.6))
-    assert close(got[:3], [0.1, 0.1, 0.6])
-    assert close(probe(ctx, "i_amb(u_m, u_s), 1.0", m=(0.2, 0.4, 0.6), s=(0.5, 0.5, 2.0))[:3],
-                 [0.1, 0.2, 1.2])
-    assert close(probe(ctx, "m_emi(u_e), 1.0", e=(0.3, 0.2, 0.1))[:3], [0.3, 0.2, 0.1])
+def test_ambient_terms_are_the_products_the_renderer_packs():
+    """m_emi + a_glob (x) m_amb and i_amb = m_amb (x) s_amb do not vary over an object: the
+    renderer packs them (core/lighting.py computes them) and the GLSL adds them as given."""
+    m = Material(ambient=(0.2, 0.4, 0.6, 1.0), emission=(0.3, 0.2, 0.1, 1.0),
+                 diffuse=(0.5, 0.5, 0.5, 1.5), specular=(1.0, 0.5, 0.25, 1.0), shininess=7.0)
+    light = Light(type="point", ambient=(0.5, 0.5, 2.0, 1.0), diffuse=(1.0, 0.5, 0.25, 1.0))
+    scene = Scene(light_model=LightModel(ambient=(0.5, 0.25, 1.0, 1.0)), lights=(light,),
+                  objects=(Object(material=m),))
+    features = Features.from_scene(scene)
+    block = pack_material(scene.objects[0], scene, features)
+    front = block["front"]
+    assert close(front["scene"][:3], np.array([0.1, 0.1, 0.6]) + [0.3, 0.2, 0.1])
+    assert close(front["scene"][3], 1.0) and front["m"] == 7.0  # GL clamps the lit alpha
+    assert close(front["light"][0]["ambient"][:3], [0.1, 0.2, 1.2])
+    assert close(front["light"][0]["diffuse"][:3], [0.5, 0.25, 0.125])
+    assert close(front["light"][0]["specular"][:3], [1.0, 0.5, 0.25])
 
 
 # --- Fog ---------------------------------------------------------------------------------------

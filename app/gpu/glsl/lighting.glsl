@@ -6,6 +6,8 @@
 // SEMANTICS.md for the exact rules. Everything is in eye space; the renderer transforms the
 // lights there once per frame. Included by lit.glsl and unlit.glsl (programs.py pastes it
 // in); which parts exist is decided by the #define block programs.py writes from Features.
+// The guard constants (HALFWAY_EPS, ATTENUATION_FLOOR, NORMAL_FLOOR, DIRECTION_FLOOR,
+// FOG_EXPONENT_CAP) are core/lighting.py's and core/fog.py's, defined by programs.py too.
 
 // ---- Interpolation qualifiers --------------------------------------------------------------
 
@@ -45,38 +47,49 @@
 
 // ---- Uniform blocks (layouts: app/gpu/layout.py, one numpy dtype each) --------------------
 
-struct MaterialParams {
-    vec4 ambient;      // m_amb  (GL's a_cm)
-    vec4 diffuse;      // m_diff (d_cm); its alpha is the lit colour's alpha
-    vec4 specular;     // m_spec (s_cm)
-    vec4 emission;     // m_emi  (e_cm)
-    vec4 color_mask;   // glColorMaterial: 1 where the object's colour replaces
-                       // (ambient, diffuse, specular, emission)
-    float shininess;   // m (s_rm)
+#if defined LIGHTING
+// The products of a material's and a light's colours do not vary over an object, so the
+// renderer makes them once per object and light on the CPU, with core/lighting.py's own
+// functions (after glColorMaterial): GL keeps the same state (GLSL 1.20's
+// gl_FrontLightProduct and gl_FrontLightModelProduct.sceneColor). Per fragment only the
+// factors that depend on the point are left: n . l, the specular power, d and c_spot.
+// (Multiplying them per fragment made the Phong program 1.16x a hand-written one.)
+#if N_LIGHTS > 0
+struct LightProducts {
+    vec4 ambient;      // i_amb = m_amb (x) s_amb
+    vec4 diffuse;      // m_diff (x) s_diff
+    vec4 specular;     // m_spec (x) s_spec
 };
+#endif
+
+struct FaceProducts {
+    vec4 scene;        // rgb: m_emi + a_glob (x) m_amb; a: m_diff's alpha, clamped to [0, 1]
+    float m;           // the shininess m (s_rm)
+#if N_LIGHTS > 0
+    LightProducts light[N_LIGHTS];   // directional lights, then point, then spot
+#endif
+};
+#endif
 
 layout(std140) uniform MaterialBlock {
-    MaterialParams front;
-    MaterialParams back;   // two-sided lighting's back material
-    vec4 color;            // glColor: the unlit colour, and what colour material tracks
+#if defined LIGHTING
+    FaceProducts front;
+    FaceProducts back;     // two-sided lighting's back material
+#endif
+    vec4 color;            // glColor: the unlit colour
 } u_material;
 
 #if defined LIGHTING
 
 #if N_DIRECTIONAL > 0
+// Where the lights are; their colours s_amb, s_diff, s_spec are in the FaceProducts.
 struct DirectionalLight {
-    vec4 ambient;      // s_amb (a_cli)
-    vec4 diffuse;      // s_diff (d_cli)
-    vec4 specular;     // s_spec (s_cli)
     vec3 direction;    // l: unit vector towards the light
 };
 #endif
 
 #if N_POINT > 0
 struct PointLight {
-    vec4 ambient;
-    vec4 diffuse;
-    vec4 specular;
     vec3 position;     // s_pos
     vec3 attenuation;  // (s_c, s_l, s_q)
 };
@@ -84,9 +97,6 @@ struct PointLight {
 
 #if N_SPOT > 0
 struct SpotLight {
-    vec4 ambient;
-    vec4 diffuse;
-    vec4 specular;
     vec3 position;
     float spot_exponent;     // s_exp
     vec3 attenuation;
@@ -108,10 +118,6 @@ layout(std140) uniform LightsBlock {
 #endif
 } u_lights;
 #endif
-
-layout(std140) uniform LightModelBlock {
-    vec4 ambient;      // a_glob (a_cs): the light model's global ambient
-} u_light_model;
 
 #endif // LIGHTING
 
@@ -158,30 +164,18 @@ float lecture_pow(float x, float m) {
 
 // ---- The terms, with the lecture's names -------------------------------------------------------
 
-// m_emi: the light the material itself emits.
-vec3 m_emi(vec3 m_e) {
-    return m_e;
-}
+// m_emi + a_glob (x) m_amb and i_amb = m_amb (x) s_amb do not depend on the point: the
+// FaceProducts hold them (core/lighting.py's m_emi, a_glob and i_amb made them).
 
-// a_glob (x) m_amb: the light model's global ambient times the material's ambient.
-vec3 a_glob(vec3 m_amb) {
-    return u_light_model.ambient.rgb * m_amb;
-}
-
-// i_amb = m_amb (x) s_amb
-vec3 i_amb(vec3 m_amb, vec3 s_amb) {
-    return m_amb * s_amb;
-}
-
-// i_diff = (n . l) m_diff (x) s_diff with n . l taken as max(n . l, 0) (GL).
-// LECTURE_E7: n . l as written, negative on the dark side.
-vec3 i_diff(vec3 n, vec3 l, vec3 m_diff, vec3 s_diff) {
+// i_diff = (n . l) m_diff (x) s_diff with n . l taken as max(n . l, 0) (GL); md_sd is the
+// product m_diff (x) s_diff. LECTURE_E7: n . l as written, negative on the dark side.
+vec3 i_diff(vec3 n, vec3 l, vec3 md_sd) {
 #if defined LECTURE_E7
     float n_l = dot(n, l);
 #else
     float n_l = dot_pos(n, l);
 #endif
-    return n_l * m_diff * s_diff;
+    return n_l * md_sd;
 }
 
 // GL's f_i: 1 where n . l > 0, else 0 (no highlight on the dark side).
@@ -191,40 +185,41 @@ float f_lit(vec3 n, vec3 l) {
 
 #if defined SPECULAR_BLINN
 // i_spec = f (n (.) h)^m m_spec (x) s_spec, h = (l + v) / |l + v|; 0 where l = -v.
+// ms_ss is the product m_spec (x) s_spec.
 // LECTURE_E1: max(0, (h . v)^m), which does not depend on n.
-vec3 i_spec_blinn(vec3 n, vec3 l, vec3 v, float m, vec3 m_spec, vec3 s_spec) {
+vec3 i_spec_blinn(vec3 n, vec3 l, vec3 v, float m, vec3 ms_ss) {
     vec3 s = l + v;
     float s2 = dot(s, s);
-    if (s2 < 1e-12) return vec3(0.0);
+    if (s2 < HALFWAY_EPS) return vec3(0.0);
     vec3 h = s * inversesqrt(s2);
 #if defined LECTURE_E1
     float k = max(0.0, lecture_pow(max(dot(h, v), 0.0), m));
 #else
     float k = f_lit(n, l) * spec_pow(dot_pos(n, h), m);
 #endif
-    return k * m_spec * s_spec;
+    return k * ms_ss;
 }
 #endif
 
 #if defined SPECULAR_PHONG
 // i_spec = f max(r . v, 0)^m m_spec (x) s_spec, r = 2 (n . l) n - l.
 // LECTURE_E2: max(0, (r . v)^m) as written: no f, the power of a possibly negative number.
-vec3 i_spec_phong(vec3 n, vec3 l, vec3 v, float m, vec3 m_spec, vec3 s_spec) {
+vec3 i_spec_phong(vec3 n, vec3 l, vec3 v, float m, vec3 ms_ss) {
     vec3 r = 2.0 * dot(n, l) * n - l;
 #if defined LECTURE_E2
     float k = max(0.0, lecture_pow(dot(r, v), m));
 #else
     float k = f_lit(n, l) * spec_pow(max(dot(r, v), 0.0), m);
 #endif
-    return k * m_spec * s_spec;
+    return k * ms_ss;
 }
 #endif
 
 #if defined ATTENUATION && (N_POINT + N_SPOT) > 0
-// d = 1 / (s_c + s_l |s_pos - p| + s_q |s_pos - p|^2), the denominator floored at 1e-6 so
-// all-zero coefficients, or distance 0 with s_c = 0, stay finite.
+// d = 1 / (s_c + s_l |s_pos - p| + s_q |s_pos - p|^2), the denominator floored at
+// ATTENUATION_FLOOR so all-zero coefficients, or distance 0 with s_c = 0, stay finite.
 float d(vec3 s_att, float dist) {
-    return 1.0 / max(s_att.x + s_att.y * dist + s_att.z * dist * dist, 1e-6);
+    return 1.0 / max(s_att.x + s_att.y * dist + s_att.z * dist * dist, ATTENUATION_FLOOR);
 }
 #endif
 
@@ -244,36 +239,10 @@ float c_spot(vec3 l, vec3 s_dir, float s_exp, float cos_cutoff) {
 
 // ---- The whole equation ------------------------------------------------------------------------
 
-// The material a face is lit with, after glColorMaterial.
-struct Surface {
-    vec3 m_amb;
-    vec4 m_diff;
-    vec3 m_spec;
-    vec3 m_emi;
-    float m;
-};
-
-Surface surface(MaterialParams mp) {
-    Surface s;
-    s.m_amb = mp.ambient.rgb;
-    s.m_diff = mp.diffuse;
-    s.m_spec = mp.specular.rgb;
-    s.m_emi = mp.emission.rgb;
-    s.m = mp.shininess;
-#if defined COLOR_MATERIAL
-    vec4 c = u_material.color;
-    s.m_amb = mix(s.m_amb, c.rgb, mp.color_mask.x);
-    s.m_diff = mix(s.m_diff, c, mp.color_mask.y);
-    s.m_spec = mix(s.m_spec, c.rgb, mp.color_mask.z);
-    s.m_emi = mix(s.m_emi, c.rgb, mp.color_mask.w);
-#endif
-    return s;
-}
-
 // v: towards the eye, or (0, 0, 1) for GL's infinite viewer.
 vec3 view_vector(vec3 p) {
 #if defined LOCAL_VIEWER
-    return normalize_floor(-p, 1e-30);
+    return normalize_floor(-p, DIRECTION_FLOOR);
 #else
     return vec3(0.0, 0.0, 1.0);
 #endif
@@ -285,32 +254,31 @@ vec3 view_vector(vec3 p) {
 #define I_SPEC i_spec_blinn
 #endif
 
-// Light the eye-space point p with unit normal n. `primary` gets emission, ambients and
-// diffuse, `secondary` the specular; the caller clamps (lit_color).
-void light(vec3 p, vec3 n, Surface s, out vec3 primary, out vec3 secondary) {
+// Light the eye-space point p with unit normal n on the face whose products are fp.
+// `primary` gets emission, ambients and diffuse, `secondary` the specular; the caller
+// clamps (lit_color).
+void light(vec3 p, vec3 n, FaceProducts fp, out vec3 primary, out vec3 secondary) {
     vec3 v = view_vector(p);
-    primary = a_glob(s.m_amb);
-#if defined EMISSION || defined COLOR_MATERIAL
-    primary += m_emi(s.m_emi);
-#endif
+    primary = fp.scene.rgb;   // m_emi + a_glob (x) m_amb
     secondary = vec3(0.0);
 #if N_DIRECTIONAL > 0
     for (int i = 0; i < N_DIRECTIONAL; ++i) {
-        DirectionalLight li = u_lights.directional[i];
-        vec3 l = li.direction;
-        primary += i_amb(s.m_amb, li.ambient.rgb) + i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
-        secondary += I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+        LightProducts P = fp.light[i];
+        vec3 l = u_lights.directional[i].direction;
+        primary += P.ambient.rgb + i_diff(n, l, P.diffuse.rgb);
+        secondary += I_SPEC(n, l, v, fp.m, P.specular.rgb);
     }
 #endif
 #if N_POINT > 0
     for (int i = 0; i < N_POINT; ++i) {
         PointLight li = u_lights.point[i];
+        LightProducts P = fp.light[N_DIRECTIONAL + i];
         vec3 to_light = li.position - p;
         float dist = length(to_light);
-        vec3 l = to_light / max(dist, 1e-30);
-        vec3 amb = i_amb(s.m_amb, li.ambient.rgb);
-        vec3 diff = i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
-        vec3 spec = I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+        vec3 l = to_light / max(dist, DIRECTION_FLOOR);
+        vec3 amb = P.ambient.rgb;   // i_amb
+        vec3 diff = i_diff(n, l, P.diffuse.rgb);
+        vec3 spec = I_SPEC(n, l, v, fp.m, P.specular.rgb);
 #if defined ATTENUATION
         float att = d(li.attenuation, dist);
 #if defined LECTURE_E5
@@ -328,13 +296,14 @@ void light(vec3 p, vec3 n, Surface s, out vec3 primary, out vec3 secondary) {
 #if N_SPOT > 0
     for (int i = 0; i < N_SPOT; ++i) {
         SpotLight li = u_lights.spot[i];
+        LightProducts P = fp.light[N_DIRECTIONAL + N_POINT + i];
         vec3 to_light = li.position - p;
         float dist = length(to_light);
-        vec3 l = to_light / max(dist, 1e-30);
+        vec3 l = to_light / max(dist, DIRECTION_FLOOR);
         float spot = c_spot(l, li.spot_direction, li.spot_exponent, li.spot_cos_cutoff);
-        vec3 amb = i_amb(s.m_amb, li.ambient.rgb);
-        vec3 diff = i_diff(n, l, s.m_diff.rgb, li.diffuse.rgb);
-        vec3 spec = I_SPEC(n, l, v, s.m, s.m_spec, li.specular.rgb);
+        vec3 amb = P.ambient.rgb;   // i_amb
+        vec3 diff = i_diff(n, l, P.diffuse.rgb);
+        vec3 spec = I_SPEC(n, l, v, fp.m, P.specular.rgb);
 #if defined ATTENUATION
         float att = d(li.attenuation, dist);
 #if defined LECTURE_E5
@@ -354,14 +323,14 @@ void light(vec3 p, vec3 n, Surface s, out vec3 primary, out vec3 secondary) {
 // The colour GL hands to rasterization: clamped to [0, 1]. With GL_SEPARATE_SPECULAR_COLOR
 // the primary and the secondary colour are clamped apart (and summed after texturing: in
 // color_sum). Alpha is the diffuse material's.
-void lit_color(vec3 p, vec3 n, Surface s, out vec4 primary, out vec3 secondary) {
+void lit_color(vec3 p, vec3 n, FaceProducts fp, out vec4 primary, out vec3 secondary) {
     vec3 c_primary, c_secondary;
-    light(p, n, s, c_primary, c_secondary);
+    light(p, n, fp, c_primary, c_secondary);
 #if defined SEPARATE_SPECULAR
-    primary = vec4(clamp(c_primary, 0.0, 1.0), clamp(s.m_diff.a, 0.0, 1.0));
+    primary = vec4(clamp(c_primary, 0.0, 1.0), fp.scene.a);
     secondary = clamp(c_secondary, 0.0, 1.0);
 #else
-    primary = vec4(clamp(c_primary + c_secondary, 0.0, 1.0), clamp(s.m_diff.a, 0.0, 1.0));
+    primary = vec4(clamp(c_primary + c_secondary, 0.0, 1.0), fp.scene.a);
     secondary = vec3(0.0);
 #endif
 }
@@ -395,7 +364,7 @@ float fog_factor(float z) {
     float f = (u_fog.end - z) / (u_fog.end - u_fog.start);
 #else
     // density 0 is no fog even at z = inf (0 * inf would be NaN); the cap keeps exp finite.
-    float density_z = u_fog.density == 0.0 ? 0.0 : min(u_fog.density * z, 700.0);
+    float density_z = u_fog.density == 0.0 ? 0.0 : min(u_fog.density * z, FOG_EXPONENT_CAP);
 #if defined FOG_EXP
     float f = exp(-density_z);
 #else

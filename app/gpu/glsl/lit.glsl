@@ -49,20 +49,21 @@ void main() {
 #else
 #if defined SHADING_FLAT && defined LECTURE_E8
     vec3 p = (u_view_from_object * vec4(in_centroid, 1.0)).xyz;
-    vec3 n = u_face_normal_sign * normalize_floor(u_normal_from_object * in_face_normal, 1e-30);
+    vec3 n = u_face_normal_sign * normalize_floor(u_normal_from_object * in_face_normal,
+                                                   DIRECTION_FLOOR);
 #else
     vec3 p = p_eye.xyz;
-    vec3 n = normalize_floor(u_normal_from_object * in_normal, 1e-30);
+    vec3 n = normalize_floor(u_normal_from_object * in_normal, DIRECTION_FLOOR);
 #endif
     vec4 primary;
     vec3 secondary;
-    lit_color(p, n, surface(u_material.front), primary, secondary);
+    lit_color(p, n, u_material.front, primary, secondary);
     v_front_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
     v_front_secondary = COLOR_OUT(secondary);
 #endif
 #if defined TWO_SIDE
-    lit_color(p, -n, surface(u_material.back), primary, secondary);
+    lit_color(p, -n, u_material.back, primary, secondary);
     v_back_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
     v_back_secondary = COLOR_OUT(secondary);
@@ -80,15 +81,15 @@ void main() {
     vec4 primary;
     vec3 secondary = vec3(0.0);
 #if defined SHADING_PHONG
-    vec3 n = normalize_floor(SMOOTH_IN(v_normal_eye), 1e-12);
+    vec3 n = normalize_floor(SMOOTH_IN(v_normal_eye), NORMAL_FLOOR);
 #if defined TWO_SIDE
     if (gl_FrontFacing) {
-        lit_color(p, n, surface(u_material.front), primary, secondary);
+        lit_color(p, n, u_material.front, primary, secondary);
     } else {
-        lit_color(p, -n, surface(u_material.back), primary, secondary);
+        lit_color(p, -n, u_material.back, primary, secondary);
     }
 #else
-    lit_color(p, n, surface(u_material.front), primary, secondary);
+    lit_color(p, n, u_material.front, primary, secondary);
 #endif
 #else
     primary = COLOR_IN(v_front_primary);
