@@ -24,7 +24,8 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False) -> tuple[float, list[
         for i, path in enumerate(deck.paths):
             lesson = deck.lessons.get(path)
             name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
-            if imgui.menu_item(f"{i + 1:02d}  {name}##lesson{i}", "", i == deck.index)[0]:
+            number = path.stem.split("-", 1)[0]  # the file's own number: 04b sits after 04
+            if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
                 actions.append(("goto", i))
         imgui.separator()
         if imgui.menu_item(ui.tr("prev_lesson"), "PgUp", False)[0]:
