@@ -378,7 +378,7 @@ class ViewerApp:
             return False
         state_before = self._state_key()
         style = imgui.get_style()
-        style.font_scale_main = PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
+        style.font_scale_main = self._font_scale()
         self.inputs.process_inputs()
         imgui.backends.opengl3_new_frame()
         imgui.new_frame()
@@ -500,6 +500,9 @@ class ViewerApp:
         imgui = self.imgui
         if imgui.get_io().want_text_input:
             return None  # the keys belong to the text field being edited (its own undo)
+        if symbol == key.TAB and self.ui.presentation:  # the edit panels in and out
+            self.ui.panels_folded = not self.ui.panels_folded
+            return handled
         ctrl = modifiers & key.MOD_CTRL
         if ctrl and symbol == key.Z:
             (self.redo if modifiers & key.MOD_SHIFT else self.undo)()
@@ -639,18 +642,25 @@ class ViewerApp:
             aspect = lesson_size[0] / lesson_size[1]
         self._layout = layout(w, h, top, len(visible), aspect, ui.presentation,
                               imgui.get_text_line_height_with_spacing(),
-                              imgui.get_frame_height_with_spacing(), lesson_size)
-        self._edit_column()
+                              imgui.get_frame_height_with_spacing(), lesson_size,
+                              folded=ui.panels_folded)
+        if self._layout.left[2] > 0:
+            self._edit_column()
         title = lesson_title(self.lesson, ui.lang) if self.lesson is not None \
             else ui.tr("app_title")
         frame = views_window.ViewsFrame(pc, self.views, self.scene, self._layout, visible,
                                         self.lesson)
         self.scene, shown = views_window.draw(frame, self._window, title)
         actions += [(a,) for a in shown]
-        actions += info.draw(info.InfoFrame(pc, self.views, self.scene, self.render_size,
-                                            self.deck, self.lesson, self.lesson_error, self.md,
-                                            self.formula, self.glcode, self.mono),
-                             self._layout.bottom, self._window)
+        sources = info.InfoFrame(pc, self.views, self.scene, self.render_size, self.deck,
+                                 self.lesson, self.lesson_error, self.md, self.formula,
+                                 self.glcode, self.mono)
+        if self._layout.side is not None:  # presentation: the formula over the lesson
+            actions += info.draw(sources, self._layout.side, self._window,
+                                 ["formula", "lesson"], vertical=True)
+        else:
+            actions += info.draw(sources, self._layout.bottom, self._window,
+                                 font_scale=self._font_scale())
         self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
         for action in actions:
             self._do(*action)
@@ -678,6 +688,11 @@ class ViewerApp:
             self._set_caption()
         elif kind == "copy":
             self.copy_to_clipboard(args[0])
+        elif kind == "fold":
+            self.ui.panels_folded = not self.ui.panels_folded
+
+    def _font_scale(self) -> float:
+        return PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
 
     def _fullscreen(self) -> bool:
         return bool(getattr(self.window, "fullscreen", False))

@@ -473,48 +473,94 @@ class GpuView:
 class Layout:
     """Rectangles (x, y, w, h) in window pixels, y down as in imgui."""
 
-    left: tuple[float, float, float, float]
+    left: tuple[float, float, float, float]  # the edit panels (w 0: folded away)
     views: tuple[float, float, float, float]
-    bottom: tuple[float, float, float, float]
+    bottom: tuple[float, float, float, float]  # the info panels in columns (normal mode)
     image: tuple[float, float]  # each view's image size on screen
     render: tuple[int, int]  # each view's render size in pixels
+    side: tuple[float, float, float, float] | None = None  # presentation: formula, lesson
+    per_row: int = 0  # views in a row (0: all in one row)
+
+    def share_of_window(self, width: float, height: float) -> float:
+        """The views window's share of the window's area."""
+        return self.views[2] * self.views[3] / max(width * height, 1.0)
 
 
 MAX_RENDER = 640  # views are rendered at their screen size, up to this many pixels a side
+NARROW = 1000.0  # below this window width the edit column gets narrower than 300 px
 
 
-def layout(width: float, height: float, top: float, n_views: int, aspect: float,
-           presentation: bool = False, text_line: float = 17.0,
-           frame_height: float = 19.0, max_render: tuple[int, int] | None = None) -> Layout:
-    """Where everything goes: the edit panels in a column on the left, the views side by side
-    to its right, the lesson / formula / inspector below them. Fits 1280x720 and 1920x1080,
-    and the same with presentation's large fonts. Views render at their size on screen, or
-    at `max_render` (the lesson's size) when that is smaller."""
-    left_w = min(max(width * (0.30 if presentation else 0.27), 300.0), 640.0)
-    area_x, area_w = left_w, max(width - left_w, 100.0)
-    pad = 8.0
-    n = max(n_views, 1)
-    # Around the images: the window's title bar and the screenshot toolbar, each view's
-    # title above it, and below it the status line (the difference view: its scale bar and
-    # two lines of numbers), plus the window's padding.
-    chrome = 2.0 * frame_height + 4.0 * text_line + 8.0 + 3 * pad
-    # inside the window: its padding on both sides, item spacing between the views
+def _chrome(text_line: float, frame_height: float, pad: float) -> float:
+    """Around the images: the window's title bar and the screenshot toolbar, each view's
+    title above it, and below it the status line (the difference view: its scale bar and
+    two lines of numbers), plus the window's padding."""
+    return 2.0 * frame_height + 4.0 * text_line + 8.0 + 3 * pad
+
+
+def _images(area_w: float, max_h: float, n: int, aspect: float, pad: float,
+            max_render: tuple[int, int] | None) -> tuple[tuple[float, float], tuple[int, int]]:
+    """n images side by side in `area_w`, at most `max_h` tall: their screen size and
+    their render size (their screen size up to MAX_RENDER, or the lesson's size)."""
     img_w = (area_w - 2 * pad - pad * (n - 1) - 4.0) / n
     img_h = img_w / aspect
-    max_h = (height - top) * (0.6 if n <= 3 else 0.56) - chrome
     if img_h > max_h:
         img_h = max(max_h, 32.0)
         img_w = img_h * aspect
     img_w, img_h = max(img_w, 32.0), max(img_h, 32.0)
-    views_h = img_h + chrome
     scale = min(1.0, MAX_RENDER / max(img_w, img_h))
     if max_render is not None:  # a lesson made at 32x32 shows its 32x32 pixels, enlarged
         scale = min(scale, max_render[0] / img_w, max_render[1] / img_h)
     render = (max(1, int(round(img_w * scale))), max(1, int(round(img_h * scale))))
+    return (float(int(img_w)), float(int(img_h))), render
+
+
+def layout(width: float, height: float, top: float, n_views: int, aspect: float,
+           presentation: bool = False, text_line: float = 17.0,
+           frame_height: float = 19.0, max_render: tuple[int, int] | None = None,
+           folded: bool = True) -> Layout:
+    """Where everything goes. Normal: the edit panels in a column on the left, the views
+    side by side to its right, the lesson / formula / inspector below them. Presentation:
+    the views take the window but for a column on the right (the formula over the lesson),
+    the edit panels `folded` away or, unfolded (Tab), in a column on the left. Views render
+    at their size on screen, or at `max_render` (the lesson's size) when that is smaller."""
+    pad = 8.0
+    n = max(n_views, 1)
+    chrome = _chrome(text_line, frame_height, pad)
+    if presentation:
+        side_w = min(max(width * 0.25, 240.0), 560.0)
+        left_w = 0.0 if folded else min(max(width * 0.24, 260.0), 520.0)
+        area_x, area_w = left_w, max(width - left_w - side_w, 100.0)
+        area_h = max(height - top, 50.0)
+        # one row of views, or two when that shows them larger (four views, say)
+        best = None
+        for rows in (1, 2):
+            per_row = -(-n // rows)
+            image, render = _images(area_w, (area_h - 8.0) / rows - chrome, per_row, aspect,
+                                    pad, max_render)
+            if best is None or image[0] * image[1] > best[1][0] * best[1][1] * 1.05:
+                best = (per_row, image, render)
+        per_row, image, render = best
+        return Layout(
+            per_row=per_row if per_row < n else 0,
+            left=(0.0, top, left_w, area_h),
+            views=(area_x, top, area_w, area_h),
+            bottom=(area_x, top + area_h, area_w, 0.0),
+            image=image,
+            render=render,
+            side=(area_x + area_w, top, width - area_x - area_w, area_h),
+        )
+    if width >= NARROW:
+        left_w = min(max(width * 0.27, 300.0), 640.0)
+    else:  # 640x480: the views must keep some room
+        left_w = max(width * 0.34, 200.0)
+    area_x, area_w = left_w, max(width - left_w, 100.0)
+    max_h = (height - top) * (0.6 if n <= 3 else 0.56) - chrome
+    image, render = _images(area_w, max_h, n, aspect, pad, max_render)
+    views_h = image[1] + chrome
     return Layout(
         left=(0.0, top, left_w, height - top),
         views=(area_x, top, area_w, views_h),
         bottom=(area_x, top + views_h, area_w, max(height - top - views_h, 50.0)),
-        image=(float(int(img_w)), float(int(img_h))),
+        image=image,
         render=render,
     )

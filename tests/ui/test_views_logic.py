@@ -62,18 +62,27 @@ def test_heat_map_is_grey_where_equal_and_scaled_where_not():
 @pytest.mark.parametrize("presentation", [False, True])
 @pytest.mark.parametrize("n_views", [3, 4])
 def test_the_layout_fits_the_window(size, presentation, n_views):
+    """Normal mode; presentation with its edit panels unfolded keeps the same left column
+    and views (its info panels went to a side column: see the next test)."""
     w, h = size
     font = 24.0 if presentation else 17.0
-    lay = layout(w, h, 22.0, n_views, 4 / 3, presentation, font, font + 4)
+    lay = layout(w, h, 22.0, n_views, 4 / 3, presentation, font, font + 4, folded=False)
     lx, ly, lw, lh = lay.left
     vx, vy, vw, vh = lay.views
     bx, by, bw, bh = lay.bottom
     assert lx == 0 and lw >= 300 and vx == lw and vx + vw <= w
     assert vy + vh == by and by + bh <= h + 1e-6
     iw, ih = lay.image
-    assert n_views * iw + 8 * (n_views + 1) <= vw  # side by side, with the padding
-    assert ih >= 150 and bh >= 0.35 * h  # views big enough, room for lesson and formula
+    per_row = lay.per_row or n_views  # presentation may show two rows of views
+    assert not presentation and per_row == n_views or presentation
+    assert per_row * iw + 8 * (per_row + 1) <= vw  # side by side, with the padding
     assert max(lay.render) <= 640
+    if not presentation:
+        assert ih >= 150 and bh >= 0.35 * h  # views big enough, room for lesson and formula
+    else:  # the lesson and the formula in a column of their own, beside the views
+        sx, sy, sw, sh = lay.side
+        assert ih >= 150 and sx == vx + vw and sx + sw <= w + 1e-6
+        assert sh >= 0.9 * h and sw >= 240
 
 
 def test_a_small_lesson_renders_at_its_own_size():
@@ -150,3 +159,25 @@ def test_the_deck_is_the_lessons_in_name_order_and_stays_within_it(tmp_path):
     deck.index = 2
     assert deck.step(+1) == 2
     assert deck.load(0) is None and deck.errors[deck.paths[0]]  # a bad file says why
+
+
+@pytest.mark.parametrize("size", [(1280, 720), (1920, 1080)])
+@pytest.mark.parametrize("n_views", [2, 3, 4])
+def test_presentation_gives_the_views_most_of_the_window(size, n_views):
+    w, h = size
+    lay = layout(w, h, 33.0, n_views, 1.0, True, 25.5, 28.5)  # the edit panels folded
+    assert lay.left[2] == 0 and lay.views[0] == 0
+    assert lay.share_of_window(w, h) >= 0.70
+    iw, ih = lay.image
+    per_row = lay.per_row or n_views
+    rows = -(-n_views // per_row)
+    assert per_row * iw <= lay.views[2] and rows * ih <= lay.views[3]
+    assert lay.side[2] >= 240 and lay.side[3] >= 0.9 * h  # the formula, large, beside
+
+
+@pytest.mark.parametrize("size", [(640, 480), (800, 600)])
+def test_a_small_window_keeps_room_for_the_views(size):
+    w, h = size
+    lay = layout(w, h, 22.0, 3, 1.0, False, 17.0, 21.0)
+    assert lay.left[2] <= 0.35 * w + 1e-6 and lay.views[2] >= 0.6 * w
+    assert lay.bottom[1] + lay.bottom[3] <= h + 1e-6

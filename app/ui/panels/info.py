@@ -46,16 +46,47 @@ def column_widths(cols, w: float) -> list[float]:
     return [w * x / total for x in ws]
 
 
-def draw(f: InfoFrame, rect, window, names: list[str] | None = None) -> list[tuple]:
+MIN_COLUMN = 260.0  # narrower than this (at font size 16), panels share tabs instead
+
+
+def columns(names: list[str], w: float, font_scale: float = 1.0) -> list:
+    """The panels in columns: up to three side by side, then the last ones share tabs;
+    in a narrow window the lesson keeps a column (its navigation in sight) and the others
+    share one."""
+    cols = names if len(names) <= 3 else names[:2] + [names[2:]]
+    if len(cols) > 1 and w / len(cols) < MIN_COLUMN * font_scale:
+        rest = [n for n in names if n != "lesson"]
+        cols = (["lesson"] if "lesson" in names else []) + ([rest] if rest else [])
+        if len(cols) > 1 and w / len(cols) < MIN_COLUMN * font_scale * 0.75:
+            cols = [names]
+    return cols
+
+
+ROW_WEIGHTS = {"formula": 0.6, "lesson": 0.4}
+
+
+def draw(f: InfoFrame, rect, window, names: list[str] | None = None,
+         vertical: bool = False, font_scale: float = 1.0) -> list[tuple]:
     """The open info panels in `rect` (x, y, w, h); `window(name, rect, title, flags)`
-    begins a fixed-place window. `names`: these panels instead of the open ones."""
+    begins a fixed-place window. `names`: these panels instead of the open ones;
+    `vertical`: one above the other (presentation's side column)."""
     ui = f.pc.ui
     if names is None:
         names = [n for n in INFO_PANELS if n in ui.open_panels]
     if not names:
         return f.actions
     x, y, w, h = rect
-    cols = names if len(names) <= 3 else names[:2] + [names[2:]]
+    if vertical:
+        total = sum(ROW_WEIGHTS.get(n, 0.5) for n in names)
+        for n in names:
+            rh = h * ROW_WEIGHTS.get(n, 0.5) / total
+            if window(f"info.{n}", (x, y, w, rh), ui.tr(f"panel_{n}"),
+                      imgui.WindowFlags_.horizontal_scrollbar if n != "lesson" else 0):
+                panel(f, n)
+            imgui.end()
+            y += rh
+        return f.actions
+    cols = columns(names, w, font_scale)
     widths = column_widths(cols, w)
     for k, (col, cw) in enumerate(zip(cols, widths, strict=True)):
         col_rect = (x, y, cw, h)

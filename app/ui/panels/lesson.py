@@ -49,12 +49,21 @@ def navigation(pc: PanelContext, titles: list[str], index: int):
     w, tr = pc.w, pc.tr
     action = None
     total = len(titles)
-    if w.button("lesson.prev", "« " + tr("prev_lesson")) and index > 0:
+    prev, next_ = "« " + tr("prev_lesson"), tr("next_lesson") + " »"
+    counter = tr("lesson_n_of", n=index + 1 if total else 0, total=total)
+    # on one line when it fits, else one under the other: never cut off (640x480)
+    style = imgui.get_style()
+    pad, gap = 2 * style.frame_padding.x, style.item_spacing.x
+    need = sum(imgui.calc_text_size(t).x for t in (prev, counter, next_)) + 2 * pad + 2 * gap
+    one_line = need <= imgui.get_content_region_avail().x
+    if w.button("lesson.prev", prev) and index > 0:
         action = ("goto", index - 1)
-    imgui.same_line()
-    imgui.text(tr("lesson_n_of", n=index + 1 if total else 0, total=total))
-    imgui.same_line()
-    if w.button("lesson.next", tr("next_lesson") + " »") and index < total - 1:
+    if one_line:
+        imgui.same_line()
+    imgui.text(counter)
+    if one_line:
+        imgui.same_line()
+    if w.button("lesson.next", next_) and index < total - 1:
         action = ("goto", index + 1)
     reset = tr("reset_lesson")
     if total:

@@ -44,10 +44,19 @@ def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
     """`window(name, rect, title, flags)` begins the fixed-place window (the viewer's)."""
     flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
     if window("views", f.layout.views, title, flags):
+        pos, size = imgui.get_window_pos(), imgui.get_window_size()
+        f.pc.w.rects["window.views"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
+        if f.pc.ui.presentation:  # the folded edit panels, one click (or Tab) away
+            ui = f.pc.ui
+            label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
+            if f.pc.w.button("views.panels", label + " (Tab)"):
+                f.actions.append("fold")
+            imgui.same_line()
         shot_toolbar(f)
         iw, ih = f.layout.image
+        per_row = f.layout.per_row or len(f.visible)
         for k, name in enumerate(f.visible):
-            if k:
+            if k % per_row:
                 imgui.same_line()
             imgui.begin_group()
             view(f, name, iw, ih)
