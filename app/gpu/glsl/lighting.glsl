@@ -2,10 +2,13 @@
 //
 //     i_tot = m_emi + a_glob (x) m_amb + sum_i c_spot (d (i_amb + i_diff + i_spec))
 //
-// Function for function the mirror of app/core/lighting.py and app/core/fog.py; see
-// SEMANTICS.md for the exact rules. Everything is in eye space; the renderer transforms the
-// lights there once per frame. Included by lit.glsl and unlit.glsl (programs.py pastes it
-// in); which parts exist is decided by the #define block programs.py writes from Features.
+// (GL's form, the default: d scales i_amb too; the lecture's E5 leaves i_amb out of it.)
+// Function for function the mirror of app/core/lighting.py and app/core/fog.py, except the
+// terms that do not depend on the point, which core/lighting.py itself computes once per
+// object (FaceProducts below); see SEMANTICS.md for the exact rules. Everything is in eye
+// space; the renderer transforms the lights there once per frame. Included by lit.glsl and
+// unlit.glsl (programs.py pastes it in); which parts exist is decided by the #define block
+// programs.py writes from Features.
 // The guard constants (HALFWAY_EPS, ATTENUATION_FLOOR, NORMAL_FLOOR, DIRECTION_FLOOR,
 // FOG_EXPONENT_CAP) are core/lighting.py's and core/fog.py's, defined by programs.py too.
 
