@@ -25,6 +25,7 @@ Four studies, in one run on one machine:
 from __future__ import annotations
 
 import csv
+import io
 import math
 import statistics
 import sys
@@ -38,6 +39,7 @@ import numpy as np
 from ..core import lighting as lt
 from ..core.frame import to_unorm8
 from ..core.model import Camera, Light, LightModel, Material, Object, Scene, Shading
+from ..core.output import atomic_write, atomic_write_text
 from . import exact
 
 # --- What is measured --------------------------------------------------------------------------
@@ -600,11 +602,12 @@ class FrameTimes:
 
 
 def write_csv(rows: list[dict], path: Path) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=FIELDS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: _csv_value(r[k]) for k in FIELDS})
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=FIELDS)
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: _csv_value(r[k]) for k in FIELDS})
+    atomic_write_text(path, text.getvalue())
 
 
 def _csv_value(v):
@@ -683,7 +686,7 @@ def plot_pareto(rows: list[dict], path: Path) -> None:
     fig.suptitle("Error against run time, log-log (numbers: sphere segments / teapot "
                  "tessellation)")
     fig.tight_layout(rect=(0, 0.04, 1, 0.97))
-    fig.savefig(path, dpi=110)
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
 
 
@@ -711,7 +714,7 @@ def plot_stepping(rows: list[dict], path: Path) -> None:
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
 
 
@@ -1242,7 +1245,7 @@ def write_report(report: Report, out_dir: str | Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "report.csv", out / "report.md", out / "report.png", out / "stepping.png"]
     write_csv(report.rows, paths[0])
-    paths[1].write_text(markdown(report), encoding="utf-8")
+    atomic_write_text(paths[1], markdown(report))
     plot_pareto(report.rows, paths[2])
     plot_stepping(report.rows, paths[3])
     return paths

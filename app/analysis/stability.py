@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import csv
 import inspect
+import io
 import math
 import tempfile
 import time
@@ -46,6 +47,7 @@ from ..core.model import (
     Scene,
     Shading,
 )
+from ..core.output import atomic_write_text
 from ..core.spaces import view_from_world
 
 SIZE = (32, 32)
@@ -929,16 +931,17 @@ CSV_FIELDS = ("case", "form", "renderer", "applies", "finite", "nan_px", "inf_px
 
 
 def write_csv(results: list[CaseResult], path: Path) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(CSV_FIELDS)
-        for r in results:
-            for form, outcomes in (("gl", r.outcomes), ("lecture", r.lecture_outcomes)):
-                for kind, o in outcomes.items():
-                    w.writerow([r.case.key, form, kind, o.applies, o.finite, o.nan, o.inf,
-                                f"{o.error_max:.4g}", f"{o.error_rms:.4g}",
-                                f"{o.error_float_max:.4g}", o.pixels,
-                                " ".join(map(str, o.centre)), o.why_not or o.error or o.note])
+    text = io.StringIO(newline="")
+    w = csv.writer(text)
+    w.writerow(CSV_FIELDS)
+    for r in results:
+        for form, outcomes in (("gl", r.outcomes), ("lecture", r.lecture_outcomes)):
+            for kind, o in outcomes.items():
+                w.writerow([r.case.key, form, kind, o.applies, o.finite, o.nan, o.inf,
+                            f"{o.error_max:.4g}", f"{o.error_rms:.4g}",
+                            f"{o.error_float_max:.4g}", o.pixels,
+                            " ".join(map(str, o.centre)), o.why_not or o.error or o.note])
+    atomic_write_text(path, text.getvalue())
 
 
 def case_image(result: CaseResult, scale: int = 4) -> np.ndarray:
@@ -1126,7 +1129,7 @@ def write_stability(results: list[CaseResult], out_dir: str | Path, seconds: flo
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "stability.md", out / "stability.csv"]
-    paths[0].write_text(markdown(results, seconds, machine), encoding="utf-8")
+    atomic_write_text(paths[0], markdown(results, seconds, machine))
     write_csv(results, paths[1])
     for r in results:
         if r.reference is not None:

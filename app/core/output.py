@@ -120,3 +120,8 @@ def atomic_write(path: str | Path, write: Callable[[BinaryIO], None],
         if main:
             signal.signal(signal.SIGTERM, signal.SIG_DFL if old is None else old)
     return path
+
+
+def atomic_write_text(path: str | Path, text: str, overwrite: bool = True) -> Path:
+    """`atomic_write` of a UTF-8 text (a report's Markdown or CSV)."""
+    return atomic_write(path, lambda fh: fh.write(text.encode("utf-8")), overwrite)
