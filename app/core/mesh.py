@@ -20,6 +20,7 @@ meshes are wound CCW seen from outside. `MESHES` lists them with their parameter
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 from dataclasses import dataclass
@@ -34,8 +35,11 @@ class MeshError(ValueError):
     """An unknown mesh, a bad parameter or an unreadable OBJ file."""
 
 
-# A guard against a typo in a lesson (tessellation = 10000) eating all memory.
+# A guard against a typo in a lesson (tessellation = 10000) eating all memory: per mesh
+# (procedural or OBJ file), and over a whole scene (the cpu renderer's transient memory is
+# about 700 bytes a triangle, so 8M stay within a few GB).
 MAX_TRIANGLES = 4_000_000
+MAX_SCENE_TRIANGLES = 8_000_000
 
 
 def _count(mesh: str, name: str, value: object, minimum: int) -> int:
@@ -86,8 +90,9 @@ def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     p = positions[triangles]
     n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
     acc = np.zeros_like(positions)
-    for k in range(3):
-        np.add.at(acc, triangles[:, k], n)
+    idx = triangles.ravel()
+    for c in range(3):  # bincount sums per vertex far faster than np.add.at
+        acc[:, c] = np.bincount(idx, weights=np.repeat(n[:, c], 3), minlength=len(positions))
     length = np.linalg.norm(acc, axis=1, keepdims=True)
     return acc / np.maximum(length, 1e-300)
 
@@ -299,10 +304,43 @@ def _check_params(name: str, params: dict) -> None:
             )
 
 
+# OBJ meshes read this process, newest last: {(path, mtime_ns, size): Mesh}. Bounded by
+# count and by triangles, so editing a file or opening many keeps memory flat; shared by
+# every renderer, so a command reads each file once.
+_OBJ_CACHE: collections.OrderedDict = collections.OrderedDict()
+OBJ_CACHE_ENTRIES = 8
+OBJ_CACHE_TRIANGLES = 8_000_000
+
+
+def _read_obj_cached(path: Path) -> Mesh:
+    from .obj import read_obj  # noqa: PLC0415  (only scenes with OBJ files need it)
+
+    try:
+        st = path.stat()
+        key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    except OSError:
+        return read_obj(path)  # it names the file and the reason
+    mesh = _OBJ_CACHE.get(key)
+    if mesh is not None:
+        _OBJ_CACHE.move_to_end(key)
+        return mesh
+    mesh = read_obj(path)
+    for array in (mesh.positions, mesh.normals, mesh.triangles):
+        array.flags.writeable = False  # shared by every caller of the cache
+    for old in [k for k in _OBJ_CACHE if k[0] == key[0]]:
+        del _OBJ_CACHE[old]  # an older version of the same file
+    _OBJ_CACHE[key] = mesh
+    while len(_OBJ_CACHE) > OBJ_CACHE_ENTRIES or (
+            len(_OBJ_CACHE) > 1
+            and sum(len(m.triangles) for m in _OBJ_CACHE.values()) > OBJ_CACHE_TRIANGLES):
+        _OBJ_CACHE.popitem(last=False)
+    return mesh
+
+
 def build_mesh(name: str, params: tuple = (), smooth: bool = True) -> Mesh:
     """The mesh an Object names: a procedural one from MESHES, or an OBJ file path.
     `params` is a sorted tuple of (key, value) pairs; `smooth = False` gives facets.
-    Procedural meshes are cached and read-only."""
+    Meshes are cached (OBJ files by path, modification time and size) and read-only."""
     params = tuple(sorted(params))
     p = dict(params)
     smooth = bool(p.pop("smooth", smooth))
@@ -311,9 +349,7 @@ def build_mesh(name: str, params: tuple = (), smooth: bool = True) -> Mesh:
         _check_params(name, p)
         mesh = _build_cached(name, params)
     elif name.lower().endswith(".obj"):
-        from .obj import read_obj  # noqa: PLC0415  (only scenes with OBJ files need it)
-
-        mesh = read_obj(Path(name))
+        mesh = _read_obj_cached(Path(name))
     else:
         raise MeshError(f"unknown mesh {name!r}; known: {', '.join(sorted(MESHES))} or a .obj path")
     return mesh if smooth else mesh.faceted()

@@ -12,16 +12,30 @@ Normals: when every face corner names one, the file's normals are used (normaliz
 a position with different normals in different faces becomes several vertices. Otherwise
 the whole mesh gets `vertex_normals`, area-weighted from its faces. Zero-area triangles
 are dropped, and vertices no face uses are left out.
+
+Speed: the common lines are parsed with numpy over the whole file at once (`_parse_fast`);
+whenever that path meets anything it does not vouch for (another statement, a byte that
+is not plain ASCII number syntax, an index out of range, mixed corner formats), the file
+is read again line by line (`_parse_lines`), which gives the line-precise error. A mesh
+over MAX_TRIANGLES triangles is refused.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 
-from .mesh import Mesh, MeshError, vertex_normals
+from .mesh import MAX_TRIANGLES, Mesh, MeshError, vertex_normals
+
+# Plain decimal numbers only: Python's float() and int() also take '1_0' (10), 'nan',
+# 'infinity' and non-ASCII digits, none of which an OBJ file means.
+_NUMBER = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?")
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+_PLURAL = {"vertex": "vertices", "normal": "normals",
+           "texture coordinate": "texture coordinates"}
 
 _IGNORED = frozenset({"o", "g", "s", "usemtl", "mtllib", "l", "p"})
 
@@ -38,10 +52,11 @@ def _numbers(
         raise _fail(path, lineno, f"'{keyword}' needs {want} numbers, got {len(args)}")
     values = []
     for a in args:
-        try:
-            x = float(a)
-        except ValueError:
-            raise _fail(path, lineno, f"bad number {a!r} in '{keyword}'") from None
+        if a.lower().lstrip("+-") in ("nan", "inf", "infinity"):
+            raise _fail(path, lineno, f"bad number {a!r} in '{keyword}' (not finite)")
+        if not _NUMBER.fullmatch(a):
+            raise _fail(path, lineno, f"bad number {a!r} in '{keyword}'")
+        x = float(a)
         if not math.isfinite(x):
             raise _fail(path, lineno, f"bad number {a!r} in '{keyword}' (not finite)")
         values.append(x)
@@ -50,15 +65,13 @@ def _numbers(
 
 def _index(path: Path, lineno: int, token: str, kind: str, count: int) -> int:
     """A 1-based or negative (relative) OBJ index -> a 0-based one."""
-    try:
-        i = int(token)
-    except ValueError:
-        raise _fail(path, lineno, f"bad {kind} index {token!r}: not an integer") from None
+    if not _INTEGER.fullmatch(token):
+        raise _fail(path, lineno, f"bad {kind} index {token!r}: not an integer")
+    i = int(token)
     k = i - 1 if i > 0 else count + i
     if i == 0 or not 0 <= k < count:
-        raise _fail(
-            path, lineno, f"bad {kind} index {i}: {count} {kind}s defined so far (1..{count})"
-        )
+        raise _fail(path, lineno,
+                    f"bad {kind} index {i}: {count} {_PLURAL[kind]} defined so far (1..{count})")
     return k
 
 
@@ -66,10 +79,20 @@ def read_obj(path: Path) -> Mesh:
     """The triangles of an OBJ file as a Mesh; MeshError names the file, line and reason."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        data = path.read_bytes()
     except OSError as e:
         raise MeshError(f"{path}: cannot read the OBJ file: {e.strerror or e}") from e
+    fast = _parse_fast(data)
+    if fast is None:
+        return _parse_lines(path, data.decode("utf-8", errors="replace"))
+    positions, normals, corners = fast
+    if not len(corners):
+        raise MeshError(f"{path}: no faces ('f' lines) in the OBJ file")
+    return _assemble(path, positions, normals, corners)
 
+
+def _parse_lines(path: Path, text: str) -> Mesh:
+    """The line-by-line reader: every statement checked, errors with their line."""
     positions: list[list[float]] = []
     normals: list[list[float]] = []
     n_texcoords = 0
@@ -110,6 +133,8 @@ def read_obj(path: Path) -> Mesh:
             for k in range(1, len(face) - 1):  # fan around the first corner
                 corners += [face[0], face[k], face[k + 1]]
             faces_seen += 1
+            if len(corners) > 3 * MAX_TRIANGLES:
+                raise _fail(path, lineno, f"more than {MAX_TRIANGLES} triangles, the limit")
         elif keyword in _IGNORED:
             continue
         else:
@@ -120,8 +145,12 @@ def read_obj(path: Path) -> Mesh:
     return _assemble(path, np.asarray(positions), np.asarray(normals), corners)
 
 
-def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners: list) -> Mesh:
+def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners) -> Mesh:
     c = np.asarray(corners, dtype=np.int64).reshape(-1, 3, 2)
+    if len(c) > MAX_TRIANGLES:
+        raise MeshError(f"{path}: {len(c)} triangles is over the limit of {MAX_TRIANGLES}")
+    positions = positions.reshape(-1, 3)
+    normals = normals.reshape(-1, 3)
     tp = positions[c[..., 0]]
     area2 = np.linalg.norm(np.cross(tp[:, 1] - tp[:, 0], tp[:, 2] - tp[:, 0]), axis=1)
     extent = float(np.ptp(positions, axis=0).max()) if len(positions) else 0.0
@@ -130,12 +159,14 @@ def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners: l
         raise MeshError(f"{path}: no faces with a non-zero area in the OBJ file")
 
     if (c[..., 1] >= 0).all():
-        # One vertex per distinct (position, normal) pair the faces use.
-        pairs, inverse = np.unique(c.reshape(-1, 2), axis=0, return_inverse=True)
+        # One vertex per distinct (position, normal) pair the faces use, in pair order.
+        key = c[..., 0].ravel() * max(len(normals), 1) + c[..., 1].ravel()
+        used, inverse = _compact(key, len(positions) * max(len(normals), 1))
         triangles = inverse.reshape(-1, 3).astype(np.int32)
-        return Mesh(positions[pairs[:, 0]], normals[pairs[:, 1]], triangles)
+        pos_i, nrm_i = np.divmod(used, max(len(normals), 1))
+        return Mesh(positions[pos_i], normals[nrm_i], triangles)
 
-    used, inverse = np.unique(c[..., 0].ravel(), return_inverse=True)
+    used, inverse = _compact(c[..., 0].ravel(), len(positions))
     p = positions[used]
     triangles = inverse.reshape(-1, 3).astype(np.int32)
     n = vertex_normals(p, triangles)
@@ -148,3 +179,141 @@ def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners: l
         face_normals = Mesh(p, n, triangles).face_normals
         n[zero] = face_normals[face_of[zero]]
     return Mesh(p, n, triangles)
+
+
+def _compact(keys: np.ndarray, bound: int) -> tuple[np.ndarray, np.ndarray]:
+    """np.unique(keys, return_inverse=True) for keys in [0, bound): the used keys in
+    increasing order and each key's index among them; by a table, not a sort, when the
+    bound is small enough."""
+    if bound > 4 * len(keys) + 1024:
+        return np.unique(keys, return_inverse=True)
+    used = np.zeros(bound, dtype=bool)
+    used[keys] = True
+    index = np.cumsum(used) - 1
+    return np.flatnonzero(used), index[keys]
+
+
+# --- The fast path ---------------------------------------------------------------------
+
+_LINES = {kw: re.compile(rb"^" + kw + rb"[ \t]+(.*)$", re.M) for kw in (b"v", b"vn", b"vt", b"f")}
+_OTHER = re.compile(rb"^(?!(?:v|vn|vt|f)[ \t])(.*)$", re.M)
+_NUMBER_CHARS = b"0123456789.+-eE \t\r"
+_INDEX_CHARS = b"0123456789/ \t\r"
+
+
+def _parse_fast(data: bytes):
+    """(positions (V, 3), unit normals (N, 3), corners (3 T, 2)) of a file in the common
+    shape: v, vn, vt, f, comment, blank and ignored lines; 3 numbers per v and vn line;
+    one corner format and positive indices; every index to a vertex defined before the
+    first face. None for anything else (the line reader then reads it, and finds what is
+    wrong if anything is)."""
+    found = {kw: rx.findall(data) if kw in data else [] for kw, rx in _LINES.items()}
+    lines = data.count(b"\n") + (not data.endswith(b"\n"))
+    others = lines - sum(len(f) for f in found.values())
+    for line in _OTHER.findall(data) if others else ():  # blank, comment, ignored: few
+        words = line.split(b"#", 1)[0].split()
+        if words and words[0].decode("ascii", "replace") not in _IGNORED:
+            return None
+    try:
+        v = _numbers_of(found[b"v"], 3)
+        vn = _numbers_of(found[b"vn"], 3)
+    except ValueError:
+        return None
+    if v is None or vn is None or not (np.isfinite(v).all() and np.isfinite(vn).all()):
+        return None
+    vt = b" ".join(found[b"vt"])
+    if vt.translate(None, _NUMBER_CHARS):
+        return None
+    if len(vn):
+        length = np.linalg.norm(vn, axis=1)
+        if (length == 0).any():
+            return None
+        vn = vn / length[:, None]
+    faces = found[b"f"]
+    if not faces:
+        return v, vn, np.zeros((0, 2), dtype=np.int64)
+    first_face = data.find(b"\nf") + 1 if not data.startswith(b"f") else 0
+    head = data[:first_face]
+    defined = (head.count(b"\nv ") + head.count(b"\nv\t") + head.startswith((b"v ", b"v\t")),
+               head.count(b"\nvt") + head.startswith(b"vt"),
+               head.count(b"\nvn") + head.startswith(b"vn"))
+    corners = _faces_of(faces, defined)
+    return None if corners is None else (v, vn, corners)
+
+
+def _numbers_of(lines: list[bytes], count: int):
+    """(L, count) numbers, or None unless each line has exactly `count` plain numbers."""
+    text = b" ".join(lines)
+    if text.translate(None, _NUMBER_CHARS):
+        return None
+    values = _fromstring(text, np.float64)
+    if values is None or len(values) != count * len(lines):
+        return None
+    return values.reshape(-1, count)
+
+
+def _faces_of(faces: list[bytes], defined: tuple[int, int, int]):
+    """(3 T, 2) corners (position, normal or -1) of the f lines, fanned round each face's
+    first corner; None unless every corner has one format and a positive index in range."""
+    text = b"\n".join(faces)
+    if text.translate(None, _INDEX_CHARS + b"\n"):
+        return None  # comments, negative indices, anything else: the line reader
+    tokens = text.split()
+    if not tokens:
+        return None
+    head = tokens[0]
+    slashes, double = head.count(b"/"), b"//" in head
+    if slashes > 2 or text.count(b"/") != slashes * len(tokens) or \
+            text.count(b"//") != (len(tokens) if double else 0):
+        return None
+    sizes = _corner_counts(text, faces)
+    if (sizes < 3).any() or sizes.sum() != len(tokens):
+        return None
+    flat = text.replace(b"//", b"/0/") if double else text
+    values = _fromstring(flat.replace(b"/", b" "), np.int64)
+    if values is None or len(values) % len(tokens):
+        return None
+    values = values.reshape(len(tokens), -1)
+    n_v, n_vt, n_vn = defined
+    if not ((values[:, 0] >= 1) & (values[:, 0] <= n_v)).all():
+        return None
+    if values.shape[1] >= 2 and not double and \
+            not ((values[:, 1] >= 1) & (values[:, 1] <= n_vt)).all():
+        return None
+    if values.shape[1] == 3:
+        if not ((values[:, 2] >= 1) & (values[:, 2] <= n_vn)).all():
+            return None
+        pn = values[:, 2] - 1
+    else:
+        pn = np.full(len(values), -1)
+    pv = values[:, 0] - 1
+    if (sizes - 2).sum() > MAX_TRIANGLES:
+        return None  # the line reader says where the limit is passed
+    face_start = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    tri_face = np.repeat(np.arange(len(sizes)), sizes - 2)
+    k = np.arange(len(tri_face)) - np.repeat(np.cumsum(sizes - 2) - (sizes - 2), sizes - 2) + 1
+    f0 = face_start[tri_face]
+    idx = np.stack([f0, f0 + k, f0 + k + 1], axis=1).ravel()
+    return np.stack([pv[idx], pn[idx]], axis=1)
+
+
+def _fromstring(text: bytes, dtype):
+    """Whitespace-separated numbers parsed in C (no Python object per number); None if
+    the text does not parse to its end."""
+    import warnings  # noqa: PLC0415
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return np.fromstring(text, dtype=dtype, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+
+
+def _corner_counts(text: bytes, faces: list[bytes]) -> np.ndarray:
+    """Corners per face line: counted in numpy when the corners are separated by single
+    spaces (the usual layout), else by splitting each line."""
+    if b"\t" in text or b"\r" in text or b"  " in text or b" \n" in text or \
+            b"\n " in text or text.startswith(b" ") or text.endswith(b" "):
+        return np.array([len(f.split()) for f in faces])
+    return np.fromiter((f.count(b" ") for f in faces), dtype=np.int64, count=len(faces)) + 1

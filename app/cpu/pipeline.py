@@ -22,7 +22,7 @@ from ..core.blend import blend, blend_factor
 from ..core.features import Features
 from ..core.fog import apply_fog, fog_factor, phi_lecture
 from ..core.frame import Frame, to_unorm8
-from ..core.mesh import Mesh, build_mesh
+from ..core.mesh import MAX_SCENE_TRIANGLES, Mesh, MeshError, build_mesh
 from ..core.model import Object, Scene
 from ..core.spaces import (
     clip_from_view,
@@ -166,7 +166,7 @@ class Rasterized:
 
 
 def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str = "edge",
-                   snap: bool = True) -> Rasterized:
+                   snap: bool = True, rows: tuple[int, int] | None = None) -> Rasterized:
     """Clip (T, 3, 4) clip-space triangles and rasterize them.
 
     With snap (the default: GL's behaviour on llvmpipe) coverage and facing are Mesa's:
@@ -195,43 +195,55 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
     fixed = snap_gl(window32(cl.clip32, width, height), height) if snap else None
     if rasterizer == "scanline":
         frags = rasterize_scanline(xy, width, height)
+        if rows is not None:
+            sel = (frags.y >= rows[0]) & (frags.y < rows[1])
+            frags = Fragments(frags.tri[sel], frags.x[sel], frags.y[sel], frags.lam[sel])
     else:
-        frags = rasterize_edges(xy, width, height, fixed=fixed)
+        frags = rasterize_edges(xy, width, height, fixed=fixed, rows=rows)
     front = signed_area2(fixed if fixed is not None else xy) < 0
     return Rasterized(cl.src, wv, win, cv, frags, front)
 
 
 def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap: bool,
-                      seq_base: int) -> _Raster:
+                      seq_base: int, rows: tuple[int, int]) -> _Raster:
     width, _ = size
-    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap)
+    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap, rows)
     frags = r.fragments
     t = frags.tri
     z = np.einsum("fk,fk->f", frags.lam, r.win[t, :, 2])
     ws = None if r.wv is None else screen_weights(r.wv, clip[mesh.triangles[r.src]][..., 3])
     # GL processes triangles in order, clipped pieces in place of their source
-    return _Raster(t, frags.y * width + frags.x, frags.lam, z, seq_base + t, r.src,
+    return _Raster(t, (frags.y - rows[0]) * width + frags.x, frags.lam, z, seq_base + t, r.src,
                    r.wv, r.clip[..., 3], r.front, ws)
 
 
 def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge",
-                   snap: bool = True) -> GeometryPass:
-    """The geometry pass; `snap` as in `rasterize_clip` (False: exact coverage)."""
-    width, height = size
+                   snap: bool = True, rows: tuple[int, int] | None = None) -> GeometryPass:
+    """The geometry pass; `snap` as in `rasterize_clip` (False: exact coverage). With
+    `rows` = (r0, r1), only image rows r0 <= y < r1 of the `size` image: the pass is then
+    that band's, of size (width, r1 - r0), pixels counted from row r0, and exactly the
+    same as those rows of the whole image's pass (the projection is the whole image's)."""
+    width, full_height = size
+    rows = (0, full_height) if rows is None else rows
+    height = rows[1] - rows[0]
     view = view_from_world(scene.camera)
-    clip_view = clip_from_view(scene.camera, width / height)
+    clip_view = clip_from_view(scene.camera, width / full_height)
     perspective = scene.shading.interpolation == "perspective"
     objects: list[ObjectGeometry] = []
     rasters: list[_Raster] = []
     seq_base = 0
-    for obj in scene.objects:
-        mesh = build_mesh(obj.mesh, obj.mesh_params)
+    meshes = [build_mesh(obj.mesh, obj.mesh_params) for obj in scene.objects]
+    total = sum(len(m.triangles) for m in meshes)
+    if total > MAX_SCENE_TRIANGLES:
+        raise MeshError(f"scene: {total} triangles in all its objects is over the limit of "
+                        f"{MAX_SCENE_TRIANGLES}")
+    for obj, mesh in zip(scene.objects, meshes, strict=True):
         view_obj = view @ world_from_object(obj)
         p_eye = transform_points(view_obj, mesh.positions)
         n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
         clip = homogeneous(clip_view, p_eye)
-        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base)
+        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base, rows)
         seq_base += len(r.src)
         rasters.append(r)
     covered = sum(len(r.pixel) for r in rasters)
@@ -242,7 +254,7 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         ops, depth = _resolve_opaque(rasters, width * height, perspective)
     else:
         ops, depth = _resolve_in_order(scene.objects, rasters, width * height, perspective)
-    return GeometryPass(size, objects, ops, object_fragments(ops, objects),
+    return GeometryPass((width, height), objects, ops, object_fragments(ops, objects),
                         depth.reshape(height, width), covered)
 
 
@@ -452,8 +464,8 @@ def layer_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
     width, height = geo.size
     ops = geo.ops
     count = int(ops.layer.max()) + 1 if len(ops.layer) else 1
-    objects = np.full((count, width * height), -1, dtype=np.int64)
-    triangles = np.full((count, width * height), -1, dtype=np.int64)
+    objects = np.full((count, width * height), -1, dtype=np.int32)
+    triangles = np.full((count, width * height), -1, dtype=np.int32)
     first_tri = np.cumsum([0] + [len(g.mesh.triangles) for g in geo.objects])
     objects[ops.layer, ops.pixel] = ops.obj
     triangles[ops.layer, ops.pixel] = first_tri[ops.obj] + ops.tri
@@ -469,6 +481,11 @@ def top_ids(objects: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.
 
 
 # --- The renderer --------------------------------------------------------------------------
+
+
+# Images above this many pixels render in bands of about this many (memory: a few hundred
+# bytes per pixel of a band at most, whatever the image size).
+BAND_PIXELS = 1 << 19
 
 
 class CpuRenderer:
@@ -489,18 +506,44 @@ class CpuRenderer:
         return self._geometry
 
     def render(self, scene: Scene, size: tuple[int, int] = (512, 512)) -> Frame:
+        """The frame; an image of more than BAND_PIXELS pixels is rendered in bands of
+        rows, one geometry pass each, so that memory is bounded by the band and the mesh
+        rather than by the fragments of the whole image (a band's pass is not kept: a
+        re-shade of such an image is a full render)."""
         t0 = time.perf_counter()
-        geo = self.geometry(scene, size)
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            rgba8 = shade(scene, geo)
+        width, height = size
+        band = max(BAND_PIXELS // max(width, 1), 1)
+        if width * height <= BAND_PIXELS:
+            geos = [self.geometry(scene, size)]
+        else:
+            geos = (build_geometry(scene, size, self.rasterizer, self.snap,
+                                   (r0, min(r0 + band, height)))
+                    for r0 in range(0, height, band))
+        # the outputs are filled band by band, the only image-sized arrays kept
+        rgba8 = np.empty((height, width, 4), dtype=np.uint8)
+        depth = np.empty((height, width))
+        objects = np.empty((height, width), dtype=np.int32)
+        triangles = np.empty((height, width), dtype=np.int32)
+        layers, covered, r0 = [], 0, 0
+        for geo in geos:
+            r1 = r0 + geo.size[1]
+            with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+                rgba8[r0:r1] = shade(scene, geo)
+            depth[r0:r1] = geo.depth
+            lay = layer_ids(geo)
+            objects[r0:r1], triangles[r0:r1] = top_ids(*lay)
+            layers.append(lay)
+            covered += geo.covered
+            r0 = r1
         seconds = time.perf_counter() - t0
-        layers = layer_ids(geo)
-        objects, triangles = top_ids(*layers)
-        return Frame(rgba8, geo.depth.copy(), seconds,
+        count = max(len(lo) for lo, _ in layers)
+        pad = [[np.concatenate([a, np.full((count - len(a),) + a.shape[1:], -1, a.dtype)])
+                for a in lay] for lay in layers]
+        return Frame(rgba8, depth, seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
-                      "fragments": geo.covered, "object_ids": objects,
-                      "triangle_ids": triangles, "layer_object_ids": layers[0],
-                      "layer_triangle_ids": layers[1]})
+                      "fragments": covered, "object_ids": objects, "triangle_ids": triangles,
+                      "layer_object_ids": np.concatenate([p[0] for p in pad], axis=1),
+                      "layer_triangle_ids": np.concatenate([p[1] for p in pad], axis=1)})
 
     def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int
                 ) -> rec.PixelRecord | None:

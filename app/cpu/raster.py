@@ -101,11 +101,13 @@ def snap_window(xy: np.ndarray, height: int) -> np.ndarray:
 
 
 def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20,
-                    snap: bool = False, fixed: np.ndarray | None = None) -> Fragments:
+                    snap: bool = False, fixed: np.ndarray | None = None,
+                    rows: tuple[int, int] | None = None) -> Fragments:
     """All pixels covered by (T, 3, 2) triangles, grouped by bounding-box size (use
     `.sorted()` for triangle order). Zero-area triangles cover nothing; with snap=True,
     those whose snapped area is zero, as in llvmpipe. `fixed` gives the snapped positions
-    (from `snap_gl`) instead of snapping `xy` here; it implies snap."""
+    (from `snap_gl`) instead of snapping `xy` here; it implies snap. `rows` = (r0, r1)
+    limits the work to image rows r0 <= y < r1 (a band of a larger image)."""
     xy = np.asarray(xy, dtype=np.float64)
     area = signed_area2(xy)
     finite = np.isfinite(area)
@@ -131,6 +133,8 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
         x1[s] = np.minimum(fk[..., 0].max(axis=1) // FIXED_ONE, width - 1)
         y0[s] = np.maximum(-(-fk[..., 1].min(axis=1) // FIXED_ONE), 0)
         y1[s] = np.minimum(fk[..., 1].max(axis=1) // FIXED_ONE, height - 1)
+    if rows is not None:
+        y0, y1 = np.maximum(y0, rows[0]), np.minimum(y1, rows[1] - 1)
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
     visible = (bw > 0) & (bh > 0)
     keep, x0, y0, bw, bh = keep[visible], x0[visible], y0[visible], bw[visible], bh[visible]

@@ -475,3 +475,94 @@ def test_obj_missing_file_is_a_mesh_error(tmp_path):
     with pytest.raises(MeshError, match="cannot read") as err:
         read_obj(tmp_path / "absent.obj")
     assert "absent.obj" in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "reason"),
+    [
+        ("v 1_0 0 0\n", 1, "bad number '1_0'"),  # Python's float() reads it as 10
+        ("v 0 0 0\nv ０ 0 0\n", 2, "bad number"),  # nor non-ASCII digits
+        ("v 0 0 inf\n", 1, "not finite"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1_0\n", 4, "bad vertex index '1_0'"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, "3 vertices defined so far"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n", 5, "1 normals defined"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", 4, "0 texture coordinates defined"),
+        ("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", 1, "0 vertices defined so far"),
+    ],
+)
+def test_obj_errors_of_the_number_syntax_and_index_ranges(tmp_path, text, line, reason):
+    path = write(tmp_path, text)
+    with pytest.raises(MeshError) as err:
+        read_obj(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}:{line}: "), message
+    assert reason in message, message
+
+
+def obj_text(mesh, corner: str, comments: bool = False, crlf: bool = False) -> str:
+    """An OBJ file of `mesh`: one v (and vn, vt) per vertex, corners formatted by `corner`
+    ('{v}', '{v}//{v}', '{v}/{v}/{v}' ...), quads where two triangles share a diagonal."""
+    lines = ["# written by the test", "o thing"] if comments else []
+    lines += ["v " + " ".join(repr(float(c)) for c in p) for p in mesh.positions]
+    lines += ["vn " + " ".join(repr(float(c)) for c in n) for n in mesh.normals]
+    lines += [f"vt {i / len(mesh.positions)!r} 0.5" for i in range(len(mesh.positions))]
+    for a, b, c in mesh.triangles + 1:
+        lines.append("f " + " ".join(corner.format(v=v) for v in (a, b, c))
+                     + (" # face" if comments else ""))
+    return ("\r\n" if crlf else "\n").join(lines) + "\n"
+
+
+@pytest.mark.parametrize("corner", ["{v}", "{v}//{v}", "{v}/{v}/{v}", "{v}/{v}"])
+@pytest.mark.parametrize("layout", [{}, {"comments": True}, {"crlf": True}])
+def test_obj_fast_reader_gives_the_line_readers_mesh(tmp_path, corner, layout):
+    import app.core.obj as obj  # noqa: PLC0415
+
+    mesh = build_mesh("torus", (("segments", 9), ("rings", 7)))
+    path = write(tmp_path, obj_text(mesh, corner, **layout))
+    data = path.read_bytes()
+    fast = read_obj(path)
+    slow = obj._parse_lines(path, data.decode())
+    if not layout:  # the usual layout goes through the numpy path
+        assert obj._parse_fast(data) is not None
+    for name in ("positions", "normals", "triangles"):
+        assert np.array_equal(getattr(fast, name), getattr(slow, name)), name
+    assert len(fast.triangles) == len(mesh.triangles)
+
+
+def test_obj_fast_reader_fans_quads_and_mixed_polygons(tmp_path):
+    import app.core.obj as obj  # noqa: PLC0415
+
+    text = ("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+            "f 1 2 3 4\nf 2 5 6\nf 1 2 3 4\n")
+    path = write(tmp_path, text)
+    assert obj._parse_fast(path.read_bytes()) is not None
+    m = read_obj(path)
+    slow = obj._parse_lines(path, text)
+    assert np.array_equal(m.triangles, slow.triangles) and len(m.triangles) == 5
+
+
+def test_obj_over_the_triangle_limit_is_refused_with_one_line(tmp_path, monkeypatch):
+    import app.core.obj as obj  # noqa: PLC0415
+
+    monkeypatch.setattr(obj, "MAX_TRIANGLES", 10)
+    mesh = build_mesh("icosphere", (("subdivisions", 1),))  # 80 triangles
+    path = write(tmp_path, obj_text(mesh, "{v}"))
+    with pytest.raises(MeshError) as err:
+        read_obj(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}:") and "limit" in message and "10" in message
+    assert "\n" not in message
+
+
+def test_obj_files_are_read_once_until_they_change(tmp_path):
+    import os  # noqa: PLC0415
+
+    path = write(tmp_path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    first = build_mesh(str(path))
+    assert build_mesh(str(path)) is first  # the cache: one read per file and version
+    assert not first.positions.flags.writeable
+    path.write_text("v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n")
+    st = path.stat()
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))
+    second = build_mesh(str(path))
+    assert second is not first and second.positions[:, 0].max() == 2.0
