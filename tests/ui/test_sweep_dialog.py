@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 from app.sweep import sweep_from_toml
-from app.ui.panels.sweep_dialog import key_path, sheet_grid
+from app.ui.panels.sweep_dialog import default_end, key_path, sheet_grid
 from tests.ui.conftest import show, spot_scene
 
 
@@ -29,6 +29,8 @@ def test_slider_ids_name_their_lesson_key_paths():
     assert key_path("light3.spot_exponent", s) is None  # no such light
     assert key_path("fog.density", s) is None  # no fog in this scene
     assert key_path("blend.alpha", s) is None  # the diffuse alpha: no single lesson value
+    assert default_end(0.12, 0.0, 100.0) == 0.24  # the value shown is the middle frame
+    assert default_end(100.0, 0.0, 128.0) == 128.0 and default_end(0.0, 0.0, 128.0) == 128.0
     assert sheet_grid(12) == (4, 3) and sheet_grid(3) == (3, 1) and sheet_grid(9) == (4, 3)
 
 
@@ -39,7 +41,9 @@ def test_the_dialog_writes_a_log_sweep_beside_the_screenshots(app):
     app.step(force=True)
     assert dialog.request is not None and dialog.request.key == "lights[0].spot_exponent"
     assert "sweep.write" in app.widgets.rects  # the dialog is drawn
-    app.widgets.inject.update({"sweep.from": 1.0, "sweep.spacing": "log", "sweep.frames": 4})
+    assert (dialog.request.start, dialog.request.end) == (0.0, 4.0)  # 0 .. twice the value
+    app.widgets.inject.update({"sweep.from": 1.0, "sweep.to": 128.0, "sweep.spacing": "log",
+                               "sweep.frames": 4})
     app.step(force=True)
     app.widgets.inject["sweep.write"] = True
     app.step(force=True)

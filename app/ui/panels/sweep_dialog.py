@@ -72,6 +72,12 @@ def free_path(folder: Path, stem: str, ext: str) -> Path:
     raise FileExistsError(f"{folder}: no free name for {stem}-NNN{ext}")
 
 
+def default_end(value: float, lo: float, hi: float) -> float:
+    """Where the dialog's sweep ends at first: twice the slider's value, so the value shown
+    is the middle frame (a fog density of 0.12 sweeps 0 .. 0.24, not the slider's 0 .. 100)."""
+    return min(hi, 2 * value - lo) if value > lo else hi
+
+
 def sheet_grid(frames: int) -> tuple[int, int]:
     """Columns and rows for a sheet of `frames` cells: about 4 wide, never more rows
     than needed."""
@@ -159,11 +165,11 @@ class SweepDialog:
 
         self.lang = ui.lang
         if self._pending is not None:
-            wid, _value, lo, hi = self._pending
+            wid, value, lo, hi = self._pending
             self._pending = None
             key = key_path(wid, scene, ui.selected_object, getattr(ui, "edit_back", False))
             if key is not None and self.future is None:
-                self.request = SweepRequest(key, lo, hi)  # the slider's whole range at first
+                self.request = SweepRequest(key, lo, default_end(value, lo, hi))
                 self.lo, self.hi = lo, hi
                 self.error, self._close = "", False
                 imgui.open_popup(POPUP)
