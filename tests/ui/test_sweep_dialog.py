@@ -8,10 +8,11 @@ import time
 
 import pytest
 from PIL import Image
+from pyglet.window import mouse
 
 from app.sweep import sweep_from_toml
 from app.ui.panels.sweep_dialog import default_end, key_path, sheet_grid
-from tests.ui.conftest import show, spot_scene
+from tests.ui.conftest import center, show, spot_scene
 
 
 def wait_written(app, dialog, seconds: float = 60.0) -> None:
@@ -32,6 +33,34 @@ def test_slider_ids_name_their_lesson_key_paths():
     assert default_end(0.12, 0.0, 100.0) == 0.24  # the value shown is the middle frame
     assert default_end(100.0, 0.0, 128.0) == 128.0 and default_end(0.0, 0.0, 128.0) == 128.0
     assert sheet_grid(12) == (4, 3) and sheet_grid(3) == (3, 1) and sheet_grid(9) == (4, 3)
+
+
+def test_a_right_click_on_a_slider_offers_sweep_this_value(app):
+    show(app, spot_scene(), {"lights"})
+    dialog = app.sweep_dialog
+    x, y = center(app, "light0.spot_exponent")
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    app.step(force=True)
+    app.window.dispatch_event("on_mouse_press", x, y, mouse.RIGHT, 0)
+    app.step(force=True)
+    app.window.dispatch_event("on_mouse_release", x, y, mouse.RIGHT, 0)
+    app.step(force=True)
+    app.step(force=True)
+    assert dialog.menu_rect is not None  # the menu is open under the mouse
+    x0, y0, x1, y1 = dialog.menu_rect
+    mx, my = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+    app.window.dispatch_event("on_mouse_motion", mx, my, 0, 0)
+    app.step(force=True)
+    app.window.dispatch_event("on_mouse_press", mx, my, mouse.LEFT, 0)
+    app.step(force=True)
+    app.window.dispatch_event("on_mouse_release", mx, my, mouse.LEFT, 0)
+    app.step(force=True)
+    app.step(force=True)
+    assert dialog.request is not None and dialog.request.key == "lights[0].spot_exponent"
+    assert "sweep.write" in app.widgets.rects
+    app.widgets.inject["sweep.cancel"] = True
+    app.step(force=True)
+    assert dialog.request is None
 
 
 def test_the_dialog_writes_a_log_sweep_beside_the_screenshots(app):

@@ -120,6 +120,7 @@ class SweepDialog:
         self.written: Path | None = None
         self._close = False
         self._pending: tuple[str, float, float, float] | None = None
+        self.menu_rect: tuple[float, float, float, float] | None = None
         self._pool = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="argitasuna-sweep")
 
     # -- the hook on each slider
@@ -133,7 +134,10 @@ class SweepDialog:
         if wid.startswith("sweep."):  # the dialog's own fields
             return
         if imgui.begin_popup_context_item(f"ctx##{wid}"):
-            if imgui.menu_item(tr("sweep_value", self.lang), "", False)[0]:
+            clicked = imgui.menu_item(tr("sweep_value", self.lang), "", False)[0]
+            mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+            self.menu_rect = (mn.x, mn.y, mx.x, mx.y)  # where tests click it
+            if clicked:
                 self._pending = (wid, float(value), float(lo), float(hi))
             imgui.end_popup()
 
