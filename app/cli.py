@@ -154,7 +154,7 @@ def cmd_view(args) -> int:
     target = None
     if args.target:
         target = str(resolve_lesson(args.target))
-    return run_viewer(target, presentation=args.presentation)
+    return run_viewer(target, presentation=args.presentation, lang=args.lang)
 
 
 def _version() -> str:
@@ -175,6 +175,8 @@ def build_parser() -> argparse.ArgumentParser:
     view = sub.add_parser("view", help="the viewer (the default command)")
     view.add_argument("target", nargs="?", help="lesson (path, name or number) or SHOT.png")
     view.add_argument("--presentation", action="store_true", help="large fonts for a projector")
+    view.add_argument("--lang", choices=("eu", "en"),
+                      help="the viewer's language (default: the last one used, else eu)")
     view.set_defaults(func=cmd_view)
 
     render = sub.add_parser("render", help="render a lesson to PNG without a window")

@@ -74,23 +74,40 @@ def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY"))
 
 
-def run_viewer(target: str | None, presentation: bool = False) -> int:
+def run_viewer(target: str | None, presentation: bool = False, lang: str | None = None
+               ) -> int:
     """Open the viewer on `target` (a lesson file, a screenshot PNG, or None for the first
     lesson) and run it until the window closes. Without a display it says so and returns 2.
-    ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts), ARGITASUNA_FRAMES=N
-    stops it after N frames."""
+    The language, presentation mode, window size and recent files come from the config
+    file (app/ui/config.py; `lang` and `presentation` from the command line win) and go
+    back to it on exit. ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts),
+    ARGITASUNA_FRAMES=N stops it after N frames."""
+    from . import config as cfg  # noqa: PLC0415
+
     headless = os.environ.get("ARGITASUNA_HEADLESS") == "1"
     if not headless and not _has_display():
         print(both("no_display"), file=sys.stderr)
         return 2
+    settings, problem = cfg.load()
+    if problem:  # reported, never fatal
+        print(f"argitasuna: {problem}", file=sys.stderr)
     try:
-        app = ViewerApp(target, headless=headless, presentation=presentation)
+        app = ViewerApp(target, headless=headless,
+                        presentation=presentation or settings.presentation,
+                        size=settings.window, lang=lang or settings.lang,
+                        recent=settings.recent)
     except TargetError as e:
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
+    if problem:
+        app.say(problem)
     try:
         frames = os.environ.get("ARGITASUNA_FRAMES")
         app.run(int(frames) if frames else None)
+        try:
+            cfg.save(app.settings())
+        except OSError as e:
+            print(f"argitasuna: {cfg.config_path()}: not saved ({e})", file=sys.stderr)
     finally:
         app.close()
     return 0
@@ -100,9 +117,11 @@ class ViewerApp:
     def __init__(self, target: str | Path | None = None, headless: bool = False,
                  size: tuple[int, int] = DEFAULT_WINDOW, presentation: bool = False,
                  lessons_dir: Path | None = None, fixed: bool = True,
-                 shot_dir: Path | None = None):
+                 shot_dir: Path | None = None, lang: str = "eu",
+                 recent: list[str] | None = None):
         self.headless = headless
-        self.ui = UiState(presentation=presentation)
+        self.ui = UiState(presentation=presentation, lang=lang)
+        self.recent: list[str] = list(recent or [])  # files opened, newest first
         if shot_dir is not None:
             self.ui.shot_dir = Path(shot_dir)
         self.deck = LessonDeck.from_dir(lessons_dir or LESSONS_DIR)
@@ -144,7 +163,9 @@ class ViewerApp:
             on_mouse_drag=dirty, on_mouse_scroll=dirty, on_key_release=dirty, on_text=dirty,
             on_resize=dirty, on_expose=dirty, on_activate=dirty,
         )
-        self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close)
+        self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close,
+                                  on_file_drop=self._on_file_drop)
+        self._windowed_size: tuple[int, int] | None = None  # before F11
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
         self._layout = None
@@ -177,6 +198,83 @@ class ViewerApp:
         index = self.deck.add(path)
         if not self.goto(index):
             raise TargetError(self.lesson_error or f"{path}: cannot load")
+        self._remember(path)
+
+    def _remember(self, path) -> None:
+        from .config import Config  # noqa: PLC0415
+
+        c = Config(recent=self.recent)
+        c.remember(path)
+        self.recent = c.recent
+
+    def settings(self):
+        """What the config file keeps of this session (app/ui/config.py)."""
+        from .config import Config  # noqa: PLC0415
+
+        size = self._windowed_size or tuple(self.window.get_size())
+        return Config(lang=self.ui.lang, presentation=self.ui.presentation,
+                      window=(max(int(size[0]), 640), max(int(size[1]), 480)),
+                      recent=list(self.recent))
+
+    def open_file(self, path) -> bool:
+        """A dropped (or recent) file: a lesson TOML, an OBJ (a new object in this scene)
+        or a screenshot PNG. What went wrong is said in the status line, in one line."""
+        from dataclasses import replace as _replace  # noqa: PLC0415
+
+        from ..core.lesson import LessonError  # noqa: PLC0415
+        from ..core.model import Object  # noqa: PLC0415
+
+        path = Path(path)
+        tr = self.ui.tr
+        suffix = path.suffix.lower()
+        if suffix not in (".toml", ".obj", ".png"):
+            self.say(tr("open_unknown", path=str(path)))
+            return False
+        if not path.is_file():
+            self.say(tr("open_failed", error=f"{path}: no such file"))
+            return False
+        try:
+            if suffix == ".obj":
+                from ..core.obj import read_obj  # noqa: PLC0415
+
+                read_obj(path)  # a broken OBJ is refused here, not in a renderer
+                obj = Object(mesh=str(path.absolute()))
+                self.scene = _replace(self.scene, objects=(*self.scene.objects, obj))
+                self.ui.selected_object = len(self.scene.objects) - 1
+                self.say(tr("obj_added", path=str(path)))
+            else:
+                before = self.lesson_error
+                self._open_target(path)
+                if self.lesson_error and self.lesson_error != before:
+                    self.say(tr("open_failed", error=self.lesson_error))
+                    return False
+                self.say(tr("opened", path=str(path)))
+        except (TargetError, LessonError, ValueError, OSError) as e:
+            self.say(tr("open_failed", error=str(e).splitlines()[0] if str(e) else
+                        type(e).__name__))
+            return False
+        self._remember(path)
+        return True
+
+    def save_lesson(self):
+        """Ctrl+S: the edited scene as a new lesson file beside the screenshots (never over
+        another file). The path, or None when it could not be written (said in the status
+        line)."""
+        from .files import save_lesson  # noqa: PLC0415
+
+        try:
+            path = save_lesson(self.scene, self.lesson, self.ui.shot_dir)
+        except OSError as e:
+            self.say(self.ui.tr("save_failed", error=str(e)))
+            return None
+        self.say(self.ui.tr("lesson_saved", path=str(path)))
+        self._remember(path)
+        return path
+
+    def _on_file_drop(self, x, y, paths) -> None:
+        for p in paths:
+            self.open_file(p)
+        self._mark_dirty()
 
     def goto(self, index: int) -> bool:
         """Show lesson `index`: its scene, its panels. False (and the error shown in the
@@ -476,6 +574,9 @@ class ViewerApp:
         if symbol == key.F5:
             self.ui.presentation = not self.ui.presentation
             return handled
+        if symbol == key.F1:
+            self.ui.show_help = not self.ui.show_help
+            return handled
         if symbol == key.F11:  # after this frame's events: pyglet remakes the X window
             self._toggle_fullscreen = True
             return handled
@@ -484,6 +585,9 @@ class ViewerApp:
             return handled
         if symbol == key.ESCAPE and self.imgui.get_io().want_text_input:
             return None  # imgui's: it leaves the text field
+        if symbol == key.ESCAPE and self.ui.show_help:
+            self.ui.show_help = False
+            return handled
         if symbol == key.ESCAPE:  # never close the window by accident in front of a class
             self.ui.presentation = False
             return handled
@@ -510,6 +614,9 @@ class ViewerApp:
         if ctrl and symbol == key.Y:
             self.redo()
             return handled
+        if ctrl and symbol == key.S:
+            self.save_lesson()
+            return handled
         if symbol == key.HOME and ctrl:
             self.reset()
             return handled
@@ -529,7 +636,11 @@ class ViewerApp:
         if self.headless:
             return
         window = self.window
+        if not window.fullscreen:
+            self._windowed_size = tuple(window.get_size())
         window.set_fullscreen(not window.fullscreen)
+        if not window.fullscreen:
+            self._windowed_size = None
         # pyglet makes a new X window: the keys held now (F11 itself) are released on the
         # old one, so pyglet would take the next F11 for auto-repeat (its pressed_keys) and
         # imgui would think it still held. Release them here.
@@ -624,6 +735,7 @@ class ViewerApp:
     # --- the GUI -----------------------------------------------------------------------------
 
     def _gui(self) -> None:
+        from .panels import help as help_panel  # noqa: PLC0415
         from .panels import info, menu, views_window  # noqa: PLC0415
         from .panels.lesson import lesson_title  # noqa: PLC0415
         from .views import layout  # noqa: PLC0415
@@ -633,7 +745,7 @@ class ViewerApp:
         if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
             ui.status = ""
         pc = self._panel_context()
-        top, actions = menu.draw(pc, self.deck, self._fullscreen())
+        top, actions = menu.draw(pc, self.deck, self._fullscreen(), self.recent)
         w, h = self.window.get_size()
         visible = self.visible_views()
         aspect, lesson_size = 1.0, None
@@ -662,6 +774,7 @@ class ViewerApp:
             actions += info.draw(sources, self._layout.bottom, self._window,
                                  font_scale=self._font_scale())
         self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
+        help_panel.draw(pc, (w, h))
         for action in actions:
             self._do(*action)
 
@@ -690,6 +803,14 @@ class ViewerApp:
             self.copy_to_clipboard(args[0])
         elif kind == "fold":
             self.ui.panels_folded = not self.ui.panels_folded
+        elif kind == "undo":
+            self.undo()
+        elif kind == "redo":
+            self.redo()
+        elif kind == "save":
+            self.save_lesson()
+        elif kind == "open":
+            self.open_file(args[0])
 
     def _font_scale(self) -> float:
         return PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+from pathlib import Path
 
 import numpy as np
 
@@ -114,6 +115,67 @@ class Files:
 
     def close(self) -> None:
         self.writer.shutdown(wait=True)
+
+
+# --- the edited scene as a lesson file -------------------------------------------------------
+
+MODIFIED_NOTE = {"eu": "*Ikasgai honen bertsio aldatua, ikustailean gordea.*",
+                 "en": "*A modified version of this lesson, saved from the viewer.*"}
+
+
+def lesson_toml(scene: Scene, lesson) -> str:
+    """A lesson file of `scene`: the lesson's title and text kept (a "modified" note
+    added), its formula overlays, panels and size; its exercise and variants left out
+    (they belong to the original scene)."""
+    from ..core.scene_io import dumps_toml, scene_to_dict  # noqa: PLC0415
+
+    meta: dict = {}
+    if lesson is not None:
+        meta["title"] = f"{lesson.title} (aldatua)"
+        meta["title_en"] = f"{lesson.title_en or lesson.title} (modified)"
+        meta["text"] = MODIFIED_NOTE["eu"] + "\n\n" + lesson.text
+        meta["text_en"] = MODIFIED_NOTE["en"] + "\n\n" + (lesson.text_en or lesson.text)
+        meta["formula"] = list(lesson.formula)
+        meta["panels"] = list(lesson.panels)
+        meta["size"] = [int(v) for v in lesson.size]
+    else:
+        meta["title"] = "Argitasuna"
+        meta["text"] = MODIFIED_NOTE["eu"]
+        meta["text_en"] = MODIFIED_NOTE["en"]
+    source = f" from {lesson.path.name}" if lesson is not None else ""
+    return f"# Argitasuna lesson, saved by the viewer{source}\n" + dumps_toml(
+        {"lesson": meta, **scene_to_dict(scene)})
+
+
+def write_new(folder: Path, stem: str, suffix: str, text: str) -> Path:
+    """`text` in the first free `<stem>-NNN<suffix>` of `folder`, atomically (a temporary
+    file linked to its name: a file that exists, or appears meanwhile, is never
+    replaced)."""
+    import os  # noqa: PLC0415
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = folder / f".{stem}.{os.getpid()}.tmp"
+    tmp.write_text(text, encoding="utf-8")
+    try:
+        for n in range(1, 10000):
+            path = folder / f"{stem}-{n:03d}{suffix}"
+            try:
+                os.link(tmp, path)
+                return path
+            except FileExistsError:
+                continue
+        raise FileExistsError(f"{folder}: no free name for {stem}-NNN{suffix}")
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def save_lesson(scene: Scene, lesson, folder: Path) -> Path:
+    """Ctrl+S: the edited scene as a new lesson file in `folder`; never over another."""
+    from .screenshot import slug  # noqa: PLC0415
+
+    base = lesson.slug if lesson is not None else "argitasuna"
+    return write_new(folder, slug(f"{base}-aldatua"), ".toml", lesson_toml(scene, lesson))
 
 
 def _cpu_render(scene: Scene, size):

@@ -85,6 +85,7 @@ class UiState:
     show_target: bool = False  # the exercise's target picture beside the student's
     drag_start: tuple[float, float] | None = None  # where a press on a view began
     panels_folded: bool = True  # presentation: the edit panels folded away (Tab)
+    show_help: bool = False  # F1
 
     def tr(self, key: str, **fmt: object) -> str:
         return tr(key, self.lang, **fmt)

@@ -4,10 +4,13 @@ do (change lesson, reset, quit, take a screenshot...) comes back as actions:
 
     height, actions = draw(pc, deck, fixed_available)
     actions: ("goto", i), ("prev",), ("next",), ("reset",), ("quit",), ("reset_camera",),
-             ("screenshot",), ("fullscreen",), ("lang", "eu")
+             ("screenshot",), ("fullscreen",), ("lang", "eu"), ("undo",), ("redo",),
+             ("save",), ("open", path)
 """
 
 from __future__ import annotations
+
+from pathlib import Path
 
 from imgui_bundle import imgui
 
@@ -15,7 +18,8 @@ from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
 from .lesson import lesson_title
 
 
-def draw(pc: PanelContext, deck, fullscreen: bool = False) -> tuple[float, list[tuple]]:
+def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None
+         ) -> tuple[float, list[tuple]]:
     ui = pc.ui
     actions: list[tuple] = []
     if not imgui.begin_main_menu_bar():
@@ -34,6 +38,22 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False) -> tuple[float, list[
             actions.append(("next",))
         if imgui.menu_item(ui.tr("reset_lesson"), "Ctrl+Home", False)[0]:
             actions.append(("reset",))
+        if imgui.menu_item(ui.tr("undo"), "Ctrl+Z", False)[0]:
+            actions.append(("undo",))
+        if imgui.menu_item(ui.tr("redo"), "Ctrl+Y", False)[0]:
+            actions.append(("redo",))
+        imgui.separator()
+        if imgui.menu_item(ui.tr("save_lesson"), "Ctrl+S", False)[0]:
+            actions.append(("save",))
+        if imgui.begin_menu(ui.tr("menu_recent")):
+            for k, path in enumerate(recent or []):
+                if imgui.menu_item(f"{Path(path).name}##recent{k}", "", False)[0]:
+                    actions.append(("open", path))
+                if imgui.is_item_hovered():
+                    imgui.set_tooltip(path)
+            if not recent:
+                imgui.text_disabled(ui.tr("no_recent"))
+            imgui.end_menu()
         imgui.separator()
         if imgui.menu_item(ui.tr("quit"), "Ctrl+Q", False)[0]:
             actions.append(("quit",))
@@ -65,6 +85,10 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False) -> tuple[float, list[
     if imgui.begin_menu(ui.tr("menu_screenshot")):
         if imgui.menu_item(ui.tr("screenshot"), "F12", False)[0]:
             actions.append(("screenshot",))
+        imgui.end_menu()
+    if imgui.begin_menu(ui.tr("menu_help")):
+        if imgui.menu_item(ui.tr("help_title"), "F1", ui.show_help)[0]:
+            ui.show_help = not ui.show_help
         imgui.end_menu()
     if ui.status:
         imgui.same_line(0, 30)

@@ -1,0 +1,87 @@
+"""F1: the shortcuts and mouse gestures, in the UI's language, in a window over the others.
+
+    draw(pc, (width, height))   while ui.show_help; Close, F1 or Escape hides it
+"""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+from ..state import PanelContext
+
+# (what to press, what it does): the keys are the same in every language but the arrows
+KEYS: tuple[tuple[str, str], ...] = (
+    ("F1", "help_help"),
+    ("PgDn / PgUp", "help_pages"),
+    ("@help_arrow_keys", "help_arrows"),
+    ("Ctrl+Home", "help_reset"),
+    ("Ctrl+Z", "help_undo"),
+    ("Ctrl+Shift+Z, Ctrl+Y", "help_redo"),
+    ("Ctrl+S", "help_save"),
+    ("F5", "help_presentation"),
+    ("Tab", "help_tab"),
+    ("F11", "help_fullscreen"),
+    ("F12", "help_screenshot"),
+    ("Esc", "help_escape"),
+    ("Ctrl+Q", "help_quit"),
+)
+MOUSE: tuple[tuple[str, str], ...] = (
+    ("help_m_drag", "help_m_drag_d"),
+    ("help_m_wheel", "help_m_wheel_d"),
+    ("help_m_hover", "help_m_hover_d"),
+    ("help_m_click", "help_m_click_d"),
+    ("help_m_type", "help_m_type_d"),
+    ("help_m_right", "help_m_right_d"),
+    ("help_m_drop", "help_m_drop_d"),
+)
+
+
+def rows(tr) -> list[tuple[str, str]]:
+    """Every line of the help, in words: (keys or gesture, what it does)."""
+    out = [(tr(k[1:]) if k.startswith("@") else k, tr(d)) for k, d in KEYS]
+    return out + [(tr(g), tr(d)) for g, d in MOUSE]
+
+
+def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]]) -> None:
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
+    if imgui.begin_table(wid, 2, flags):
+        imgui.table_setup_column("a", imgui.TableColumnFlags_.width_fixed)
+        imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch)
+        for a, b in lines:
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text_colored(imgui.ImVec4(1.0, 0.85, 0.4, 1.0), a)
+            imgui.table_next_column()
+            imgui.text_wrapped(b)
+        imgui.end_table()
+
+
+def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
+    ui, tr = pc.ui, pc.tr
+    if not ui.show_help:
+        return
+    w, h = window_size
+    imgui.set_next_window_size(imgui.ImVec2(min(w - 40, 760 * (1.5 if ui.presentation else 1)),
+                                            min(h - 60, 640 * (1.5 if ui.presentation else 1))),
+                               imgui.Cond_.always)
+    imgui.set_next_window_pos(imgui.ImVec2(w / 2, h / 2), imgui.Cond_.always,
+                              imgui.ImVec2(0.5, 0.5))
+    imgui.set_next_window_bg_alpha(0.96)
+    imgui.set_next_window_focus()
+    flags = imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings \
+        | imgui.WindowFlags_.no_move
+    expanded, still_open = imgui.begin(f"{tr('help_title')}###help", True, flags)
+    if expanded:
+        pos, size = imgui.get_window_pos(), imgui.get_window_size()
+        pc.w.rects["window.help"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
+        lines = rows(tr)
+        pc.w.values["help.rows"] = lines
+        imgui.separator_text(tr("help_keys"))
+        _table(pc, "help.keys", lines[:len(KEYS)])
+        imgui.separator_text(tr("help_mouse"))
+        _table(pc, "help.mouse", lines[len(KEYS):])
+        if pc.w.button("help.close", tr("help_close")):
+            ui.show_help = False
+    imgui.end()
+    if not still_open:
+        ui.show_help = False
