@@ -263,6 +263,9 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
             raise SweepError(f"--set {sets[i].key}: given twice")
     if not 2 <= frames <= MAX_FRAMES:
         raise SweepError(f"--frames {frames}: must be in [2, {MAX_FRAMES}]")
+    if all(s.start == s.end for s in sets):
+        raise SweepError(f"--set {sets[0].key}: FROM and TO are both "
+                         f"{format_value(sets[0].start)}: nothing would move")
     for s in sets:  # parse_set checks these too; a SweepSet built by hand (the viewer) may not
         if s.spacing not in SPACINGS:
             raise SweepError(f"{s.key}: spacing {s.spacing!r} must be lin or log")

@@ -110,7 +110,7 @@ def cmd_sweep(args) -> int:
         raise UsageError(str(e)) from None
     if len(set(sweep.values)) < sweep.frames:
         print(f"sweep: only {len(set(sweep.values))} different values in {sweep.frames} frames "
-              "(integers); repeated frames are merged in an animation", file=sys.stderr)
+              "(rounded to integers); an animation merges repeated frames", file=sys.stderr)
 
     def progress(k: int, values, seconds: float) -> None:
         shown = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))

@@ -117,6 +117,7 @@ def test_a_mesh_parameter_left_at_its_default_is_still_an_integer():
     (f"{SHININESS}=1:64:cubic", "spacing 'cubic' must be lin or log"),
     (f"{SHININESS}=1", "the range must be FROM:TO"),
     (f"{SHININESS}=a:2", "FROM 'a' is not a number"),
+    (f"{SHININESS}=20:20", "FROM and TO are both 20: nothing would move"),
 ])
 def test_bad_sets_are_one_line_errors_naming_the_key_and_what_is_allowed(text, error):
     lesson = load_lesson(L07)
@@ -291,6 +292,18 @@ def test_a_failed_write_leaves_nothing(tmp_path):
     with pytest.raises(OverflowError):
         write_animation(tmp_path / "x.gif", [wide, wide + 1], 8, {})
     assert os.listdir(tmp_path) == []
+
+
+def test_a_sweep_starts_from_a_screenshot_too(tmp_path):
+    shot, out = tmp_path / "shot.png", tmp_path / "again.png"
+    assert run("render", "07", "--size", "32x32", "-o", str(shot)).returncode == 0
+    r = run("sweep", str(shot), "--set", f"{SHININESS}=5:80:log", "--frames", "3", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    with Image.open(out) as im:
+        assert (im.n_frames, im.size) == (3, (512, 512))  # a screenshot has no lesson size
+        _, sweep = sweep_from_toml(im.text["argitasuna-sweep"])
+    lesson = load_lesson(L07)
+    assert list(sweep.scenes) == [shininess_scene(lesson.scene, m) for m in (5.0, 20.0, 80.0)]
 
 
 def test_a_variant_is_the_start_scene(tmp_path):
