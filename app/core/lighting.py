@@ -272,6 +272,8 @@ class LightTerms:
     i_spec: np.ndarray  # (N, 3)
     h: np.ndarray | None  # (N, 3) Blinn's halfway vector, or None
     r: np.ndarray | None  # (N, 3) Phong's reflected vector, or None
+    spec_dot: np.ndarray  # (N,) the dot the specular power is taken of, as it is: n . h
+    #                       (GL's Blinn), h . v (E1) or r . v (Phong, E2)
     primary: np.ndarray  # (N, 3) this light's share of the primary colour
     secondary: np.ndarray  # (N, 3) and of the secondary (specular) colour
 
@@ -384,6 +386,10 @@ def light(
         if breakdown:
             l_all = np.broadcast_to(l_vec, p_eye.shape)
             v_all = np.broadcast_to(v, p_eye.shape)
+            h_all = None if options.specular == "phong" else halfway(l_all, v_all)[0]
+            r_all = reflect(n, l_all) if options.specular == "phong" else None
+            spec_dot = (dot(r_all, v_all) if r_all is not None
+                        else dot(h_all, v_all) if e_spec in lecture else dot(n, h_all))
             ones = np.ones(count, dtype=t)
             per_light.append(LightTerms(
                 index=el.index, type=li.type, l=l_all, distance=dist,
@@ -393,8 +399,7 @@ def light(
                 c_spot=ones if spot is None else spot, n_dot_l=dot(n, l_all),
                 i_amb=np.broadcast_to(amb, (count, 3)), i_diff=np.broadcast_to(diff, (count, 3)),
                 i_spec=np.broadcast_to(spec, (count, 3)),
-                h=None if options.specular == "phong" else halfway(l_all, v_all)[0],
-                r=reflect(n, l_all) if options.specular == "phong" else None,
+                h=h_all, r=r_all, spec_dot=spec_dot,
                 primary=np.broadcast_to(share_p, (count, 3)),
                 secondary=np.broadcast_to(share_s, (count, 3))))
     alpha = np.full(count, float(m_diff[3]), dtype=t)

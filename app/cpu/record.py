@@ -44,6 +44,8 @@ class LightRecord:
     i_spec: np.ndarray  # (3,)
     h: np.ndarray | None  # Blinn's halfway vector
     r: np.ndarray | None  # Phong's reflected vector
+    spec_dot: float  # what the specular power was taken of: n . h, h . v (E1) or r . v
+    spec_dot_name: str  # which: "n·h", "h·v" or "r·v"
     primary: np.ndarray  # (3,) this light's share of the primary colour, as `light` added it
     secondary: np.ndarray  # (3,) and of the specular colour
 
@@ -111,6 +113,9 @@ def lighting_at(lit: lt.Lit, k: int, p, material: Material, options: lt.Lighting
             c_spot=_f(li.c_spot[k]), n_dot_l=_f(li.n_dot_l[k]), i_amb=_v(li.i_amb[k]),
             i_diff=_v(li.i_diff[k]), i_spec=_v(li.i_spec[k]),
             h=None if li.h is None else _v(li.h[k]), r=None if li.r is None else _v(li.r[k]),
+            spec_dot=_f(li.spec_dot[k]),
+            spec_dot_name="r·v" if li.r is not None else
+            "h·v" if "E1" in options.lecture_form else "n·h",
             primary=_v(li.primary[k]), secondary=_v(li.secondary[k]))
         for li in t.lights)
     color = lt.lit_color(lt.Lit(lit.primary[k:k + 1], lit.secondary[k:k + 1],

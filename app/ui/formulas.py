@@ -653,18 +653,13 @@ def _specular_blocks(ctx: _Ctx) -> list[Block]:
                               k, " ", rgb(product))))
         t = ctx.light_terms(index)
         if t is not None and (t.r if phong else t.h) is not None:
-            n = _v3(ctx.terms.n)
             blocks.append(_pixel_label(ctx))
             if phong:
-                r = _v3(t.r)
-                dots = cat(R, EQ, rgb(r), SPACE, R_DOT_V, EQ,
-                           num(float(lt.dot(r, _v3(ctx.terms.v))), trim=False))
+                dots = cat(R, EQ, rgb(t.r), SPACE, R_DOT_V, EQ, num(t.spec_dot, trim=False))
             else:
-                h = _v3(t.h)
-                second = (cat(H_DOT_V, EQ, num(float(lt.dot(h, _v3(ctx.terms.v))), False))
-                          if ctx.lecture("E1") else cat(N_DOT_H, EQ, num(float(lt.dot(n, h)),
-                                                                         trim=False)))
-                dots = cat(H, EQ, rgb(h), SPACE, second)
+                second = cat(H_DOT_V if ctx.lecture("E1") else N_DOT_H, EQ,
+                             num(t.spec_dot, trim=False))
+                dots = cat(H, EQ, rgb(t.h), SPACE, second)
             blocks.append(_eq(cat(dots, SPACE, I_SPEC, EQ, rgb(t.i_spec))))
     return blocks
 

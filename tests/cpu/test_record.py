@@ -85,11 +85,28 @@ def _replay(record: rec.PixelRecord) -> np.ndarray:
     return buffer
 
 
-def _check_lighting(li: rec.Lighting):
+def _check_lighting(li: rec.Lighting, scene):
+    """The sums recombine, and the diffuse and specular terms are what their recorded dots
+    give in the scene's form of the equation."""
     p, s = li.recombined()
     assert _close(p, li.primary) and _close(s, li.secondary)
+    m = li.material
     for light in li.lights:
         assert _close(light.share(li.lecture_e5)[0], light.primary)
+        src = scene.lights[light.index]
+        k = light.n_dot_l if scene.lecture("E7") else max(light.n_dot_l, 0.0)
+        assert _close(light.i_diff, k * np.multiply(m.diffuse[:3], src.diffuse[:3]))
+        lecture = scene.lecture("E2" if light.r is not None else "E1")
+        with np.errstate(invalid="ignore"):
+            if lecture:
+                power = max(np.power(light.spec_dot if light.r is not None
+                                     else max(light.spec_dot, 0.0), m.shininess), 0.0)
+            else:
+                power = float(light.n_dot_l > 0) * max(light.spec_dot, 0.0) ** m.shininess
+        if light.h is not None and not np.any(light.h):
+            power = 0.0  # l = -v: no halfway vector, no highlight
+        want = power * np.multiply(m.specular[:3], src.specular[:3])
+        assert _close(light.i_spec, want, 1e-9 * max(1.0, float(np.nanmax(np.abs(want)))))
 
 
 def _check_scanline(f: rec.FragmentRecord):
@@ -138,9 +155,9 @@ def test_the_record_recombines_to_the_pixel(path):
                 for f in record.fragments:
                     counts[f.shading] += 1
                     if f.lighting is not None:
-                        _check_lighting(f.lighting)
+                        _check_lighting(f.lighting, s)
                     for v in f.vertex_lighting or ():
-                        _check_lighting(v)
+                        _check_lighting(v, s)
                     if f.shading == "flat" and f.lit:
                         assert f.flat_at == ("centroid" if s.lecture("E8") else "provoking")
                     if f.scanline is not None:

@@ -490,3 +490,48 @@ def test_the_lesson_loader_names_the_viewers_panels_and_formulas():
     assert len(lesson.FORMULAS) == len(fm.PARTS)
     assert set(lesson.PANELS) == set(state.EDIT_PANELS + state.INFO_PANELS) - {"stats"}
     assert set(fm.DEFAULT_PARTS) <= set(fm.PARTS)
+
+
+# --- The inspector's rows and lesson 03's diagram, from the record --------------------------
+
+
+def _lesson03_record(model: str):
+    from app.core.lesson import load_lesson  # noqa: PLC0415
+    from app.resources import lessons_dir  # noqa: PLC0415
+
+    le = load_lesson(next(lessons_dir().glob("03-*.toml")))
+    scene = replace(le.scene, shading=replace(le.scene.shading, model=model))
+    return CpuRenderer().inspect(scene, le.size, 15, 15)
+
+
+def test_the_inspector_shows_a_gouraud_pixel_as_vertex_colours_and_the_scanline():
+    """Lesson 03's point: inside a Gouraud triangle nothing is lit. The rows give the
+    vertices' i_tot and I_a, I_b, I_p, never a per-pixel i_diff; under Phong they give the
+    normals' scanline and then the lighting at the pixel."""
+    from app.ui.panels.inspector import term_lines  # noqa: PLC0415
+    from app.ui.state import tr  # noqa: PLC0415
+
+    def en(key, **f):
+        return tr(key, "en", **f)
+
+    gouraud = {name.strip(): v for name, v in term_lines(_lesson03_record("gouraud"), "en", en)}
+    assert {"i_tot,1", "I_1", "I_a", "I_b", "I_p", "x_a (12)", "x_b (13)", "ΔI"} <= set(gouraud)
+    assert not any("i_diff" in name or name == "n" for name in gouraud)
+    record = _lesson03_record("gouraud")
+    s = record.top.scanline
+    assert gouraud["I_p"] == "(" + ", ".join(f"{c:.4g}" for c in s.i_p) + ")"
+    phong = [name for name, _ in term_lines(_lesson03_record("phong"), "en", en)]
+    assert phong.index("N_p") < phong.index("n") < phong.index("  i_diff0")
+
+
+def test_the_diagram_puts_a_b_and_p_on_the_scan_line_inside_the_box():
+    from app.ui.panels.inspector import diagram_geometry  # noqa: PLC0415
+
+    s = _lesson03_record("gouraud").top.scanline
+    g = diagram_geometry(s, (300.0, 220.0))
+    pts = g["corners"] + [g["a"], g["b"], g["p"]]
+    assert all(0 <= x <= 300 and 0 <= y <= 220 for x, y in pts)
+    assert g["a"][1] == g["b"][1] == g["p"][1]  # one scan line
+    assert min(g["a"][0], g["b"][0]) <= g["p"][0] <= max(g["a"][0], g["b"][0])
+    # vertex 1 is drawn at the top (GL's y up, the box's y down)
+    assert g["corners"][0][1] == min(y for _, y in g["corners"])

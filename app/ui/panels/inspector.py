@@ -65,6 +65,7 @@ def _lighting_rows(li, tr) -> list[tuple[str, str]]:
         if t.h is not None:
             rows.append((f"  h{j}", vec(t.h)))
         rows.append((f"  n·l{j}", num(t.n_dot_l)))
+        rows.append((f"  {t.spec_dot_name}{j}", num(t.spec_dot)))
         if t.type != "directional":
             rows.append((f"  dist{j}", num(t.distance)))
             rows.append((f"  d{j}", num(t.d)))
