@@ -11,6 +11,7 @@ icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point lig
   so its image is the project's Phong image; the script checks that before timing.
 - project phong / gouraud: GpuRenderer.time_frame on the same scene (its specialized program,
   uniform blocks, the per-frame uploads: what the viewer pays per frame).
+- Mesa's fixed function (app/fixed, GL_SMOOTH: Gouraud) on the same scene, for scale.
 - "program only": the minimal and the project's Phong program drawn again with the uniforms
   they already have (clear + draw + finish, no Python per frame): the shaders alone.
 
@@ -43,6 +44,7 @@ from app.core.spaces import (  # noqa: E402
     view_from_world,
     world_from_object,
 )
+from app.fixed.renderer import FixedRenderer  # noqa: E402
 from app.gpu.renderer import GpuRenderer, _mesh_key  # noqa: E402
 
 MESH = ("icosphere", (("subdivisions", 5),))  # 20 * 4^5 = 20 480 triangles
@@ -187,11 +189,14 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=200, help="frames per program")
     ap.add_argument("--size", default="512x512")
+    ap.add_argument("--no-fixed", dest="fixed", action="store_false",
+                    help="leave out Mesa's fixed function (app/fixed)")
     args = ap.parse_args()
     size = tuple(int(v) for v in args.size.lower().split("x"))
 
     renderer = GpuRenderer()
     phong, gouraud = scene("phong"), scene("gouraud")
+    fixed = FixedRenderer() if args.fixed else None
     with renderer.current():
         minimal = Minimal(renderer.ctx, phong, size)
         ours = renderer.render(phong, size).rgba8
@@ -209,25 +214,34 @@ def main() -> int:
                 timed(draw, finish)
         wall: dict[str, list[float]] = {name: [] for name in runs}
         cpu: dict[str, list[float]] = {name: [] for name in runs}
-        for _ in range(args.frames):
+        fixed_ms: list[float] = []
+        for k in range(args.frames):
+            if fixed is not None and k % 20 == 0:
+                fixed_ms.append(1000 * fixed.time_frame(gouraud, size, 5))
             for name, draw in runs.items():
                 w, c = timed(draw, finish)
                 wall[name].append(w)
                 cpu[name].append(c)
     renderer.release()
+    if fixed is not None:
+        fixed.close()
 
     base_wall = statistics.median(wall["minimal (hand-written)"])
     base_cpu = statistics.median(cpu["minimal (hand-written)"])
     print(f"{size[0]}x{size[1]}, icosphere 20 480 triangles, one point light, Blinn; medians of "
           f"{args.frames} frames each (draw + finish), taking turns")
-    print(f"{'program':24s} {'wall ms':>8s} {'x min':>6s} {'CPU ms':>8s} {'x min':>6s}"
+    print(f"{'program':28s} {'wall ms':>8s} {'x min':>6s} {'CPU ms':>8s} {'x min':>6s}"
           f" {'wall quartiles':>16s}")
+    if fixed_ms:  # FixedRenderer.time_frame: medians of 5 draw + glFinish, wall clock only
+        ms = statistics.median(fixed_ms)
+        print(f"{'Mesa fixed function, Gouraud':28s} {ms:8.2f} {ms / (1000 * base_wall):6.2f}"
+              f" {'':>8s} {'':>6s}   ({len(fixed_ms)} medians of 5, in the same turns)")
     for name in runs:
         if name.startswith("program only: minimal"):  # its own baseline
             base_wall, base_cpu = statistics.median(wall[name]), statistics.median(cpu[name])
         w, c = statistics.median(wall[name]), statistics.median(cpu[name])
         q1, _, q3 = statistics.quantiles(wall[name], n=4)
-        print(f"{name:24s} {1000 * w:8.2f} {w / base_wall:6.2f} {1000 * c:8.2f} "
+        print(f"{name:28s} {1000 * w:8.2f} {w / base_wall:6.2f} {1000 * c:8.2f} "
               f"{c / base_cpu:6.2f}   {1000 * q1:6.2f}-{1000 * q3:.2f}")
     return 0
 
