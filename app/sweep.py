@@ -29,7 +29,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from .core.lesson import MISSING, LessonError, parse_toml_text
+from .core.lesson import MISSING, LessonError, parse_toml_text, short_value
 from .core.mesh import MESHES
 from .core.model import Scene
 from .core.scene_io import (
@@ -176,8 +176,7 @@ def _child(node: Any, step: Step, parent: tuple, source: str) -> Any:
         if not isinstance(node, list):
             raise SweepError(f"{source}: {here}: {up} is not an array, so it has no index")
         if step >= len(node):
-            raise SweepError(f"{source}: {here}: out of range; {up} has {len(node)} "
-                             f"entries (indices 0..{len(node) - 1})")
+            raise SweepError(f"{source}: {here}: out of range; {up} has {_entries(node)}")
         return node[step]
     if not isinstance(node, dict):
         raise SweepError(f"{source}: {here}: {up} is not a table")
@@ -188,6 +187,11 @@ def _child(node: Any, step: Step, parent: tuple, source: str) -> Any:
         # let the loader name the unknown key, with its "did you mean"
         node[step] = {}
     return node[step]
+
+
+def _entries(items) -> str:
+    n = len(items)
+    return f"{n} {'entry' if n == 1 else 'entries'} (indices 0..{n - 1})" if n else "no entries"
 
 
 def _is_int_key(s: SweepSet, container: Any, step: Step, data: dict) -> bool:
@@ -206,13 +210,16 @@ def _is_int_key(s: SweepSet, container: Any, step: Step, data: dict) -> bool:
 
 def _check_sweepable(s: SweepSet, container: Any, step: Step, source: str) -> None:
     if isinstance(container, list) and (not isinstance(step, int) or step >= len(container)):
-        raise SweepError(f"{source}: {s.key}: the array has {len(container)} entries "
-                         f"(indices 0..{len(container) - 1})")
+        raise SweepError(f"{source}: {s.key}: out of range; the array has {_entries(container)}")
     if isinstance(container, dict) and step in container:
         v = container[step]
         if isinstance(v, bool) or not isinstance(v, int | float):
-            what = "an array: sweep one component, e.g. " + f"{s.key}[0]" if isinstance(
-                v, list) else f"{type(v).__name__} {v!r}"
+            if isinstance(v, list):
+                what = f"an array: sweep one component, e.g. {s.key}[0]"
+            else:
+                kind = "a boolean" if isinstance(v, bool) else (
+                    "a string" if isinstance(v, str) else "a table")
+                what = f"{kind} ({short_value(v)})"
             raise SweepError(f"{source}: {s.key}: only numbers can be swept; this is {what}")
 
 
