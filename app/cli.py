@@ -4,6 +4,8 @@
     argitasuna render LESSON -o out.png     one image, no window needed
     argitasuna compare LESSON [-o DIR]      all renderers, a metrics table, difference images
     argitasuna inspect LESSON --pixel X,Y   how the cpu reference made one pixel (--json)
+    argitasuna sweep LESSON --set KEY=A:B --frames N -o OUT.gif
+                                            a value moving: GIF/WebP/APNG or --sheet CxR
     argitasuna report [-o DIR]              error against run time
     argitasuna stability [-o DIR]           the stiff and extreme cases
     argitasuna lessons                      the lessons, in order
