@@ -681,6 +681,7 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
         triangle=int(ops.tri[i]), vertices=tuple(int(v) for v in vidx), front=front,
         depth=float(ops.depth[i]), p_eye=np.array(fr.p_eye[k]), shading=model,
         interpolation=scene.shading.interpolation, weights=np.array(w), lit=scene.lighting,
+        gl_color=None if scene.lighting else np.asarray(obj.color, dtype=np.float64),
         lighting=lighting, flat_at=flat_at, provoking=provoking,
         vertex_lighting=vertex_lighting, vertex_values=vertex_values, scanline=scan,
         scanline_note=note, color=color, fog=fog, blend=blend_rec)

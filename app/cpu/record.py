@@ -262,6 +262,7 @@ class FragmentRecord:
     interpolation: str  # perspective | screen
     weights: np.ndarray  # (3,) the weights the pipeline interpolated with (corners 0, 1, 2)
     lit: bool  # GL_LIGHTING
+    gl_color: np.ndarray | None  # (4,) glColor, what an unlit fragment takes (clamped)
     lighting: Lighting | None  # Phong: at the pixel; flat: at the provoking vertex (E8: at
     #                            the centroid with the face normal); Gouraud, unlit: None
     flat_at: str | None  # "provoking" or "centroid" (E8)
@@ -276,8 +277,8 @@ class FragmentRecord:
 
     def recombined_color(self) -> np.ndarray:
         """The colour before fog added up again from the record's own pieces."""
-        if not self.lit or self.color is None:
-            return self.color
+        if not self.lit:
+            return np.clip(self.gl_color, 0.0, 1.0)
         if self.shading == "gouraud":
             c = self.weights @ self.vertex_values
             with np.errstate(invalid="ignore"):
