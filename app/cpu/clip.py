@@ -45,10 +45,29 @@ def _distances(c: np.ndarray, plane: int) -> np.ndarray:
     return c[..., 3] + sign * c[..., axis] if sign > 0 else c[..., 3] - c[..., axis]
 
 
-def clip_triangles(clip: np.ndarray, planes=MESA_PLANES) -> Clipped:
-    """Clip (T, 3, 4) float64 triangles against `planes` (indices into the order above)."""
+def vertex_clip32(clip_from_object: np.ndarray, positions: np.ndarray,
+                  fma: bool = False) -> np.ndarray:
+    """(V, 4) float32 clip positions as a vertex shader computes gl_Position =
+    M * vec4(p, 1.0) from the float32 matrix and positions it is given: the columns
+    summed in order, M_0 x + M_1 y + M_2 z + M_3, every product and sum rounded to
+    float32. Only coverage uses these (llvmpipe snaps what its shader computed); the
+    float64 clip positions stay the ones interpolated."""
+    m = np.asarray(clip_from_object).astype(np.float32)
+    p = np.asarray(positions).astype(np.float32)
+    x, y, z = p[:, 0:1], p[:, 1:2], p[:, 2:3]
+    if fma:  # each step a fused multiply-add: one rounding (exact product in float64)
+        def fused(a, b, c):
+            return (a.astype(np.float64) * b + c).astype(np.float32)
+        return fused(m[:, 2][None], z, fused(m[:, 1][None], y, m[:, 0][None] * x)) + m[:, 3]
+    return ((m[:, 0] * x + m[:, 1] * y) + m[:, 2] * z) + m[:, 3]
+
+
+def clip_triangles(clip: np.ndarray, planes=MESA_PLANES,
+                   clip32: np.ndarray | None = None) -> Clipped:
+    """Clip (T, 3, 4) float64 triangles against `planes` (indices into the order above).
+    `clip32`: the float32 positions llvmpipe works with (default: `clip` rounded)."""
     c64 = np.asarray(clip, dtype=np.float64)
-    c32 = c64.astype(np.float32)
+    c32 = c64.astype(np.float32) if clip32 is None else np.asarray(clip32, dtype=np.float32)
     count = len(c64)
     outside = np.zeros((count, 3), dtype=np.int64)  # per vertex, a bit per plane outside
     with np.errstate(invalid="ignore", over="ignore"):

@@ -35,7 +35,7 @@ from ..core.spaces import (
     world_from_object,
 )
 from . import record as rec
-from .clip import DEPTH_PLANES, MESA_PLANES, clip_triangles, window32
+from .clip import DEPTH_PLANES, MESA_PLANES, clip_triangles, vertex_clip32, window32
 from .raster import Fragments, rasterize_edges, rasterize_scanline, signed_area2, snap_gl
 
 # --- Geometry: everything that does not depend on lights, materials or fog -----------------
@@ -166,7 +166,8 @@ class Rasterized:
 
 
 def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str = "edge",
-                   snap: bool = True, rows: tuple[int, int] | None = None) -> Rasterized:
+                   snap: bool = True, rows: tuple[int, int] | None = None,
+                   clip32: np.ndarray | None = None) -> Rasterized:
     """Clip (T, 3, 4) clip-space triangles and rasterize them.
 
     With snap (the default: GL's behaviour on llvmpipe) coverage and facing are Mesa's:
@@ -178,7 +179,7 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
     for them (the cut changes the covered pixels, not the plane being interpolated)."""
     width, height = size
     snap = snap and rasterizer != "scanline"
-    cl = clip_triangles(clip_tris, MESA_PLANES if snap else DEPTH_PLANES)
+    cl = clip_triangles(clip_tris, MESA_PLANES if snap else DEPTH_PLANES, clip32)
     cv = clip_tris[cl.src]
     wv = None
     if not cl.unclipped:
@@ -205,9 +206,10 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
 
 
 def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap: bool,
-                      seq_base: int, rows: tuple[int, int]) -> _Raster:
+                      seq_base: int, rows: tuple[int, int], clip32=None) -> _Raster:
     width, _ = size
-    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap, rows)
+    c32 = None if clip32 is None else clip32[mesh.triangles]
+    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap, rows, c32)
     frags = r.fragments
     t = frags.tri
     z = np.einsum("fk,fk->f", frags.lam, r.win[t, :, 2])
@@ -243,7 +245,9 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
         n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
         objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
         clip = homogeneous(clip_view, p_eye)
-        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base, rows)
+        # llvmpipe snaps what the gpu renderer's vertex shader computes in float32
+        clip32 = vertex_clip32(clip_view @ view_obj, mesh.positions) if snap else None
+        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base, rows, clip32)
         seq_base += len(r.src)
         rasters.append(r)
     covered = sum(len(r.pixel) for r in rasters)
