@@ -127,13 +127,13 @@ def _check_scanline(f: rec.FragmentRecord):
     assert _close(s.lam.sum(), 1.0)
     if f.interpolation == "screen":
         # the lecture's screen-space weights are the ones the pipeline used
-        assert _close(s.lam, f.weights, 1e-7)
-        assert _close(f.perspective_difference, 0.0, 1e-7)
+        assert _close(s.lam, f.weights)
+        assert _close(f.perspective_difference, 0.0)
         if f.shading == "gouraud":
-            assert _close(np.clip(s.i_p, 0, 1), f.color, 1e-7)
+            assert _close(np.clip(s.i_p, 0, 1), f.color)
         else:
             n = s.i_p / np.linalg.norm(s.i_p)
-            assert _close(n, f.lighting.n, 1e-7)
+            assert _close(n, f.lighting.n)
 
 
 LESSONS = lesson_paths()
