@@ -32,7 +32,8 @@ def fixed_applies(scene) -> tuple[bool, str]:
 def reference_band(ref) -> np.ndarray:
     """The pixels whose coverage renderers may round differently, from a cpu frame: the
     silhouettes and colour creases on top, and the edges of everything seen through a
-    blended surface (each write layer's own object boundaries)."""
+    blended surface (each write layer's own object boundaries). With the cpu's coverage
+    snapped as Mesa's (the default), `run_compare` masks it only for blended scenes."""
     from .metrics import silhouette_band  # noqa: PLC0415
 
     band = silhouette_band(ref.info["object_ids"], ref.depth,
@@ -44,12 +45,22 @@ def reference_band(ref) -> np.ndarray:
     return band
 
 
-def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
-    """Render with each renderer that applies; metrics of each against cpu."""
+def needs_band(scene, snap: bool = True) -> bool:
+    """Whether a comparison masks edges. The cpu reference covers exactly the pixels
+    llvmpipe covers (app.cpu.raster, snapped), so an opaque scene is compared on every
+    pixel; blended scenes keep the band (edges seen through a translucent surface), and
+    so does the exact rasterization."""
+    return not snap or any(o.blend is not None for o in scene.objects)
+
+
+def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = True) -> dict:
+    """Render with each renderer that applies; metrics of each against cpu (`snap`: the
+    cpu's coverage as Mesa's, or exact)."""
     from ..cli import make_renderer  # noqa: PLC0415
+    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
     from .metrics import compare  # noqa: PLC0415
 
-    frames = {"cpu": make_renderer("cpu").render(scene, size)}
+    frames = {"cpu": CpuRenderer(snap=snap).render(scene, size)}
     skipped = {}
     for name in renderers:
         if name == "cpu":
@@ -61,7 +72,7 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed")) -> dict:
                 continue
         frames[name] = make_renderer(name).render(scene, size)
     ref = frames["cpu"]
-    band = reference_band(ref)
+    band = reference_band(ref) if needs_band(scene, snap) else np.zeros(size[::-1], dtype=bool)
     metrics = {name: compare(ref.rgba8, f.rgba8, band) for name, f in frames.items()
                if name != "cpu"}
     return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}
@@ -76,9 +87,11 @@ def cmd_compare(args) -> int:
     scene, lesson = load_target(path)
     scene, _ = pick_variant(path, scene, lesson, args.variant)
     size = args.size or (lesson.size if lesson is not None else (512, 512))
-    result = run_compare(scene, size)
+    result = run_compare(scene, size, snap=not args.exact)
+    masked = (f"silhouette band of {result['band'].sum()} px masked" if result["band"].any()
+              else "every pixel compared")
     print(f"{path.name} at {size[0]}x{size[1]}: against the cpu reference, in 1/255 units "
-          f"(silhouette band of {result['band'].sum()} px masked)")
+          f"({masked}{'; exact cpu coverage' if args.exact else ''})")
     print(f"{'renderer':10s} {Metrics.HEADER} {'ms':>7s}")
     print(f"{'cpu':10s} {'(reference)':>49s} {1000 * result['frames']['cpu'].seconds:7.1f}")
     for name, m in result["metrics"].items():
@@ -110,5 +123,8 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", help="folder for the images and heat maps "
                    "(missing folders are created)")
     p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
+    p.add_argument("--exact", action="store_true",
+                   help="cpu coverage by exact float64 edge functions instead of Mesa's "
+                        "snapped vertices (silhouettes are then masked)")
     add_variant_argument(p)
     p.set_defaults(func=cmd_compare)
