@@ -3,6 +3,7 @@
     python scripts/viewer_screenshots.py                  every lesson, 1280x720
     python scripts/viewer_screenshots.py 02 11 16         those lessons
     python scripts/viewer_screenshots.py --size 1920x1080 --presentation 11
+    python scripts/viewer_screenshots.py --size 1280x720 --presentation --unfolded 11
     python scripts/viewer_screenshots.py --force          replace existing files
     python scripts/viewer_screenshots.py --exercise 06 15 (default 15) those lessons' exercise
 
@@ -34,7 +35,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("lessons", nargs="*", help="lesson numbers or names (default: all)")
     parser.add_argument("--size", default="1280x720", help="window size WxH")
-    parser.add_argument("--presentation", action="store_true", help="large fonts")
+    parser.add_argument("--presentation", action="store_true",
+                        help="presentation mode (F5): the views large, the edit panels folded")
+    parser.add_argument("--unfolded", action="store_true",
+                        help="presentation with the edit panels shown (Tab)")
     parser.add_argument("--lang", default="eu", choices=("eu", "en"))
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "screenshots"))
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
@@ -54,6 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         app = ViewerApp(None, headless=True, size=(w, h), presentation=args.presentation,
                         shot_dir=Path(tmp))
         app.ui.lang = args.lang
+        app.ui.panels_folded = not args.unfolded
         try:
             targets = paths or list(app.deck.paths)
             for path in targets:
@@ -63,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
                     continue
                 suffix = "" if (w, h) == (1280, 720) else f"-{w}x{h}"
                 suffix += "-presentation" if args.presentation else ""
+                suffix += "-panels" if args.presentation and args.unfolded else ""
                 suffix += "" if args.lang == "eu" else f"-{args.lang}"
                 dest = out_dir / f"{app.lesson.slug}{suffix}.png"
                 if dest.exists() and not args.force:

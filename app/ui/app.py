@@ -770,6 +770,9 @@ class ViewerApp:
         if self._layout.side is not None:  # presentation: the formula over the lesson
             actions += info.draw(sources, self._layout.side, self._window,
                                  ["formula", "lesson"], vertical=True)
+        elif ui.presentation:  # presentation: the formula and the lesson under the views
+            actions += info.draw(sources, self._layout.bottom, self._window,
+                                 ["formula", "lesson"])
         else:
             actions += info.draw(sources, self._layout.bottom, self._window,
                                  font_scale=self._font_scale())

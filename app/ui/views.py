@@ -527,28 +527,7 @@ def layout(width: float, height: float, top: float, n_views: int, aspect: float,
     n = max(n_views, 1)
     chrome = _chrome(text_line, frame_height, pad)
     if presentation:
-        side_w = min(max(width * 0.25, 240.0), 560.0)
-        left_w = 0.0 if folded else min(max(width * 0.24, 260.0), 520.0)
-        area_x, area_w = left_w, max(width - left_w - side_w, 100.0)
-        area_h = max(height - top, 50.0)
-        # one row of views, or two when that shows them larger (four views, say)
-        best = None
-        for rows in (1, 2):
-            per_row = -(-n // rows)
-            image, render = _images(area_w, (area_h - 8.0) / rows - chrome, per_row, aspect,
-                                    pad, max_render)
-            if best is None or image[0] * image[1] > best[1][0] * best[1][1] * 1.05:
-                best = (per_row, image, render)
-        per_row, image, render = best
-        return Layout(
-            per_row=per_row if per_row < n else 0,
-            left=(0.0, top, left_w, area_h),
-            views=(area_x, top, area_w, area_h),
-            bottom=(area_x, top + area_h, area_w, 0.0),
-            image=image,
-            render=render,
-            side=(area_x + area_w, top, width - area_x - area_w, area_h),
-        )
+        return _presentation(width, height, top, n, aspect, chrome, pad, max_render, folded)
     if width >= NARROW:
         left_w = min(max(width * 0.27, 300.0), 640.0)
     else:  # 640x480: the views must keep some room
@@ -564,3 +543,51 @@ def layout(width: float, height: float, top: float, n_views: int, aspect: float,
         image=image,
         render=render,
     )
+
+
+PRESENTATION_VIEWS_H = 0.72  # under: the views window's share of the window's height
+
+
+def _presentation(width, height, top, n, aspect, chrome, pad, max_render,
+                  folded) -> Layout:
+    """The views as large as they go, in the arrangement that shows them largest: the
+    formula and the lesson in a column beside them (one or two views, or tall ones), or
+    in a strip under them (three or four wide views side by side fill the width). Either
+    way the views window keeps at least 70 % of the window."""
+    left_w = 0.0 if folded else min(max(width * 0.24, 260.0), 520.0)
+    area_h = max(height - top, 50.0)
+    # beside: a column on the right, the views in one row or two
+    side_w = min(max(width * 0.25, 240.0), 560.0)
+    beside_w = max(width - left_w - side_w, 100.0)
+    best = None
+    for rows in (1, 2):
+        per_row = -(-n // rows)
+        image, render = _images(beside_w, (area_h - 8.0) / rows - chrome, per_row, aspect,
+                                pad, max_render)
+        if best is None or image[0] * image[1] > best[1][0] * best[1][1] * 1.05:
+            best = (per_row, image, render)
+    per_row, image, render = best
+    beside = Layout(
+        per_row=per_row if per_row < n else 0,
+        left=(0.0, top, left_w, area_h),
+        views=(left_w, top, beside_w, area_h),
+        bottom=(left_w, top + area_h, beside_w, 0.0),
+        image=image,
+        render=render,
+        side=(left_w + beside_w, top, width - left_w - beside_w, area_h),
+    )
+    # under: the views in one row across the width, the formula and lesson below
+    under_w = max(width - left_w, 100.0)
+    views_h = min(height * PRESENTATION_VIEWS_H, area_h - 50.0)
+    image_u, render_u = _images(under_w, views_h - chrome, n, aspect, pad, max_render)
+    views_h = max(views_h, image_u[1] + chrome)
+    under = Layout(
+        left=(0.0, top, left_w, area_h),
+        views=(left_w, top, under_w, views_h),
+        bottom=(left_w, top + views_h, under_w, max(area_h - views_h, 50.0)),
+        image=image_u,
+        render=render_u,
+    )
+    if image_u[0] * image_u[1] > image[0] * image[1] * 1.05:
+        return under
+    return beside

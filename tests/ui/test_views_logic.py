@@ -79,10 +79,12 @@ def test_the_layout_fits_the_window(size, presentation, n_views):
     assert max(lay.render) <= 640
     if not presentation:
         assert ih >= 150 and bh >= 0.35 * h  # views big enough, room for lesson and formula
-    else:  # the lesson and the formula in a column of their own, beside the views
+    elif lay.side is not None:  # the lesson and the formula in a column of their own
         sx, sy, sw, sh = lay.side
         assert ih >= 150 and sx == vx + vw and sx + sw <= w + 1e-6
         assert sh >= 0.9 * h and sw >= 240
+    else:  # or in a strip under the views
+        assert ih >= 150 and bh >= 0.2 * h
 
 
 def test_a_small_lesson_renders_at_its_own_size():
@@ -172,7 +174,11 @@ def test_presentation_gives_the_views_most_of_the_window(size, n_views):
     per_row = lay.per_row or n_views
     rows = -(-n_views // per_row)
     assert per_row * iw <= lay.views[2] and rows * ih <= lay.views[3]
-    assert lay.side[2] >= 240 and lay.side[3] >= 0.9 * h  # the formula, large, beside
+    if lay.side is not None:  # the formula, large, beside the views
+        assert lay.side[2] >= 240 and lay.side[3] >= 0.9 * h
+    else:  # or under them, across the width, when that shows them larger
+        assert lay.views[2] == w and lay.bottom[2] == w and lay.bottom[3] >= 0.2 * h
+        assert lay.bottom[1] + lay.bottom[3] <= h + 1e-6
 
 
 @pytest.mark.parametrize("size", [(640, 480), (800, 600)])
