@@ -553,13 +553,19 @@ class CpuRenderer:
                 ) -> rec.PixelRecord | None:
         """How pixel (x, y) (row 0 at the top) got its colour: a record per fragment that
         reaches the colour buffer there, in write order, from the same lighting and
-        interpolation the renderer shades with (app/cpu/record.py). None off the image."""
-        geo = self.geometry(scene, size)
+        interpolation the renderer shades with (app/cpu/record.py). None off the image.
+        An image that `render` does in bands gets a pass of the pixel's row alone (the same
+        fragments as the whole image's), not a whole-image pass kept in memory."""
         width, height = size
         if not (0 <= x < width and 0 <= y < height):
             return None
+        if width * height <= BAND_PIXELS:
+            geo, row0 = self.geometry(scene, size), 0
+        else:
+            geo = build_geometry(scene, size, self.rasterizer, self.snap, (y, y + 1))
+            row0 = y
         ops = geo.ops
-        at = np.flatnonzero(ops.pixel == y * width + x)
+        at = np.flatnonzero(ops.pixel == (y - row0) * width + x)
         lights = lt.eye_lights(scene) if scene.lighting else []
         options = lt.LightingOptions.from_scene(scene)
         background = to_unorm8(np.asarray(scene.background, dtype=np.float64))
@@ -567,7 +573,8 @@ class CpuRenderer:
         fragments = []
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             for i in at:
-                f = _inspect_fragment(scene, geo, int(i), lights, options, buffer, (x, y))
+                f = _inspect_fragment(scene, geo, size, int(i), lights, options, buffer,
+                                      (x, y))
                 buffer = f.blend.rgba8
                 fragments.append(f)
         return rec.PixelRecord(x, y, tuple(size), background, tuple(fragments))
@@ -587,9 +594,10 @@ def _window_corners(scene: Scene, size: tuple[int, int], p_eye: np.ndarray):
     return np.stack([xy[:, 0], height - xy[:, 1]], axis=1)
 
 
-def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
-                      dst8: np.ndarray, pixel: tuple[int, int]) -> rec.FragmentRecord:
-    """The record of op i: the lighting `_fragment_colors` does for it, kept term by term."""
+def _inspect_fragment(scene: Scene, geo: GeometryPass, size: tuple[int, int], i: int, lights,
+                      options, dst8: np.ndarray, pixel: tuple[int, int]) -> rec.FragmentRecord:
+    """The record of op i of `geo` (a pass of the whole `size` image, or of the pixel's row):
+    the lighting `_fragment_colors` does for it, kept term by term."""
     ops = geo.ops
     oi = int(ops.obj[i])
     g, fr, obj = geo.objects[oi], geo.fragments[oi], scene.objects[oi]
@@ -649,13 +657,13 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, i: int, lights, options,
                     colors = np.stack([c.color for c in corners])
                     color = colors[0] * w[0] + colors[1] * w[1] + colors[2] * w[2]
         if model in ("gouraud", "phong"):
-            xy = _window_corners(scene, geo.size, g.p_eye[vidx])
+            xy = _window_corners(scene, size, g.p_eye[vidx])
             values = vertex_values if model == "gouraud" else (
                 -g.n_eye[vidx] if flip else g.n_eye[vidx])
             if xy is None:
                 note = "clipped"
             else:
-                scan = rec.scanline(xy, values, pixel[0] + 0.5, geo.size[1] - (pixel[1] + 0.5),
+                scan = rec.scanline(xy, values, pixel[0] + 0.5, size[1] - (pixel[1] + 0.5),
                                     "I" if model == "gouraud" else "N")
                 note = None if scan is not None else "degenerate"
         else:

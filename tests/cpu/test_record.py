@@ -281,3 +281,22 @@ def test_the_gpu_pixel_is_the_records_within_one_step_off_silhouettes(gpu, path)
             record = renderer.inspect(scene, SIZE, x, y)
             assert np.abs(record.rgba8.astype(int) - got[y, x]).max() <= 1 or \
                 reference_band(ref)[y, x], (name, x, y)
+
+
+def test_a_banded_image_is_inspected_from_its_row():
+    """Above BAND_PIXELS `render` works in bands of rows; inspect then makes a pass of the
+    pixel's row alone, and its record is still the rendered pixel, scanline and all."""
+    from app.cpu.pipeline import BAND_PIXELS  # noqa: PLC0415
+
+    le = load_lesson(next(p for p in LESSONS if p.stem.startswith("03")))
+    size = (1024, BAND_PIXELS // 1024 + 8)
+    renderer = CpuRenderer()
+    frame = renderer.render(le.scene, size)
+    ys, xs = np.nonzero(frame.info["object_ids"] >= 0)
+    rng = np.random.default_rng(5)
+    for k in rng.choice(len(xs), size=4, replace=False):
+        x, y = int(xs[k]), int(ys[k])
+        record = renderer.inspect(le.scene, size, x, y)
+        assert np.array_equal(record.rgba8, frame.rgba8[y, x])
+        assert np.array_equal(_replay(record), frame.rgba8[y, x])
+        _check_scanline(record.top)
