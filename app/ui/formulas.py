@@ -453,14 +453,15 @@ def _pixel_label(ctx: _Ctx) -> Block:
     return _p(ctx, "pixel_label")
 
 
-def _point_label(ctx: _Ctx) -> Block:
+def _point_label(ctx: _Ctx, short: bool = True) -> Block:
     """Where the lighting of the pixel's record was evaluated: at the pixel (Phong), at the
-    provoking vertex or at the centroid (flat)."""
+    provoking vertex or at the centroid (flat); the long form says why, once."""
     e = ctx.entry
+    tail = "_short" if short else ""
     if e is not None and e.flat_at == "provoking":
-        return _p(ctx, "at_provoking", k=M(f"{e.provoking + 1}", f"{e.provoking + 1}"))
+        return _p(ctx, "at_provoking" + tail, k=M(f"{e.provoking + 1}", f"{e.provoking + 1}"))
     if e is not None and e.flat_at == "centroid":
-        return _p(ctx, "at_centroid")
+        return _p(ctx, "at_centroid" + tail)
     return _pixel_label(ctx)
 
 
@@ -530,7 +531,7 @@ def _e5_note(ctx: _Ctx) -> Block:
 
 def _pixel_total(ctx: _Ctx) -> list[Block]:
     ps = pixel_sum(ctx.terms)
-    blocks = [_point_label(ctx), _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(ctx.terms.n)),
+    blocks = [_point_label(ctx, short=False), _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(ctx.terms.n)),
                                     v=cat(V, EQ, rgb(ctx.terms.v)))]
     shown = [rgb(ps.a_glob)] + ([rgb(ps.m_emi)] if ctx.feats.emission else [])
     for part in ps.lights:
@@ -604,7 +605,7 @@ def _diffuse_blocks(ctx: _Ctx) -> list[Block]:
                               " ", rgb(product))))
         t = ctx.light_terms(index)
         if t is not None:
-            blocks.append(_pixel_label(ctx))
+            blocks.append(_point_label(ctx))
             blocks.append(_eq(cat(N_DOT_L, EQ, num(t.n_dot_l, trim=False), SPACE, I_DIFF,
                                   EQ, rgb(t.i_diff))))
     return blocks
@@ -653,7 +654,7 @@ def _specular_blocks(ctx: _Ctx) -> list[Block]:
                               k, " ", rgb(product))))
         t = ctx.light_terms(index)
         if t is not None and (t.r if phong else t.h) is not None:
-            blocks.append(_pixel_label(ctx))
+            blocks.append(_point_label(ctx))
             if phong:
                 dots = cat(R, EQ, rgb(t.r), SPACE, R_DOT_V, EQ, num(t.spec_dot, trim=False))
             else:
@@ -693,7 +694,7 @@ def _attenuation_blocks(ctx: _Ctx) -> list[Block]:
                          d=cat(D, EQ, num(lt.attenuation_gain_at_source(k0, k1, k2)))))
         t = ctx.light_terms(index)
         if t is not None:
-            blocks.append(_pixel_label(ctx))
+            blocks.append(_point_label(ctx))
             blocks.append(_eq(cat(DIST, EQ, num(t.distance, trim=False), SPACE, D, EQ,
                                   num(t.d, trim=False))))
     return blocks
@@ -728,7 +729,7 @@ def _spot_blocks(ctx: _Ctx) -> list[Block]:
                               num(li.spot_cutoff) + M(r"^{\circ}", "°"))))
         t = ctx.light_terms(index)
         if t is not None and t.spot_cos is not None:
-            blocks.append(_pixel_label(ctx))
+            blocks.append(_point_label(ctx))
             blocks.append(_eq(cat(SPOT_COS, EQ, num(t.spot_cos, trim=False), SPACE, C_SPOT, EQ,
                                   num(t.c_spot, trim=False))))
     return blocks

@@ -535,3 +535,17 @@ def test_the_diagram_puts_a_b_and_p_on_the_scan_line_inside_the_box():
     assert min(g["a"][0], g["b"][0]) <= g["p"][0] <= max(g["a"][0], g["b"][0])
     # vertex 1 is drawn at the top (GL's y up, the box's y down)
     assert g["corners"][0][1] == min(y for _, y in g["corners"])
+
+
+@pytest.mark.parametrize("lecture, label", [((), "at_provoking_short"),
+                                            (("E8",), "at_centroid_short")])
+def test_a_flat_pixel_says_where_its_numbers_were_computed(lecture, label):
+    """Flat shading lights one point per triangle: the formula's numbers are labelled as the
+    provoking vertex's (GL) or the centroid's (E8), never as the pixel's."""
+    scene = replace(pixel_scene(lecture), shading=Shading(model="flat"))
+    entry = CpuRenderer().inspect(scene, (33, 33), 14, 13).top
+    plain = formula_plain(scene, pixel_terms=entry, lang="en", which=fm.PARTS)
+    want = formulas_en.STRINGS[label].replace("**", "").format(k="3")
+    assert want in plain
+    assert plain.count(want) >= 3  # the lighting's sum, n.l, the specular dots, ...
+    assert formulas_en.STRINGS["pixel_label"].replace("**", "") not in plain

@@ -164,4 +164,6 @@ STRINGS: dict[str, str] = {
     "the original vertices, so the scanline numbers are not shown.",
     "scan_none_degenerate": "The triangle is a line at this pixel (x_a = x_b): the scanline "
     "formulas divide by zero.",
+    "at_provoking_short": "**At the provoking vertex (vertex {k}):**",
+    "at_centroid_short": "**At the triangle's centroid (E8):**",
 }

@@ -176,4 +176,6 @@ STRINGS: dict[str, str] = {
     "erpinak ez dira jatorrizkoak, eta ekorketa-lerroaren zenbakiak ez dira erakusten.",
     "scan_none_degenerate": "Triangelua lerro bat da pixel honetan (x_a = x_b): "
     "ekorketa-lerroaren formulak zeroz zatitzen dira.",
+    "at_provoking_short": "**Erpin eragilean ({k}. erpina):**",
+    "at_centroid_short": "**Triangeluaren zentroidean (E8):**",
 }
