@@ -18,14 +18,17 @@ icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point lig
 Each frame is timed around clear + draw + ctx.finish(), after warm-up (TECH-NOTES: GL timer
 queries are useless on llvmpipe), by the wall clock and by the process's CPU time (llvmpipe's
 threads included; on a machine shared with other work the CPU time is the steadier of the
-two). The programs take turns frame by frame, so a busy neighbour slows all of them alike;
-medians over N frames each are printed, and the quartiles of the wall time.
+two). The programs take turns frame by frame, in a shuffled order each turn, so a busy
+neighbour slows all of them alike; medians over N frames each are printed, and the
+quartiles of the wall time. ("program only: Phong" draws with the uniform blocks the last
+project frame left bound: the Phong and the Gouraud scene upload the same ones.)
 Target (issue 13): project Phong <= 1.1x minimal.
 """
 
 from __future__ import annotations
 
 import argparse
+import random
 import statistics
 import sys
 import time
@@ -215,11 +218,13 @@ def main() -> int:
         wall: dict[str, list[float]] = {name: [] for name in runs}
         cpu: dict[str, list[float]] = {name: [] for name in runs}
         fixed_ms: list[float] = []
+        order, rng = list(runs), random.Random(1)
         for k in range(args.frames):
             if fixed is not None and k % 20 == 0:
                 fixed_ms.append(1000 * fixed.time_frame(gouraud, size, 5))
-            for name, draw in runs.items():
-                w, c = timed(draw, finish)
+            rng.shuffle(order)  # no program always drawn right after the same other one
+            for name in order:
+                w, c = timed(runs[name], finish)
                 wall[name].append(w)
                 cpu[name].append(c)
     renderer.release()
