@@ -36,7 +36,14 @@ from ..core.spaces import (
 )
 from . import record as rec
 from .clip import DEPTH_PLANES, MESA_PLANES, clip_triangles, vertex_clip32, window32
-from .raster import Fragments, rasterize_edges, rasterize_scanline, signed_area2, snap_gl
+from .raster import (
+    Fragments,
+    barycentric,
+    rasterize_edges,
+    rasterize_scanline,
+    signed_area2,
+    snap_gl,
+)
 
 # --- Geometry: everything that does not depend on lights, materials or fog -----------------
 
@@ -123,7 +130,7 @@ class _Raster:
 
     tri: np.ndarray  # (F,) index of the (clipped) triangle
     pixel: np.ndarray  # (F,)
-    lam: np.ndarray  # (F, 3) screen-space weights of the clipped triangle's vertices
+    lam: _Weights  # screen-space weights of the clipped triangle's vertices, on demand
     z: np.ndarray  # (F,) window depth, linear in screen space (GL)
     seq: np.ndarray  # (F,) global draw order of the triangle
     src: np.ndarray  # (T',) source triangle of each clipped triangle
@@ -141,6 +148,43 @@ class _Raster:
         if self.wv is None:
             return lam
         return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
+
+
+@dataclass(frozen=True, eq=False)
+class _Weights:
+    """The screen-space weights of fragments, computed when asked for (`w[sel]`), so that
+    fragments a depth test discards never get any: they are most of the work of a
+    rasterizer, and in a closed mesh half the fragments are hidden."""
+
+    xy: np.ndarray  # (T', 2) float64 window positions of the pieces
+    tri: np.ndarray  # (F,)
+    x: np.ndarray  # (F,)
+    y: np.ndarray  # (F,)
+    fixed: np.ndarray | None  # snapped positions, for slivers the snap changed
+    given: np.ndarray | None = None  # (F, 3) when the rasterizer gave them already
+
+    def __getitem__(self, sel) -> np.ndarray:
+        if self.given is not None:
+            return self.given[sel]
+        return barycentric(self.xy, self.tri[sel], self.x[sel], self.y[sel], self.fixed)
+
+
+def _plane_depth(win: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
+                 lam: _Weights) -> np.ndarray:
+    """Window z at the centres, from each piece's plane z = z_0 + A (x - x_0) + B (y - y_0)
+    (linear in screen space, as GL interpolates it); by the weights where a piece is flat
+    in float64 (a sliver only the snap gave an area)."""
+    p0, e1, e2 = win[:, 0], win[:, 1] - win[:, 0], win[:, 2] - win[:, 0]
+    n = np.cross(e1, e2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b = -n[:, 0] / n[:, 2], -n[:, 1] / n[:, 2]
+    t = tri
+    z = p0[t, 2] + a[t] * (x + 0.5 - p0[t, 0]) + b[t] * (y + 0.5 - p0[t, 1])
+    bad = ~np.isfinite(z)
+    if bad.any():
+        idx = np.flatnonzero(bad)
+        z[idx] = np.einsum("fk,fk->f", lam[idx], win[t[idx], :, 2])
+    return z
 
 
 def screen_weights(wv: np.ndarray, source_w: np.ndarray) -> np.ndarray:
@@ -161,8 +205,10 @@ class Rasterized:
     wv: np.ndarray | None  # (T', 3, 3) piece vertices as weights over the source's; None: identity
     win: np.ndarray  # (T', 3, 3) float64 window positions of the piece vertices (rows down)
     clip: np.ndarray  # (T', 3, 4) float64 clip positions of the piece vertices
-    fragments: Fragments  # .tri indexes the pieces; .lam weighs the piece vertices
+    fragments: Fragments  # .tri indexes the pieces; .lam (None from the edge rasterizer:
+    # see `_Weights`) weighs the piece vertices
     front: np.ndarray  # (T',) bool, front facing (GL_CCW)
+    fixed: np.ndarray | None = None  # (T', 3, 2) snapped positions (1/256 pixel)
 
 
 def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str = "edge",
@@ -200,9 +246,9 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
             sel = (frags.y >= rows[0]) & (frags.y < rows[1])
             frags = Fragments(frags.tri[sel], frags.x[sel], frags.y[sel], frags.lam[sel])
     else:
-        frags = rasterize_edges(xy, width, height, fixed=fixed, rows=rows)
+        frags = rasterize_edges(xy, width, height, fixed=fixed, rows=rows, weights=False)
     front = signed_area2(fixed if fixed is not None else xy) < 0
-    return Rasterized(cl.src, wv, win, cv, frags, front)
+    return Rasterized(cl.src, wv, win, cv, frags, front, fixed)
 
 
 def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap: bool,
@@ -212,10 +258,11 @@ def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap:
     r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap, rows, c32)
     frags = r.fragments
     t = frags.tri
-    z = np.einsum("fk,fk->f", frags.lam, r.win[t, :, 2])
+    lam = _Weights(r.win[..., :2], t, frags.x, frags.y, r.fixed, frags.lam)
+    z = _plane_depth(r.win, t, frags.x, frags.y, lam)
     ws = None if r.wv is None else screen_weights(r.wv, clip[mesh.triangles[r.src]][..., 3])
     # GL processes triangles in order, clipped pieces in place of their source
-    return _Raster(t, (frags.y - rows[0]) * width + frags.x, frags.lam, z, seq_base + t, r.src,
+    return _Raster(t, (frags.y - rows[0]) * width + frags.x, lam, z, seq_base + t, r.src,
                    r.wv, r.clip[..., 3], r.front, ws)
 
 

@@ -102,12 +102,14 @@ def snap_window(xy: np.ndarray, height: int) -> np.ndarray:
 
 def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 20,
                     snap: bool = False, fixed: np.ndarray | None = None,
-                    rows: tuple[int, int] | None = None) -> Fragments:
+                    rows: tuple[int, int] | None = None, weights: bool = True) -> Fragments:
     """All pixels covered by (T, 3, 2) triangles, grouped by bounding-box size (use
     `.sorted()` for triangle order). Zero-area triangles cover nothing; with snap=True,
     those whose snapped area is zero, as in llvmpipe. `fixed` gives the snapped positions
     (from `snap_gl`) instead of snapping `xy` here; it implies snap. `rows` = (r0, r1)
-    limits the work to image rows r0 <= y < r1 (a band of a larger image)."""
+    limits the work to image rows r0 <= y < r1 (a band of a larger image). With
+    weights=False the fragments' .lam is None (see `barycentric`: a caller that depth
+    tests first computes them only for the fragments that survive)."""
     xy = np.asarray(xy, dtype=np.float64)
     area = signed_area2(xy)
     finite = np.isfinite(area)
@@ -155,9 +157,10 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
                                       snapped[t] if snap else None))
     if not parts:
         z = np.zeros(0, dtype=np.int64)
-        return Fragments(z, z, z, np.zeros((0, 3)))
-    return Fragments(*(np.concatenate([getattr(p, n) for p in parts])
-                       for n in ("tri", "x", "y", "lam")))
+        return Fragments(z, z, z, np.zeros((0, 3)) if weights else None)
+    tri, x, y = (np.concatenate([getattr(p, n) for p in parts]) for n in ("tri", "x", "y"))
+    lam = barycentric(xy, tri, x, y, fixed if snap else None) if weights else None
+    return Fragments(tri, x, y, lam)
 
 
 # Box sizes of the dense groups: powers of two and 1.5 times them, so padding wastes at
@@ -178,49 +181,63 @@ def _bottom_left(a: np.ndarray, b: np.ndarray, sign: np.ndarray) -> np.ndarray:
     return (gx > 0) | ((gx == 0) & (gy < 0))
 
 
+_EDGES = ((1, 2), (2, 0), (0, 1))  # the edge opposite each vertex: its weight's numerator
+
+
 def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int,
                  fixed=None, snapped=None) -> Fragments:
-    """Evaluate the three edge functions at every centre of (T, kh, kw) padded boxes:
-    exactly in int64 on the snapped positions where `snapped`, else in float64."""
-    cols = np.arange(kw)[None, None, :]
-    rows = np.arange(kh)[None, :, None]
-    px = x0[:, None, None] + cols
-    py = y0[:, None, None] + rows
-    inside = (cols < bw[:, None, None]) & (rows < bh[:, None, None])
-    cx, cy = px + 0.5, py + 0.5
-    sign = np.sign(area)
-    lam = []
-    # E_ab(p) = (b - a) x (p - a); the weight of a vertex is the edge opposite to it.
-    for p, q in ((xy[:, 1], xy[:, 2]), (xy[:, 2], xy[:, 0]), (xy[:, 0], xy[:, 1])):
-        ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
-        e = ex * (cy - p[:, 1, None, None]) - ey * (cx - p[:, 0, None, None])
-        lam.append(e)
-    if fixed is None or snapped.all():
-        if fixed is None:
-            inside &= _covers_float(xy, lam, sign)
-        else:
-            inside &= _covers_fixed(fixed, px, py)
+    """Which centres of (T, kh, kw) padded boxes each triangle covers: exactly in int64 on
+    the snapped positions where `snapped`, else by float64 edge functions; then the
+    weights, at the covered centres only."""
+    cols = np.arange(kw)
+    rows = np.arange(kh)
+    px = x0[:, None] + cols  # (T, kw)
+    py = y0[:, None] + rows  # (T, kh)
+    inside = (cols[None, None, :] < bw[:, None, None]) & (rows[None, :, None] < bh[:, None, None])
+    if fixed is None:
+        inside &= _covers_float(xy, area, px, py)
+    elif snapped.all():
+        inside &= _covers_fixed(fixed, px, py)
     else:
         s = snapped[:, None, None]
-        inside &= np.where(s, _covers_fixed(fixed, px, py), _covers_float(xy, lam, sign))
+        inside &= np.where(s, _covers_fixed(fixed, px, py), _covers_float(xy, area, px, py))
     t, r, c = np.nonzero(inside)
+    return Fragments(tri_ids[t], px[t, c], py[t, r], None)
+
+
+def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
+                fixed: np.ndarray | None = None) -> np.ndarray:
+    """(F, 3) screen-space weights of triangles xy[tri] at pixel centres (x + 0.5,
+    y + 0.5): E_ab(p) = (b - a) x (p - a) over twice the area, the edge opposite each
+    vertex. Given the snapped positions, a sliver flat in float64 but not once snapped
+    (or flipped by the snap) takes its weights from the snapped triangle instead."""
+    cx, cy = x + 0.5, y + 0.5
+    lam = []
+    for i, j in _EDGES:
+        a, b = xy[tri, i], xy[tri, j]
+        lam.append((b[:, 0] - a[:, 0]) * (cy - a[:, 1]) - (b[:, 1] - a[:, 1]) * (cx - a[:, 0]))
+    area = signed_area2(xy)[tri]
     with np.errstate(divide="ignore", invalid="ignore"):
-        weights = np.stack([e[t, r, c] for e in lam], axis=1) / area[t, None]
+        weights = np.stack(lam, axis=1) / area[:, None]
     if fixed is not None:
-        # A sliver can be flat in float64 yet not once snapped (or flip): take its weights
-        # from the snapped triangle, so they still sum to one.
-        bad = ~np.isfinite(weights).all(axis=1) | (np.sign(area[t]) != _fixed_sign(fixed)[t])
+        fixed_sign = _fixed_sign(fixed[tri])  # 0 where not snapped (far-off vertices)
+        bad = (~np.isfinite(weights).all(axis=1) | (np.sign(area) != fixed_sign)) \
+            & (fixed_sign != 0)
         if bad.any():
-            weights[bad] = _fixed_weights(fixed[t[bad]], px[t[bad], 0, c[bad]],
-                                          py[t[bad], r[bad], 0])
-    return Fragments(tri_ids[t], px[t, 0, c], py[t, r, 0], weights)
+            weights[bad] = _fixed_weights(fixed[tri[bad]], x[bad], y[bad])
+    return weights
 
 
-def _covers_float(xy, lam, sign) -> np.ndarray:
+def _covers_float(xy, area, px, py) -> np.ndarray:
+    """(T, kh, kw) coverage by float64 edge functions and the top-left rule."""
+    cx, cy = (px + 0.5)[:, None, :], (py + 0.5)[:, :, None]
+    sign = np.sign(area)
     ok = True
-    for (p, q), e in zip(((xy[:, 1], xy[:, 2]), (xy[:, 2], xy[:, 0]), (xy[:, 0], xy[:, 1])),
-                         lam, strict=True):
-        se = e * sign[:, None, None]
+    for i, j in _EDGES:
+        p, q = xy[:, i], xy[:, j]
+        ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
+        se = (ex * (cy - p[:, 1, None, None]) - ey * (cx - p[:, 0, None, None])) \
+            * sign[:, None, None]
         ok = ok & ((se > 0) | ((se == 0) & _top_left(p, q, sign)[:, None, None]))
     return ok
 
@@ -230,16 +247,21 @@ def _fixed_sign(fixed: np.ndarray) -> np.ndarray:
 
 
 def _covers_fixed(fixed: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarray:
-    """Coverage of pixel centres (256 px, 256 py) by snapped triangles, exact in int64."""
-    sx, sy = px * FIXED_ONE, py * FIXED_ONE
+    """(T, kh, kw) coverage of centres (256 px, 256 py) by snapped triangles, exact in
+    int64. Each edge function is affine, E = A sx + B sy + C; with the fill convention
+    folded into C (+1 where the edge owns its centres) a centre is in when E > 0 for all
+    three, so each edge costs one broadcast sum of a row term and a column term."""
+    sx, sy = px * FIXED_ONE, py * FIXED_ONE  # (T, kw), (T, kh)
     sign = _fixed_sign(fixed)
     ok = True
-    for p, q in ((fixed[:, 1], fixed[:, 2]), (fixed[:, 2], fixed[:, 0]),
-                 (fixed[:, 0], fixed[:, 1])):
-        ex, ey = (q[:, 0] - p[:, 0])[:, None, None], (q[:, 1] - p[:, 1])[:, None, None]
-        se = (ex * (sy - p[:, 1, None, None]) - ey * (sx - p[:, 0, None, None])) \
-            * sign[:, None, None]
-        ok = ok & ((se > 0) | ((se == 0) & _bottom_left(p, q, sign)[:, None, None]))
+    for i, j in _EDGES:
+        p, q = fixed[:, i], fixed[:, j]
+        ex, ey = (q[:, 0] - p[:, 0]) * sign, (q[:, 1] - p[:, 1]) * sign
+        # sign * E = ex (sy - p_y) - ey (sx - p_x)
+        const = ey * p[:, 0] - ex * p[:, 1] + _bottom_left(p, q, sign)
+        row = (ex[:, None] * sy + const[:, None])[:, :, None]
+        col = (-ey[:, None] * sx)[:, None, :]
+        ok = ok & (row + col > 0)
     return ok
 
 
