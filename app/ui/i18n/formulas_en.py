@@ -41,10 +41,6 @@ STRINGS: dict[str, str] = {
     # At a pixel
     "pixel_nv": "The normal {n} and the view vector {v}.",
     "pixel_sum": "The sum, before clamping to [0, 1] (the pixel's colour):",
-    "pixel_gouraud": "With Gouraud shading the colour on screen interpolates the vertices' "
-    "colours; these numbers are computed at this very pixel.",
-    "pixel_flat": "With flat shading the whole triangle takes one vertex's colour; these "
-    "numbers are computed at this very pixel.",
     "pixel_clamped": "The pixel's colour after clamping (before fog and blending): {c}.",
     # Ambient, emission
     "ambient_text": "{a}: the global ambient light; {m}: the material's ambient coefficient; "

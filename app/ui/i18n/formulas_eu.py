@@ -47,10 +47,6 @@ STRINGS: dict[str, str] = {
     # At a pixel
     "pixel_nv": "Normala {n} eta ikuslearen bektorea {v}.",
     "pixel_sum": "Batura, [0, 1] tartera mugatu aurretik (pixelaren kolorea):",
-    "pixel_gouraud": "Gouraud itzalduran pantailako kolorea erpinetako koloreen interpolazioa "
-    "da; hemengo zenbakiak pixel honetan bertan kalkulatu dira.",
-    "pixel_flat": "Itzaldura konstantean triangelu osoak erpin baten kolorea hartzen du; "
-    "hemengo zenbakiak pixel honetan bertan kalkulatu dira.",
     "pixel_clamped": "Pixelaren kolorea, mugatu ondoren (lanbroa eta nahasketa baino lehen): "
     "{c}.",
     # Ambient, emission

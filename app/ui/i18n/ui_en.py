@@ -161,7 +161,6 @@ STRINGS: dict[str, str] = {
     "blend_src": "source",
     "blend_dst": "destination",
     "blend_result": "result",
-    "before_fog": "before fog",
     "front_face": "front face",
     "back_face": "back face",
     "copy": "Copy",

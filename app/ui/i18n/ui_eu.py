@@ -164,7 +164,6 @@ STRINGS: dict[str, str] = {
     "blend_src": "iturria",
     "blend_dst": "xedea",
     "blend_result": "emaitza",
-    "before_fog": "lanbroaren aurretik",
     "front_face": "aurrealdea",
     "back_face": "atzealdea",
     "copy": "Kopiatu",
