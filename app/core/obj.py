@@ -197,6 +197,7 @@ def _compact(keys: np.ndarray, bound: int) -> tuple[np.ndarray, np.ndarray]:
 
 _LINES = {kw: re.compile(rb"^" + kw + rb"[ \t]+(.*)$", re.M) for kw in (b"v", b"vn", b"vt", b"f")}
 _OTHER = re.compile(rb"^(?!(?:v|vn|vt|f)[ \t])(.*)$", re.M)
+_SHORT_FACE = re.compile(rb"^[^ \n]*(?: [^ \n]*)?$", re.M)  # a face line with < 3 corners
 _NUMBER_CHARS = b"0123456789.+-eE \t\r"
 _INDEX_CHARS = b"0123456789/ \t\r"
 
@@ -316,4 +317,6 @@ def _corner_counts(text: bytes, faces: list[bytes]) -> np.ndarray:
     if b"\t" in text or b"\r" in text or b"  " in text or b" \n" in text or \
             b"\n " in text or text.startswith(b" ") or text.endswith(b" "):
         return np.array([len(f.split()) for f in faces])
+    if text.count(b" ") == 2 * len(faces) and not _SHORT_FACE.search(text):
+        return np.full(len(faces), 3)  # no line has fewer than 2 spaces: all have 2
     return np.fromiter((f.count(b" ") for f in faces), dtype=np.int64, count=len(faces)) + 1

@@ -566,3 +566,11 @@ def test_obj_files_are_read_once_until_they_change(tmp_path):
     os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))
     second = build_mesh(str(path))
     assert second is not first and second.positions[:, 0].max() == 2.0
+
+
+def test_obj_fast_reader_does_not_average_corner_counts(tmp_path):
+    # 2 + 4 corners = 3 per line on average: the short face is still an error, in its line
+    path = write(tmp_path, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2\nf 1 2 3 4\n")
+    with pytest.raises(MeshError, match="at least 3 corners") as err:
+        read_obj(path)
+    assert str(err.value).startswith(f"{path}:5: ")
