@@ -158,18 +158,6 @@ class Scanline:
     i_stepped: np.ndarray  # (K,) I_a + dI (x_start - x_a), then I += +-dI `steps` times
     lam: np.ndarray  # (3,) the screen-space weights of corners 0, 1, 2 these formulas give
 
-    @property
-    def i_1(self) -> np.ndarray:
-        return self.values[0]
-
-    @property
-    def i_2(self) -> np.ndarray:
-        return self.values[1]
-
-    @property
-    def i_3(self) -> np.ndarray:
-        return self.values[2]
-
 
 def _lerp(q1, q2, z1: float, z2: float, z: float):
     """The lecture's q = q_1 + (q_2 - q_1) (z - z_1) / (z_2 - z_1)."""
@@ -310,8 +298,9 @@ class PixelRecord:
     @property
     def rgba8(self) -> np.ndarray:
         """What the cpu renderer writes at the pixel."""
-        return self.fragments[-1].blend.rgba8 if self.fragments else self.background
+        return self.top.blend.rgba8 if self.fragments else self.background
 
     @property
     def top(self) -> FragmentRecord | None:
+        """The last fragment written, the one the pixel shows (None: background)."""
         return self.fragments[-1] if self.fragments else None

@@ -1102,10 +1102,11 @@ def formula_markdown(scene: Scene, lesson=None, lang: str = "eu", pixel_terms=No
     lesson: anything with a `formula` tuple of names from PARTS (a Lesson); `which` (names,
     or one name) wins over it; neither: DEFAULT_PARTS. "lighting" brings the ambient,
     emission, diffuse and specular terms; a part named explicitly but off in the scene says so.
-    pixel_terms: `CpuRenderer.inspect(...)["fragments"][k]["terms"]` adds that pixel's numbers
-    and their sum; passing the whole fragment entry also adds fog and blending at the pixel
-    and picks the object's material. obj: the object whose material is shown (default: the
-    fragment's, else the first). lang: "eu" (default) or "en".
+    pixel_terms: a `Lighting` record (`CpuRenderer.inspect(...).fragments[k].lighting`) adds
+    that pixel's numbers and their sum; passing the whole `FragmentRecord` also adds the
+    scanline, fog and blending at the pixel and picks the object's material. obj: the object
+    whose material is shown (default: the fragment's, else the first). lang: "eu" (default)
+    or "en".
 
     The result is a str carrying `.plain`, the same content as `formula_plain` gives."""
     blocks = _blocks(scene, lesson, lang, pixel_terms, which, obj)

@@ -514,13 +514,13 @@ def test_the_inspector_shows_a_gouraud_pixel_as_vertex_colours_and_the_scanline(
     def en(key, **f):
         return tr(key, "en", **f)
 
-    gouraud = {name.strip(): v for name, v in term_lines(_lesson03_record("gouraud"), "en", en)}
+    gouraud = {name.strip(): v for name, v in term_lines(_lesson03_record("gouraud"), en)}
     assert {"i_tot,1", "I_1", "I_a", "I_b", "I_p", "x_a (12)", "x_b (13)", "ΔI"} <= set(gouraud)
     assert not any("i_diff" in name or name == "n" for name in gouraud)
     record = _lesson03_record("gouraud")
     s = record.top.scanline
     assert gouraud["I_p"] == "(" + ", ".join(f"{c:.4g}" for c in s.i_p) + ")"
-    phong = [name for name, _ in term_lines(_lesson03_record("phong"), "en", en)]
+    phong = [name for name, _ in term_lines(_lesson03_record("phong"), en)]
     assert phong.index("N_p") < phong.index("n") < phong.index("  i_diff0")
 
 

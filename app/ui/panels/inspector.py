@@ -148,7 +148,7 @@ def fragment_lines(f, tr) -> list[tuple[str, str]]:
     return rows
 
 
-def term_lines(record, lang: str, tr) -> list[tuple[str, str]]:
+def term_lines(record, tr) -> list[tuple[str, str]]:
     """(name, value) rows for one inspect() result; the same rows the test checks."""
     rows: list[tuple[str, str]] = []
     for k, f in enumerate(record.fragments):
@@ -236,11 +236,11 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     frags = data.terms.fragments
     if not frags:
         imgui.text_disabled(tr("background"))
-    top = frags[-1] if frags else None
+    top = data.terms.top
     if top is not None and top.scanline is not None:
         draw_diagram(top.scanline, max(min(imgui.get_content_region_avail().x, 320.0), 120.0))
     if frags:
-        _draw_rows(term_lines(data.terms, pc.ui.lang, tr))
+        _draw_rows(term_lines(data.terms, tr))
     return unpin
 
 
