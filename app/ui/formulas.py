@@ -266,6 +266,8 @@ def _fill(template: str, fields: dict, markdown: bool) -> str:
             out.append(f"${v.tex.strip()}$" if markdown else v.txt.strip())
         elif isinstance(v, Code):
             out.append(f"`{v.text}`" if markdown else v.text)
+        elif isinstance(v, Block):  # a sentence's part that has fields of its own
+            out.append(_fill(v.template, v.fields, markdown))
         else:
             out.append(_md_escape(str(v)) if markdown else str(v))
     return "".join(out)
@@ -690,14 +692,25 @@ def _attenuation_blocks(ctx: _Ctx) -> list[Block]:
                               rgb(li.position))))
         total = k0 + k1 + k2
         key = "E4_ok" if total <= 1.0 else "E4_bad"
+        at_source = cat(D, EQ, num(lt.attenuation_gain_at_source(k0, k1, k2)))
+        if k0 == 0.0:  # d = 1 / s_c at distance 0: no number; the guard's is shown as such
+            at_source = _p(ctx, "E4_undefined", d=cat(D, EQ, num(math.inf)), sc=cat(S_C, EQ, "0"),
+                           floor=_power_of_ten(lt.ATTENUATION_FLOOR), guarded=at_source)
         blocks.append(_p(ctx, key, sum=cat(S_C, PLUS, S_L, PLUS, S_Q, EQ, num(total)),
-                         d=cat(D, EQ, num(lt.attenuation_gain_at_source(k0, k1, k2)))))
+                         d=at_source))
         t = ctx.light_terms(index)
         if t is not None:
             blocks.append(_point_label(ctx))
             blocks.append(_eq(cat(DIST, EQ, num(t.distance, trim=False), SPACE, D, EQ,
                                   num(t.d, trim=False))))
     return blocks
+
+
+def _power_of_ten(x: float) -> M:
+    """10^k for x = 10^k (the guards' floors): 10⁻⁶."""
+    k = round(math.log10(x))
+    sup_digits = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    return M(f"10^{{{k}}}", "10" + str(k).translate(sup_digits))
 
 
 def _spot_equation(ctx: _Ctx, s_exp: M, cut: M) -> M:

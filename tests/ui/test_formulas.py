@@ -115,6 +115,27 @@ def test_attenuation_and_emission_appear_when_used():
     assert "(E4)" in md and "(E5)" in md
 
 
+@pytest.mark.parametrize("k2, lang, rule, undefined", [
+    (0.5, "en", "the lecture's rule holds", "d = ∞ (not defined: with s_c = 0 the denominator is "
+     "0 there; the computation floors it at 10⁻⁶ so as not to divide by zero, which is why it "
+     "gives the large finite number d = 1000000)."),
+    (2.0, "eu", "apunteen baldintza ez da betetzen", "d = ∞ (ez dago definituta: s_c = 0 denez, "
+     "izendatzailea 0 da bertan; kalkuluak 10⁻⁶-n mugatzen du zeroz ez zatitzeko, eta "
+     "horregatik ematen du d = 1000000 zenbaki finitu handia)."),
+])
+def test_e4_with_s_c_zero_says_d_at_the_source_is_not_defined(k2, lang, rule, undefined):
+    """Issue 11, item 7: 1 / s_c at distance 0 has no value; the guard's 1 / 10⁻⁶ is named."""
+    point = Light(type="point", position=(0.0, 0.0, 3.0), constant_attenuation=0.0,
+                  quadratic_attenuation=k2)
+    scene = Scene(lights=(point,), objects=(Object(material=GOLD),))
+    md = formula_markdown(scene, lang=lang, which="attenuation")
+    line = next(x for x in md.plain.splitlines() if x.startswith("s_c + s_l + s_q = "))
+    assert line == f"s_c + s_l + s_q = {k2:g}: {rule}; " + (
+        "iturrian bertan " if lang == "eu" else "at the source itself ") + undefined
+    assert r"$d = \infty$" in md and "$10^{-6}$" in md and "$d = 1000000$" in md
+    assert lt.attenuation_gain_at_source(0.0, 0.0, k2) == pytest.approx(1e6)  # the guard's
+
+
 def test_e5_lecture_form_changes_the_total_equation():
     point = Light(type="point", position=(0.0, 0.0, 3.0), linear_attenuation=0.5)
     scene = Scene(lights=(point,), objects=(Object(material=GOLD),))

@@ -74,6 +74,9 @@ STRINGS: dict[str, str] = {
     "as they are.",
     "E4_ok": "{sum}: the lecture's rule holds; at the source itself {d}.",
     "E4_bad": "{sum}: the lecture's rule does not hold; at the source itself {d}.",
+    "E4_undefined": "{d} (not defined: with {sc} the denominator is 0 there; the computation "
+    "floors it at {floor} so as not to divide by zero, which is why it gives the large finite "
+    "number {guarded})",
     "E5_note": "The lecture writes {lecture}: the ambient light {amb} is not attenuated; "
     "OpenGL computes {gl}. With attenuation on, each light's ambient term differs between the "
     "two forms.",

@@ -85,6 +85,9 @@ STRINGS: dict[str, str] = {
     "bezala erabiltzen ditu.",
     "E4_ok": "{sum}: apunteen baldintza betetzen da; iturrian bertan {d}.",
     "E4_bad": "{sum}: apunteen baldintza ez da betetzen; iturrian bertan {d}.",
+    "E4_undefined": "{d} (ez dago definituta: {sc} denez, izendatzailea 0 da bertan; kalkuluak "
+    "{floor}-n mugatzen du zeroz ez zatitzeko, eta horregatik ematen du {guarded} zenbaki "
+    "finitu handia)",
     "E5_note": "Apunteek {lecture} idazten dute: {amb} ingurune argia ez da ahultzen; OpenGL-k "
     "{gl} kalkulatzen du. Ahuldura piztuta dagoenean, argi bakoitzaren ingurune argia "
     "desberdina da bi formetan.",
