@@ -15,20 +15,12 @@ import sys
 import time
 from pathlib import Path
 
+from .renderers import make_renderer
 from .sweep import SweepError, label_text, make_sweep, parse_set, sweep_to_toml
 from .sweep_write import ANIMATIONS, contact_sheet, draw_label, write_animation
 
 _GRID = re.compile(r"(\d+)[xX](\d+)")
 MAX_PIXELS = 1 << 27  # all frames together: 512 MiB of RGBA8 (copies while writing: < 2 GB)
-
-
-def _make_renderer(kind: str):
-    """The renderer factory, wherever it lives now (app.renderers, earlier app.cli)."""
-    try:
-        from .renderers import make_renderer  # noqa: PLC0415
-    except ImportError:
-        from .cli import make_renderer  # noqa: PLC0415
-    return make_renderer(kind)
 
 
 def _shown(path: Path) -> str:
@@ -133,7 +125,7 @@ def cmd_sweep(args) -> int:
 def render_frames(sweep, renderer: str, size, progress=None) -> list:
     """Each frame's RGBA8, one renderer for all of them (a kept cpu renderer only re-shades
     when the geometry stays); `progress(k, values, seconds)` after each frame."""
-    r = _make_renderer(renderer)
+    r = make_renderer(renderer)
     images = []
     try:
         for k, (values, scene_k) in enumerate(zip(sweep.values, sweep.scenes, strict=True)):
