@@ -15,6 +15,7 @@ import sys
 import time
 from pathlib import Path
 
+from .core.output import check_output
 from .renderers import make_renderer
 from .sweep import SweepError, label_text, make_sweep, parse_set, sweep_to_toml
 from .sweep_write import ANIMATIONS, contact_sheet, draw_label, write_animation
@@ -61,13 +62,7 @@ def _check_output(out: Path, sheet, force: bool) -> None:
     if ext not in ANIMATIONS:
         raise UsageError(f"{out}: the output must end in .gif, .webp or .png (animated PNG), "
                          "or be a .png with --sheet")
-    if out.is_dir():
-        raise UsageError(f"{out}: is a folder; give a file name")
-    if out.exists() and not force:
-        raise UsageError(f"{out} exists; not overwriting it (use --force)")
-    parent = next((p for p in out.absolute().parents if p.exists()), None)
-    if parent is not None and not parent.is_dir():
-        raise UsageError(f"{out}: {parent} is not a folder")
+    check_output(out, overwrite=force)  # a folder, a file kept without --force, no room
 
 
 def cmd_sweep(args) -> int:
