@@ -102,8 +102,7 @@ def material_block(n_lights: int, lighting: bool = True) -> np.dtype:
     (glColor alone)."""
     if not lighting:
         return std140([("color", "vec4")])
-    face = face_products(n_lights)
-    return std140([("front", face), ("back", face), ("color", "vec4")])
+    return std140([("face", face_products(n_lights), 2), ("color", "vec4")])  # front, back
 
 
 FOG_BLOCK = std140(

@@ -204,8 +204,8 @@ def pack_material(obj: Object, scene: Scene, features: Features,
     if features.lighting:
         slots = light_slots(scene, features) if slots is None else slots
         front, back = resolve_materials(obj)
-        _face_products(block["front"], front, scene, slots)
-        _face_products(block["back"], back, scene, slots)
+        _face_products(block["face"][0], front, scene, slots)  # FRONT
+        _face_products(block["face"][1], back, scene, slots)  # BACK
     return block
 
 

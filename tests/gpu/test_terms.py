@@ -174,7 +174,7 @@ def test_ambient_terms_are_the_products_the_renderer_packs():
                   objects=(Object(material=m),))
     features = Features.from_scene(scene)
     block = pack_material(scene.objects[0], scene, features)
-    front = block["front"]
+    front = block["face"][0]
     assert close(front["scene"][:3], np.array([0.1, 0.1, 0.6]) + [0.3, 0.2, 0.1])
     assert close(front["scene"][3], 1.0) and front["m"] == 7.0  # GL clamps the lit alpha
     assert close(front["light"][0]["ambient"][:3], [0.1, 0.2, 1.2])

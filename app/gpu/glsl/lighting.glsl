@@ -76,13 +76,16 @@ struct FaceProducts {
 
 layout(std140) uniform MaterialBlock {
 #if defined LIGHTING
-    FaceProducts front;
-    FaceProducts back;     // two-sided lighting's back material
+    FaceProducts face[2];  // [FRONT] and [BACK], two-sided lighting's back material
 #endif
     vec4 color;            // glColor: the unlit colour
 } u_material;
 
 #if defined LIGHTING
+// Which face a fragment is lit as: an index into u_material.face, read in place (a
+// FaceProducts passed by value is a copy of every light's products, per fragment).
+#define FRONT 0
+#define BACK 1
 
 #if N_DIRECTIONAL > 0
 // Where the lights are; their colours s_amb, s_diff, s_spec are in the FaceProducts.
@@ -257,31 +260,32 @@ vec3 view_vector(vec3 p) {
 #define I_SPEC i_spec_blinn
 #endif
 
-// Light the eye-space point p with unit normal n on the face whose products are fp.
+// Light the eye-space point p with unit normal n on the given face (FRONT or BACK).
 // `primary` gets emission, ambients and diffuse, `secondary` the specular; the caller
 // clamps (lit_color).
-void light(vec3 p, vec3 n, FaceProducts fp, out vec3 primary, out vec3 secondary) {
+void light(vec3 p, vec3 n, int face, out vec3 primary, out vec3 secondary) {
     vec3 v = view_vector(p);
-    primary = fp.scene.rgb;   // m_emi + a_glob (x) m_amb
+    float m = u_material.face[face].m;
+    primary = u_material.face[face].scene.rgb;   // m_emi + a_glob (x) m_amb
     secondary = vec3(0.0);
 #if N_DIRECTIONAL > 0
     for (int i = 0; i < N_DIRECTIONAL; ++i) {
-        LightProducts P = fp.light[i];
+        LightProducts P = u_material.face[face].light[i];
         vec3 l = u_lights.directional[i].direction;
         primary += P.ambient.rgb + i_diff(n, l, P.diffuse.rgb);
-        secondary += I_SPEC(n, l, v, fp.m, P.specular.rgb);
+        secondary += I_SPEC(n, l, v, m, P.specular.rgb);
     }
 #endif
 #if N_POINT > 0
     for (int i = 0; i < N_POINT; ++i) {
         PointLight li = u_lights.point[i];
-        LightProducts P = fp.light[N_DIRECTIONAL + i];
+        LightProducts P = u_material.face[face].light[N_DIRECTIONAL + i];
         vec3 to_light = li.position - p;
         float dist = length(to_light);
         vec3 l = to_light / max(dist, DIRECTION_FLOOR);
         vec3 amb = P.ambient.rgb;   // i_amb
         vec3 diff = i_diff(n, l, P.diffuse.rgb);
-        vec3 spec = I_SPEC(n, l, v, fp.m, P.specular.rgb);
+        vec3 spec = I_SPEC(n, l, v, m, P.specular.rgb);
 #if defined ATTENUATION
         float att = d(li.attenuation, dist);
 #if defined LECTURE_E5
@@ -299,14 +303,14 @@ void light(vec3 p, vec3 n, FaceProducts fp, out vec3 primary, out vec3 secondary
 #if N_SPOT > 0
     for (int i = 0; i < N_SPOT; ++i) {
         SpotLight li = u_lights.spot[i];
-        LightProducts P = fp.light[N_DIRECTIONAL + N_POINT + i];
+        LightProducts P = u_material.face[face].light[N_DIRECTIONAL + N_POINT + i];
         vec3 to_light = li.position - p;
         float dist = length(to_light);
         vec3 l = to_light / max(dist, DIRECTION_FLOOR);
         float spot = c_spot(l, li.spot_direction, li.spot_exponent, li.spot_cos_cutoff);
         vec3 amb = P.ambient.rgb;   // i_amb
         vec3 diff = i_diff(n, l, P.diffuse.rgb);
-        vec3 spec = I_SPEC(n, l, v, fp.m, P.specular.rgb);
+        vec3 spec = I_SPEC(n, l, v, m, P.specular.rgb);
 #if defined ATTENUATION
         float att = d(li.attenuation, dist);
 #if defined LECTURE_E5
@@ -326,14 +330,15 @@ void light(vec3 p, vec3 n, FaceProducts fp, out vec3 primary, out vec3 secondary
 // The colour GL hands to rasterization: clamped to [0, 1]. With GL_SEPARATE_SPECULAR_COLOR
 // the primary and the secondary colour are clamped apart (and summed after texturing: in
 // color_sum). Alpha is the diffuse material's.
-void lit_color(vec3 p, vec3 n, FaceProducts fp, out vec4 primary, out vec3 secondary) {
+void lit_color(vec3 p, vec3 n, int face, out vec4 primary, out vec3 secondary) {
     vec3 c_primary, c_secondary;
-    light(p, n, fp, c_primary, c_secondary);
+    light(p, n, face, c_primary, c_secondary);
+    float alpha = u_material.face[face].scene.a;
 #if defined SEPARATE_SPECULAR
-    primary = vec4(clamp(c_primary, 0.0, 1.0), fp.scene.a);
+    primary = vec4(clamp(c_primary, 0.0, 1.0), alpha);
     secondary = clamp(c_secondary, 0.0, 1.0);
 #else
-    primary = vec4(clamp(c_primary + c_secondary, 0.0, 1.0), fp.scene.a);
+    primary = vec4(clamp(c_primary + c_secondary, 0.0, 1.0), alpha);
     secondary = vec3(0.0);
 #endif
 }

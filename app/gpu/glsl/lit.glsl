@@ -57,13 +57,13 @@ void main() {
 #endif
     vec4 primary;
     vec3 secondary;
-    lit_color(p, n, u_material.front, primary, secondary);
+    lit_color(p, n, FRONT, primary, secondary);
     v_front_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
     v_front_secondary = COLOR_OUT(secondary);
 #endif
 #if defined TWO_SIDE
-    lit_color(p, -n, u_material.back, primary, secondary);
+    lit_color(p, -n, BACK, primary, secondary);
     v_back_primary = COLOR_OUT(primary);
 #if defined SEPARATE_SPECULAR
     v_back_secondary = COLOR_OUT(secondary);
@@ -83,13 +83,11 @@ void main() {
 #if defined SHADING_PHONG
     vec3 n = normalize_floor(SMOOTH_IN(v_normal_eye), NORMAL_FLOOR);
 #if defined TWO_SIDE
-    if (gl_FrontFacing) {
-        lit_color(p, n, u_material.front, primary, secondary);
-    } else {
-        lit_color(p, -n, u_material.back, primary, secondary);
-    }
+    // One lighting per fragment: the side picks the material and the normal's sign (an
+    // if/else around two lit_color calls ran both on llvmpipe: two-sided Phong 1.35x).
+    lit_color(p, gl_FrontFacing ? n : -n, gl_FrontFacing ? FRONT : BACK, primary, secondary);
 #else
-    lit_color(p, n, u_material.front, primary, secondary);
+    lit_color(p, n, FRONT, primary, secondary);
 #endif
 #else
     primary = COLOR_IN(v_front_primary);
