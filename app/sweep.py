@@ -293,7 +293,7 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
 _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
     "shininess": ("m", "distira", "shininess"),
     "spot_exponent": ("s_exp", "fokuaren berretzailea", "spot exponent"),
-    "spot_cutoff": ("cutoff", "mozte-angelua", "cutoff angle"),
+    "spot_cutoff": ("cutoff", "ebaketa-angelua", "cutoff angle"),
     "density": ("λ", "lanbroaren dentsitatea", "fog density"),
     "start": ("z_0", "lanbroaren hasiera", "fog start"),
     "end": ("z_1", "lanbroaren amaiera", "fog end"),

@@ -74,6 +74,17 @@ def test_ui_strings_use_the_chosen_term(row):
     assert not bad, f"rejected spellings in the viewer's Basque strings: {bad}"
 
 
+@pytest.mark.parametrize("row", ROWS, ids=[r[0] for r in ROWS])
+def test_sweep_labels_use_the_chosen_term(row):
+    """The Basque names `argitasuna sweep --label` writes on the frames (app/sweep.py)."""
+    from app.sweep import _NAMES  # noqa: PLC0415
+
+    _, chosen, _, rejected = row
+    bad = {key: found for key, (_, eu, _) in _NAMES.items()
+           if (found := offending(eu, chosen, rejected))}
+    assert not bad, f"rejected spellings in the sweep's labels: {bad}"
+
+
 @pytest.mark.parametrize("row", [r for r in ROWS if "ikasgaiak" in r[2]],
                          ids=[r[0] for r in ROWS if "ikasgaiak" in r[2]])
 def test_lesson_texts_use_the_chosen_term(row):

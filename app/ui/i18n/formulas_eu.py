@@ -151,9 +151,9 @@ STRINGS: dict[str, str] = {
     "gero {gl} eta gardenak atzetik aurrera.",
     "inactive_blend": "Nahasketa desgaituta dago ({gl}).",
     # The pixel record (issue 10): where the numbers come from
-    "at_provoking": "**Erpin eragilean** (triangeluaren {k}. erpina; GL-k azkena hartzen du, "
-    "eta triangelu osoak haren kolorea du):",
-    "at_centroid": "**Triangeluaren zentroidean**, aurpegiaren normalarekin (E8, irakasgaiaren "
+    "at_provoking": "**Erpin probokatzailean** (triangeluaren {k}. erpina; GL-k azkena hartzen "
+    "du, eta triangelu osoak haren kolorea du):",
+    "at_centroid": "**Triangeluaren zentroidean**, aurpegiaren normalarekin (E8, apunteen "
     "itzaldura konstantea):",
     "gouraud_no_lighting": "Gouraud itzalduran triangelu barruan ez da argiztapenik "
     "kalkulatzen: ekuazioa erpinetan ebazten da, eta haien koloreak interpolatzen dira.",
@@ -175,6 +175,6 @@ STRINGS: dict[str, str] = {
     "erpinak ez dira jatorrizkoak, eta ekorketa-lerroaren zenbakiak ez dira erakusten.",
     "scan_none_degenerate": "Triangelua lerro bat da pixel honetan (x_a = x_b): "
     "ekorketa-lerroaren formulak zeroz zatitzen dira.",
-    "at_provoking_short": "**Erpin eragilean ({k}. erpina):**",
+    "at_provoking_short": "**Erpin probokatzailean ({k}. erpina):**",
     "at_centroid_short": "**Triangeluaren zentroidean (E8):**",
 }
