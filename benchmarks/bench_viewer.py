@@ -2,8 +2,15 @@
 
     .venv/bin/python benchmarks/bench_viewer.py [--frames N] [--trials N] [--lesson 02]
                                                 [--panels stats,-inspector]
+                                                [--size 1920x1080] [--presentation]
+                                                [--both]
 
-A headless window of 1280x720 with the gpu, cpu and difference views on the sphere lesson
+`--both`: the run as asked, then the same at 1920x1080 in presentation mode (a
+full-screen window on a 1080p projector; a headless window has no screen to fill, so
+fullscreen is measured as a window of the screen's size) in a process of its own.
+Memory over a long session: benchmarks/soak_viewer.py.
+
+A headless window of 1280x720 (--size) with the gpu, cpu and difference views on the sphere lesson
 (02-itzaldura-ereduak), panels as the lesson opens them. Each frame is `ViewerApp.step()`
 (events, GUI, gpu view, imgui drawing, flip) followed by ctx.finish(), timed with
 perf_counter, then the rest of the 1/60 s slept as `ViewerApp.run` does; medians after
@@ -71,14 +78,29 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lesson", default="02")
     parser.add_argument("--panels", default="",
                         help="panels to open (name) or close (-name), comma separated")
+    parser.add_argument("--size", default="1280x720", help="the window, WIDTHxHEIGHT")
+    parser.add_argument("--presentation", action="store_true",
+                        help="presentation mode (F5): large fonts, the views large")
+    parser.add_argument("--both", action="store_true",
+                        help="this run, then 1920x1080 in presentation mode in a process of "
+                             "its own (one headless viewer per process)")
     args = parser.parse_args(argv)
+    if args.both:
+        import subprocess  # noqa: PLC0415
+
+        rest = [a for a in (argv if argv is not None else sys.argv[1:]) if a != "--both"]
+        code = main(rest)
+        print("\n--- 1920x1080, presentation (a full-screen window on a 1080p projector)")
+        return code or subprocess.call([sys.executable, __file__, *rest, "--size",
+                                        "1920x1080", "--presentation"])
+    size = tuple(int(v) for v in args.size.lower().split("x"))
 
     from app.cli import resolve_lesson  # noqa: PLC0415
     from app.ui.app import ViewerApp  # noqa: PLC0415
     from app.ui.views import orbit  # noqa: PLC0415
 
-    app = ViewerApp(str(resolve_lesson(args.lesson)), headless=True, size=(1280, 720),
-                    fixed=False)
+    app = ViewerApp(str(resolve_lesson(args.lesson)), headless=True, size=size,
+                    fixed=False, presentation=args.presentation)
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)
     for name in filter(None, args.panels.split(",")):
         if name.startswith("-"):
@@ -97,8 +119,9 @@ def main(argv: list[str] | None = None) -> int:
             frame(app)
         assert app.wait_cpu(30), "the cpu view never became current"
         w, h = app.render_size
-        print(f"lesson {app.lesson.slug}, window 1280x720, views gpu+cpu+diff at {w}x{h}, "
-              f"{app.gl_renderer()}")
+        mode = ", presentation" if args.presentation else ""
+        print(f"lesson {app.lesson.slug}, window {size[0]}x{size[1]}{mode}, views "
+              f"gpu+cpu+diff at {w}x{h}, {app.gl_renderer()}")
         from app.ui.state import INFO_PANELS  # noqa: PLC0415
 
         # the first two info panels have columns, the rest share tabs (the first one shown)

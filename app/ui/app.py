@@ -538,8 +538,8 @@ class ViewerApp:
     def _needs_frame(self) -> bool:
         if self._dirty > 0 or self.widgets.inject or self.files.window_pending is not None:
             return True
-        if self.imgui.get_io().want_text_input or self.formula.stale:  # a blinking cursor,
-            return True  # or the formula's newest numbers
+        if self.imgui.get_io().want_text_input or self.formula.stale or self.md.pending:
+            return True  # a blinking cursor, or the formula's newest numbers
         if time.perf_counter() - self._drawn_at > self.MAX_IDLE_SECONDS:
             return True
         return self._state_key() != self._drawn_state

@@ -12,13 +12,39 @@ from imgui_bundle import imgui
 
 class Markdown:
     """imgui_md's context for the viewer: created after imgui's context and before the
-    first frame, destroyed before the renderer goes."""
+    first frame, destroyed before the renderer goes.
+
+    imgui_md typesets each new formula text into a texture of its own (an ImTextureData
+    registered with imgui) and never lets it go, not even when its context is destroyed;
+    the formula panel shows a new text for every new set of live values, so a slider
+    drag typeset one texture per frame (the viewer grew by about 50 MB per 1 000 frames
+    of edits). So a formula whose numbers are still moving is shown as plain text, and
+    typeset only once it has stayed the same for SETTLE_SECONDS: a drag costs one texture
+    where it stops, not one per frame. A formula not seen before (not only new numbers)
+    is typeset at once. And the memory stays bounded: after MAX_RETYPESET formulas typeset again for
+    new numbers, new numbers stay plain text for the rest of the session (the lesson's
+    own formulas, typeset once each, are not counted)."""
+
+    SETTLE_SECONDS = 0.3
+    MAX_RETYPESET = 200  # about 150 KB each on llvmpipe: ~30 MB at most
 
     def __init__(self) -> None:
         self.available = False
         self.latex = False
         self._ctx = None
         self._md = None
+        self._moving: str | None = None  # the newest formula text, not typeset yet
+        self._moving_since = 0.0
+        self._typeset_shape: str | None = None  # the last typeset text, digits masked
+        self._shapes: set[str] = set()  # every formula typeset, its digits masked
+        self.typeset = 0  # formula texts typeset so far
+        self.retypeset = 0  # of those, for new numbers in the same formula
+        self.shown_plain = 0  # frames that showed a moving formula as plain text
+
+    @property
+    def pending(self) -> bool:
+        """A moving formula waits to be typeset: draw another frame soon."""
+        return self._moving is not None
 
     def setup(self) -> None:
         try:
@@ -47,7 +73,7 @@ class Markdown:
 
     def render_formula(self, text: str) -> None:
         """formula_markdown's text (a str with a `.plain` twin for the fallback)."""
-        if self._md is not None and self.latex:
+        if self._md is not None and self.latex and self._settled(str(text)):
             self._md.render_unindented(str(text))
             return
         from ..formulas import plain_ascii  # noqa: PLC0415
@@ -55,6 +81,39 @@ class Markdown:
         font = imgui.get_font()
         body = getattr(text, "plain", None) or plain(str(text))
         imgui.text_wrapped(plain_ascii(body, lambda ch: font.is_glyph_in_font(ord(ch))))
+
+    def _settled(self, text: str) -> bool:
+        """Typeset `text` now? Yes when it is the text last typeset or a new formula;
+        a new set of numbers in the same formula only once it stops changing."""
+        import re  # noqa: PLC0415
+        import time  # noqa: PLC0415
+
+        now = time.perf_counter()
+        shape = re.sub(r"[-+]?\d[\d.]*", "#", text)
+        if text == self._last_typeset or shape not in self._shapes:  # a formula new here
+            self._moving = None
+            self._shapes.add(shape)
+            return self._typeset(text, shape)
+        if self.retypeset >= self.MAX_RETYPESET:  # the bound: plain numbers from now on
+            self._moving = None
+            self.shown_plain += 1
+            return False
+        if text != self._moving:
+            self._moving, self._moving_since = text, now
+        if now - self._moving_since >= self.SETTLE_SECONDS:
+            self._moving = None
+            self.retypeset += 1
+            return self._typeset(text, shape)
+        self.shown_plain += 1
+        return False
+
+    def _typeset(self, text: str, shape: str) -> bool:
+        if text != self._last_typeset:
+            self.typeset += 1
+        self._last_typeset, self._typeset_shape = text, shape
+        return True
+
+    _last_typeset: str | None = None
 
     def shutdown(self) -> None:
         if self._md is not None:

@@ -1,0 +1,152 @@
+"""The viewer's memory over a long session of edits: does it stay flat?
+
+    .venv/bin/python benchmarks/soak_viewer.py [--frames 20000] [--every 1000]
+                                               [--panels formula,inspector,glcode]
+                                               [--burst 30 --pause 30] [--close formula]
+
+A headless 1280x720 viewer goes through `--frames` frames of random edits as a lecturer's
+slider dragging makes them: `--burst` frames in a row with one edit each (a light's
+ambient, diffuse or position, a material's colours and shininess, blending on and off,
+the fog's mode and density), then `--pause` frames without (0: an edit every frame), and
+a lesson change every 300 frames; the formula, inspector and GL code panels open (and
+every panel the lesson opens), the pointer over the gpu view so that the inspector and
+the formula show a pixel's numbers. Printed every `--every` frames: the process's
+resident memory (RSS, from /proc/self/statm), Python's own allocations (tracemalloc),
+how many formula texts imgui_md has typeset and how many textures imgui holds (imgui_md
+keeps one per typeset formula for good: app/ui/panels/markdown.py). At the end: RSS
+after the warm-up (the first 10 % of the frames) against the last sample and the peak.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import sys
+import time
+import tracemalloc
+from dataclasses import replace
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+
+def rss_mb() -> float:
+    with open("/proc/self/statm") as f:
+        pages = int(f.read().split()[1])
+    return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+def random_edit(scene, rng: random.Random):
+    from app.core.model import Blend, Fog  # noqa: PLC0415
+
+    kind = rng.choice(("light", "light", "material", "material", "blend", "fog"))
+    if kind == "light" and scene.lights:
+        i = rng.randrange(len(scene.lights))
+        light = scene.lights[i]
+        field = rng.choice(("ambient", "diffuse", "position"))
+        if field == "position":
+            value = tuple(round(rng.uniform(-3, 3), 3) for _ in range(3))
+        else:
+            value = tuple(round(rng.uniform(0, 1), 3) for _ in range(3)) + (1.0,)
+        lights = list(scene.lights)
+        lights[i] = replace(light, **{field: value})
+        return replace(scene, lights=tuple(lights))
+    if kind == "material" and scene.objects:
+        i = rng.randrange(len(scene.objects))
+        o = scene.objects[i]
+        m = o.material
+        field = rng.choice(("ambient", "diffuse", "specular", "shininess"))
+        if field == "shininess":
+            m = replace(m, shininess=round(rng.uniform(1, 128), 2))
+        else:
+            m = replace(m, **{field: tuple(round(rng.uniform(0, 1), 3) for _ in range(3))
+                              + (1.0,)})
+        objects = list(scene.objects)
+        objects[i] = replace(o, material=m)
+        return replace(scene, objects=tuple(objects))
+    if kind == "blend" and scene.objects:
+        i = rng.randrange(len(scene.objects))
+        o = scene.objects[i]
+        blend = None if o.blend is not None else Blend("SRC_ALPHA", "ONE_MINUS_SRC_ALPHA")
+        objects = list(scene.objects)
+        objects[i] = replace(o, blend=blend, color=(*o.color[:3], round(rng.uniform(0.2, 1), 2)))
+        return replace(scene, objects=tuple(objects))
+    mode = rng.choice(("linear", "exp", "exp2", None))
+    if mode is None:
+        return replace(scene, fog=None)
+    return replace(scene, fog=Fog(mode=mode, density=round(rng.uniform(0.01, 0.5), 3),
+                                  start=1.0, end=round(rng.uniform(3, 12), 2),
+                                  color=(0.5, 0.5, 0.55, 1.0)))  # (lesson files check fog)
+
+
+def textures(app) -> int:
+    """The textures imgui knows (its font atlas and one per typeset formula: imgui_md
+    never releases those)."""
+    app.imgui.set_current_context(app.imgui_ctx)
+    return len(app.imgui.get_platform_io().textures)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=20000)
+    parser.add_argument("--every", type=int, default=1000)
+    parser.add_argument("--panels", default="formula,inspector,glcode")
+    parser.add_argument("--close", default="", help="panels kept closed, comma separated")
+    parser.add_argument("--burst", type=int, default=30,
+                        help="frames of edits in a row (a slider dragged)...")
+    parser.add_argument("--pause", type=int, default=30,
+                        help="...then frames without (the lecturer explains); 0: edit always")
+    parser.add_argument("--no-lessons", action="store_true",
+                        help="stay on the first lesson (no lesson changes)")
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args(argv)
+
+    import pyglet  # noqa: PLC0415
+
+    pyglet.options["headless"] = True
+    from app.ui.app import ViewerApp  # noqa: PLC0415
+
+    app = ViewerApp(None, headless=True, size=(1280, 720), fixed=False)
+    rng = random.Random(args.seed)
+    panels = {p for p in args.panels.split(",") if p}
+    closed = {p for p in args.close.split(",") if p}
+    tracemalloc.start()
+    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'textures':>8} "
+          f"{'lesson':>22}")
+    samples = []
+    t0 = time.perf_counter()
+    for n in range(1, args.frames + 1):
+        if n % 300 == 1 and not args.no_lessons:
+            app.goto(rng.randrange(len(app.deck)))
+        app.ui.open_panels |= panels
+        app.ui.open_panels -= closed
+        if args.pause == 0 or (n - 1) % (args.burst + args.pause) < args.burst:
+            app.set_scene(random_edit(app.scene, rng))
+        if "view.gpu" in app.widgets.rects:  # the pointer over the gpu view: a pixel's terms
+            x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
+            x = rng.uniform(x0 + 1, x1 - 1)
+            y = app.window.height - rng.uniform(y0 + 1, y1 - 1)
+            app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+        app.step(force=True)
+        if n % args.every == 0 or n == args.frames:
+            current, _ = tracemalloc.get_traced_memory()
+            samples.append((n, rss_mb()))
+            slug = app.lesson.slug if app.lesson else "-"
+            print(f"{n:7d} {samples[-1][1]:8.1f} {current / 2**20:10.1f} "
+                  f"{app.md.typeset:8d} {textures(app):8d} {slug:>22}", flush=True)
+    seconds = time.perf_counter() - t0
+    app.close()
+    warm = [s for s in samples if s[0] >= args.frames * 0.1] or samples
+    base, last = warm[0][1], samples[-1][1]
+    peak = max(r for _, r in warm)
+    print(f"\n{args.frames} frames in {seconds:.0f} s ({seconds / args.frames * 1000:.1f} ms "
+          f"a frame); RSS after warm-up {base:.0f} MB, last {last:.0f} MB "
+          f"({(last - base) / base * 100:+.1f} %), peak {peak:.0f} MB "
+          f"({(peak - base) / base * 100:+.1f} %); target: within 10 %")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
