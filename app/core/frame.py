@@ -7,7 +7,6 @@ depth where the renderer has it.
 
 from __future__ import annotations
 
-import os
 import struct
 import zlib
 from dataclasses import dataclass, field
@@ -65,13 +64,12 @@ def read_png(path: str | Path) -> tuple[np.ndarray, dict[str, str]]:
     naming it (the project's one error for bad input files)."""
     from PIL import Image  # noqa: PLC0415
 
-    from .lesson import MISSING, LessonError  # noqa: PLC0415
+    from .lesson import MISSING, LessonError, stat_regular_file  # noqa: PLC0415
 
     def fail(reason: str) -> LessonError:
         return LessonError(str(path), "", MISSING, reason)
 
-    if not os.path.isfile(path):
-        raise fail("no such file" if not os.path.lexists(path) else "not a regular file")
+    stat_regular_file(path, str(path), "PNG file")
     try:
         with Image.open(path, formats=["PNG"]) as im:  # Pillow refuses > 2 * 89M pixels here
             w, h = im.size  # from the header: nothing decoded yet

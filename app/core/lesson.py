@@ -405,9 +405,10 @@ def _display(path: Path) -> str:
     return path.as_posix()
 
 
-def read_regular_file(path: Path, source: str, limit: int, what: str = "file") -> bytes:
-    """The bytes of `path`, which must be a regular file of at most `limit` bytes: checked
-    before opening, so a FIFO or a device neither hangs nor fills memory."""
+def stat_regular_file(path: str | Path, source: str, what: str = "file") -> os.stat_result:
+    """os.stat of `path`, which must be a regular file (or a link to one): a LessonError
+    naming `source` otherwise, before anything opens it (a FIFO would hang the reader, a
+    device fill its memory). The one check of every input file the program reads."""
     try:
         st = os.stat(path)
     except FileNotFoundError:
@@ -417,6 +418,13 @@ def read_regular_file(path: Path, source: str, limit: int, what: str = "file") -
                           ) from None
     if not stat.S_ISREG(st.st_mode):
         raise LessonError(source, "", MISSING, f"not a regular file ({_file_kind(st.st_mode)})")
+    return st
+
+
+def read_regular_file(path: Path, source: str, limit: int, what: str = "file") -> bytes:
+    """The bytes of `path`, which must be a regular file of at most `limit` bytes
+    (`stat_regular_file`, then the size)."""
+    st = stat_regular_file(path, source, what)
     if st.st_size > limit:
         raise LessonError(source, "", MISSING, f"{st.st_size} bytes: a {what} may have at most "
                           f"{limit} bytes")

@@ -35,14 +35,21 @@ wrong with the file is a LessonError naming it.
 from __future__ import annotations
 
 import os
-import stat
 import struct
 import zlib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .lesson import MISSING, LessonError, parse_scene, parse_toml_text, toml_key, toml_value
+from .lesson import (
+    MISSING,
+    LessonError,
+    parse_scene,
+    parse_toml_text,
+    stat_regular_file,
+    toml_key,
+    toml_value,
+)
 from .model import Light, Material, Object, Scene
 
 _LIGHT_DEFAULTS = Light()
@@ -277,14 +284,11 @@ def png_text(path: str | Path) -> tuple[dict[str, str], bool]:
     def fail(reason: str) -> LessonError:
         return LessonError(source, "", MISSING, reason)
 
+    stat_regular_file(path, source, "PNG file")
     try:
-        if not stat.S_ISREG(os.stat(path).st_mode):
-            raise fail("not a regular file")
         fh = open(path, "rb")  # noqa: SIM115  (closed below)
-    except FileNotFoundError:
-        raise fail("no such file") from None
     except OSError as e:
-        raise fail(f"cannot read the file: {e.strerror or e}") from None
+        raise fail(f"cannot read the PNG file: {e.strerror or e}") from None
     text: dict[str, str] = {}
     total = 0
     with fh:
