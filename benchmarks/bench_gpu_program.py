@@ -12,6 +12,8 @@ icosphere of 20 480 triangles (10 242 vertices, indexed), 512x512, one point lig
 - project phong / gouraud: GpuRenderer.time_frame on the same scene (its specialized program,
   uniform blocks, the per-frame uploads: what the viewer pays per frame).
 - Mesa's fixed function (app/fixed, GL_SMOOTH: Gouraud) on the same scene, for scale.
+- project Phong two-sided (GL_LIGHT_MODEL_TWO_SIDE, the back material on back faces; the
+  sphere shows none): what choosing the side per fragment costs.
 - "program only": the minimal and the project's Phong program drawn again with the uniforms
   they already have (clear + draw + finish, no Python per frame): the shaders alone.
 
@@ -40,7 +42,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from app.core.features import Features  # noqa: E402
 from app.core.mesh import build_mesh  # noqa: E402
-from app.core.model import Camera, Light, Material, Object, Scene, Shading  # noqa: E402
+from app.core.model import (  # noqa: E402
+    Camera,
+    Light,
+    LightModel,
+    Material,
+    Object,
+    Scene,
+    Shading,
+)
 from app.core.spaces import (  # noqa: E402
     clip_from_view,
     normal_matrix,
@@ -91,13 +101,13 @@ void main() {
 """
 
 
-def scene(model: str) -> Scene:
+def scene(model: str, two_side: bool = False) -> Scene:
     material = Material(ambient=(0.2, 0.1, 0.05, 1.0), diffuse=(0.8, 0.5, 0.2, 1.0),
                         specular=(0.9, 0.9, 0.9, 1.0), shininess=32.0)
     light = Light(type="point", position=(2.0, 3.0, 4.0), ambient=(0.1, 0.1, 0.1, 1.0))
     return Scene(camera=Camera(eye=(0.0, 0.0, 3.2)), shading=Shading(model=model),
-                 lights=(light,), objects=(Object(mesh=MESH[0], mesh_params=MESH[1],
-                                                  material=material),),
+                 light_model=LightModel(two_side=two_side), lights=(light,),
+                 objects=(Object(mesh=MESH[0], mesh_params=MESH[1], material=material),),
                  background=(0.1, 0.1, 0.1, 1.0))
 
 
@@ -209,6 +219,8 @@ def main() -> int:
         runs = {"minimal (hand-written)": minimal.draw,
                 "project gpu, Phong": project_draw(renderer, phong, size),
                 "project gpu, Gouraud": project_draw(renderer, gouraud, size),
+                "project gpu, Phong two-sided": project_draw(renderer, scene("phong", True),
+                                                             size),
                 "program only: minimal": minimal.draw_again,
                 "program only: Phong": project_draw_again(renderer, phong, size)}
         finish = renderer.ctx.finish
