@@ -535,8 +535,9 @@ def top_ids(objects: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.
 
 
 # Images above this many pixels render in bands of about this many (memory: a few hundred
-# bytes per pixel of a band at most, whatever the image size).
-BAND_PIXELS = 1 << 19
+# bytes per pixel of a band at most, whatever the image size). At or below it the geometry
+# pass is kept for re-shading: 2^21 covers a 1920x1080 view.
+BAND_PIXELS = 1 << 21
 
 
 class CpuRenderer:

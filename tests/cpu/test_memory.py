@@ -27,8 +27,10 @@ import resource, sys
 from pathlib import Path
 from app.core.lesson import load_lesson
 from app.core.model import Camera, Light, Object, Scene
+import app.cpu.pipeline as pl
 from app.cpu.pipeline import CpuRenderer
 what, w, h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+pl.BAND_PIXELS = int(sys.argv[5]) if len(sys.argv) > 5 else pl.BAND_PIXELS
 if what == "lesson":
     scene = load_lesson(Path(sys.argv[4])).scene
 else:  # a procedural mesh of many triangles
@@ -52,9 +54,10 @@ def peak_mb(*args: str) -> tuple[int, int]:
 def test_a_larger_image_costs_its_output_buffers_not_its_fragments():
     # Output per pixel: RGBA8 (4 B), depth (8 B), object and triangle ids and their one
     # layer (4 x 4 B) = 28 B, some copies of it while the frame is assembled. Without
-    # bands the geometry pass alone kept about 250 B a pixel.
-    _, small = peak_mb("lesson", "1024", "1024", str(LESSON))
-    _, large = peak_mb("lesson", "2048", "2048", str(LESSON))
+    # bands the geometry pass alone keeps about 250 B a pixel.
+    band = str(1 << 18)  # both images in bands (of 256 rows at 1024, 128 at 2048)
+    _, small = peak_mb("lesson", "1024", "1024", str(LESSON), band)
+    _, large = peak_mb("lesson", "2048", "2048", str(LESSON), band)
     extra_pixels = 2048 * 2048 - 1024 * 1024
     per_pixel = (large - small) * 2**20 / extra_pixels
     assert per_pixel < 70, f"{per_pixel:.0f} bytes a pixel ({small} MB -> {large} MB)"
