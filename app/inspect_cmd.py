@@ -104,7 +104,7 @@ def record_text(record) -> list[str]:
                 out.append(f"    GL_LIGHT{t.index} ({t.type}): n.l = {t.n_dot_l:.4f}  "
                            f"d = {t.d:.4f}  c_spot = {t.c_spot:.4f}")
                 out.append(f"      i_amb = {_v(t.i_amb)}  i_diff = {_v(t.i_diff)}  "
-                           f"i_spec = {_v(t.i_spec)}  share = {_v(t.primary + t.secondary)}")
+                           f"i_spec = {_v(t.i_spec)}  share = {_v(t.total)}")
             out.append(f"    i_tot = {_v(li.total)}  clamped = {_v(li.color)}")
         if f.vertex_lighting is not None:
             out.append("  Gouraud: no lighting inside the triangle; the vertices' colours")

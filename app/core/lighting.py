@@ -304,10 +304,6 @@ class Lit:
         """(N, 3) i_tot before clamping: the primary plus the secondary colour."""
         return self.primary + self.secondary
 
-    @property
-    def rgb(self) -> np.ndarray:
-        return self.i_tot
-
 
 def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
     """v: towards the eye, or (0, 0, 1) for GL's infinite viewer."""

@@ -49,6 +49,11 @@ class LightRecord:
     primary: np.ndarray  # (3,) this light's share of the primary colour, as `light` added it
     secondary: np.ndarray  # (3,) and of the specular colour
 
+    @property
+    def total(self) -> np.ndarray:
+        """(3,) this light's share of i_tot: primary + secondary, as `light` added them."""
+        return self.primary + self.secondary
+
     def share(self, lecture_e5: bool) -> tuple[np.ndarray, np.ndarray]:
         """(primary, secondary) recombined from the three terms, d and c_spot by the one
         sum rule (`lighting.light_share`)."""

@@ -15,7 +15,7 @@ Values come from `app.core.lighting`: the material products from its term functi
 (`a_glob`, `i_amb`, ...) and, for a pixel, the record of how the cpu renderer made it
 (`CpuRenderer.inspect(...).fragments[k]`, app/cpu/record.py): the lighting's terms and each
 light's share as `light` added them, the scanline numbers under Gouraud and Phong, fog and
-blending. Nothing here adds terms up on its own: `pixel_sum` reads the shares.
+blending. Nothing here adds terms up on its own: the sum shown is the record's shares.
 
 `formula_plain(...)` gives the same content as Unicode text (i_tot = a_glob ⊗ m_amb + ...),
 for when MicroTeX cannot run; `render_formula(markdown)` draws either.
@@ -315,52 +315,6 @@ class FormulaText(str):
         return obj
 
 
-# --- The numbers at a pixel ------------------------------------------------------------------
-
-
-def _v3(x) -> np.ndarray:
-    return np.asarray(x, dtype=np.float64).reshape(-1)[:3]
-
-
-@dataclass(frozen=True, eq=False)
-class LightSum:
-    index: int
-    type: str
-    primary: np.ndarray  # c_spot d (i_amb + i_diff), or the lecture's c_spot (i_amb + d i_diff)
-    secondary: np.ndarray  # c_spot d i_spec
-
-    @property
-    def rgb(self) -> np.ndarray:
-        return self.primary + self.secondary
-
-
-@dataclass(frozen=True, eq=False)
-class PixelSum:
-    """i_tot at one point, from the record's pieces: a_glob (x) m_amb, m_emi and each
-    light's share as `lighting.light` added it."""
-
-    a_glob: np.ndarray
-    m_emi: np.ndarray
-    lights: tuple[LightSum, ...]
-    primary: np.ndarray  # the shading code's own sums, before clamping
-    secondary: np.ndarray
-    color: np.ndarray  # (4,) after clamping
-
-    @property
-    def total(self) -> np.ndarray:
-        """The colour before clamping (GL clamps primary and secondary apart when
-        GL_SEPARATE_SPECULAR_COLOR is on; their sum is this either way)."""
-        return self.primary + self.secondary
-
-
-def pixel_sum(lighting) -> PixelSum:
-    """The sum of one point's lighting record (`app.cpu.record.Lighting`), read from it."""
-    parts = tuple(LightSum(li.index, li.type, li.primary, li.secondary)
-                  for li in lighting.lights)
-    return PixelSum(lighting.a_glob, lighting.m_emi, parts, lighting.primary,
-                    lighting.secondary, lighting.color)
-
-
 # --- What the formula shows --------------------------------------------------------------------
 
 
@@ -532,14 +486,13 @@ def _e5_note(ctx: _Ctx) -> Block:
 
 
 def _pixel_total(ctx: _Ctx) -> list[Block]:
-    ps = pixel_sum(ctx.terms)
-    blocks = [_point_label(ctx, short=False), _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(ctx.terms.n)),
-                                    v=cat(V, EQ, rgb(ctx.terms.v)))]
-    shown = [rgb(ps.a_glob)] + ([rgb(ps.m_emi)] if ctx.feats.emission else [])
-    for part in ps.lights:
-        t = ctx.light_terms(part.index)
-        li = (ctx.scene.lights[part.index] if part.index < len(ctx.scene.lights)
-              else Light(type=part.type))  # terms from another scene: still add them up
+    lit = ctx.terms  # app.cpu.record.Lighting: each light's share as `lighting.light` added it
+    blocks = [_point_label(ctx, short=False),
+              _p(ctx, "pixel_nv", n=cat(N, EQ, rgb(lit.n)), v=cat(V, EQ, rgb(lit.v)))]
+    shown = [rgb(lit.a_glob)] + ([rgb(lit.m_emi)] if ctx.feats.emission else [])
+    for t in lit.lights:
+        li = (ctx.scene.lights[t.index] if t.index < len(ctx.scene.lights)
+              else Light(type=t.type))  # terms from another scene: still add them up
         spot, att = li.is_spot, li.has_attenuation
         factors, inner = _per_light(ctx, spot, att)
         vals = {C_SPOT.tex: num(t.c_spot, trim=False), D.tex: num(t.d, trim=False)}
@@ -553,15 +506,13 @@ def _pixel_total(ctx: _Ctx) -> list[Block]:
             subst_factors = [vals[x.tex] for x in factors]
         subst = (cat(join(subst_factors, TIMES), TIMES, bpar(subst_inner)) if subst_factors
                  else subst_inner)
-        blocks.append(_light_label(ctx, part.index, li))
-        blocks.append(_eq(cat(sym, EQ, subst, EQ, rgb(part.rgb))))
-        shown.append(rgb(part.rgb))
+        blocks.append(_light_label(ctx, t.index, li))
+        blocks.append(_eq(cat(sym, EQ, subst, EQ, rgb(t.total))))
+        shown.append(rgb(t.total))
     blocks.append(_p(ctx, "pixel_sum"))
-    blocks.append(_eq(cat(I_TOT, EQ, join(shown, PLUS), EQ, rgb(ps.total))))
-    if ctx.entry is not None:
-        blocks.append(_p(ctx, "pixel_clamped", c=rgb(ctx.entry.color)))
-    else:
-        blocks.append(_p(ctx, "pixel_clamped", c=rgb(ps.color)))
+    blocks.append(_eq(cat(I_TOT, EQ, join(shown, PLUS), EQ, rgb(lit.total))))
+    clamped = ctx.entry.color if ctx.entry is not None else lit.color
+    blocks.append(_p(ctx, "pixel_clamped", c=rgb(clamped)))
     return blocks
 
 
@@ -1210,12 +1161,10 @@ __all__ = [
     "DEFAULT_PARTS",
     "PARTS",
     "FormulaText",
-    "PixelSum",
     "create_markdown_context",
     "formula_markdown",
     "formula_plain",
     "latex_to_plain",
-    "pixel_sum",
     "plain_ascii",
     "render_formula",
 ]

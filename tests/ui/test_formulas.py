@@ -30,7 +30,7 @@ from app.core.model import (
 )
 from app.cpu.pipeline import CpuRenderer
 from app.ui import formulas as fm
-from app.ui.formulas import formula_markdown, formula_plain, pixel_sum
+from app.ui.formulas import formula_markdown, formula_plain
 from app.ui.i18n import formulas_en, formulas_eu
 from app.ui.locale_setup import ensure_microtex_locale, locale_works_in_subprocess
 
@@ -290,14 +290,13 @@ def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
     before = np.asarray(entry.color)[:3]
     assert before.max() < 1.0  # nothing clamped: the sum must be the colour itself
 
-    # The function that builds the numbers, against the renderer and against lighting.light.
-    ps = pixel_sum(terms)
-    assert np.allclose(ps.total, before, atol=1e-9)
+    # The record the numbers are read from, against the renderer and against lighting.light.
+    assert np.allclose(terms.total, before, atol=1e-9)
     lit = lt.light(np.asarray(entry.p_eye)[None], np.asarray(terms.n).reshape(1, 3),
                    scene.objects[0].material, lt.eye_lights(scene), scene.light_model,
                    lt.LightingOptions.from_scene(scene))
-    assert np.allclose(ps.total, lit.rgb[0], atol=1e-12)
-    assert all(p.rgb.max() > 0 for p in ps.lights)  # both lights light this pixel
+    assert np.allclose(terms.total, lit.i_tot[0], atol=1e-12)
+    assert all(p.total.max() > 0 for p in terms.lights)  # both lights light this pixel
 
     # The numbers as printed: each light's line and the sum line.
     plain = formula_plain(scene, pixel_terms=terms)
@@ -308,10 +307,10 @@ def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
     assert len(addends) == 4  # a_glob ⊗ m_amb, m_emi, two lights
     assert np.allclose(total, before, atol=1e-3)
     assert np.allclose(sum(addends), total, atol=5e-4 * len(addends) + 1e-9)
-    for light_sum in ps.lights:
+    for light_sum in terms.lights:
         label = f"GL_LIGHT{light_sum.index} ("
         at = next(i for i, line in enumerate(lines) if line.startswith(label))
-        assert np.allclose(rgb_tuples(lines[at + 1])[-1], light_sum.rgb, atol=5e-4 + 1e-9)
+        assert np.allclose(rgb_tuples(lines[at + 1])[-1], light_sum.total, atol=5e-4 + 1e-9)
     # The terms printed for each light are the breakdown's own.
     for t in terms.lights:
         assert f"c_spot = {t.c_spot:.3f}" in plain or t.type != "spot"
@@ -319,7 +318,7 @@ def test_pixel_numbers_sum_to_the_pixel_colour_before_clamping(lecture):
     # The whole fragment entry also works, and the Markdown carries the same numbers.
     md = formula_markdown(scene, pixel_terms=entry)
     assert md.plain.count(fm.rgb(before).txt) >= 2  # the sum and the clamped colour
-    assert fm.rgb(ps.total).tex in md
+    assert fm.rgb(terms.total).tex in md
 
 
 def test_pixel_with_fog_and_blend_entry():

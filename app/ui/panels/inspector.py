@@ -75,7 +75,7 @@ def _lighting_rows(li, tr) -> list[tuple[str, str]]:
         rows.append((f"  i_amb{j}", vec(t.i_amb)))
         rows.append((f"  i_diff{j}", vec(t.i_diff)))
         rows.append((f"  i_spec{j}", vec(t.i_spec)))
-        rows.append((f"  {tr('insp_share')}{j}", vec(t.primary + t.secondary)))
+        rows.append((f"  {tr('insp_share')}{j}", vec(t.total)))
     rows.append(("i_tot", vec(li.total)))
     if li.separate_specular:
         rows.append((tr("insp_secondary"), vec(li.secondary)))
