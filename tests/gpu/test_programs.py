@@ -398,6 +398,28 @@ def test_mesh_params_edits_keep_meshes_and_vertex_arrays_bounded(ctx):
     renderer.release()
 
 
+def test_an_edited_obj_file_is_uploaded_again(ctx, tmp_path):
+    """OBJ meshes are keyed by path, modification time and size: the same file is read
+    once per renderer, an edited one again."""
+    import os  # noqa: PLC0415
+
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
+
+    path = tmp_path / "tri.obj"
+    path.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n", encoding="ascii")
+    scene = make_scene()
+    scene = replace(scene, objects=(replace(scene.objects[0], mesh=str(path), mesh_params=()),))
+    renderer = GpuRenderer(ctx)
+    a = renderer.render(scene, (16, 16)).rgba8
+    renderer.render(scene, (16, 16))
+    assert renderer.mesh_uploads == 1
+    path.write_text("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n", encoding="ascii")
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 10**9))
+    b = renderer.render(scene, (16, 16)).rgba8
+    assert renderer.mesh_uploads == 2 and (a != b).any(), "the edited OBJ was not read again"
+    renderer.release()
+
+
 def test_a_released_program_takes_its_vertex_arrays_along(ctx, monkeypatch):
     from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
 
