@@ -23,6 +23,16 @@ def wait_written(app, dialog, seconds: float = 60.0) -> None:
     app.step(force=True)
 
 
+def click_at(app, x: float, y: float, button) -> None:
+    """Move to (x, y) (pyglet's coordinates, y up), press and release `button`, a frame
+    after each event and one more for imgui to act on the click."""
+    for event, args in (("on_mouse_motion", (0, 0)), ("on_mouse_press", (button, 0)),
+                        ("on_mouse_release", (button, 0))):
+        app.window.dispatch_event(event, x, y, *args)
+        app.step(force=True)
+    app.step(force=True)
+
+
 def test_slider_ids_name_their_lesson_key_paths():
     s = spot_scene()
     assert key_path("material.shininess", s, 1) == "objects[1].material.shininess"
@@ -38,24 +48,10 @@ def test_slider_ids_name_their_lesson_key_paths():
 def test_a_right_click_on_a_slider_offers_sweep_this_value(app):
     show(app, spot_scene(), {"lights"})
     dialog = app.sweep_dialog
-    x, y = center(app, "light0.spot_exponent")
-    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
-    app.step(force=True)
-    app.window.dispatch_event("on_mouse_press", x, y, mouse.RIGHT, 0)
-    app.step(force=True)
-    app.window.dispatch_event("on_mouse_release", x, y, mouse.RIGHT, 0)
-    app.step(force=True)
-    app.step(force=True)
+    click_at(app, *center(app, "light0.spot_exponent"), mouse.RIGHT)
     assert dialog.menu_rect is not None  # the menu is open under the mouse
     x0, y0, x1, y1 = dialog.menu_rect
-    mx, my = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
-    app.window.dispatch_event("on_mouse_motion", mx, my, 0, 0)
-    app.step(force=True)
-    app.window.dispatch_event("on_mouse_press", mx, my, mouse.LEFT, 0)
-    app.step(force=True)
-    app.window.dispatch_event("on_mouse_release", mx, my, mouse.LEFT, 0)
-    app.step(force=True)
-    app.step(force=True)
+    click_at(app, (x0 + x1) / 2, app.window.height - (y0 + y1) / 2, mouse.LEFT)
     assert dialog.request is not None and dialog.request.key == "lights[0].spot_exponent"
     assert "sweep.write" in app.widgets.rects
     app.widgets.inject["sweep.cancel"] = True
