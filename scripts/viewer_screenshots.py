@@ -39,6 +39,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="presentation mode (F5): the views large, the edit panels folded")
     parser.add_argument("--unfolded", action="store_true",
                         help="presentation with the edit panels shown (Tab)")
+    parser.add_argument("--help-panel", action="store_true", help="with the F1 help open")
     parser.add_argument("--lang", default="eu", choices=("eu", "en"))
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "screenshots"))
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
@@ -59,6 +60,7 @@ def main(argv: list[str] | None = None) -> int:
                         shot_dir=Path(tmp))
         app.ui.lang = args.lang
         app.ui.panels_folded = not args.unfolded
+        app.ui.show_help = args.help_panel
         try:
             targets = paths or list(app.deck.paths)
             for path in targets:
@@ -69,6 +71,7 @@ def main(argv: list[str] | None = None) -> int:
                 suffix = "" if (w, h) == (1280, 720) else f"-{w}x{h}"
                 suffix += "-presentation" if args.presentation else ""
                 suffix += "-panels" if args.presentation and args.unfolded else ""
+                suffix += "-help" if args.help_panel else ""
                 suffix += "" if args.lang == "eu" else f"-{args.lang}"
                 dest = out_dir / f"{app.lesson.slug}{suffix}.png"
                 if dest.exists() and not args.force:

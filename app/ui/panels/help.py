@@ -66,11 +66,13 @@ def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
                                imgui.Cond_.always)
     imgui.set_next_window_pos(imgui.ImVec2(w / 2, h / 2), imgui.Cond_.always,
                               imgui.ImVec2(0.5, 0.5))
-    imgui.set_next_window_bg_alpha(0.96)
     imgui.set_next_window_focus()
     flags = imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings \
         | imgui.WindowFlags_.no_move
+    # opaque: the viewer's windows have no background of their own (see _setup_imgui)
+    imgui.push_style_color(imgui.Col_.window_bg, imgui.ImVec4(0.09, 0.09, 0.11, 1.0))
     expanded, still_open = imgui.begin(f"{tr('help_title')}###help", True, flags)
+    imgui.pop_style_color()
     if expanded:
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         pc.w.rects["window.help"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
