@@ -446,6 +446,15 @@ def test_obj_drops_zero_area_triangles_and_unused_vertices(tmp_path):
         ("v 0 0 0\nv 1 0 0\nf 1 2\n", 3, "at least 3 corners"),
         ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/2/3/4 2 3\n", 4, "bad face corner"),
         ("v 0 0 0\ncurv 0 1 1 2\n", 2, "unknown statement 'curv'"),
+        # the number syntax and the index ranges
+        ("v 1_0 0 0\n", 1, "bad number '1_0'"),  # Python's float() reads it as 10
+        ("v 0 0 0\nv ０ 0 0\n", 2, "bad number"),  # nor non-ASCII digits
+        ("v 0 0 inf\n", 1, "not finite"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1_0\n", 4, "bad vertex index '1_0'"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, "3 vertices defined so far"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n", 5, "1 normals defined"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", 4, "0 texture coordinates defined"),
+        ("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", 1, "0 vertices defined so far"),
     ],
 )
 def test_obj_errors_name_file_line_and_reason(tmp_path, text, line, reason):
@@ -475,28 +484,6 @@ def test_obj_missing_file_is_a_mesh_error(tmp_path):
     with pytest.raises(MeshError, match="cannot read") as err:
         read_obj(tmp_path / "absent.obj")
     assert "absent.obj" in str(err.value)
-
-
-@pytest.mark.parametrize(
-    ("text", "line", "reason"),
-    [
-        ("v 1_0 0 0\n", 1, "bad number '1_0'"),  # Python's float() reads it as 10
-        ("v 0 0 0\nv ０ 0 0\n", 2, "bad number"),  # nor non-ASCII digits
-        ("v 0 0 inf\n", 1, "not finite"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1_0\n", 4, "bad vertex index '1_0'"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, "3 vertices defined so far"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n", 5, "1 normals defined"),
-        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", 4, "0 texture coordinates defined"),
-        ("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", 1, "0 vertices defined so far"),
-    ],
-)
-def test_obj_errors_of_the_number_syntax_and_index_ranges(tmp_path, text, line, reason):
-    path = write(tmp_path, text)
-    with pytest.raises(MeshError) as err:
-        read_obj(path)
-    message = str(err.value)
-    assert message.startswith(f"{path}:{line}: "), message
-    assert reason in message, message
 
 
 def obj_text(mesh, corner: str, comments: bool = False, crlf: bool = False) -> str:
