@@ -21,12 +21,14 @@ pins=(-c constraints.txt)
 [[ "${ARGITASUNA_NEWEST:-}" == 1 ]] && pins=()
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${pins[@]}" -e ".[${extras}]"
 
-if [[ $want_tests == 1 ]] && ! command -v Xvfb >/dev/null 2>&1; then
+# Xvfb for the real-window tests, xdotool to resize the window and press keys from outside
+# as a window manager and a lecturer's clicker do (without it they drive pyglet directly).
+if [[ $want_tests == 1 ]] && ! { command -v Xvfb && command -v xdotool; } >/dev/null 2>&1; then
     if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
-        echo "setup: installing Xvfb (for the real-window test)"
+        echo "setup: installing Xvfb and xdotool (for the real-window tests)"
         apt-get update -qq >/dev/null
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xdotool >/dev/null
     else
-        echo "setup: Xvfb is missing and cannot be installed here; the real-window test will be skipped" >&2
+        echo "setup: Xvfb or xdotool is missing and cannot be installed here; the real-window tests will skip or drive pyglet directly" >&2
     fi
 fi
