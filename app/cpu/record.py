@@ -284,9 +284,14 @@ class FragmentRecord:
         colour; Phong: normal before normalizing)."""
         if self.scanline is None:
             return None
-        return self._interpolated() - self.scanline.i_p
+        return self.interpolated - self.scanline.i_p
 
-    def _interpolated(self) -> np.ndarray:
+    @property
+    def interpolated(self) -> np.ndarray | None:
+        """The scanline's quantity at the pixel from the pipeline's own weights (perspective-
+        correct where the scene asks for it); None without a scanline."""
+        if self.scanline is None:
+            return None
         return self.weights @ self.scanline.values[np.argsort(self.scanline.order)]
 
 

@@ -702,9 +702,15 @@ def _spot_blocks(ctx: _Ctx) -> list[Block]:
 # --- Shading ----------------------------------------------------------------------------------
 
 
+def _q(quantity: str, k: str) -> M:
+    """The scanline's quantity with subscript k: I_k (colours) or bold N_k (normals)."""
+    return M(rf"\mathbf{{N}}_{{{k}}}", f"N_{k}") if quantity == "N" else M(f"I_{{{k}}}", f"I_{k}")
+
+
 def _scanline_equations(quantity: str) -> list[M]:
-    q = (lambda k: M(rf"\mathbf{{N}}_{{{k}}}", f"N_{k}")) if quantity == "N" else (
-        lambda k: M(f"I_{{{k}}}", f"I_{k}"))
+    def q(k: str) -> M:
+        return _q(quantity, k)
+
     y, x = M("y", "y"), M("x", "x")
 
     def s(name: str, k: str) -> M:
@@ -741,8 +747,9 @@ def _incremental(quantity: str) -> M:
 
 
 def _scanline_fields(quantity: str) -> dict:
-    q = (lambda k: M(rf"\mathbf{{N}}_{{{k}}}", f"N_{k}")) if quantity == "N" else (
-        lambda k: M(f"I_{{{k}}}", f"I_{k}"))
+    def q(k: str) -> M:
+        return _q(quantity, k)
+
     return {"q1": q("1"), "q2": q("2"), "q3": q("3"), "qa": q("a"), "qb": q("b"), "qp": q("p"),
             "y": M("y", "y"), "x": M("x", "x"), "xa": M("x_{a}", "x_a"), "xb": M("x_{b}", "x_b")}
 
@@ -760,10 +767,6 @@ def _scanline_blocks(ctx: _Ctx, title: bool = True) -> list[Block]:
         blocks.append(_eq(_incremental(quantity)))
     blocks += _scanline_numbers(ctx)
     return blocks
-
-
-def _q(quantity: str, k: str) -> M:
-    return M(rf"\mathbf{{N}}_{{{k}}}", f"N_{k}") if quantity == "N" else M(f"I_{{{k}}}", f"I_{k}")
 
 
 def _val(quantity: str, v) -> M:
@@ -805,7 +808,7 @@ def _scanline_numbers(ctx: _Ctx) -> list[Block]:
         lam = M(r"\lambda", "λ")
         blocks.append(_p(ctx, "scan_perspective_" + q, w=cat(w, EQ, rgb(e.weights)),
                          lam=cat(lam, EQ, rgb(sl.lam)),
-                         v=_val(q, e._interpolated()), d=_val(q, e.perspective_difference)))
+                         v=_val(q, e.interpolated), d=_val(q, e.perspective_difference)))
     else:
         blocks.append(_p(ctx, "scan_screen_" + q, v=_val(q, sl.i_p)))
     if q == "N" and e.lighting is not None:
