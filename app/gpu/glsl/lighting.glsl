@@ -1,8 +1,10 @@
-// lighting.glsl: the lecture's lighting equation, term by term (OpenGL 2.1, 2.14.1).
+// lighting.glsl: the lighting equation, term by term (OpenGL 2.1, 2.14.1). By default
+// OpenGL's equation in the lecture's names, as core/lighting.py computes it:
 //
-//     i_tot = m_emi + a_glob (x) m_amb + sum_i c_spot (d (i_amb + i_diff + i_spec))
+//     i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
 //
-// (GL's form, the default: d scales i_amb too; the lecture's E5 leaves i_amb out of it.)
+// (the lecture's c_spot (i_amb + d (i_diff + i_spec)), ambient not attenuated, is erratum
+// E5, compiled in under LECTURE_E5).
 // Function for function the mirror of app/core/lighting.py and app/core/fog.py, except the
 // terms that do not depend on the point, which core/lighting.py itself computes once per
 // object (FaceProducts below); see SEMANTICS.md for the exact rules. Everything is in eye
@@ -325,6 +327,8 @@ void light(vec3 p, vec3 n, int face, out vec3 primary, out vec3 secondary) {
 #endif
     }
 #endif
+    // i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
+    //       = primary + secondary
 }
 
 // The colour GL hands to rasterization: clamped to [0, 1]. With GL_SEPARATE_SPECULAR_COLOR
