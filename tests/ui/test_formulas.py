@@ -406,13 +406,15 @@ def test_microtex_draws_every_formula_without_errors():
               replace(pixel_scene(), shading=Shading(model="flat", specular="phong"),
                       fog=Fog(mode="exp2"), lecture_form=frozenset({"E2", "E3", "E8"})),
               replace(spot_scene(fog=Fog(mode="linear", distance="radial")),
-                      objects=(Object(blend=Blend("SRC_ALPHA_SATURATE", "ONE_MINUS_DST_ALPHA")),))]
+                      objects=(Object(blend=Blend("SRC_ALPHA_SATURATE", "ONE_MINUS_DST_ALPHA")),)),
+              replace(pixel_scene(), lights=(replace(pixel_scene().lights[0],  # d = ∞ (E4)
+                                                     constant_attenuation=0.0),))]
     snippets: set[str] = set(snippets_g)
     for scene in scenes:
         for lang in ("eu", "en"):
             snippets |= latex_snippets(formula_markdown(scene, lang=lang, which=fm.PARTS,
                                                         pixel_terms=entry))
-    assert len(snippets) > 50
+    assert len(snippets) > 50 and r"d = \infty" in snippets and "10^{-6}" in snippets
     for tex in sorted(snippets):
         a = mt.render(tex, 20.0, 0xFF000000).pixels_as_array().astype(int)
         red = (a[..., 0] > 120) & (a[..., 1] < 60) & (a[..., 3] > 100)
