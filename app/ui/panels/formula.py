@@ -41,7 +41,9 @@ class FormulaText:
     def available(self) -> bool:
         return self._fn is not None
 
-    def get(self, scene, lesson, lang: str, pixel_terms: dict | None, pixel_key=None) -> str:
+    def get(self, scene, lesson, lang: str, pixel_terms=None, pixel_key=None) -> str:
+        """pixel_terms: the inspected pixel's FragmentRecord (app/cpu/record.py), or None;
+        pixel_key: which pixel it is, the cache's key for the record (with the scene)."""
         key = (scene, id(lesson), lang, pixel_key)
         if key == self._key:
             self.stale = False
