@@ -107,6 +107,7 @@ def test_the_viewer_opens_a_real_window_draws_and_its_screenshot_shows_the_panel
 # without xdotool, through pyglet's event dispatch.
 CLASSROOM = textwrap.dedent(r"""
     import json, shutil, subprocess, sys, time
+    from dataclasses import replace
     from app.ui.app import ViewerApp
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
@@ -144,9 +145,14 @@ CLASSROOM = textwrap.dedent(r"""
             # through the X server's keyboard (XTEST) into the focused window
             subprocess.run([xdotool, "windowfocus", wid()], check=True)
             subprocess.run([xdotool, "key", name], check=True)
-        else:
-            symbol = getattr(key_mod, name.upper())
-            app.window.dispatch_event("on_key_press", symbol, 0)
+        else:  # "ctrl+shift+z" as pyglet's symbol and modifiers
+            *mods, last = name.split("+")
+            bits = {"ctrl": key_mod.MOD_CTRL, "shift": key_mod.MOD_SHIFT}
+            modifiers = sum(bits[m] for m in mods)
+            symbol = getattr(key_mod, {"Next": "PAGEDOWN", "Prior": "PAGEUP"}.get(
+                last, last.upper()))
+            app.window.dispatch_event("on_key_press", symbol, modifiers)
+            app.window.dispatch_event("on_key_release", symbol, modifiers)
 
     pump(5)
     app.goto(10)  # lesson 11, the spotlight: the report's case
@@ -159,7 +165,10 @@ CLASSROOM = textwrap.dedent(r"""
             press("Next")
             wait(lambda: app.deck.index != index, 10)
             log["after_lesson_change"] += 1
-        elif k % 3 == 2:  # while the cpu reference renders the new size or scene
+        elif k % 3 == 2:  # while the cpu reference renders a new scene
+            cam = app.scene.camera
+            app.set_scene(replace(app.scene, camera=replace(
+                cam, eye=(cam.eye[0] + 0.3, cam.eye[1], cam.eye[2]))))
             app.step(force=True)
             if not app.cpu_worker.idle:
                 log["during_cpu"] += 1
@@ -193,6 +202,38 @@ CLASSROOM = textwrap.dedent(r"""
         seen.append(app.deck.index)
     log["seen"] = seen
     log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
+
+    # an edit with the mouse, a lesson change and back, undo and redo, Ctrl+S
+    from pathlib import Path
+    from app.core.lesson import load_lesson
+    from app.core.scene_io import canonical_scene
+    app.goto(app.deck.find(Path("lessons/11-argi-fokua.toml")))
+    pump(5)
+    original = app.scene
+    x0, y0, x1, y1 = app.widgets.rects["shading.model.flat"]
+    if xdotool:  # a click through the X server on the flat shading button
+        subprocess.run([xdotool, "mousemove", "--window", wid(), str(int((x0 + x1) / 2)),
+                        str(int((y0 + y1) / 2))], check=True)
+        pump(3)
+        subprocess.run([xdotool, "click", "1"], check=True)
+        pump(4)
+    else:
+        app.set_scene(replace(app.scene, shading=replace(app.scene.shading, model="flat")))
+        pump(2)
+    edited = app.scene
+    log["edited"] = edited != original
+    press("Next"); pump(3)
+    press("Prior"); pump(3)
+    log["edit_kept"] = app.scene == edited
+    press("ctrl+z"); pump(3)
+    log["undone"] = app.scene == original
+    press("ctrl+shift+z"); pump(3)
+    log["redone"] = app.scene == edited
+    before = set(Path(sys.argv[1]).glob("*.toml"))
+    press("ctrl+s"); pump(3)
+    saved = sorted(set(Path(sys.argv[1]).glob("*.toml")) - before)
+    log["saved_equal"] = bool(saved) and load_lesson(saved[0]).scene == canonical_scene(
+        app.scene)
     app.wait_cpu(30)
     future = app.screenshot("window")
     app.step(force=True)
@@ -225,6 +266,8 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     n = log["lessons"]
     assert log["seen"] == list(range(n)) + list(range(n - 2, -1, -1))
     assert log["errors"] == {}
+    steps = {k: log[k] for k in ("edited", "edit_kept", "undone", "redone", "saved_equal")}
+    assert all(steps.values()), steps
     rgba, _ = read_png(log["shot"])
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"
