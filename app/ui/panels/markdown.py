@@ -21,12 +21,12 @@ class Markdown:
     of edits). So a formula whose numbers are still moving is shown as plain text, and
     typeset only once it has stayed the same for SETTLE_SECONDS: a drag costs one texture
     where it stops, not one per frame. A formula not seen before (not only new numbers)
-    is typeset at once. And the memory stays bounded: after MAX_RETYPESET formulas typeset again for
-    new numbers, new numbers stay plain text for the rest of the session (the lesson's
-    own formulas, typeset once each, are not counted)."""
+    is typeset at once. And the memory stays bounded: after MAX_TYPESET formula texts, a
+    text not typeset yet stays plain text for the rest of the session (the lesson texts,
+    typeset once per lesson, are not counted)."""
 
     SETTLE_SECONDS = 0.3
-    MAX_RETYPESET = 200  # about 150 KB each on llvmpipe: ~30 MB at most
+    MAX_TYPESET = 150  # each a few textures of ~100 KB (llvmpipe): some 100 MB at most
 
     def __init__(self) -> None:
         self.available = False
@@ -38,7 +38,6 @@ class Markdown:
         self._typeset_shape: str | None = None  # the last typeset text, digits masked
         self._shapes: set[str] = set()  # every formula typeset, its digits masked
         self.typeset = 0  # formula texts typeset so far
-        self.retypeset = 0  # of those, for new numbers in the same formula
         self.shown_plain = 0  # frames that showed a moving formula as plain text
 
     @property
@@ -90,19 +89,21 @@ class Markdown:
 
         now = time.perf_counter()
         shape = re.sub(r"[-+]?\d[\d.]*", "#", text)
-        if text == self._last_typeset or shape not in self._shapes:  # a formula new here
+        if text == self._last_typeset:
             self._moving = None
-            self._shapes.add(shape)
-            return self._typeset(text, shape)
-        if self.retypeset >= self.MAX_RETYPESET:  # the bound: plain numbers from now on
+            return True
+        if self.typeset >= self.MAX_TYPESET:  # the bound: plain text from now on
             self._moving = None
             self.shown_plain += 1
             return False
+        if shape not in self._shapes:  # a formula new here: at once
+            self._moving = None
+            self._shapes.add(shape)
+            return self._typeset(text, shape)
         if text != self._moving:
             self._moving, self._moving_since = text, now
         if now - self._moving_since >= self.SETTLE_SECONDS:
             self._moving = None
-            self.retypeset += 1
             return self._typeset(text, shape)
         self.shown_plain += 1
         return False
