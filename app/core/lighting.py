@@ -172,7 +172,8 @@ def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False) -> 
 
 def attenuation_gain_at_source(s_c: float, s_l: float, s_q: float) -> float:
     """E4: the lecture's rule s_c + s_l + s_q <= 1 does not stop d > 1; at distance 0 the
-    light is multiplied by 1 / s_c (10x for s_c = 0.1)."""
+    light is multiplied by 1 / s_c (10x for s_c = 0.1). With s_c = 0 that is undefined and
+    this gives the guard's 1 / ATTENUATION_FLOOR (the formula panel says so)."""
     return float(d(s_c, s_l, s_q, np.array(0.0)))
 
 
