@@ -126,18 +126,25 @@ def parse_set(text: str) -> SweepSet:
     if len(parts) not in (2, 3):
         raise SweepError(f"--set {text}: the range must be FROM:TO or FROM:TO:lin|log")
     spacing = parts[2].strip().lower() if len(parts) == 3 else "lin"
-    if spacing not in SPACINGS:
-        raise SweepError(f"--set {text}: spacing {parts[2]!r} must be lin or log")
     start = _number(parts[0], "FROM", text)
     end = _number(parts[1], "TO", text)
-    if spacing == "log" and not (start > 0 and end > 0):
-        raise SweepError(f"--set {text}: log spacing needs FROM and TO > 0 "
-                         f"(v = a (b/a)^t); use lin, or start from a small positive value")
+    check_spacing(f"--set {text}", spacing, start, end)
     key = key.strip()
     return SweepSet(key, parse_key_path(key), start, end, spacing)
 
 
 # --- the maths of the spacing ------------------------------------------------------------------
+
+
+def check_spacing(where: str, spacing: str, start: float, end: float) -> None:
+    """SweepError unless `spacing` is lin or log and, for log, FROM and TO are > 0; `where`
+    opens the message (the --set text, or the key of a SweepSet the viewer built)."""
+    if spacing not in SPACINGS:
+        raise SweepError(f"{where}: spacing {spacing!r} must be lin or log")
+    if spacing == "log" and not (start > 0 and end > 0):
+        raise SweepError(f"{where}: log spacing needs FROM and TO > 0 (v = a (b/a)^t), not "
+                         f"{format_value(start)} and {format_value(end)}; use lin, or start "
+                         "from a small positive value")
 
 
 def spaced(start: float, end: float, frames: int, spacing: str = "lin") -> list[float]:
@@ -274,11 +281,7 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
         raise SweepError(f"--set {sets[0].key}: FROM and TO are both "
                          f"{format_value(sets[0].start)}: nothing would move")
     for s in sets:  # parse_set checks these too; a SweepSet built by hand (the viewer) may not
-        if s.spacing not in SPACINGS:
-            raise SweepError(f"{s.key}: spacing {s.spacing!r} must be lin or log")
-        if s.spacing == "log" and not (s.start > 0 and s.end > 0):
-            raise SweepError(f"{s.key}: log spacing needs FROM and TO > 0 (v = a (b/a)^t), "
-                             f"not {format_value(s.start)} and {format_value(s.end)}")
+        check_spacing(s.key, s.spacing, s.start, s.end)
     data = scene_to_dict(base)
     for ends in ((s.start for s in sets), (s.end for s in sets)):
         apply_values(data, sets, tuple(ends), source)
@@ -372,6 +375,7 @@ __all__ = [
     "SweepError",
     "SweepSet",
     "apply_values",
+    "check_spacing",
     "format_value",
     "frame_values",
     "key_path_text",
