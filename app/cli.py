@@ -246,4 +246,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    # `python -m app.cli`: run app.cli's main, not __main__'s copy, whose UsageError is another
+    # class than the app.cli.UsageError the commands raise (a traceback instead of one line)
+    from app.cli import main as _main
+
+    raise SystemExit(_main())
