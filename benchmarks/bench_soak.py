@@ -4,19 +4,20 @@ it goes (a benchmark that prints numbers, not a timed test).
     .venv/bin/python benchmarks/bench_soak.py [--edits 2000] [--every 100] [--size 128x128]
                                               [--renderers cpu,gpu,fixed] [--isolate]
 
-Each edit changes a light (position, colour, attenuation, spot), the material (colours,
+Each edit changes a light (colour, position, every 50th its type), the material (colours,
 shininess) or the mesh's parameters (segments, rings: a new mesh every time), draws, and
 moves on: the edits of a student dragging sliders for a lecture. Every `--every` edits it
 prints the process's RSS (from /proc, so native memory counts too), its open file
-descriptors, and the fixed worker's RSS when the fixed renderer runs in one (`--isolate`).
+descriptors, the fixed worker's RSS when the fixed renderer runs in one (`--isolate`), and
+the gpu renderer's cached meshes, vertex arrays and programs.
 What to look for: after the first hundred (caches filling), both columns stay flat.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
-import random
 import sys
 import time
 from dataclasses import replace
@@ -43,52 +44,53 @@ def open_fds() -> int:
     return len(os.listdir("/proc/self/fd"))
 
 
-def edited(scene, rng: random.Random):
-    """One random edit of the kind the panels make."""
-    obj = scene.objects[0]
-    light = scene.lights[0]
-    kind = rng.choice(("light", "material", "mesh"))
-    if kind == "light":
-        light = replace(
-            light,
-            position=(rng.uniform(-3, 3), rng.uniform(0.5, 4), rng.uniform(-1, 4), 1.0),
-            diffuse=(rng.random(), rng.random(), rng.random(), 1.0),
-            constant_attenuation=rng.uniform(0.5, 2),
-            linear_attenuation=rng.uniform(0, 0.5),
-            spot_cutoff=rng.choice((180.0, rng.uniform(5, 90))),
-            spot_exponent=rng.uniform(0, 128),
-        )
+LIGHT_TYPES = ("directional", "point", "spot")
+
+
+def edited(scene, k: int):
+    """The scene after edit k: a light (colour, position, and every 50th its type), the
+    material, or the mesh's parameters (each value another mesh)."""
+    obj, light = scene.objects[0], scene.lights[0]
+    a = k / 37.0
+    if k % 3 == 0:
+        kind = LIGHT_TYPES[(k // 50) % 3]
+        light = replace(light, type=kind, diffuse=(0.5 + 0.5 * math.sin(a), 0.7, 0.4, 1.0),
+                        position=(2 * math.cos(a), 2.0, 2 * math.sin(a) + 1.0),
+                        direction=(math.cos(a), 0.8, math.sin(a) + 0.5),
+                        spot_direction=(-math.cos(a), -1.0, -math.sin(a)), spot_cutoff=40.0,
+                        spot_exponent=float(k % 128))
         return replace(scene, lights=(light, *scene.lights[1:]))
-    if kind == "material":
-        material = replace(
-            obj.material,
-            diffuse=(rng.random(), rng.random(), rng.random(), 1.0),
-            specular=(rng.random(), rng.random(), rng.random(), 1.0),
-            shininess=rng.uniform(0, 128),
-        )
-        obj = replace(obj, material=material)
-    else:
-        params = dict(obj.mesh_params)
-        params.update(segments=rng.randint(8, 64), rings=rng.randint(6, 48))
-        obj = replace(obj, mesh_params=tuple(sorted(params.items())))
-    return replace(scene, objects=(obj, *scene.objects[1:]))
+    if k % 3 == 1:
+        m = replace(obj.material, diffuse=(0.3, 0.5 + 0.4 * math.cos(a), 0.2, 1.0),
+                    specular=(0.5, 0.5, 0.5 + 0.4 * math.sin(a), 1.0), shininess=float(k % 128))
+        return replace(scene, objects=(replace(obj, material=m), *scene.objects[1:]))
+    params = (("rings", 6 + k % 40), ("segments", 8 + (k // 3) % 200))
+    return replace(scene, objects=(replace(obj, mesh_params=params), *scene.objects[1:]))
+
+
+def caches(renderer) -> str:
+    """The gpu renderer's cached meshes, vertex arrays and programs (bounded: issue 12)."""
+    if isinstance(renderer, GpuRenderer):
+        return f"{len(renderer._meshes):7d} {len(renderer._vaos):5d} {len(renderer.programs):8d}"
+    return ""
 
 
 def soak(name: str, renderer, scene, args) -> None:
-    rng = random.Random(1)
     start = time.perf_counter()
     print(f"\n{name}: {args.edits} edits at {args.size[0]}x{args.size[1]}")
-    print(f"{'edits':>6s} {'RSS MB':>8s} {'fds':>5s} {'worker MB':>10s} {'ms/edit':>8s}")
+    print(f"{'edits':>6s} {'RSS MB':>8s} {'fds':>5s} {'worker MB':>10s} {'ms/edit':>8s}"
+          + (f" {'meshes':>7s} {'vaos':>5s} {'programs':>8s}" if name == "gpu" else ""))
     last = start
     for i in range(1, args.edits + 1):
-        scene = edited(scene, rng)
+        scene = edited(scene, i)
         frame = renderer.render(scene, args.size)
         if i % args.every == 0:
             now = time.perf_counter()
             worker = frame.info.get("pid")
             extra = f"{rss_mb(worker):10.0f}" if worker and worker != os.getpid() else " " * 10
             ms = (now - last) * 1000 / args.every
-            print(f"{i:6d} {rss_mb():8.0f} {open_fds():5d} {extra} {ms:8.1f}", flush=True)
+            print(f"{i:6d} {rss_mb():8.0f} {open_fds():5d} {extra} {ms:8.1f} {caches(renderer)}",
+                  flush=True)
             last = now
     close = getattr(renderer, "close", None)
     if close:
