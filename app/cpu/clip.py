@@ -39,6 +39,11 @@ class Clipped:
     clip32: np.ndarray  # (T', 3, 4) float32 clip positions as llvmpipe computes them
     unclipped: bool  # every triangle passed whole, in order (weights are the identity)
 
+    @property
+    def original(self) -> np.ndarray:
+        """(T', 3) bool: the vertices that are the source's own (not made by the clipper)."""
+        return (self.weights == 1.0).any(axis=2)
+
 
 def _distances(c: np.ndarray, plane: int) -> np.ndarray:
     axis, sign = _PLANES[plane]
@@ -161,11 +166,22 @@ def _clip_polygons(c32: np.ndarray, mask: np.ndarray, planes):
     return src[order], w_out[order], c_out[order]
 
 
-def window32(clip32: np.ndarray, width: int, height: int) -> np.ndarray:
+def window32(clip32: np.ndarray, width: int, height: int,
+             fused: np.ndarray | None = None) -> np.ndarray:
     """(..., 4) float32 clip positions -> (..., 2) float32 window x and GL's y (up), as
-    gallium's viewport transform: x * (1 / w) * (w / 2) + w / 2."""
+    gallium's viewport transform: ndc = x * (1 / w), then ndc * (w / 2) + w / 2. Where
+    `fused` (the vertices the shader stage wrote: draw's LLVM code, lp_build_fmuladd) the
+    last step is one fused multiply-add; elsewhere (vertices the clipper made, in C) a
+    multiply and an add, each rounded."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         oow = np.float32(1.0) / clip32[..., 3]
-        x = clip32[..., 0] * oow * np.float32(width / 2) + np.float32(width / 2)
-        y = clip32[..., 1] * oow * np.float32(height / 2) + np.float32(height / 2)
-    return np.stack([x, y], axis=-1)
+        out = []
+        for axis, size in ((0, width), (1, height)):
+            ndc = clip32[..., axis] * oow
+            half = np.float32(size / 2)
+            plain = ndc * half + half
+            if fused is not None:
+                fma = (ndc.astype(np.float64) * half + half).astype(np.float32)
+                plain = np.where(fused, fma, plain)
+            out.append(plain)
+    return np.stack(out, axis=-1)

@@ -239,7 +239,7 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
     window = window_from_ndc(width, height)
     win = ndc @ window[:3, :3].T + window[:3, 3]
     xy = win[..., :2]
-    fixed = snap_gl(window32(cl.clip32, width, height), height) if snap else None
+    fixed = snap_gl(window32(cl.clip32, width, height, cl.original), height) if snap else None
     if rasterizer == "scanline":
         frags = rasterize_scanline(xy, width, height)
         if rows is not None:

@@ -81,3 +81,13 @@ def test_what_stays_different_is_a_depth_tie_not_coverage(gpu):
     depths = np.sort(np.array(depths), axis=0)
     # at each differing pixel the two nearest surfaces are within float32's precision
     assert (depths[1] - depths[0] < 1e-6).all(), depths[:2]
+
+
+def test_the_viewport_transform_is_fused_as_llvmpipe_fuses_it(gpu):
+    # Lesson 13 at 1920x1080: one pixel whose coverage depends on whether a vertex's
+    # x * (W / 2) + W / 2 is rounded once (a fused multiply-add, as draw's LLVM code does
+    # for the vertices the shader wrote) or twice; the cpu follows llvmpipe.
+    scene = load_lesson(ROOT / "lessons" / "13-opengl-argiak.toml").scene
+    size = (1920, 1080)
+    err, at = worst(CpuRenderer().render(scene, size).rgba8, gpu.render(scene, size).rgba8)
+    assert err <= 1, f"{err}/255 at {at}"
