@@ -211,14 +211,15 @@ def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
     y + 0.5): E_ab(p) = (b - a) x (p - a) over twice the area, the edge opposite each
     vertex. Given the snapped positions, a sliver flat in float64 but not once snapped
     (or flipped by the snap) takes its weights from the snapped triangle instead."""
-    cx, cy = x + 0.5, y + 0.5
-    lam = []
-    for i, j in _EDGES:
-        a, b = xy[tri, i], xy[tri, j]
-        lam.append((b[:, 0] - a[:, 0]) * (cy - a[:, 1]) - (b[:, 1] - a[:, 1]) * (cx - a[:, 0]))
+    cx, cy = (x + 0.5)[:, None], (y + 0.5)[:, None]
+    # per triangle and edge a -> b: (b_x - a_x, b_y - a_y, a_x, a_y), gathered in one take
+    i, j = [e[0] for e in _EDGES], [e[1] for e in _EDGES]
+    coef = np.concatenate([xy[:, j] - xy[:, i], xy[:, i]], axis=2)  # (T, 3, 4)
+    g = np.take(coef, tri, axis=0)
+    lam = g[..., 0] * (cy - g[..., 3]) - g[..., 1] * (cx - g[..., 2])
     area = signed_area2(xy)[tri]
     with np.errstate(divide="ignore", invalid="ignore"):
-        weights = np.stack(lam, axis=1) / area[:, None]
+        weights = lam / area[:, None]
     if fixed is not None:
         fixed_sign = _fixed_sign(fixed[tri])  # 0 where not snapped (far-off vertices)
         bad = (~np.isfinite(weights).all(axis=1) | (np.sign(area) != fixed_sign)) \
