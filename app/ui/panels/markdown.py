@@ -37,6 +37,7 @@ class Markdown:
         self._moving_since = 0.0
         self._typeset_shape: str | None = None  # the last typeset text, digits masked
         self._shapes: set[str] = set()  # every formula typeset, its digits masked
+        self._typeset_texts: set[str] = set()  # every formula typeset (at most MAX_TYPESET)
         self.typeset = 0  # formula texts typeset so far
         self.shown_plain = 0  # frames that showed a moving formula as plain text
 
@@ -82,14 +83,15 @@ class Markdown:
         imgui.text_wrapped(plain_ascii(body, lambda ch: font.is_glyph_in_font(ord(ch))))
 
     def _settled(self, text: str) -> bool:
-        """Typeset `text` now? Yes when it is the text last typeset or a new formula;
-        a new set of numbers in the same formula only once it stops changing."""
+        """Typeset `text` now? Yes when imgui_md has typeset it before (it keeps them) or
+        it is a new formula; a new set of numbers in the same formula only once it stops
+        changing; nothing new after MAX_TYPESET."""
         import re  # noqa: PLC0415
         import time  # noqa: PLC0415
 
         now = time.perf_counter()
         shape = re.sub(r"[-+]?\d[\d.]*", "#", text)
-        if text == self._last_typeset:
+        if text in self._typeset_texts:  # imgui_md has it: no new texture
             self._moving = None
             return True
         if self.typeset >= self.MAX_TYPESET:  # the bound: plain text from now on
@@ -109,12 +111,11 @@ class Markdown:
         return False
 
     def _typeset(self, text: str, shape: str) -> bool:
-        if text != self._last_typeset:
+        if text not in self._typeset_texts:
             self.typeset += 1
-        self._last_typeset, self._typeset_shape = text, shape
+            self._typeset_texts.add(text)
+        self._typeset_shape = shape
         return True
-
-    _last_typeset: str | None = None
 
     def shutdown(self) -> None:
         if self._md is not None:
