@@ -23,7 +23,10 @@ class Markdown:
     where it stops, not one per frame. A formula not seen before (not only new numbers)
     is typeset at once. And the memory stays bounded: after MAX_TYPESET formula texts, a
     text not typeset yet stays plain text for the rest of the session (the lesson texts,
-    typeset once per lesson, are not counted)."""
+    typeset once per lesson, are not counted). Only the text last typeset is shown
+    typeset again: imgui_md's own cache drops old entries and leaks their textures, so
+    going back to an older text makes new textures (tried: showing every text typeset so
+    far typeset again made twice as many textures in the soak)."""
 
     SETTLE_SECONDS = 0.3
     MAX_TYPESET = 150  # each a few textures of ~100 KB (llvmpipe): some 100 MB at most
@@ -37,7 +40,6 @@ class Markdown:
         self._moving_since = 0.0
         self._typeset_shape: str | None = None  # the last typeset text, digits masked
         self._shapes: set[str] = set()  # every formula typeset, its digits masked
-        self._typeset_texts: set[str] = set()  # every formula typeset (at most MAX_TYPESET)
         self.typeset = 0  # formula texts typeset so far
         self.shown_plain = 0  # frames that showed a moving formula as plain text
 
@@ -83,15 +85,14 @@ class Markdown:
         imgui.text_wrapped(plain_ascii(body, lambda ch: font.is_glyph_in_font(ord(ch))))
 
     def _settled(self, text: str) -> bool:
-        """Typeset `text` now? Yes when imgui_md has typeset it before (it keeps them) or
-        it is a new formula; a new set of numbers in the same formula only once it stops
-        changing; nothing new after MAX_TYPESET."""
+        """Typeset `text` now? Yes when it is the text last typeset or a new formula;
+        a new set of numbers in the same formula only once it stops changing."""
         import re  # noqa: PLC0415
         import time  # noqa: PLC0415
 
         now = time.perf_counter()
         shape = re.sub(r"[-+]?\d[\d.]*", "#", text)
-        if text in self._typeset_texts:  # imgui_md has it: no new texture
+        if text == self._last_typeset:
             self._moving = None
             return True
         if self.typeset >= self.MAX_TYPESET:  # the bound: plain text from now on
@@ -111,11 +112,12 @@ class Markdown:
         return False
 
     def _typeset(self, text: str, shape: str) -> bool:
-        if text not in self._typeset_texts:
+        if text != self._last_typeset:
             self.typeset += 1
-            self._typeset_texts.add(text)
-        self._typeset_shape = shape
+        self._last_typeset, self._typeset_shape = text, shape
         return True
+
+    _last_typeset: str | None = None
 
     def shutdown(self) -> None:
         if self._md is not None:
