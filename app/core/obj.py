@@ -196,10 +196,55 @@ def _compact(keys: np.ndarray, bound: int) -> tuple[np.ndarray, np.ndarray]:
 # --- The fast path ---------------------------------------------------------------------
 
 _LINES = {kw: re.compile(rb"^" + kw + rb"[ \t]+(.*)$", re.M) for kw in (b"v", b"vn", b"vt", b"f")}
-_OTHER = re.compile(rb"^(?!(?:v|vn|vt|f)[ \t])(.*)$", re.M)
-_SHORT_FACE = re.compile(rb"^[^ \n]*(?: [^ \n]*)?$", re.M)  # a face line with < 3 corners
 _NUMBER_CHARS = b"0123456789.+-eE \t\r"
 _INDEX_CHARS = b"0123456789/ \t\r"
+
+
+# Line kinds of the fast path, told apart by their first bytes.
+_OTHER_LINE, _V, _VN, _VT, _F = range(5)
+_KEYWORDS = {_V: b"v", _VN: b"vn", _VT: b"vt", _F: b"f"}
+# A file whose lines of one kind come in more runs than this is split by the regexes.
+_MAX_RUNS = 64
+
+
+def _line_kinds(data: bytes):
+    """(kind, start, end) of every line, in numpy: the kind from its first three bytes
+    (`v`, `vn`, `vt` or `f` followed by a space or tab, as `_LINES` matches them)."""
+    arr = np.frombuffer(data + b"\n\n\n", dtype=np.uint8)
+    ends = np.flatnonzero(arr[:len(data)] == 10)
+    if not data.endswith(b"\n") and data:
+        ends = np.append(ends, len(data))
+    starts = np.concatenate([[0], ends[:-1] + 1]) if len(ends) else ends
+    b0, b1, b2 = arr[starts], arr[starts + 1], arr[starts + 2]
+    blank1, blank2 = (b1 == 32) | (b1 == 9), (b2 == 32) | (b2 == 9)
+    kind = np.full(len(starts), _OTHER_LINE, dtype=np.int8)
+    v = b0 == ord("v")
+    kind[v & blank1] = _V
+    kind[v & (b1 == ord("n")) & blank2] = _VN
+    kind[v & (b1 == ord("t")) & blank2] = _VT
+    kind[(b0 == ord("f")) & blank1] = _F
+    return kind, starts, ends
+
+
+def _bodies(data: bytes, kind, starts, ends, k: int):
+    """The lines of kind k with each keyword blanked out (a -1 in place of `f`: the start
+    of a face), one bytes object, and their count; None where a keyword's letters appear
+    elsewhere in them (not a number line then: the line reader says why). Cut from the
+    file in the runs the lines come in, or gathered by a regex when there are many."""
+    at = np.flatnonzero(kind == k)
+    keyword = _KEYWORDS[k]
+    if not len(at):
+        return b"", 0
+    run_start = at[np.concatenate([[True], np.diff(at) != 1])]
+    if len(run_start) <= _MAX_RUNS:
+        run_end = at[np.concatenate([np.diff(at) != 1, [True]])]
+        text = b"\n".join(data[starts[a]:ends[b]]
+                          for a, b in zip(run_start, run_end, strict=True))
+    else:
+        text = b"\n".join(keyword + b" " + line for line in _LINES[keyword].findall(data))
+    if sum(text.count(c) for c in (keyword[:1], keyword[1:]) if c) != len(keyword) * len(at):
+        return None
+    return text.replace(keyword, b"-1" if k == _F else b" " * len(keyword)), len(at)
 
 
 def _parse_fast(data: bytes):
@@ -208,73 +253,81 @@ def _parse_fast(data: bytes):
     one corner format and positive indices; every index to a vertex defined before the
     first face. None for anything else (the line reader then reads it, and finds what is
     wrong if anything is)."""
-    found = {kw: rx.findall(data) if kw in data else [] for kw, rx in _LINES.items()}
-    lines = data.count(b"\n") + (not data.endswith(b"\n"))
-    others = lines - sum(len(f) for f in found.values())
-    for line in _OTHER.findall(data) if others else ():  # blank, comment, ignored: few
-        words = line.split(b"#", 1)[0].split()
+    kind, starts, ends = _line_kinds(data)
+    for i in np.flatnonzero(kind == _OTHER_LINE):  # blank, comment, ignored: few
+        words = data[starts[i]:ends[i]].split(b"#", 1)[0].split()
         if words and words[0].decode("ascii", "replace") not in _IGNORED:
             return None
+    bodies = {k: _bodies(data, kind, starts, ends, k) for k in _KEYWORDS}
+    if any(b is None for b in bodies.values()):
+        return None
     try:
-        v = _numbers_of(found[b"v"], 3)
-        vn = _numbers_of(found[b"vn"], 3)
+        v = _numbers_of(*bodies[_V], 3)
+        vn = _numbers_of(*bodies[_VN], 3)
     except ValueError:
         return None
     if v is None or vn is None or not (np.isfinite(v).all() and np.isfinite(vn).all()):
         return None
-    vt = b" ".join(found[b"vt"])
-    if vt.translate(None, _NUMBER_CHARS):
+    if bodies[_VT][0].translate(None, _NUMBER_CHARS + b"\n"):
         return None
     if len(vn):
         length = np.linalg.norm(vn, axis=1)
         if (length == 0).any():
             return None
         vn = vn / length[:, None]
-    faces = found[b"f"]
-    if not faces:
+    faces, n_faces = bodies[_F]
+    if not n_faces:
         return v, vn, np.zeros((0, 2), dtype=np.int64)
-    first_face = data.find(b"\nf") + 1 if not data.startswith(b"f") else 0
-    head = data[:first_face]
-    defined = (head.count(b"\nv ") + head.count(b"\nv\t") + head.startswith((b"v ", b"v\t")),
-               head.count(b"\nvt") + head.startswith(b"vt"),
-               head.count(b"\nvn") + head.startswith(b"vn"))
-    corners = _faces_of(faces, defined)
+    head = kind[:np.flatnonzero(kind == _F)[0]]
+    defined = tuple(int(np.count_nonzero(head == k)) for k in (_V, _VT, _VN))
+    corners = _faces_of(faces, n_faces, defined)
     return None if corners is None else (v, vn, corners)
 
 
-def _numbers_of(lines: list[bytes], count: int):
-    """(L, count) numbers, or None unless each line has exactly `count` plain numbers."""
-    text = b" ".join(lines)
-    if text.translate(None, _NUMBER_CHARS):
+def _numbers_of(text: bytes, lines: int, count: int):
+    """(L, count) numbers of a body of `lines` lines, or None unless they are plain
+    numbers, `count` per line on average."""
+    if text.translate(None, _NUMBER_CHARS + b"\n"):
         return None
     values = _fromstring(text, np.float64)
-    if values is None or len(values) != count * len(lines):
+    if values is None or len(values) != count * lines:
         return None
     return values.reshape(-1, count)
 
 
-def _faces_of(faces: list[bytes], defined: tuple[int, int, int]):
-    """(3 T, 2) corners (position, normal or -1) of the f lines, fanned round each face's
-    first corner; None unless every corner has one format and a positive index in range."""
-    text = b"\n".join(faces)
-    if text.translate(None, _INDEX_CHARS + b"\n"):
+def _faces_of(text: bytes, n_faces: int, defined: tuple[int, int, int]):
+    """(3 T, 2) corners (position, normal or -1) of the f lines (`_bodies`: each begins
+    with -1), fanned round each face's first corner; None unless every corner has one
+    format and a positive index in range.
+
+    The lines are parsed in one `np.fromstring`; no index can be negative here ('-' sends
+    the file to the line reader), so the -1s mark where each face starts and their
+    spacing gives its corner count: no Python work per line."""
+    if text.replace(b"-1", b"").translate(None, _INDEX_CHARS + b"\n") or \
+            text.count(b"-") != n_faces:
         return None  # comments, negative indices, anything else: the line reader
-    tokens = text.split()
-    if not tokens:
+    head = text[:text.find(b"\n")].split()
+    if len(head) < 2:
         return None
-    head = tokens[0]
-    slashes, double = head.count(b"/"), b"//" in head
-    if slashes > 2 or text.count(b"/") != slashes * len(tokens) or \
-            text.count(b"//") != (len(tokens) if double else 0):
-        return None
-    sizes = _corner_counts(text, faces)
-    if (sizes < 3).any() or sizes.sum() != len(tokens):
+    slashes, double = head[1].count(b"/"), b"//" in head[1]
+    if slashes > 2:
         return None
     flat = text.replace(b"//", b"/0/") if double else text
     values = _fromstring(flat.replace(b"/", b" "), np.int64)
-    if values is None or len(values) % len(tokens):
+    if values is None:
         return None
-    values = values.reshape(len(tokens), -1)
+    starts = np.flatnonzero(values == -1)
+    per_corner = slashes + 1
+    counts = np.diff(np.append(starts, len(values))) - 1  # numbers per face line
+    n_corners = (len(values) - n_faces) // per_corner
+    if len(starts) != n_faces or (counts % per_corner).any() or \
+            text.count(b"/") != slashes * n_corners or \
+            text.count(b"//") != (n_corners if double else 0):
+        return None
+    sizes = counts // per_corner
+    if (sizes < 3).any():
+        return None
+    values = np.delete(values, starts).reshape(n_corners, per_corner)
     n_v, n_vt, n_vn = defined
     if not ((values[:, 0] >= 1) & (values[:, 0] <= n_v)).all():
         return None
@@ -309,14 +362,3 @@ def _fromstring(text: bytes, dtype):
             return np.fromstring(text, dtype=dtype, sep=" ")
         except (ValueError, DeprecationWarning):
             return None
-
-
-def _corner_counts(text: bytes, faces: list[bytes]) -> np.ndarray:
-    """Corners per face line: counted in numpy when the corners are separated by single
-    spaces (the usual layout), else by splitting each line."""
-    if b"\t" in text or b"\r" in text or b"  " in text or b" \n" in text or \
-            b"\n " in text or text.startswith(b" ") or text.endswith(b" "):
-        return np.array([len(f.split()) for f in faces])
-    if text.count(b" ") == 2 * len(faces) and not _SHORT_FACE.search(text):
-        return np.full(len(faces), 3)  # no line has fewer than 2 spaces: all have 2
-    return np.fromiter((f.count(b" ") for f in faces), dtype=np.int64, count=len(faces)) + 1
