@@ -23,6 +23,9 @@ warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
   slider -> cpu     from the frame that changes a light until the frame that shows the
                     cpu view (and the difference) current for it
   camera -> cpu     the same for an orbit step, which redoes the cpu's geometry pass
+  orbit -> coarse   a drag on the cpu view (real mouse events): from the frame that gets
+                    the move until the frame that shows the cpu view's coarse
+                    (quarter-resolution) image of the moved camera
   open -> exercise  (a lesson with an exercise) from opening the lesson until the lesson
                     panel shows the error against the target: the target's render, then the
                     attempt's, on the exercise thread
@@ -33,7 +36,7 @@ warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
 column of its own, not as a hidden tab, to measure what it costs each frame.
 
 Targets on the 2-core machine: <= 16 ms per frame for the UI and gpu view; the cpu view
-current within 100 ms of a slider change.
+current within 100 ms of a slider change; its coarse image within 50 ms of a camera move.
 """
 
 from __future__ import annotations
@@ -69,6 +72,40 @@ def frame(app, force: bool = False) -> float:
 def pct(values, q: float) -> float:
     values = sorted(values)
     return values[min(len(values) - 1, int(q * len(values)))]
+
+
+def orbit_latencies(app, trials: int, settle) -> tuple[list[float], list[float]]:
+    """Each trial: the camera at rest and the cpu view full, the mouse pressed on the cpu
+    view, one drag event; the time until the frame that shows the coarse image of the
+    camera it moved to. Also each coarse render's own time (on its worker)."""
+    from pyglet.window import mouse  # noqa: PLC0415
+
+    vs = app.views
+    latencies, renders = [], []
+    for _ in range(trials):
+        settle()
+        x0, y0, x1, y1 = app.widgets.rects["view.cpu"]
+        x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+        app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+        frame(app)
+        app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
+        frame(app)
+        frame(app)
+        before = app.scene
+        t0 = time.perf_counter()
+        app.window.dispatch_event("on_mouse_drag", x + 6, y, 6, 0, mouse.LEFT, 0)
+        while time.perf_counter() - t0 < 5.0:
+            frame(app)
+            c = vs.coarse_shown
+            if vs.cpu_coarse and app.scene is not before and c.scene is app.scene:
+                break
+        else:
+            raise RuntimeError("no coarse cpu image within 5 s of a camera move")
+        latencies.append(time.perf_counter() - t0)
+        renders.append(vs.coarse_shown.frame.seconds)
+        app.window.dispatch_event("on_mouse_release", x + 6, y, mouse.LEFT, 0)
+        frame(app)
+    return latencies, renders
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -169,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
                   for k in range(args.trials)]
         camera = [latency(lambda s: replace(s, camera=orbit(s.camera, 3.0, 0.0)))
                   for _ in range(args.trials)]
+        orbit_coarse, coarse_render = orbit_latencies(app, args.trials, settle)
         judged = []
         if open_to_exercise is not None:
             for k in range(args.trials):
@@ -196,13 +234,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{'slider -> exercise error':28s}{ms(statistics.median(judged)):>10s}"
               f"{ms(pct(judged, 0.9)):>10s}{ms(max(judged)):>10s}")
         print(f"{'open -> exercise error':28s}{ms(open_to_exercise):>10s}")
+    print(f"{'orbit -> coarse cpu shown':28s}{ms(statistics.median(orbit_coarse)):>10s}"
+          f"{ms(pct(orbit_coarse, 0.9)):>10s}{ms(max(orbit_coarse)):>10s}")
+    print(f"{'coarse cpu render (worker)':28s}{ms(statistics.median(coarse_render)):>10s}")
     print(f"{'gpu view draw alone':28s}{ms(gpu_draw):>10s}")
     print(f"{'cpu render (last, worker)':28s}{ms(cpu_shade):>10s}")
     ok_frame = statistics.median(drag) <= 0.016
     ok_cpu = statistics.median(slider) <= 0.100
     print()
+    ok_orbit = statistics.median(orbit_coarse) <= 0.050
     print(f"target: frame <= 16 ms while dragging: {'met' if ok_frame else 'NOT met'}; "
-          f"cpu current <= 100 ms after a slider change: {'met' if ok_cpu else 'NOT met'}")
+          f"cpu current <= 100 ms after a slider change: {'met' if ok_cpu else 'NOT met'}; "
+          f"coarse cpu <= 50 ms after a camera move: {'met' if ok_orbit else 'NOT met'}")
     return 0
 
 

@@ -763,6 +763,9 @@ class ViewerApp:
         frame = views_window.ViewsFrame(pc, self.views, self.scene, self._layout, visible,
                                         self.lesson)
         self.scene, shown = views_window.draw(frame, self._window, title)
+        if "camera" in shown:  # the cpu view's coarse frame, asked for before the panels
+            self.views.camera_moved(self.scene, self.render_size, ui.views)
+            shown = [a for a in shown if a != "camera"]
         actions += [(a,) for a in shown]
         sources = info.InfoFrame(pc, self.views, self.scene, self.render_size, self.deck,
                                  self.lesson, self.lesson_error, self.md, self.formula,

@@ -7,6 +7,7 @@ pictures. Everything is asked for a Scene and a render size; nothing here draws 
     vs.poll(lesson)               finished frames into their textures; True: redraw
     vs.render(scene, size, ...)   after the panels edited the Scene: gpu now, others queued
     vs.cpu_current(scene, size)   the cpu view shows this Scene at this size
+    vs.camera_moved(scene, ...)   a drag or the wheel moved the camera: coarse cpu frames
     vs.close_workers(); vs.release()
 """
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import time
 
 from ..core.model import Scene
 from .views import (
@@ -28,6 +30,15 @@ from .views import (
 )
 
 PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn frames
+# While the camera moves the cpu view follows it at a quarter of its resolution (a render
+# of ~1/16 of the pixels, tens of ms, where the full one takes hundreds); the camera rests
+# once no drag or wheel step has moved it for this long, and the full image is rendered.
+COARSE_DIVISOR = 4
+REST_SECONDS = 0.25
+
+
+def coarse_size(size) -> tuple[int, int]:
+    return (max(1, int(size[0]) // COARSE_DIVISOR), max(1, int(size[1]) // COARSE_DIVISOR))
 
 
 class ViewSet:
@@ -42,6 +53,14 @@ class ViewSet:
         self.diff_tex = ImageTexture(ctx, retired=self.retired)
         self.fixed_tex = ImageTexture(ctx, retired=self.retired)
         self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
+        # the coarse frames on a renderer of their own: they do not wait for a full render
+        # in progress, nor evict its geometry pass
+        self.coarse_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu-coarse")
+        self.coarse_tex = ImageTexture(ctx, retired=self.retired)
+        self.coarse_shown = None  # the Result in coarse_tex
+        self.cpu_coarse = False  # the cpu view shows coarse_tex: newer than cpu_shown
+        self._moved_at = -1e9  # perf_counter of the last camera gesture
+        self._coarse_requested: tuple | None = None
         self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
             else None
         # exercise mode: the attempt judged on a thread of its own, the two pictures shown
@@ -77,6 +96,24 @@ class ViewSet:
         r = self.cpu_shown
         return r is not None and r.frame is not None and r.matches(scene, size)
 
+    @property
+    def moving(self) -> bool:
+        """The camera moved by a gesture less than REST_SECONDS ago."""
+        return time.perf_counter() - self._moved_at < REST_SECONDS
+
+    def camera_moved(self, scene: Scene, size, views: dict) -> None:
+        """A drag or the wheel moved the camera to `scene`'s: its coarse cpu frame is
+        asked for at once, not after the rest of the frame's panels (the 50 ms target)."""
+        self._moved_at = time.perf_counter()
+        if views.get("cpu") or views.get("diff"):
+            self._request_coarse(scene, size)
+
+    def _request_coarse(self, scene: Scene, size) -> None:
+        coarse = (scene, coarse_size(size))
+        if not _same(self._coarse_requested, coarse):
+            self.coarse_worker.request(*coarse)
+            self._coarse_requested = coarse
+
     def fixed_current(self, scene: Scene, size) -> bool:
         r = self.fixed_shown
         return r is not None and r.frame is not None and r.matches(scene, size)
@@ -85,8 +122,8 @@ class ViewSet:
         return self.diff is not None and self._diff_key == self._diff_key_now(scene, size)
 
     def _diff_key_now(self, scene: Scene, size):
-        if not self.cpu_current(scene, size) or self.gpu.scene is None:
-            return None
+        if self.cpu_coarse or not self.cpu_current(scene, size) or self.gpu.scene is None:
+            return None  # never a coarse cpu image against the full gpu one
         if not (self.gpu.scene is scene or self.gpu.scene == scene):
             return None
         return (id(self.cpu_shown), self.gpu.draws)
@@ -113,7 +150,22 @@ class ViewSet:
                 self.cpu_tex.upload(r.frame.rgba8)
                 self.times.add("cpu", r.frame.seconds)
             self.cpu_shown = r
+            c = self.coarse_shown
+            if self.cpu_coarse and (c is None or r.requested_at >= c.requested_at):
+                self.cpu_coarse = False  # asked for after the coarse one: it replaces it
             self._update_diff(scene, size)
+        r = self.coarse_worker.poll()
+        if r is not None and r.frame is not None:
+            full = self.cpu_shown
+            if full is None or full.frame is None or r.requested_at > full.requested_at:
+                self.coarse_tex.upload(r.frame.rgba8)
+                self.coarse_shown = r
+                self.cpu_coarse = True
+                dirty = True
+        if not self.moving and self._coarse_requested is not None:
+            # the camera rests: the full image, even if no frame is drawn meanwhile
+            self._coarse_requested = None
+            dirty = True
         if self.fixed_worker is not None:
             r = self.fixed_worker.poll()
             if r is not None:
@@ -145,9 +197,13 @@ class ViewSet:
         `judge`: the lesson panel is open, so an exercise is judged."""
         want = (scene, size)
         cpu_wanted = views.get("cpu") or views.get("diff")
-        if cpu_wanted and not _same(self._requested, want):
+        if cpu_wanted and self.moving:
+            self._request_coarse(scene, size)
+        elif cpu_wanted and not _same(self._requested, want):
             self.cpu_worker.request(scene, size)
             self._requested = want
+        elif self.cpu_coarse and self.cpu_current(scene, size):
+            self.cpu_coarse = False  # the camera came back to where the full image is
         if self.fixed_worker is not None and views.get("fixed") and self.fixed_applies(scene):
             if not _same(self._fixed_requested, want):
                 self.fixed_worker.request(scene, size)
@@ -155,7 +211,7 @@ class ViewSet:
         if self.gpu.draw(scene, size):
             self.times.add("gpu", self.gpu.seconds)
         self._update_diff(scene, size)
-        if inspected is not None:
+        if inspected is not None and not self.moving:  # the full renderer: not mid-orbit
             key = (scene, size, inspected.x, inspected.y)
             if self._inspect_requested != key:
                 self.cpu_worker.request_inspect(scene, size, inspected.x, inspected.y)
@@ -277,6 +333,8 @@ class ViewSet:
         live = self.live_error(scene, size)
         if not (views.get("cpu") or views.get("diff")):
             out["live_error"] = tr("live_off")
+        elif self.cpu_coarse:
+            out["live_error"] = tr("diff_coarse")
         elif live is None:
             out["live_error"] = tr("computing")
         else:
@@ -303,7 +361,7 @@ class ViewSet:
             self.ctx.screen.use()
 
     def close_workers(self) -> None:
-        for worker in (self.cpu_worker, self.fixed_worker):
+        for worker in (self.cpu_worker, self.coarse_worker, self.fixed_worker):
             if worker is not None:
                 worker.close()
         self.exercise.close()
@@ -313,7 +371,8 @@ class ViewSet:
         """The GL objects, while the context is still current."""
         self.retired.flush()
         self.gpu.release()
-        for t in (self.cpu_tex, self.diff_tex, self.fixed_tex, self.target_tex, self.attempt_tex):
+        for t in (self.cpu_tex, self.coarse_tex, self.diff_tex, self.fixed_tex, self.target_tex,
+                  self.attempt_tex):
             t.release()
 
 

@@ -278,4 +278,6 @@ STRINGS: dict[str, str] = {
     "obj_added": "OBJ added as a new object: {path}",
     "undo": "Undo",
     "redo": "Redo",
+    "cpu_coarse": "coarse (camera moving)",
+    "diff_coarse": "coarse CPU: not compared",
 }

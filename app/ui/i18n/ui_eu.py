@@ -281,4 +281,6 @@ STRINGS: dict[str, str] = {
     "obj_added": "OBJ objektu berri gisa gehituta: {path}",
     "undo": "Desegin",
     "redo": "Berregin",
+    "cpu_coarse": "zakarra (kamera mugitzen)",
+    "diff_coarse": "CPU zakarra: alderatu gabe",
 }

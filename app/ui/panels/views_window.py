@@ -5,7 +5,8 @@ without dragging pins the pixel.
 
     scene, actions = draw(ViewsFrame(pc, vs, scene, layout, visible, lesson), rect, title)
 
-`actions` holds "screenshot" when the toolbar's button was pressed. Like the edit panels,
+`actions` holds "screenshot" when the toolbar's button was pressed, "camera" when a drag or
+the wheel moved the camera (the cpu view follows it coarsely). Like the edit panels,
 it returns the new Scene (a camera moved) rather than keeping one.
 """
 
@@ -139,7 +140,17 @@ def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
 
 def view(f: ViewsFrame, name: str, iw: float, ih: float) -> None:
     ui, vs = f.pc.ui, f.vs
-    imgui.text(ui.tr(f"view_{name}"))
+    caption = ui.tr(f"view_{name}")
+    coarse = name == "cpu" and vs.cpu_coarse
+    if coarse:  # a quarter-resolution frame while the camera moves: say so
+        caption += " · " + ui.tr("cpu_coarse")
+    f.pc.w.values[f"view.{name}.caption"] = caption
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+    if coarse:
+        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), caption)
+    else:
+        imgui.text(caption)
+    imgui.pop_text_wrap_pos()
     pos = imgui.get_cursor_screen_pos()
     imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
@@ -163,10 +174,17 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float) -> None:
             overlay = ui.tr("unavailable")
             status = vs.gpu.error or ""
     elif name == "cpu":
-        if vs.cpu_tex.has_image:
+        if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
+            dl.add_image(imgui.ImTextureRef(vs.coarse_tex.glo), p0, p1)
+        elif vs.cpu_tex.has_image:
             dl.add_image(imgui.ImTextureRef(vs.cpu_tex.glo), p0, p1)
         r = vs.cpu_shown
-        if r is not None and r.error and r.frame is None:
+        if coarse:
+            c = vs.coarse_shown.frame
+            status = f"{c.size[0]}x{c.size[1]}, {c.seconds * 1000:.0f} ms"
+            if not vs.moving:  # the camera rests: the full image is on its way
+                overlay = ui.tr("computing")
+        elif r is not None and r.error and r.frame is None:
             overlay, status = ui.tr("unavailable"), r.error
         elif not vs.cpu_current(f.scene, f.size):
             overlay = ui.tr("computing")
@@ -175,7 +193,9 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float) -> None:
     elif name == "diff":
         if vs.diff is not None:
             dl.add_image(imgui.ImTextureRef(vs.diff_tex.glo), p0, p1)
-        if not vs.diff_current(f.scene, f.size):
+        if vs.cpu_coarse:  # never a coarse cpu image against the full gpu one
+            overlay = ui.tr("diff_coarse")
+        elif not vs.diff_current(f.scene, f.size):
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
         if vs.fixed_tex.has_image:
@@ -258,9 +278,11 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
         if d.x or d.y:
             cam = orbit(f.scene.camera, -d.x * ORBIT_DEG_PER_PIXEL, d.y * ORBIT_DEG_PER_PIXEL)
             f.scene = replace(f.scene, camera=cam)
+            f.actions.append("camera")
     if imgui.is_item_hovered():
         if io.mouse_wheel:
             f.scene = replace(f.scene, camera=zoom(f.scene.camera, io.mouse_wheel))
+            f.actions.append("camera")
         x = int((io.mouse_pos.x - mn.x) / iw * rw)
         y = int((io.mouse_pos.y - mn.y) / ih * rh)
         if 0 <= x < rw and 0 <= y < rh:

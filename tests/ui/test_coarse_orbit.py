@@ -1,0 +1,98 @@
+"""The cpu view follows a camera orbit: while a drag or the wheel moves the camera it shows
+quarter-resolution frames, marked as coarse, and the difference and live error wait; once
+the camera rests the full image replaces them and the difference is of full images."""
+
+from __future__ import annotations
+
+import time
+
+from pyglet.window import mouse
+
+from app.ui.i18n import ui_eu
+from app.ui.viewset import COARSE_DIVISOR
+from tests.ui.conftest import center, show, sphere_scene, wait_until
+
+
+def _moving_until(app, move, condition, tries: int = 60) -> bool:
+    """Send one camera gesture a frame until `condition` holds (the camera never rests)."""
+    for k in range(tries):
+        move(k)
+        app.step()
+        if condition():
+            return True
+        time.sleep(0.01)
+    return False
+
+
+def _coarse_checks(app, w: int, h: int, start_camera) -> None:
+    vs = app.views
+    c = vs.coarse_shown
+    assert c.frame.size == (w // COARSE_DIVISOR, h // COARSE_DIVISOR)
+    assert c.scene.camera != start_camera  # a frame of the moved camera
+    caption = app.widgets.values["view.cpu.caption"]
+    assert caption.endswith(ui_eu.STRINGS["cpu_coarse"]), caption
+    # never a coarse cpu image against the full gpu one
+    assert not app.diff_current()
+    assert app.live_error() is None
+    assert app.stats()["live_error"] == ui_eu.STRINGS["diff_coarse"]
+
+
+def _full_checks(app, w: int, h: int) -> None:
+    vs = app.views
+    assert not vs.cpu_coarse
+    assert app.cpu_shown.frame.size == (w, h) and app.cpu_shown.scene == app.scene
+    assert app.widgets.values["view.cpu.caption"] == ui_eu.STRINGS["view_cpu"]
+    assert app.diff.diff.shape == (h, w)
+    assert app.diff.max <= 8, app.diff.max  # the full images of the same camera agree
+
+
+def test_an_orbit_drag_shows_coarse_cpu_frames_then_the_full_image(app):
+    show(app, sphere_scene(model="phong"), {"shading"})
+    assert app.wait_cpu()
+    vs = app.views
+    assert not vs.cpu_coarse
+    w, h = app.render_size
+    start = app.scene.camera
+    x, y = center(app, "view.cpu")
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    app.step()
+    app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
+    app.step()
+    pos = [x]
+
+    def move(k):
+        pos[0] += 3
+        app.window.dispatch_event("on_mouse_drag", pos[0], y, 3, 0, mouse.LEFT, 0)
+
+    assert _moving_until(app, move, lambda: vs.cpu_coarse)
+    _coarse_checks(app, w, h, start)
+    # still dragging: newer coarse frames follow the camera
+    first = vs.coarse_shown
+    assert _moving_until(app, move, lambda: vs.coarse_shown is not first)
+    assert vs.cpu_coarse
+    app.window.dispatch_event("on_mouse_release", pos[0], y, mouse.LEFT, 0)
+    app.step()
+    assert wait_until(app, lambda: app.cpu_current() and app.diff_current())
+    app.step()  # the views window's caption of the frame that shows it
+    _full_checks(app, w, h)
+    assert app.scene.camera != start
+
+
+def test_the_wheel_zooms_with_coarse_cpu_frames_then_the_full_image(app):
+    show(app, sphere_scene(), {"shading"})
+    assert app.wait_cpu()
+    vs = app.views
+    w, h = app.render_size
+    start = app.scene.camera
+    x, y = center(app, "view.gpu")
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    app.step()
+
+    def scroll(k):
+        app.window.dispatch_event("on_mouse_scroll", x, y, 0, 1 if k % 2 == 0 else -0.5)
+
+    assert _moving_until(app, scroll, lambda: vs.cpu_coarse)
+    _coarse_checks(app, w, h, start)
+    assert wait_until(app, lambda: app.cpu_current() and app.diff_current())
+    app.step()
+    _full_checks(app, w, h)
