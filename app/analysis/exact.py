@@ -154,7 +154,7 @@ def _teapot_hits(scene: Scene, obj: Object, rays: np.ndarray, seed_tessellation:
     seed_obj = replace(obj, mesh_params=(("tessellation", int(seed_tessellation)),))
     seed_scene = replace(scene, objects=(seed_obj,), shading=replace(
         scene.shading, interpolation="perspective"))
-    geo = build_geometry(seed_scene, (width, height))
+    geo = build_geometry(seed_scene, (width, height), snap=False)  # exact coverage: true surface
     fr = geo.fragments[0]
     ops = geo.ops
     last = np.concatenate([ops.pixel[1:] != ops.pixel[:-1], [True]]) if len(ops.pixel) else []

@@ -257,8 +257,10 @@ def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[d
             for tess in tessellations:
                 base = study_scene(kind, tess, "phong", config.shininess[0])
                 tris = triangle_count(base)
-                geo = build_geometry(base, size)
-                geo_s, geo_spread = (timed(lambda b=base: build_geometry(b, size),
+                # Exact coverage (no Mesa-like snapping): the study measures shading against
+                # the true surface, not one rasterizer's rounding of its silhouette.
+                geo = build_geometry(base, size, snap=False)
+                geo_s, geo_spread = (timed(lambda b=base: build_geometry(b, size, snap=False),
                                            config.cpu_repeats, warmup=0)
                                      if "cpu" in config.renderers else (math.nan, math.nan))
                 for m in config.shininess:
