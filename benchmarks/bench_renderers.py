@@ -13,15 +13,13 @@ gpu <= 8 ms for the sphere lesson; specialized <= 0.8 x all-features on a one-li
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from bench_cpu import ROOT, teapot_scene, with_lights  # noqa: E402
+from bench_cpu import ROOT, teapot_scene, timings_ms, with_lights  # noqa: E402
 
 from app.core.features import Features  # noqa: E402
 from app.core.lesson import load_lesson  # noqa: E402
@@ -33,13 +31,7 @@ SIZE = (512, 512)
 
 
 def median_s(fn, repeats: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return timings_ms(fn, repeats)[0] / 1000
 
 
 def main() -> int:
