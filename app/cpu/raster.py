@@ -213,17 +213,26 @@ def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
     (or flipped by the snap) takes its weights from the snapped triangle instead."""
     cx, cy = (x + 0.5)[:, None], (y + 0.5)[:, None]
     # per triangle and edge a -> b: (b_x - a_x, b_y - a_y, a_x, a_y), gathered in one take
+    # into four contiguous (F, 3) planes
     i, j = [e[0] for e in _EDGES], [e[1] for e in _EDGES]
     coef = np.concatenate([xy[:, j] - xy[:, i], xy[:, i]], axis=2)  # (T, 3, 4)
-    g = np.take(coef, tri, axis=0)
-    lam = g[..., 0] * (cy - g[..., 3]) - g[..., 1] * (cx - g[..., 2])
-    area = signed_area2(xy)[tri]
+    g = np.take(np.moveaxis(coef, 2, 0), tri, axis=1)  # (4, F, 3)
+    lam = cy - g[3]
+    lam *= g[0]
+    across = cx - g[2]
+    across *= g[1]
+    lam -= across  # (b_x - a_x) (c_y - a_y) - (b_y - a_y) (c_x - a_x)
+    area_t = signed_area2(xy)
     with np.errstate(divide="ignore", invalid="ignore"):
-        weights = lam / area[:, None]
+        lam /= np.take(area_t, tri)[:, None]
+    weights = lam
     if fixed is not None:
-        fixed_sign = _fixed_sign(fixed[tri])  # 0 where not snapped (far-off vertices)
-        bad = (~np.isfinite(weights).all(axis=1) | (np.sign(area) != fixed_sign)) \
-            & (fixed_sign != 0)
+        # per triangle, then per fragment: the snapped sign (0 where not snapped: far-off
+        # vertices) and whether the snap flipped the triangle
+        fixed_sign = _fixed_sign(fixed)
+        flipped = (np.sign(area_t) != fixed_sign) & (fixed_sign != 0)
+        bad = ~np.isfinite(weights).all(axis=1) & np.take(fixed_sign != 0, tri)
+        bad |= np.take(flipped, tri)
         if bad.any():
             weights[bad] = _fixed_weights(fixed[tri[bad]], x[bad], y[bad])
     return weights
@@ -262,7 +271,11 @@ def _covers_fixed(fixed: np.ndarray, px: np.ndarray, py: np.ndarray) -> np.ndarr
         const = ey * p[:, 0] - ex * p[:, 1] + _bottom_left(p, q, sign)
         row = (ex[:, None] * sy + const[:, None])[:, :, None]
         col = (-ey[:, None] * sx)[:, None, :]
-        ok = ok & (row + col > 0)
+        # row + col > 0, compared as col > -row: no (T, kh, kw) int64 sum
+        if ok is True:
+            ok = np.greater(col, -row)
+        else:
+            ok &= np.greater(col, -row)
     return ok
 
 
