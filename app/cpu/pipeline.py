@@ -86,9 +86,12 @@ class ObjectFragments:
 
 def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray:
     """sum_k w_k attr[vidx_k]: one attribute at every fragment."""
-    out = w[:, 0, None] * np.take(attr, vidx[:, 0], axis=0)
-    out += w[:, 1, None] * np.take(attr, vidx[:, 1], axis=0)
-    out += w[:, 2, None] * np.take(attr, vidx[:, 2], axis=0)
+    out = np.take(attr, vidx[:, 0], axis=0)
+    out *= w[:, 0, None]
+    for k in (1, 2):  # in place: no temporary per term
+        term = np.take(attr, vidx[:, k], axis=0)
+        term *= w[:, k, None]
+        out += term
     return out
 
 
@@ -143,8 +146,10 @@ class _Raster:
         """Interpolation weights over the source triangle's vertices for fragments `sel`."""
         t, lam = self.tri[sel], self.lam[sel]
         if perspective:  # divide by each vertex's clip w, then renormalize
-            lam = lam / self.clip_w[t]
-            lam = lam / lam.sum(axis=1, keepdims=True)
+            if self.lam.given is not None:
+                lam = lam.copy()  # a view into the rasterizer's own
+            lam /= np.take(self.clip_w, t, axis=0)
+            lam /= lam.sum(axis=1, keepdims=True)
         if self.wv is None:
             return lam
         return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
@@ -179,7 +184,13 @@ def _plane_depth(win: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
     with np.errstate(divide="ignore", invalid="ignore"):
         a, b = -n[:, 0] / n[:, 2], -n[:, 1] / n[:, 2]
     t = tri
-    z = p0[t, 2] + a[t] * (x + 0.5 - p0[t, 0]) + b[t] * (y + 0.5 - p0[t, 1])
+    x0, y0, z0 = (np.take(np.ascontiguousarray(p0[:, k]), t) for k in range(3))
+    x0 -= x + 0.5
+    x0 *= -np.take(a, t)  # a (x + 0.5 - x_0), in place
+    y0 -= y + 0.5
+    y0 *= -np.take(b, t)
+    z = z0 + x0
+    z += y0
     bad = ~np.isfinite(z)
     if bad.any():
         idx = np.flatnonzero(bad)
@@ -312,26 +323,33 @@ def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge"
 def _resolve_opaque(rasters: list[_Raster], pixels: int, perspective: bool):
     """Every object opaque, depth test LESS, depth writes on: each pixel ends with its
     nearest fragment, the first drawn among equals. One scatter-min, no sort."""
-    z = np.concatenate([r.z for r in rasters])
-    pixel = np.concatenate([r.pixel for r in rasters])
-    seq = np.concatenate([r.seq for r in rasters])
+    z, pixel, seq = ((getattr(rasters[0], k) if len(rasters) == 1 else
+                      np.concatenate([getattr(r, k) for r in rasters]))
+                     for k in ("z", "pixel", "seq"))
     nearest = np.ones(pixels)  # the cleared depth buffer: 1.0, and LESS
     np.minimum.at(nearest, pixel, z)
     win = (z == nearest[pixel]) & (z < 1.0)
     first = np.full(pixels, np.iinfo(np.int64).max)
     np.minimum.at(first, pixel[win], seq[win])
     win &= seq == first[pixel]
-    offsets = np.cumsum([0] + [len(r.pixel) for r in rasters])
-    parts = []
-    for oi, r in enumerate(rasters):
-        sel = np.flatnonzero(win[offsets[oi]:offsets[oi + 1]])
-        parts.append((np.full(len(sel), oi), r.src[r.tri[sel]], r.pixel[sel],
-                      r.weights(sel, perspective), r.front[r.tri[sel]], r.z[sel]))
-    obj, tri, px, w, front, depth = (np.concatenate([p[k] for p in parts]) for k in range(6))
-    order = np.argsort(px)
+    # At most one winner per pixel: the winners in pixel order from a pixel -> fragment
+    # table, not a sort; each object's ops are then computed straight into that order.
+    winners = np.flatnonzero(win)
+    at = np.full(pixels, -1)
+    at[pixel[winners]] = winners
+    order = at[at >= 0]
     n = len(order)
-    return Ops(obj[order], tri[order], px[order], w[order], front[order], depth[order],
-               np.zeros(n, dtype=np.int64)), nearest
+    offsets = np.cumsum([0] + [len(r.pixel) for r in rasters])
+    obj = np.searchsorted(offsets, order, side="right") - 1
+    tri, px, front = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(n, bool)
+    w, depth = np.empty((n, 3)), np.empty(n)
+    for oi, r in enumerate(rasters):
+        m = slice(None) if len(rasters) == 1 else np.flatnonzero(obj == oi)
+        sel = order[m] - offsets[oi]
+        t = r.tri[sel]
+        tri[m], px[m], front[m] = r.src[t], r.pixel[sel], r.front[t]
+        w[m], depth[m] = r.weights(sel, perspective), r.z[sel]
+    return Ops(obj, tri, px, w, front, depth, np.zeros(n, dtype=np.int64)), nearest
 
 
 def _resolve_in_order(objects, rasters: list[_Raster], pixels: int, perspective: bool):
@@ -486,12 +504,16 @@ def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
         c = _fragment_colors(scene, obj, g, fr, lights, options)
         if scene.fog is not None:
             c = apply_fog(c, scene.fog, _fog_distance(scene, fr), lecture=scene.lecture("E3"))
-        color[fr.sel] = c
+        if len(fr.sel) == len(color):
+            color = c  # the only object with ops: no scatter
+        else:
+            color[fr.sel] = c
     buffer = np.tile(to_unorm8(np.asarray(scene.background, dtype=np.float64)),
                      (height * width, 1))
     blends = [o.blend for o in scene.objects]
-    for layer in range(int(ops.layer.max()) + 1 if len(ops.layer) else 0):
-        at = np.flatnonzero(ops.layer == layer)
+    layers = int(ops.layer.max()) + 1 if len(ops.layer) else 0
+    for layer in range(layers):
+        at = np.flatnonzero(ops.layer == layer) if layers > 1 else slice(None)
         px = ops.pixel[at]
         src = color[at]
         out = to_unorm8(src)
@@ -525,6 +547,8 @@ def layer_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
 
 def top_ids(objects: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The (H, W) object and triangle on top at each pixel, from the per-layer maps."""
+    if len(objects) == 1:
+        return objects[0], triangles[0]
     top = np.maximum.accumulate(np.where(objects >= 0, np.arange(len(objects))[:, None, None],
                                          0), axis=0)[-1]
     rows, cols = np.indices(top.shape)
@@ -588,14 +612,18 @@ class CpuRenderer:
             covered += geo.covered
             r0 = r1
         seconds = time.perf_counter() - t0
-        count = max(len(lo) for lo, _ in layers)
-        pad = [[np.concatenate([a, np.full((count - len(a),) + a.shape[1:], -1, a.dtype)])
-                for a in lay] for lay in layers]
+        if len(layers) == 1:  # one pass: its maps as they are
+            layer_objects, layer_triangles = layers[0]
+        else:
+            count = max(len(lo) for lo, _ in layers)
+            pad = [[np.concatenate([a, np.full((count - len(a),) + a.shape[1:], -1, a.dtype)])
+                    for a in lay] for lay in layers]
+            layer_objects = np.concatenate([p[0] for p in pad], axis=1)
+            layer_triangles = np.concatenate([p[1] for p in pad], axis=1)
         return Frame(rgba8, depth, seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
                       "fragments": covered, "object_ids": objects, "triangle_ids": triangles,
-                      "layer_object_ids": np.concatenate([p[0] for p in pad], axis=1),
-                      "layer_triangle_ids": np.concatenate([p[1] for p in pad], axis=1)})
+                      "layer_object_ids": layer_objects, "layer_triangle_ids": layer_triangles})
 
     def inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int
                 ) -> rec.PixelRecord | None:
