@@ -99,9 +99,11 @@ def object_fragments(ops: Ops, objects: list[ObjectGeometry]) -> list[ObjectFrag
     out = []
     for oi, g in enumerate(objects):
         sel = np.flatnonzero(ops.obj == oi)
-        vidx = g.mesh.triangles[ops.tri[sel]]
-        w = ops.w[sel]
-        out.append(ObjectFragments(sel, vidx, w, ops.front[sel], interpolate(w, vidx, g.p_eye),
+        whole = len(sel) == len(ops.obj)  # the only object with ops: its arrays as they are
+        tri, w, front = (ops.tri, ops.w, ops.front) if whole else \
+            (ops.tri[sel], ops.w[sel], ops.front[sel])
+        vidx = np.take(g.mesh.triangles, tri, axis=0)
+        out.append(ObjectFragments(sel, vidx, w, front, interpolate(w, vidx, g.p_eye),
                                    normalize(interpolate(w, vidx, g.n_eye), lt.NORMAL_FLOOR)))
     return out
 
@@ -149,7 +151,7 @@ class _Raster:
             if self.lam.given is not None:
                 lam = lam.copy()  # a view into the rasterizer's own
             lam /= np.take(self.clip_w, t, axis=0)
-            lam /= lam.sum(axis=1, keepdims=True)
+            lam /= (lam[:, 0] + lam[:, 1] + lam[:, 2])[:, None]  # the sum, in its order
         if self.wv is None:
             return lam
         return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])

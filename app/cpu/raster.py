@@ -63,6 +63,16 @@ def _top_left(a: np.ndarray, b: np.ndarray, sign: np.ndarray) -> np.ndarray:
     return (gx > 0) | ((gx == 0) & (gy > 0))
 
 
+def _min3(a: np.ndarray) -> np.ndarray:
+    """a.min(axis=1) of an (N, 3) array, as two elementwise minima (faster than a
+    reduction over an axis of three)."""
+    return np.minimum(np.minimum(a[:, 0], a[:, 1]), a[:, 2])
+
+
+def _max3(a: np.ndarray) -> np.ndarray:
+    return np.maximum(np.maximum(a[:, 0], a[:, 1]), a[:, 2])
+
+
 def _pixel_range(lo: np.ndarray, hi: np.ndarray, limit: int) -> tuple[np.ndarray, np.ndarray]:
     """Inclusive pixel indices whose centres lie in [lo, hi], clamped to the screen."""
     first = np.maximum(np.ceil(lo - 0.5), 0)
@@ -126,15 +136,17 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
         snapped = np.zeros(len(xy), dtype=bool)
         covers = finite & (area != 0.0)
     keep = np.flatnonzero(covers)
-    x0, x1 = _pixel_range(xy[keep, :, 0].min(axis=1), xy[keep, :, 0].max(axis=1), width)
-    y0, y1 = _pixel_range(xy[keep, :, 1].min(axis=1), xy[keep, :, 1].max(axis=1), height)
+    kx, ky = xy[keep, :, 0], xy[keep, :, 1]
+    x0, x1 = _pixel_range(_min3(kx), _max3(kx), width)
+    y0, y1 = _pixel_range(_min3(ky), _max3(ky), height)
     if snap:  # the snapped box: the centres 256 x within [min, max] of the fixed positions
         s = snapped[keep]
         fk = fixed[keep[s]]
-        x0[s] = np.maximum(-(-fk[..., 0].min(axis=1) // FIXED_ONE), 0)
-        x1[s] = np.minimum(fk[..., 0].max(axis=1) // FIXED_ONE, width - 1)
-        y0[s] = np.maximum(-(-fk[..., 1].min(axis=1) // FIXED_ONE), 0)
-        y1[s] = np.minimum(fk[..., 1].max(axis=1) // FIXED_ONE, height - 1)
+        fx, fy = fk[..., 0], fk[..., 1]
+        x0[s] = np.maximum(-(-_min3(fx) // FIXED_ONE), 0)
+        x1[s] = np.minimum(_max3(fx) // FIXED_ONE, width - 1)
+        y0[s] = np.maximum(-(-_min3(fy) // FIXED_ONE), 0)
+        y1[s] = np.minimum(_max3(fy) // FIXED_ONE, height - 1)
     if rows is not None:
         y0, y1 = np.maximum(y0, rows[0]), np.minimum(y1, rows[1] - 1)
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
@@ -231,7 +243,8 @@ def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
         # vertices) and whether the snap flipped the triangle
         fixed_sign = _fixed_sign(fixed)
         flipped = (np.sign(area_t) != fixed_sign) & (fixed_sign != 0)
-        bad = ~np.isfinite(weights).all(axis=1) & np.take(fixed_sign != 0, tri)
+        finite = np.isfinite(weights)
+        bad = ~(finite[:, 0] & finite[:, 1] & finite[:, 2]) & np.take(fixed_sign != 0, tri)
         bad |= np.take(flipped, tri)
         if bad.any():
             weights[bad] = _fixed_weights(fixed[tri[bad]], x[bad], y[bad])
