@@ -851,6 +851,11 @@ class ViewerApp:
                    "material": material, "blend": blend, "fog": fog}
         pc = self._panel_context()
         if self._window("edit", self._layout.left, self.ui.tr("scene_title")):
+            # where its content may reach (left of the scrollbar): tests hold widgets to it
+            pos, avail = imgui.get_cursor_screen_pos(), imgui.get_content_region_avail()
+            win = imgui.get_window_pos()
+            self.widgets.rects["window.edit"] = (win.x, win.y, pos.x + avail.x,
+                                                 win.y + imgui.get_window_size().y)
             for name in EDIT_PANELS:
                 if name not in self.ui.open_panels:
                     continue

@@ -16,6 +16,7 @@ from imgui_bundle import imgui
 from ...core.model import BLEND_FACTORS, SOURCE_ONLY_FACTORS, Blend, Object, Scene
 from ..state import PanelContext
 from .material import object_picker, set_object
+from .widgets import heading, wrapped_text
 
 DST_FACTORS: tuple[str, ...] = tuple(f for f in BLEND_FACTORS if f not in SOURCE_ONLY_FACTORS)
 
@@ -90,21 +91,22 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
         scene = set_object(scene, oi, obj)
 
     if len(scene.objects) > 1:
-        imgui.separator_text(tr("draw_order"))
+        heading(tr("draw_order"))
         for i, o in enumerate(scene.objects):
             mark = "» " if i == oi else "   "
             blend = f"  ({o.blend.src}, {o.blend.dst})" if o.blend else ""
             mask = "" if o.depth_mask else "  glDepthMask(0)"
-            imgui.text(f"{mark}{i}: {o.name or o.mesh.rsplit('/', 1)[-1]}{blend}{mask}")
+            wrapped_text(f"{mark}{i}: {o.name or o.mesh.rsplit('/', 1)[-1]}{blend}{mask}")
         if w.small_button("blend.up", tr("move_up")):
             scene = move(scene, oi, -1)
             ui.selected_object = max(0, oi - 1)
-        imgui.same_line()
+        if w.fits_beside(tr("move_down")):
+            imgui.same_line()
         if w.small_button("blend.down", tr("move_down")):
             scene = move(scene, oi, +1)
             ui.selected_object = min(len(scene.objects) - 1, oi + 1)
 
-    imgui.separator_text(tr("presets"))
+    heading(tr("presets"))
     for key in PRESETS:
         if w.button(f"blend.{key}", tr(key)):
             scene = apply_preset(scene, ui.selected_object, key)

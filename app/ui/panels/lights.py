@@ -16,6 +16,7 @@ from imgui_bundle import imgui
 
 from ...core.model import LIGHT_TYPES, MAX_LIGHTS, NO_CONE, Light, Scene
 from ..state import PanelContext
+from .widgets import heading
 
 _DEFAULT = Light()
 POSITION_RANGE = 50.0
@@ -72,14 +73,16 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     w, tr, ui = pc.w, pc.tr, pc.ui
     n = len(scene.lights)
     # Which light: a row of buttons GL_LIGHT0..n-1, then add / remove
+    # (each on this line where it fits in the column, else on the next: 640x480)
+    radio_extra = imgui.get_frame_height()
     for i in range(n):
-        if i:
-            imgui.same_line()
         label = f"{i}{'' if scene.lights[i].enabled else '×'}"
+        if i and w.fits_beside(label, radio_extra):
+            imgui.same_line()
         if imgui.radio_button(f"{label}##lights.select.{i}", ui.selected_light == i):
             ui.selected_light = i
     if n < MAX_LIGHTS:
-        if n:
+        if n and w.fits_beside("+ " + tr("add_light")):
             imgui.same_line()
         if w.small_button("lights.add", "+ " + tr("add_light")):
             scene = replace(scene, lights=(*scene.lights, new_light(n)))
@@ -92,14 +95,15 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     ui.selected_light = min(max(ui.selected_light, 0), n - 1)
     i = ui.selected_light
     light = scene.lights[i]
-    imgui.same_line()
+    if w.fits_beside(tr("remove_light")):
+        imgui.same_line()
     if w.small_button("lights.remove", tr("remove_light")):
         scene = replace(scene, lights=scene.lights[:i] + scene.lights[i + 1:])
         ui.selected_light = max(0, i - 1)
         return scene
 
     p = f"light{i}"
-    imgui.separator_text(f"GL_LIGHT{i}")
+    heading(f"GL_LIGHT{i}")
     changed, on = w.checkbox(f"{p}.enabled", tr("enabled"), light.enabled)
     if changed:
         light = replace(light, enabled=on)
@@ -125,7 +129,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
             light = replace(light, **{channel: c})
 
     if light.is_positional:
-        imgui.separator_text(tr("attenuation") + "  d = 1 / (s_c + s_l·dist + s_q·dist²)")
+        heading(tr("attenuation") + "  d = 1 / (s_c + s_l·dist + s_q·dist²)")
         for field, key in (("constant_attenuation", "att_constant"),
                            ("linear_attenuation", "att_linear"),
                            ("quadratic_attenuation", "att_quadratic")):
@@ -135,7 +139,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
                 light = replace(light, **{field: x})
 
     if light.type == "spot":
-        imgui.separator_text(tr("spot") + "  c_spot = max(-l·s, 0)^e")
+        heading(tr("spot") + "  c_spot = max(-l·s, 0)^e")
         changed, v = w.vec3(f"{p}.spot_direction", tr("spot_direction"), light.spot_direction,
                             -1.0, 1.0, 0.01)
         if changed and any(abs(c) > 1e-6 for c in v):

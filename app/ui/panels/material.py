@@ -17,9 +17,11 @@ from ...core.model import (
     Scene,
 )
 from ..state import PanelContext
+from .widgets import heading, wrapped_text
 
 SHININESS_MAX = 128.0  # GL_SHININESS in [0, 128]
-SWATCHES_PER_ROW = 8
+SWATCHES_PER_ROW = 8  # at most: fewer where the column is narrower (640x480)
+SWATCH = 22.0  # a swatch's side, pixels
 
 
 def set_object(scene: Scene, index: int, obj: Object) -> Scene:
@@ -35,7 +37,8 @@ def object_picker(scene: Scene, pc: PanelContext, wid: str) -> int:
     ui.selected_object = min(max(ui.selected_object, 0), n - 1)
     if n > 1:
         names = [f"{i}: {o.name or o.mesh.rsplit('/', 1)[-1]}" for i, o in enumerate(scene.objects)]
-        changed, i = imgui.combo(f"{pc.tr('object')}##{wid}", ui.selected_object, names)
+        changed, i = imgui.combo(pc.w.side_label(pc.tr("object"), wid), ui.selected_object,
+                                 names)
         if changed:
             ui.selected_object = i
     return ui.selected_object
@@ -59,15 +62,18 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
 
     # The classic table: swatches of the diffuse colour, names in a tooltip
     table = classic_materials()
-    imgui.text(tr("classic_table"))
+    wrapped_text(tr("classic_table"))
+    gap = imgui.get_style().item_spacing.x
+    per_row = max(1, min(SWATCHES_PER_ROW,
+                         int((imgui.get_content_region_avail().x + gap) / (SWATCH + gap))))
     for k, (key, mat) in enumerate(table.items()):
-        if k % SWATCHES_PER_ROW:
+        if k % per_row:
             imgui.same_line()
         d = mat.diffuse
         a = mat.ambient
         col = imgui.ImVec4(min(1.0, d[0] + a[0]), min(1.0, d[1] + a[1]), min(1.0, d[2] + a[2]), 1)
         pressed = imgui.color_button(f"{material_name(key, pc.ui.lang)}##mat.{key}", col, 0,
-                                     imgui.ImVec2(22, 22))
+                                     imgui.ImVec2(SWATCH, SWATCH))
         mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         w.rects[f"material.pick.{key}"] = (mn.x, mn.y, mx.x, mx.y)
         if w.inject.pop(f"material.pick.{key}", None) is not None:
@@ -95,7 +101,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
         obj = replace(obj, material=edited)
 
     # Colour material: glColor replaces one material parameter
-    imgui.separator_text(tr("color_material"))
+    heading(tr("color_material"))
     changed, on = w.checkbox("material.color_material", tr("color_material"),
                              obj.color_material is not None)
     if changed:

@@ -9,6 +9,7 @@ from imgui_bundle import imgui
 
 from ...core.model import ERRATA, INTERPOLATIONS, SHADING_MODELS, SPECULAR_MODELS, Scene
 from ..state import PanelContext
+from .widgets import wrapped_tree_node
 
 
 def draw(scene: Scene, pc: PanelContext) -> Scene:
@@ -30,9 +31,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     if changed:
         scene = replace(scene, lighting=on)
 
-    opened = imgui.tree_node(tr("errata") + "##errata")
-    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-    w.rects["shading.errata"] = (mn.x, mn.y, mx.x, mx.y)
+    opened, w.rects["shading.errata"] = wrapped_tree_node(tr("errata"), "errata")
     if opened:
         for key in ERRATA:
             changed, lecture = w.checkbox(f"shading.{key}", tr(key), scene.lecture(key))

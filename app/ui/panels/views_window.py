@@ -56,11 +56,14 @@ def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
         shot_toolbar(f)
         iw, ih = f.layout.image
         per_row = f.layout.per_row or len(f.visible)
+        # captions wrap in a narrow view; the images of a row stay level under the tallest
+        caption_h = max(imgui.calc_text_size(caption(f, name), False, iw).y
+                        for name in f.visible)
         for k, name in enumerate(f.visible):
             if k % per_row:
                 imgui.same_line()
             imgui.begin_group()
-            view(f, name, iw, ih)
+            view(f, name, iw, ih, caption_h)
             imgui.end_group()
     imgui.end()
     return f.scene, f.actions
@@ -138,19 +141,30 @@ def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
     return "", "(?)"
 
 
-def view(f: ViewsFrame, name: str, iw: float, ih: float) -> None:
+def caption(f: ViewsFrame, name: str) -> str:
+    """A view's title; the cpu view's says when it shows a coarse frame."""
+    text = f.pc.ui.tr(f"view_{name}")
+    if name == "cpu" and f.vs.cpu_coarse:  # a quarter-resolution frame: the camera moves
+        text += " · " + f.pc.ui.tr("cpu_coarse")
+    return text
+
+
+def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0) -> None:
     ui, vs = f.pc.ui, f.vs
-    caption = ui.tr(f"view_{name}")
+    title = caption(f, name)
     coarse = name == "cpu" and vs.cpu_coarse
-    if coarse:  # a quarter-resolution frame while the camera moves: say so
-        caption += " · " + ui.tr("cpu_coarse")
-    f.pc.w.values[f"view.{name}.caption"] = caption
+    f.pc.w.values[f"view.{name}.caption"] = title
+    top = imgui.get_cursor_pos_y()
     imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
     if coarse:
-        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), caption)
+        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), title)
     else:
-        imgui.text(caption)
+        imgui.text(title)
     imgui.pop_text_wrap_pos()
+    gap = imgui.get_style().item_spacing.y
+    spare = top + caption_h + gap - imgui.get_cursor_pos_y()  # under a shorter caption
+    if spare > gap:
+        imgui.dummy(imgui.ImVec2(iw, spare - gap))
     pos = imgui.get_cursor_screen_pos()
     imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
@@ -260,8 +274,10 @@ def diff_scale(f: ViewsFrame, iw: float) -> None:
         dl.add_text(imgui.ImVec2(x, y), col, label)
     imgui.dummy(imgui.ImVec2(iw, imgui.get_text_line_height()))
     if vs.diff is not None and vs.diff_current(f.scene, f.size):
+        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(ui.tr("diff_max", max=vs.diff.max,
                                   share=f"{vs.diff.share_over_2:.2f}"))
+        imgui.pop_text_wrap_pos()
     else:
         imgui.text_disabled(" ")
 

@@ -58,6 +58,32 @@ class Widgets:
     def label(text: str, wid: str) -> str:
         return f"{text}##{wid}"
 
+    # --- fitting a narrow column (640x480): labels wrap instead of being cut ---
+
+    @staticmethod
+    def side_label(text: str, wid: str) -> str:
+        """The label for the next slider or combo: beside it where it fits in the room its
+        item width leaves, else wrapped above it and the item the column's whole width."""
+        style = imgui.get_style()
+        room = (imgui.get_content_region_avail().x - imgui.calc_item_width()
+                - style.item_inner_spacing.x)
+        if not text or imgui.calc_text_size(text).x <= room:
+            return f"{text}##{wid}"
+        wrapped_text(text)
+        imgui.set_next_item_width(-1)
+        return f"##{wid}"
+
+    @staticmethod
+    def fits_beside(text: str, extra: float = 0.0) -> bool:
+        """A button or radio labelled `text` (plus `extra` pixels) fits on this line after
+        the last item: then imgui.same_line() before it, else it starts a line."""
+        style = imgui.get_style()
+        # after an item the cursor is at the next line's start: avail reaches the edge
+        right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+        need = (style.item_spacing.x + imgui.calc_text_size(text).x
+                + 2 * style.frame_padding.x + extra)
+        return imgui.get_item_rect_max().x + need <= right
+
     # --- widgets: each returns (changed, value) like imgui ---
 
     def slider(self, wid: str, text: str, value: float, lo: float, hi: float,
@@ -65,12 +91,13 @@ class Widgets:
         flags = imgui.SliderFlags_.always_clamp
         if log:
             flags |= imgui.SliderFlags_.logarithmic
-        changed, v = imgui.slider_float(self.label(text, wid), float(value), lo, hi, fmt, flags)
+        changed, v = imgui.slider_float(self.side_label(text, wid), float(value), lo, hi, fmt,
+                                        flags)
         return self._context(wid, lo, hi, self._float_result(wid, changed, v, value, lo, hi))
 
     def drag(self, wid: str, text: str, value: float, lo: float, hi: float,
              speed: float = 0.01, fmt: str = "%.3f") -> tuple[bool, float]:
-        changed, v = imgui.drag_float(self.label(text, wid), float(value), speed, lo, hi, fmt,
+        changed, v = imgui.drag_float(self.side_label(text, wid), float(value), speed, lo, hi, fmt,
                                       imgui.SliderFlags_.always_clamp)
         return self._context(wid, lo, hi, self._float_result(wid, changed, v, value, lo, hi))
 
@@ -94,7 +121,7 @@ class Widgets:
         return True, v
 
     def slider_int(self, wid: str, text: str, value: int, lo: int, hi: int) -> tuple[bool, int]:
-        changed, v = imgui.slider_int(self.label(text, wid), int(value), lo, hi, "%d",
+        changed, v = imgui.slider_int(self.side_label(text, wid), int(value), lo, hi, "%d",
                                       imgui.SliderFlags_.always_clamp)
         forced = self._injected(wid)
         if forced is not None:
@@ -108,7 +135,7 @@ class Widgets:
 
     def vec3(self, wid: str, text: str, value: Sequence[float], lo: float, hi: float,
              speed: float = 0.02) -> tuple[bool, tuple[float, float, float]]:
-        imgui.text(text)  # above: three numbers need the panel's whole width
+        wrapped_text(text)  # above: three numbers need the panel's whole width
         imgui.set_next_item_width(-1)
         changed, v = imgui.drag_float3(f"##{wid}", [float(c) for c in value], speed,
                                        lo, hi, "%.2f", imgui.SliderFlags_.always_clamp)
@@ -131,7 +158,7 @@ class Widgets:
         if not alpha:
             flags |= imgui.ColorEditFlags_.no_alpha
         col = imgui.ImVec4(*(float(c) for c in value))
-        imgui.text(text)  # above: the channels need the panel's whole width
+        wrapped_text(text)  # above: the channels need the panel's whole width
         imgui.set_next_item_width(-1)
         changed, out = imgui.color_edit4(f"##{wid}", col, flags)
         v = [out.x, out.y, out.z, out.w]
@@ -149,7 +176,19 @@ class Widgets:
         return True, rgba  # type: ignore[return-value]
 
     def checkbox(self, wid: str, text: str, value: bool) -> tuple[bool, bool]:
-        changed, v = imgui.checkbox(self.label(text, wid), bool(value))
+        style = imgui.get_style()
+        room = (imgui.get_content_region_avail().x - imgui.get_frame_height()
+                - style.item_inner_spacing.x)
+        if imgui.calc_text_size(text).x <= room:
+            changed, v = imgui.checkbox(self.label(text, wid), bool(value))
+        else:  # a long label wraps beside the box, and a click on it toggles as imgui's
+            imgui.begin_group()
+            changed, v = imgui.checkbox(f"##{wid}", bool(value))
+            imgui.same_line(0, style.item_inner_spacing.x)
+            wrapped_text(text)
+            if imgui.is_item_clicked():
+                changed, v = True, not bool(value)
+            imgui.end_group()
         forced = self._injected(wid)
         if forced is not None:
             changed, v = True, bool(forced)
@@ -161,7 +200,7 @@ class Widgets:
         """One of `options`, as a row of radio buttons (short lists) or a combo."""
         changed, v = False, value
         if radio:
-            imgui.text(text)
+            wrapped_text(text)
             right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
             style = imgui.get_style()
             for i, (opt, lab) in enumerate(zip(options, labels, strict=True)):
@@ -177,7 +216,7 @@ class Widgets:
                 self.rects[f"{wid}.{opt}"] = (mn.x, mn.y, mx.x, mx.y)
         else:
             index = list(options).index(value) if value in options else 0
-            c, i = imgui.combo(self.label(text, wid), index, list(labels))
+            c, i = imgui.combo(self.side_label(text, wid), index, list(labels))
             if c and options[i] != value:
                 changed, v = True, options[i]
         forced = self._injected(wid)
@@ -189,7 +228,9 @@ class Widgets:
         return changed, v
 
     def button(self, wid: str, text: str) -> bool:
-        pressed = imgui.button(self.label(text, wid))
+        pad = 2 * imgui.get_style().frame_padding.x
+        pressed = imgui.button(self.label(wrap_words(text, imgui.get_content_region_avail().x
+                                                     - pad), wid))
         if self._injected(wid) is not None:
             pressed = True
         self._record(wid, None)
@@ -201,3 +242,51 @@ class Widgets:
             pressed = True
         self._record(wid, None)
         return pressed
+
+
+def wrap_words(text: str, width: float) -> str:
+    """`text` with line breaks between words so that no line is wider than `width` (for a
+    button's label: imgui buttons do not wrap; a single longer word stays whole)."""
+    if imgui.calc_text_size(text).x <= width:
+        return text
+    lines: list[str] = []
+    for word in text.split(" "):
+        if lines and imgui.calc_text_size(lines[-1] + " " + word).x <= width:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    return "\n".join(lines)
+
+
+def heading(text: str) -> None:
+    """imgui's separator with a title where the title fits on one line, else a plain
+    separator and the title wrapped under it (a formula in a heading: 640x480)."""
+    style = imgui.get_style()
+    need = imgui.calc_text_size(text).x + 2 * style.separator_text_padding.x + 16.0
+    if need <= imgui.get_content_region_avail().x:
+        imgui.separator_text(text)
+    else:
+        imgui.separator()
+        wrapped_text(text)
+
+
+def wrapped_text(text: str) -> None:
+    """Text wrapped at the column's right edge (where imgui.text would be cut)."""
+    imgui.push_text_wrap_pos(0.0)
+    imgui.text_unformatted(text)
+    imgui.pop_text_wrap_pos()
+
+
+def wrapped_tree_node(text: str, wid: str) -> tuple[bool, Rect]:
+    """A tree node whose label wraps: the arrow with no label, the text beside it (a click
+    on the text toggles the node as a click on the label would)."""
+    opened = imgui.tree_node_ex(f"##{wid}", imgui.TreeNodeFlags_.no_tree_push_on_open)
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    rect = (mn.x, mn.y, mx.x, mx.y)
+    imgui.same_line(0, 0)
+    wrapped_text(text)
+    if imgui.is_item_clicked():
+        imgui.get_state_storage().set_bool(imgui.get_id(f"##{wid}"), not opened)
+    if opened:
+        imgui.tree_push(wid)
+    return opened, rect
