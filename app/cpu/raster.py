@@ -224,15 +224,16 @@ def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
     vertex. Given the snapped positions, a sliver flat in float64 but not once snapped
     (or flipped by the snap) takes its weights from the snapped triangle instead."""
     cx, cy = (x + 0.5)[:, None], (y + 0.5)[:, None]
-    # per triangle and edge a -> b: (b_x - a_x, b_y - a_y, a_x, a_y), gathered in one take
-    # into four contiguous (F, 3) planes
+    # per triangle and edge a -> b: b_x - a_x, b_y - a_y, a_x, a_y as contiguous (T, 3)
+    # planes, each gathered to the fragments in one take
     i, j = [e[0] for e in _EDGES], [e[1] for e in _EDGES]
-    coef = np.concatenate([xy[:, j] - xy[:, i], xy[:, i]], axis=2)  # (T, 3, 4)
-    g = np.take(np.moveaxis(coef, 2, 0), tri, axis=1)  # (4, F, 3)
-    lam = cy - g[3]
-    lam *= g[0]
-    across = cx - g[2]
-    across *= g[1]
+    xs, ys = np.ascontiguousarray(xy[..., 0]), np.ascontiguousarray(xy[..., 1])
+    ax, ay = xs[:, i], ys[:, i]
+    ex, ey = xs[:, j] - ax, ys[:, j] - ay
+    lam = cy - np.take(ay, tri, axis=0)
+    lam *= np.take(ex, tri, axis=0)
+    across = cx - np.take(ax, tri, axis=0)
+    across *= np.take(ey, tri, axis=0)
     lam -= across  # (b_x - a_x) (c_y - a_y) - (b_y - a_y) (c_x - a_x)
     area_t = signed_area2(xy)
     with np.errstate(divide="ignore", invalid="ignore"):
