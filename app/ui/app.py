@@ -760,6 +760,7 @@ class ViewerApp:
             self._edit_column()
         title = lesson_title(self.lesson, ui.lang) if self.lesson is not None \
             else ui.tr("app_title")
+        self.views.poll_coarse()  # the orbit's newest coarse frame, if it came meanwhile
         frame = views_window.ViewsFrame(pc, self.views, self.scene, self._layout, visible,
                                         self.lesson)
         self.scene, shown = views_window.draw(frame, self._window, title)

@@ -154,14 +154,7 @@ class ViewSet:
             if self.cpu_coarse and (c is None or r.requested_at >= c.requested_at):
                 self.cpu_coarse = False  # asked for after the coarse one: it replaces it
             self._update_diff(scene, size)
-        r = self.coarse_worker.poll()
-        if r is not None and r.frame is not None:
-            full = self.cpu_shown
-            if full is None or full.frame is None or r.requested_at > full.requested_at:
-                self.coarse_tex.upload(r.frame.rgba8)
-                self.coarse_shown = r
-                self.cpu_coarse = True
-                dirty = True
+        dirty |= self.poll_coarse()
         if not self.moving and self._coarse_requested is not None:
             # the camera rests: the full image, even if no frame is drawn meanwhile
             self._coarse_requested = None
@@ -190,6 +183,20 @@ class ViewSet:
             dirty = True
         self._show_exercise(lesson)
         return dirty
+
+    def poll_coarse(self) -> bool:
+        """A finished coarse frame into its texture, unless a full one asked for later is
+        shown; also called just before the views are drawn, so that a frame finished
+        while the edit column was drawn is shown in this frame, not the next."""
+        r = self.coarse_worker.poll()
+        if r is None or r.frame is None:
+            return False
+        full = self.cpu_shown
+        if full is None or full.frame is None or r.requested_at > full.requested_at:
+            self.coarse_tex.upload(r.frame.rgba8)
+            self.coarse_shown = r
+            self.cpu_coarse = True
+        return True
 
     def render(self, scene: Scene, size, views: dict, lesson, judge: bool,
                inspected) -> None:
