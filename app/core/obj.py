@@ -151,10 +151,12 @@ def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners) -
         raise MeshError(f"{path}: {len(c)} triangles is over the limit of {MAX_TRIANGLES}")
     positions = positions.reshape(-1, 3)
     normals = normals.reshape(-1, 3)
-    tp = positions[c[..., 0]]
-    area2 = np.linalg.norm(np.cross(tp[:, 1] - tp[:, 0], tp[:, 2] - tp[:, 0]), axis=1)
-    extent = float(np.ptp(positions, axis=0).max()) if len(positions) else 0.0
-    c = c[area2 > 1e-12 * extent * extent]
+    area2 = _double_areas(positions, c[..., 0])
+    extent = max((float(np.ptp(positions[:, k])) for k in range(3)), default=0.0) \
+        if len(positions) else 0.0
+    keep = area2 > 1e-12 * extent * extent
+    if not keep.all():
+        c = c[keep]
     if len(c) == 0:
         raise MeshError(f"{path}: no faces with a non-zero area in the OBJ file")
 
@@ -179,6 +181,16 @@ def _assemble(path: Path, positions: np.ndarray, normals: np.ndarray, corners) -
         face_normals = Mesh(p, n, triangles).face_normals
         n[zero] = face_normals[face_of[zero]]
     return Mesh(p, n, triangles)
+
+
+def _double_areas(positions: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """|(p_1 - p_0) x (p_2 - p_0)| of (T, 3) vertex indices: np.cross and np.linalg.norm's
+    arithmetic, term for term, on contiguous coordinate columns (faster than on (T, 3, 3))."""
+    x, y, z = (np.take(np.ascontiguousarray(positions[:, k]), tri) for k in range(3))
+    ux, uy, uz = x[:, 1] - x[:, 0], y[:, 1] - y[:, 0], z[:, 1] - z[:, 0]
+    vx, vy, vz = x[:, 2] - x[:, 0], y[:, 2] - y[:, 0], z[:, 2] - z[:, 0]
+    cx, cy, cz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    return np.sqrt((cx * cx + cy * cy) + cz * cz)
 
 
 def _compact(keys: np.ndarray, bound: int) -> tuple[np.ndarray, np.ndarray]:
@@ -210,12 +222,15 @@ _MAX_RUNS = 64
 def _line_kinds(data: bytes):
     """(kind, start, end) of every line, in numpy: the kind from its first three bytes
     (`v`, `vn`, `vt` or `f` followed by a space or tab, as `_LINES` matches them)."""
-    arr = np.frombuffer(data + b"\n\n\n", dtype=np.uint8)
-    ends = np.flatnonzero(arr[:len(data)] == 10)
+    arr = np.frombuffer(data, dtype=np.uint8)
+    ends = np.flatnonzero(arr == 10)
     if not data.endswith(b"\n") and data:
         ends = np.append(ends, len(data))
     starts = np.concatenate([[0], ends[:-1] + 1]) if len(ends) else ends
-    b0, b1, b2 = arr[starts], arr[starts + 1], arr[starts + 2]
+    # past the end of the file reads its last byte: one of the same (too short) line,
+    # which then cannot pass for a keyword and its blank
+    last = max(len(data) - 1, 0)
+    b0, b1, b2 = (arr[np.minimum(starts + k, last)] for k in range(3))
     blank1, blank2 = (b1 == 32) | (b1 == 9), (b2 == 32) | (b2 == 9)
     kind = np.full(len(starts), _OTHER_LINE, dtype=np.int8)
     v = b0 == ord("v")
@@ -303,8 +318,7 @@ def _faces_of(text: bytes, n_faces: int, defined: tuple[int, int, int]):
     The lines are parsed in one `np.fromstring`; no index can be negative here ('-' sends
     the file to the line reader), so the -1s mark where each face starts and their
     spacing gives its corner count: no Python work per line."""
-    if text.replace(b"-1", b"").translate(None, _INDEX_CHARS + b"\n") or \
-            text.count(b"-") != n_faces:
+    if text.count(b"-") != n_faces or text.translate(None, _INDEX_CHARS + b"\n-"):
         return None  # comments, negative indices, anything else: the line reader
     head = text[:text.find(b"\n")].split()
     if len(head) < 2:
@@ -327,7 +341,11 @@ def _faces_of(text: bytes, n_faces: int, defined: tuple[int, int, int]):
     sizes = counts // per_corner
     if (sizes < 3).any():
         return None
-    values = np.delete(values, starts).reshape(n_corners, per_corner)
+    triangles = (counts == 3 * per_corner).all()  # the usual file: no fan to make
+    if triangles:
+        values = values.reshape(n_faces, -1)[:, 1:].reshape(n_corners, per_corner)
+    else:
+        values = np.delete(values, starts).reshape(n_corners, per_corner)
     n_v, n_vt, n_vn = defined
     if not ((values[:, 0] >= 1) & (values[:, 0] <= n_v)).all():
         return None
@@ -343,6 +361,8 @@ def _faces_of(text: bytes, n_faces: int, defined: tuple[int, int, int]):
     pv = values[:, 0] - 1
     if (sizes - 2).sum() > MAX_TRIANGLES:
         return None  # the line reader says where the limit is passed
+    if triangles:
+        return np.stack([pv, pn], axis=1)
     face_start = np.concatenate([[0], np.cumsum(sizes)[:-1]])
     tri_face = np.repeat(np.arange(len(sizes)), sizes - 2)
     k = np.arange(len(tri_face)) - np.repeat(np.cumsum(sizes - 2) - (sizes - 2), sizes - 2) + 1
