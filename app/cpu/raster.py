@@ -205,16 +205,20 @@ def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int,
     rows = np.arange(kh)
     px = x0[:, None] + cols  # (T, kw)
     py = y0[:, None] + rows  # (T, kh)
-    inside = (cols[None, None, :] < bw[:, None, None]) & (rows[None, :, None] < bh[:, None, None])
-    if fixed is None:
-        inside &= _covers_float(xy, area, px, py)
-    elif snapped.all():
-        inside &= _covers_fixed(fixed, px, py)
+    if fixed is not None and snapped.all():  # the usual case: in place on the edge tests
+        inside = _covers_fixed(fixed, px, py)
+        inside &= (cols < bw[:, None])[:, None, :]
+        inside &= (rows < bh[:, None])[:, :, None]
     else:
-        s = snapped[:, None, None]
-        inside &= np.where(s, _covers_fixed(fixed, px, py), _covers_float(xy, area, px, py))
+        inside = (cols[None, None, :] < bw[:, None, None]) \
+            & (rows[None, :, None] < bh[:, None, None])
+        if fixed is None:
+            inside &= _covers_float(xy, area, px, py)
+        else:
+            s = snapped[:, None, None]
+            inside &= np.where(s, _covers_fixed(fixed, px, py), _covers_float(xy, area, px, py))
     t, r, c = np.nonzero(inside)
-    return Fragments(tri_ids[t], px[t, c], py[t, r], None)
+    return Fragments(tri_ids[t], x0[t] + c, y0[t] + r, None)
 
 
 def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
