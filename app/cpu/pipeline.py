@@ -459,7 +459,11 @@ def _fragment_colors(scene: Scene, obj: Object, g: ObjectGeometry, fr: ObjectFra
         if model == "phong":
             n = -n_eye[sl] if flip else n_eye[sl]
             lit = lt.light(p_eye[sl], n, material, lights, scene.light_model, options)
-            out[sl] = lt.lit_color(lit, options.separate_specular)
+            c = lt.lit_color(lit, options.separate_specular)
+            if side is None and c.dtype == out.dtype and c.shape == out.shape:
+                out = c  # one side: the colours as they are, not copied
+            else:
+                out[sl] = c
         elif model == "flat" and scene.lecture("E8"):
             # The lecture's flat shading: light the face normal at the triangle's centroid.
             pts = g.p_eye[vidx[sl]]
