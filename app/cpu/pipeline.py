@@ -341,12 +341,18 @@ def _resolve_opaque(rasters: list[_Raster], pixels: int, perspective: bool):
     at[pixel[winners]] = winners
     order = at[at >= 0]
     n = len(order)
+    if len(rasters) == 1:  # one object: its arrays are the ops
+        r, sel = rasters[0], order
+        t = r.tri[sel]
+        return Ops(np.zeros(n, dtype=np.int64), r.src[t], r.pixel[sel],
+                   r.weights(sel, perspective), r.front[t], r.z[sel],
+                   np.zeros(n, dtype=np.int64)), nearest
     offsets = np.cumsum([0] + [len(r.pixel) for r in rasters])
     obj = np.searchsorted(offsets, order, side="right") - 1
     tri, px, front = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(n, bool)
     w, depth = np.empty((n, 3)), np.empty(n)
     for oi, r in enumerate(rasters):
-        m = slice(None) if len(rasters) == 1 else np.flatnonzero(obj == oi)
+        m = np.flatnonzero(obj == oi)
         sel = order[m] - offsets[oi]
         t = r.tri[sel]
         tri[m], px[m], front[m] = r.src[t], r.pixel[sel], r.front[t]
