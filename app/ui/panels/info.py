@@ -113,10 +113,11 @@ def panel(f: InfoFrame, name: str) -> None:
     pc, ui = f.pc, f.pc.ui
     if name == "lesson":
         titles = []
-        for i, path in enumerate(f.deck.paths):
+        for path in f.deck.paths:
             le = f.deck.lessons.get(path)
-            titles.append(f"{i + 1:02d} " + (lesson.lesson_title(le, ui.lang) if le else
-                                             path.stem))
+            number = path.stem.split("-", 1)[0]  # the file's own number, as the menu: 04b, 11
+            titles.append(f"{number} " + (lesson.lesson_title(le, ui.lang) if le else
+                                          path.stem))
         action = lesson.draw(pc, f.lesson, titles, f.deck.index, f.lesson_error, f.md,
                              f.vs.exercise_view(f.lesson, f.scene))
         if action is not None:
@@ -124,8 +125,7 @@ def panel(f: InfoFrame, name: str) -> None:
     elif name == "formula":
         # the pixel's numbers: the fragment that was written last there (the top one)
         data = f.inspector_data()
-        frags = data.terms.fragments if data.terms and not data.pending else None
-        entry = frags[-1] if frags else None
+        entry = data.terms.top if data.terms and not data.pending else None
         p = data.pixel
         key = (p.x, p.y) if entry is not None else None
         text = f.formula.get(f.scene, f.lesson, ui.lang, entry, key)
