@@ -125,7 +125,9 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     finite = np.isfinite(area)
     snap = snap or fixed is not None
     if snap:
-        snapped = finite & (np.abs(xy).max(axis=(1, 2), initial=0.0) < SNAP_LIMIT)
+        corner = np.abs(xy.reshape(len(xy), 6))  # the largest |coordinate| per triangle
+        reach = np.maximum(_max3(corner[:, 0::2]), _max3(corner[:, 1::2]))
+        snapped = finite & (reach < SNAP_LIMIT)
         if fixed is None:
             fixed = np.zeros(xy.shape, dtype=np.int64)
             fixed[snapped] = snap_window(xy[snapped], height)
@@ -157,8 +159,11 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     parts: list[Fragments] = []
     gw = _box_size(bw)
     gh = _box_size(bh)
-    for key in np.unique(gw * 65536 + gh):
-        members = np.flatnonzero(gw * 65536 + gh == key)
+    keys = gw * 65536 + gh
+    by_key = np.argsort(keys, kind="stable")  # each group's members in triangle order
+    sizes, ends = np.unique(keys[by_key], return_index=True)
+    for key, first, last in zip(sizes, ends, np.append(ends[1:], len(keys)), strict=True):
+        members = by_key[first:last]
         kw, kh = int(key // 65536), int(key % 65536)
         per_chunk = max(chunk // (kw * kh), 1)
         for start in range(0, len(members), per_chunk):
