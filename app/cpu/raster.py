@@ -162,7 +162,7 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     keys = gw * 65536 + gh
     by_key = np.argsort(keys, kind="stable")  # each group's members in triangle order
     sizes, ends = np.unique(keys[by_key], return_index=True)
-    for key, first, last in zip(sizes, ends, np.append(ends[1:], len(keys)), strict=True):
+    for key, first, last in zip(sizes, ends, np.append(ends, len(keys))[1:], strict=True):
         members = by_key[first:last]
         kw, kh = int(key // 65536), int(key % 65536)
         per_chunk = max(chunk // (kw * kh), 1)
