@@ -104,13 +104,6 @@ def pick_variant(path: Path, scene, lesson, variant: str | None):
     raise UsageError(f"{path}: --variant {variant!r}: no such variant (known: {known})")
 
 
-def make_renderer(kind: str):
-    """app/renderers.py's factory (kept here for callers of app.cli.make_renderer)."""
-    from .renderers import make_renderer as make  # noqa: PLC0415
-
-    return make(kind)
-
-
 def cmd_render(args) -> int:
     from .core.scene_io import write_scene_png  # noqa: PLC0415
 
@@ -132,6 +125,8 @@ def cmd_render(args) -> int:
         rgba8 = reference_image(lesson, args.renderer, size)
         seconds, shown = time.perf_counter() - t0, f"{len(lesson.variants)} variants"
     else:
+        from .renderers import make_renderer  # noqa: PLC0415
+
         frame = make_renderer(args.renderer).render(scene, size)
         rgba8, seconds, shown = frame.rgba8, frame.seconds, "the lesson's scene"
     write_scene_png(out, rgba8, scene, {"argitasuna-renderer": args.renderer},

@@ -56,8 +56,8 @@ def needs_band(scene, snap: bool = True) -> bool:
 def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = True) -> dict:
     """Render with each renderer that applies; metrics of each against cpu (`snap`: the
     cpu's coverage as Mesa's, or exact)."""
-    from ..cli import make_renderer  # noqa: PLC0415
     from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
+    from ..renderers import make_renderer  # noqa: PLC0415
     from .metrics import compare  # noqa: PLC0415
 
     frames = {"cpu": CpuRenderer(snap=snap).render(scene, size)}

@@ -21,7 +21,7 @@ LESSONS = sorted((ROOT / "lessons").glob("*.toml"))
 
 
 def renderer(kind: str):
-    from app.cli import make_renderer  # noqa: PLC0415
+    from app.renderers import make_renderer  # noqa: PLC0415
 
     try:
         return make_renderer(kind)

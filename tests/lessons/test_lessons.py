@@ -189,7 +189,7 @@ PANELS = [(slug, i) for slug in SLUGS for i in range(len(panels(lesson(slug))))]
 @pytest.fixture(scope="module")
 def renderers() -> tuple[str, ...]:
     """The renderers this machine has: cpu always, gpu and fixed when an EGL context opens."""
-    from app.cli import make_renderer  # noqa: PLC0415
+    from app.renderers import make_renderer  # noqa: PLC0415
 
     have = ["cpu"]
     for kind in ("gpu", "fixed"):
@@ -209,7 +209,7 @@ def every_silhouette(scene, size) -> np.ndarray:
     the edges of what lies beneath a translucent surface show through it, but the frame's
     object ids only name the top surface, so run_compare's band misses them; a coverage
     difference there (sub-pixel rounding, allowed) would read as an error of tens of 1/255."""
-    from app.cli import make_renderer  # noqa: PLC0415
+    from app.renderers import make_renderer  # noqa: PLC0415
 
     band = np.zeros(size[::-1], dtype=bool)
     for obj in scene.objects:
@@ -491,7 +491,7 @@ ERRATA_PICTURES = {
 
 
 def make_cpu():
-    from app.cli import make_renderer  # noqa: PLC0415
+    from app.renderers import make_renderer  # noqa: PLC0415
 
     return make_renderer("cpu")
 
