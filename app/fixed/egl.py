@@ -85,10 +85,16 @@ class FixedContext:
     """One compatibility-profile context and an offscreen framebuffer sized on demand."""
 
     def __init__(self) -> None:
+        self.context = self.surface = None
+        self._fbo = None
+        self._depth_level = 0
         try:
             self._create()
-        except EGL.EGLError as error:
-            raise ContextError(f"no EGL compatibility-profile context: {error}") from error
+        except BaseException as error:
+            self.close()  # a context refused after it was made (not compatibility, not seen)
+            if isinstance(error, EGL.EGLError):
+                raise ContextError(f"no EGL compatibility-profile context: {error}") from error
+            raise
 
     def _create(self) -> None:
         self.display = eglGetPlatformDisplayEXT(
