@@ -1,6 +1,9 @@
 """The renderer factory: "cpu" (the reference), "gpu" (OpenGL 3.3 core) or "fixed" (Mesa's
 fixed-function pipeline). Below the command line and the viewer, so the analysis code can
-make renderers without importing either."""
+make renderers without importing either.
+
+Every renderer has `render(scene, size) -> Frame` and `close()`, which lets go of what it
+holds (gpu: its GL objects and context; fixed: its worker process; cpu: its kept geometry)."""
 
 from __future__ import annotations
 

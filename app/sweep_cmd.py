@@ -129,9 +129,7 @@ def render_frames(sweep, renderer: str, size, progress=None) -> list:
             if progress is not None:
                 progress(k, values, frame.seconds)
     finally:  # gpu contexts and the fixed renderer's worker are let go of at once
-        close = getattr(r, "close", None) or getattr(r, "release", None)
-        if close is not None:
-            close()
+        r.close()
     return images
 
 

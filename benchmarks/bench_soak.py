@@ -92,9 +92,7 @@ def soak(name: str, renderer, scene, args) -> None:
             print(f"{i:6d} {rss_mb():8.0f} {open_fds():5d} {extra} {ms:8.1f} {caches(renderer)}",
                   flush=True)
             last = now
-    close = getattr(renderer, "close", None)
-    if close:
-        close()
+    renderer.close()
     print(f"{name}: {time.perf_counter() - start:.1f} s; after close: {open_fds()} fds")
 
 

@@ -593,6 +593,10 @@ class CpuRenderer:
             self._key = key
         return self._geometry
 
+    def close(self) -> None:
+        """What every renderer has (app/renderers.py); the cpu holds only memory: drop it."""
+        self._key = self._geometry = None
+
     def render(self, scene: Scene, size: tuple[int, int] = (512, 512)) -> Frame:
         """The frame; an image of more than BAND_PIXELS pixels is rendered in bands of
         rows, one geometry pass each, so that memory is bounded by the band and the mesh

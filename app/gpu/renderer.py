@@ -531,3 +531,7 @@ class GpuRenderer:
             self.programs.release()
             if self._own_ctx:
                 self.ctx.release()
+
+    def close(self) -> None:
+        """What every renderer has (app/renderers.py): here moderngl's `release`."""
+        self.release()

@@ -151,10 +151,9 @@ class RenderWorker:
             self._closed = True
             self._cond.notify()
         self.thread.join(timeout)
-        closer = getattr(self.renderer, "close", None)
-        if closer is not None and not self.thread.is_alive():
+        if not self.thread.is_alive():
             try:
-                closer()
+                self.renderer.close()
             except Exception:  # noqa: BLE001
                 pass
 

@@ -40,8 +40,7 @@ def gpu():
 def fixed():
     r = renderer("fixed")
     yield r
-    if hasattr(r, "close"):
-        r.close()
+    r.close()
 
 
 def worst(a: np.ndarray, b: np.ndarray) -> tuple[int, tuple[int, int]]:
