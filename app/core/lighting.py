@@ -329,6 +329,41 @@ def light_share(amb, diff, spec, att, spot, lecture_e5: bool) -> tuple[np.ndarra
     return k * (amb + diff), k * spec
 
 
+# Points are worked on as three coordinate arrays (structure of arrays), never as (N, 3) rows
+# broadcast against (3,) colours: numpy's inner loops are then long and contiguous, which
+# made the whole equation about twice as fast (issue 13's re-shade). A "vector" below is a
+# tuple of three components, each a (N,) array or a scalar (one vector for every point: a
+# directional light's l, the infinite viewer's v).
+
+
+def _components(a, t) -> tuple:
+    """(N, 3) points or a (3,) vector -> three components in float type t (views)."""
+    a = np.asarray(a, dtype=t)
+    if a.ndim == 1:
+        return a[0], a[1], a[2]
+    return a[:, 0], a[:, 1], a[:, 2]
+
+
+def _dot3(x: tuple, y: tuple, t) -> np.ndarray:
+    """x . y of component tuples, summed in order (x_0 y_0 + x_1 y_1) + x_2 y_2; float16 is
+    accumulated in float32 and rounded once, as numpy's own sums and einsum do."""
+    if t == np.float16:
+        x = tuple(np.asarray(c, np.float32) for c in x)
+        y = tuple(np.asarray(c, np.float32) for c in y)
+    out = x[0] * y[0]
+    out = out + x[1] * y[1]
+    out = out + x[2] * y[2]
+    return np.asarray(out).astype(t, copy=False)
+
+
+def _stack(v: tuple, count: int, t) -> np.ndarray:
+    """A component tuple as (N, 3) rows (for the inspector's breakdown)."""
+    out = np.empty((count, 3), dtype=t)
+    for k in range(3):
+        out[:, k] = v[k]
+    return out
+
+
 def light(
     p_eye: np.ndarray,
     n: np.ndarray,
@@ -340,82 +375,151 @@ def light(
 ) -> Lit:
     """Light N eye-space points with unit normals n (zero normals light only the ambient,
     emission and, in the lecture's forms, what does not depend on n).
-    breakdown=True keeps every term (`Lit.terms`) for the pixel inspector."""
+    breakdown=True keeps every term (`Lit.terms`) for the pixel inspector: the very arrays
+    the colour was summed from."""
     lecture = options.lecture_form
     count = len(p_eye)
     t = _float_type(p_eye, n)  # float64, or float32 / float16 for the precision study
     m_amb, m_diff = np.asarray(material.ambient, t), np.asarray(material.diffuse, t)
     m_spec, m_e = np.asarray(material.specular, t), np.asarray(material.emission, t)
     m = material.shininess
-    # GL's infinite viewer and a directional light's l are one vector for every point: kept
-    # as (3,) so the dots are matrix-vector products (broadcast only for the breakdown).
-    v = view_vector(p_eye, True) if options.local_viewer else np.array([0.0, 0.0, 1.0], t)
+    p = _components(p_eye, t)
+    nv = _components(n, t)
+    # GL's infinite viewer is one vector for every point
+    if options.local_viewer:
+        minus_p = tuple(-c for c in p)
+        length = np.maximum(np.sqrt(_dot3(minus_p, minus_p, t)), _floor(DIRECTION_FLOOR, t))
+        v = tuple(c / length for c in minus_p)
+    else:
+        v = (t.type(0.0), t.type(0.0), t.type(1.0))
     # i_tot's primary (emission, ambients, diffuse) and secondary (specular) parts, kept
-    # apart for GL_SEPARATE_SPECULAR_COLOR: a_glob (x) m_amb + m_emi, then each light's share
-    primary = np.empty((count, 3), dtype=t)
-    primary[:] = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
-    secondary = np.zeros((count, 3), dtype=t)
+    # apart for GL_SEPARATE_SPECULAR_COLOR: a_glob (x) m_amb + m_emi, then each light's
+    # share; stored as (3, N) planes, handed out as (N, 3) views
+    base = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
+    primary = np.empty((3, count), dtype=t)
+    for c in range(3):
+        primary[c] = base[c]
+    secondary = np.zeros((3, count), dtype=t)
     per_light: list[LightTerms] = []
-    i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
-    e_spec = "E2" if options.specular == "phong" else "E1"
+    phong = options.specular == "phong"
+    e_spec = "E2" if phong else "E1"
     for el in lights:
         li = el.light
         if li.type == "directional":
-            l_vec = np.asarray(el.position, t)
+            l_vec = _components(el.position, t)
+            dist = None  # inf
             att = None  # d = 1
-            dist = np.full(count, np.inf, dtype=t)
         else:
-            to_light = np.asarray(el.position, t) - p_eye
-            dist = np.sqrt(dot(to_light, to_light))
-            l_vec = to_light / np.maximum(dist, _floor(1e-300, t))[:, None]
-            att = d(*li.attenuation, dist)
-        spot = (
-            c_spot(l_vec, el.spot_direction, li.spot_exponent, li.spot_cutoff, "E6" in lecture)
-            if li.type == "spot"
-            else None  # c_spot = 1
-        )
+            s_pos = _components(el.position, t)
+            to_light = tuple(s_pos[k] - p[k] for k in range(3))
+            dist = np.sqrt(_dot3(to_light, to_light, t))
+            inv = np.maximum(dist, _floor(1e-300, t))
+            l_vec = tuple(c / inv for c in to_light)
+            # (1, 0, 0) is d = 1 exactly at every finite distance: not computed
+            att = d(*li.attenuation, dist) if li.has_attenuation else None
+        spot = spot_cos = None  # c_spot = 1
+        if li.type == "spot":
+            sd = _components(el.spot_direction, t)
+            spot_cos = _dot3(tuple(-c for c in l_vec), sd, t)
+            cos_cut = spot_cos_cutoff(li.spot_cutoff)
+            if cos_cut <= -1.0 and "E6" not in lecture:
+                spot = np.ones(np.shape(spot_cos), dtype=t)
+            else:
+                spot = spec_pow(np.maximum(spot_cos, 0.0), li.spot_exponent)
+                if "E6" not in lecture:
+                    spot = np.where(spot_cos >= cos_cut, spot, 0.0)
+            spot = np.broadcast_to(spot, (count,)) if np.ndim(spot) == 0 else spot
         amb = i_amb(m_amb, li.ambient)  # (3,): the same at every point
-        diff = i_diff(n, l_vec, m_diff, li.diffuse, "E7" in lecture)
-        spec = i_spec(n, l_vec, v, m, m_spec, li.specular, e_spec in lecture)
-        share_p, share_s = light_share(amb, diff, spec, att, spot, "E5" in lecture)
+        n_l = _dot3(nv, l_vec, t)  # n . l as it is
+        diff_scale = n_l if "E7" in lecture else np.maximum(n_l, 0.0)
+        diff_rgb = _rgb(m_diff, t) * _rgb(li.diffuse, t)
+        spec_rgb = _rgb(m_spec, t) * _rgb(li.specular, t)
+        h = r = None
+        if phong:  # r = 2 (n . l) n - l
+            two_nl = 2.0 * n_l
+            r = tuple(two_nl * nv[k] - l_vec[k] for k in range(3))
+            spec_dot = _dot3(r, v, t)
+            if e_spec in lecture:  # E2: max(0, (r . v)^m), NaN kept
+                with np.errstate(invalid="ignore"):
+                    s = np.maximum(spec_pow(spec_dot, m), 0.0)
+            else:
+                s = (n_l > 0.0).astype(t) * spec_pow(np.maximum(spec_dot, 0.0), m)
+        else:  # h = (l + v) / |l + v|, undefined (specular 0) where l = -v
+            sum_lv = tuple(l_vec[k] + v[k] for k in range(3))
+            s2 = _dot3(sum_lv, sum_lv, t)
+            ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
+            inv_h = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(t)
+            h = tuple(c * inv_h for c in sum_lv)
+            if e_spec in lecture:  # E1: max(0, (h . v)^m), not depending on n
+                spec_dot = _dot3(h, v, t)
+                s = np.maximum(spec_pow(np.maximum(spec_dot, 0.0), m), 0.0)
+            else:
+                spec_dot = _dot3(nv, h, t)
+                s = (n_l > 0.0).astype(t) * spec_pow(np.maximum(spec_dot, 0.0), m)
+            s = np.where(ok, s, 0.0)
+        s = np.broadcast_to(np.asarray(s, dtype=t), (count,))
+        # this light's share (`light_share`): GL att spot (i_amb + i_diff), att spot i_spec;
+        # E5 c_spot (i_amb + d i_diff), c_spot d i_spec
+        e5 = "E5" in lecture and (att is not None or spot is not None)
+        if e5:
+            c_s = np.ones(count, dtype=t) if spot is None else spot
+            a_d = np.ones(count, dtype=t) if att is None else att
+            k_spec = c_s * a_d
+        else:
+            k = att if spot is None else spot if att is None else att * spot
+        share_p = np.empty((3, count), dtype=t)
+        share_s = np.empty((3, count), dtype=t)
+        for c in range(3):
+            dc = diff_scale * diff_rgb[c]  # i_diff
+            if e5:
+                share_p[c] = c_s * (amb[c] + a_d * dc)
+                share_s[c] = k_spec * (s * spec_rgb[c])
+            elif k is None:  # d = c_spot = 1: nothing to scale
+                np.add(dc, amb[c], out=share_p[c])
+                np.multiply(s, spec_rgb[c], out=share_s[c])
+            else:
+                share_p[c] = k * (amb[c] + dc)
+                share_s[c] = k * (s * spec_rgb[c])
         primary += share_p
         secondary += share_s
         if breakdown:
-            l_all = np.broadcast_to(l_vec, p_eye.shape)
-            v_all = np.broadcast_to(v, p_eye.shape)
-            h_all = None if options.specular == "phong" else halfway(l_all, v_all)[0]
-            r_all = reflect(n, l_all) if options.specular == "phong" else None
-            spec_dot = (dot(r_all, v_all) if r_all is not None
-                        else dot(h_all, v_all) if e_spec in lecture else dot(n, h_all))
             ones = np.ones(count, dtype=t)
             per_light.append(LightTerms(
-                index=el.index, type=li.type, l=l_all, distance=dist,
+                index=el.index, type=li.type, l=_stack(l_vec, count, t),
+                distance=np.full(count, np.inf, dtype=t) if dist is None else dist,
                 d=ones if att is None else att,
-                spot_cos=(dot(-l_all, np.asarray(el.spot_direction, t)) if spot is not None
-                          else None),
-                c_spot=ones if spot is None else spot, n_dot_l=dot(n, l_all),
-                i_amb=np.broadcast_to(amb, (count, 3)), i_diff=np.broadcast_to(diff, (count, 3)),
-                i_spec=np.broadcast_to(spec, (count, 3)),
-                h=h_all, r=r_all, spec_dot=spec_dot,
-                primary=np.broadcast_to(share_p, (count, 3)),
-                secondary=np.broadcast_to(share_s, (count, 3))))
+                spot_cos=None if spot_cos is None else np.broadcast_to(spot_cos, (count,)),
+                c_spot=ones if spot is None else spot, n_dot_l=np.broadcast_to(n_l, (count,)),
+                i_amb=np.broadcast_to(amb, (count, 3)),
+                i_diff=np.asarray(diff_scale, t)[..., None] * diff_rgb,
+                i_spec=s[:, None] * spec_rgb,
+                h=None if h is None else _stack(h, count, t),
+                r=None if r is None else _stack(r, count, t),
+                spec_dot=np.broadcast_to(spec_dot, (count,)),
+                primary=share_p.T, secondary=share_s.T))
     alpha = np.full(count, float(m_diff[3]), dtype=t)
     # i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
     #       = primary + secondary (Lit.i_tot)
     terms = (Terms(a_glob(light_model.ambient, m_amb), m_emi(m_e),
-                   np.asarray(n), np.broadcast_to(v, p_eye.shape), tuple(per_light))
+                   np.asarray(n), _stack(v, count, t), tuple(per_light))
              if breakdown else None)
-    return Lit(primary, secondary, alpha, terms)
+    return Lit(primary.T, secondary.T, alpha, terms)
 
 
 def lit_color(lit: Lit, separate_specular: bool) -> np.ndarray:
     """The (N, 4) colour GL hands to rasterization: clamped to [0, 1]; with
     GL_SEPARATE_SPECULAR_COLOR the primary and the secondary colour are clamped apart and
-    summed later (after texturing, of which we have none) and clamped again."""
-    if separate_specular:
-        rgb = np.clip(lit.primary, 0.0, 1.0) + np.clip(lit.secondary, 0.0, 1.0)
-    else:
-        rgb = lit.i_tot
+    summed later (after texturing, of which we have none) and clamped again. (An (N, 4)
+    view of (4, N) planes.)"""
+    primary, secondary = np.asarray(lit.primary), np.asarray(lit.secondary)
+    t = np.result_type(primary, secondary)
+    out = np.empty((4, len(primary)), dtype=t)
+    rgb = out[:3]
     with np.errstate(invalid="ignore"):
-        rgb = np.clip(rgb, 0.0, 1.0)
-    return np.concatenate([rgb, np.clip(lit.alpha, 0.0, 1.0)[:, None]], axis=1)
+        if separate_specular:
+            np.add(np.clip(primary.T, 0.0, 1.0), np.clip(secondary.T, 0.0, 1.0), out=rgb)
+        else:
+            np.add(primary.T, secondary.T, out=rgb)
+        np.clip(rgb, 0.0, 1.0, out=rgb)
+    out[3] = np.clip(lit.alpha, 0.0, 1.0)
+    return out.T
