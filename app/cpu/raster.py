@@ -154,9 +154,15 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
     bw, bh = x1 - x0 + 1, y1 - y0 + 1
     visible = (bw > 0) & (bh > 0)
     keep, x0, y0, bw, bh = keep[visible], x0[visible], y0[visible], bw[visible], bh[visible]
+    parts: list[Fragments] = []
+    if snap:  # snapped triangles: exact spans per row; the others (far off) by boxes below
+        s = snapped[keep]
+        k = keep[s]
+        parts.append(_cover_spans(fixed[k], k, x0[s], y0[s], bw[s], bh[s]))
+        far = ~s
+        keep, x0, y0, bw, bh = keep[far], x0[far], y0[far], bw[far], bh[far]
     # Triangles are grouped by the rounded-up size of their bounding boxes, so that each
     # group is one dense (triangles, rows, columns) array: broadcasting instead of gathers.
-    parts: list[Fragments] = []
     gw = _box_size(bw)
     gh = _box_size(bh)
     keys = gw * 65536 + gh
@@ -172,10 +178,14 @@ def rasterize_edges(xy: np.ndarray, width: int, height: int, chunk: int = 1 << 2
             parts.append(_cover_dense(xy[t], t, area[t], x0[m], y0[m], bw[m], bh[m], kw, kh,
                                       fixed[t] if snap else None,
                                       snapped[t] if snap else None))
+    parts = [p for p in parts if len(p.tri)]
     if not parts:
         z = np.zeros(0, dtype=np.int64)
         return Fragments(z, z, z, np.zeros((0, 3)) if weights else None)
-    tri, x, y = (np.concatenate([getattr(p, n) for p in parts]) for n in ("tri", "x", "y"))
+    if len(parts) == 1:
+        tri, x, y = parts[0].tri, parts[0].x, parts[0].y
+    else:
+        tri, x, y = (np.concatenate([getattr(p, n) for p in parts]) for n in ("tri", "x", "y"))
     lam = barycentric(xy, tri, x, y, fixed if snap else None) if weights else None
     return Fragments(tri, x, y, lam)
 
@@ -226,28 +236,104 @@ def _cover_dense(xy, tri_ids, area, x0, y0, bw, bh, kw: int, kh: int,
     return Fragments(tri_ids[t], x0[t] + c, y0[t] + r, None)
 
 
+def _cover_spans(fixed, tri_ids, x0, y0, bw, bh) -> Fragments:
+    """The centres (256 x, 256 y) that snapped (T, 3, 2) triangles cover, row by row in
+    their boxes (x0, y0, bw, bh): the same exact int64 edge functions as `_covers_fixed`,
+    sign * E = a x + R(y) > 0 with R the row's term, solved for each row's column range
+    (a > 0: x >= floor(-R / a) + 1; a < 0: x <= ceil(R / |a|) - 1) and, for a horizontal
+    edge (a = 0), for the rows (R > 0: linear in y). The fragments then come out of the
+    ranges, without padded boxes or a search through them: triangle order, then row,
+    then column."""
+    count = len(tri_ids)
+    if not count:
+        z = np.zeros(0, dtype=np.int64)
+        return Fragments(z, z, z, None)
+    sign = _fixed_sign(fixed)
+    y_first, y_last = y0.copy(), y0 + bh - 1
+    # Per triangle, each edge as a bound on x: (s y + o) // d, a lower bound (x >= it) for
+    # a > 0 and an upper one (x <= it) for a < 0, in two slots of each kind; a triangle
+    # with one edge of a kind fills the other slot with a bound that never binds.
+    lower = [[np.zeros(count, np.int64), np.full(count, -_FAR), np.ones(count, np.int64)]
+             for _ in range(2)]
+    upper = [[np.zeros(count, np.int64), np.full(count, _FAR), np.ones(count, np.int64)]
+             for _ in range(2)]
+    n_lower = np.zeros(count, np.int64)
+    n_upper = np.zeros(count, np.int64)
+    for i, j in _EDGES:
+        p, q = fixed[:, i], fixed[:, j]
+        ex, ey = (q[:, 0] - p[:, 0]) * sign, (q[:, 1] - p[:, 1]) * sign
+        const = ey * p[:, 0] - ex * p[:, 1] + _bottom_left(p, q, sign)
+        a = -ey * FIXED_ONE  # sign * E = a x + ex (256 y) + const
+        d = np.abs(a)
+        # a > 0: x >= (-R) // a + 1 = (-256 ex y - const + a) // a
+        # a < 0: x <= ceil(R / d) - 1 = (R - 1) // d = (256 ex y + const - 1) // d
+        for slots, sel, s_, o_, nk in (
+                (lower, a > 0, -ex * FIXED_ONE, d - const, n_lower),
+                (upper, a < 0, ex * FIXED_ONE, const - 1, n_upper)):
+            for k in range(2):
+                at = np.flatnonzero(sel & (nk == k))
+                slots[k][0][at], slots[k][1][at], slots[k][2][at] = s_[at], o_[at], d[at]
+            nk += sel
+        flat = np.flatnonzero(a == 0)  # horizontal: 256 ex y + const > 0 bounds the rows
+        if len(flat):
+            e, c = ex[flat] * FIXED_ONE, const[flat]
+            up = e > 0
+            bound = np.where(up, (-c) // np.where(up, e, 1) + 1, (c - 1) // np.where(up, 1, -e))
+            y_first[flat] = np.where(up, np.maximum(y_first[flat], bound), y_first[flat])
+            y_last[flat] = np.where(up, y_last[flat], np.minimum(y_last[flat], bound))
+    rows = np.maximum(y_last - y_first + 1, 0)
+    # one entry per (triangle, row)
+    rt = np.repeat(np.arange(count), rows)
+    ry = np.arange(len(rt)) - np.repeat(np.cumsum(rows) - rows - y_first, rows)
+    lo = np.take(x0, rt)
+    hi = lo + np.take(bw - 1, rt)
+    tmp = np.empty(len(rt), dtype=np.int64)
+    for slots, combine in ((lower, np.maximum), (upper, np.minimum)):
+        for s_, o_, d in slots:
+            np.multiply(np.take(s_, rt), ry, out=tmp)
+            tmp += np.take(o_, rt)
+            tmp //= np.take(d, rt)
+            if combine is np.maximum:
+                np.maximum(lo, tmp, out=lo)
+            else:
+                np.minimum(hi, tmp, out=hi)
+    n = hi - lo + 1
+    np.maximum(n, 0, out=n)
+    frag_row = np.repeat(np.arange(len(rt)), n)
+    start = np.cumsum(n) - n
+    start -= lo
+    x = np.arange(len(frag_row)) - np.take(start, frag_row)
+    return Fragments(np.take(tri_ids, np.take(rt, frag_row)), x, np.take(ry, frag_row), None)
+
+
+_FAR = 1 << 62  # a bound on x that never binds (s = 0, d = 1)
+
+
 def barycentric(xy: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
                 fixed: np.ndarray | None = None) -> np.ndarray:
     """(F, 3) screen-space weights of triangles xy[tri] at pixel centres (x + 0.5,
     y + 0.5): E_ab(p) = (b - a) x (p - a) over twice the area, the edge opposite each
     vertex. Given the snapped positions, a sliver flat in float64 but not once snapped
     (or flipped by the snap) takes its weights from the snapped triangle instead."""
-    cx, cy = (x + 0.5)[:, None], (y + 0.5)[:, None]
-    # per triangle and edge a -> b: b_x - a_x, b_y - a_y, a_x, a_y as contiguous (T, 3)
-    # planes, each gathered to the fragments in one take
-    i, j = [e[0] for e in _EDGES], [e[1] for e in _EDGES]
-    xs, ys = np.ascontiguousarray(xy[..., 0]), np.ascontiguousarray(xy[..., 1])
-    ax, ay = xs[:, i], ys[:, i]
-    ex, ey = xs[:, j] - ax, ys[:, j] - ay
-    lam = cy - np.take(ay, tri, axis=0)
-    lam *= np.take(ex, tri, axis=0)
-    across = cx - np.take(ax, tri, axis=0)
-    across *= np.take(ey, tri, axis=0)
-    lam -= across  # (b_x - a_x) (c_y - a_y) - (b_y - a_y) (c_x - a_x)
+    cx, cy = x + 0.5, y + 0.5
+    # per edge a -> b: b_x - a_x, b_y - a_y, a_x, a_y as contiguous (T,) arrays gathered to
+    # the fragments one by one; the weights are (3, F) planes, handed out as an (F, 3) view
+    xs, ys = np.ascontiguousarray(xy[..., 0].T), np.ascontiguousarray(xy[..., 1].T)
     area_t = signed_area2(xy)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam /= np.take(area_t, tri)[:, None]
-    weights = lam
+    area_f = np.take(area_t, tri)
+    lam = np.empty((3, len(tri)))
+    across = np.empty(len(tri))
+    for k, (i, j) in enumerate(_EDGES):
+        ax, ay = xs[i], ys[i]
+        out = lam[k]
+        np.subtract(cy, np.take(ay, tri), out=out)
+        out *= np.take(xs[j] - ax, tri)
+        np.subtract(cx, np.take(ax, tri), out=across)
+        across *= np.take(ys[j] - ay, tri)
+        out -= across  # (b_x - a_x) (c_y - a_y) - (b_y - a_y) (c_x - a_x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out /= area_f
+    weights = lam.T
     if fixed is not None:
         # per triangle, then per fragment: the snapped sign (0 where not snapped: far-off
         # vertices) and whether the snap flipped the triangle
