@@ -85,14 +85,49 @@ class ObjectFragments:
 
 
 def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray:
-    """sum_k w_k attr[vidx_k]: one attribute at every fragment."""
-    out = np.take(attr, vidx[:, 0], axis=0)
-    out *= w[:, 0, None]
-    for k in (1, 2):  # in place: no temporary per term
-        term = np.take(attr, vidx[:, k], axis=0)
-        term *= w[:, k, None]
-        out += term
-    return out
+    """sum_k w_k attr[vidx_k]: one attribute at every fragment, ((w_0 a_0) + (w_1 a_1)) +
+    (w_2 a_2). Worked channel by channel on contiguous (F,) planes (an (F, C) view of a
+    (C, F) array comes back): gathers and products over rows of three or four numbers
+    cost several times more."""
+    attr = np.asarray(attr)
+    count, channels = len(w), attr.shape[1]
+    out = np.empty((channels, count), dtype=attr.dtype)
+    if not count:
+        return out.T
+    idx = [np.ascontiguousarray(vidx[:, k]) for k in range(3)]
+    wk = [w[:, k] for k in range(3)]
+    term = np.empty(count, dtype=attr.dtype)
+    for c in range(channels):
+        col, o = np.ascontiguousarray(attr[:, c]), out[c]
+        np.take(col, idx[0], out=o)
+        o *= wk[0]
+        for k in (1, 2):  # in place: no temporary per term
+            np.take(col, idx[k], out=term)
+            term *= wk[k]
+            o += term
+    return out.T
+
+
+def _normalize_rows(v: np.ndarray, floor: float) -> np.ndarray:
+    """spaces.normalize of (N, 3) rows (the same sums and division), by columns."""
+    length = v[:, 0] * v[:, 0]
+    length += v[:, 1] * v[:, 1]
+    length += v[:, 2] * v[:, 2]
+    np.sqrt(length, out=length)
+    np.maximum(length, floor, out=length)
+    out = np.empty((3, len(v)))
+    for k in range(3):
+        np.divide(v[:, k], length, out=out[k])
+    return out.T
+
+
+def _take_rows(table: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """table[rows] for a small (T, K) table, as an (F, K) view of (K, F) planes."""
+    planes = np.ascontiguousarray(table.T)
+    out = np.empty((planes.shape[0], len(rows)), dtype=table.dtype)
+    for k in range(planes.shape[0]):
+        np.take(planes[k], rows, out=out[k])
+    return out.T
 
 
 def object_fragments(ops: Ops, objects: list[ObjectGeometry]) -> list[ObjectFragments]:
@@ -102,9 +137,10 @@ def object_fragments(ops: Ops, objects: list[ObjectGeometry]) -> list[ObjectFrag
         whole = len(sel) == len(ops.obj)  # the only object with ops: its arrays as they are
         tri, w, front = (ops.tri, ops.w, ops.front) if whole else \
             (ops.tri[sel], ops.w[sel], ops.front[sel])
-        vidx = np.take(g.mesh.triangles, tri, axis=0)
+        vidx = _take_rows(g.mesh.triangles, tri)
         out.append(ObjectFragments(sel, vidx, w, front, interpolate(w, vidx, g.p_eye),
-                                   normalize(interpolate(w, vidx, g.n_eye), lt.NORMAL_FLOOR)))
+                                   _normalize_rows(interpolate(w, vidx, g.n_eye),
+                                                   lt.NORMAL_FLOOR)))
     return out
 
 
@@ -150,8 +186,13 @@ class _Raster:
         if perspective:  # divide by each vertex's clip w, then renormalize
             if self.lam.given is not None:
                 lam = lam.copy()  # a view into the rasterizer's own
-            lam /= np.take(self.clip_w, t, axis=0)
-            lam /= (lam[:, 0] + lam[:, 1] + lam[:, 2])[:, None]  # the sum, in its order
+            cw = np.ascontiguousarray(self.clip_w.T)
+            for k in range(3):  # column by column: contiguous where lam is (3, F) planes
+                lam[:, k] /= np.take(cw[k], t)
+            total = lam[:, 0] + lam[:, 1]
+            total += lam[:, 2]  # the sum, in its order
+            for k in range(3):
+                lam[:, k] /= total
         if self.wv is None:
             return lam
         return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
