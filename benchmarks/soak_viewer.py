@@ -12,8 +12,9 @@ a lesson change every 300 frames; the formula, inspector and GL code panels open
 every panel the lesson opens), the pointer over the gpu view so that the inspector and
 the formula show a pixel's numbers. Printed every `--every` frames: the process's
 resident memory (RSS, from /proc/self/statm), Python's own allocations (tracemalloc),
-how many formula texts imgui_md has typeset and how many textures imgui holds (imgui_md
-keeps one per typeset formula for good: app/ui/panels/markdown.py). At the end: RSS
+how many formulas the formula panel has typeset and how many of their textures it keeps
+(a bounded cache: app/ui/tex_images.py), and how many textures imgui holds (its font atlas
+and imgui_md's for the lesson texts' formulas, which it keeps for good). At the end: RSS
 after the warm-up (the first 10 % of the frames) against the last sample and the peak.
 """
 
@@ -82,8 +83,8 @@ def random_edit(scene, rng: random.Random):
 
 
 def textures(app) -> int:
-    """The textures imgui knows (its font atlas and one per typeset formula: imgui_md
-    never releases those)."""
+    """The textures imgui knows: its font atlas, and one for each formula imgui_md has
+    typeset in a lesson text (it never releases those; the formula panel's are ours)."""
     app.imgui.set_current_context(app.imgui_ctx)
     return len(app.imgui.get_platform_io().textures)
 
@@ -113,8 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     panels = {p for p in args.panels.split(",") if p}
     closed = {p for p in args.close.split(",") if p}
     tracemalloc.start()
-    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'textures':>8} "
-          f"{'lesson':>22}")
+    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'kept':>5} "
+          f"{'imgui tex':>9} {'lesson':>22}")
     samples = []
     t0 = time.perf_counter()
     for n in range(1, args.frames + 1):
@@ -134,8 +135,11 @@ def main(argv: list[str] | None = None) -> int:
             current, _ = tracemalloc.get_traced_memory()
             samples.append((n, rss_mb()))
             slug = app.lesson.slug if app.lesson else "-"
+            images = app.md.images
+            typeset, kept = (images.typeset, len(images)) if images is not None else (0, 0)
             print(f"{n:7d} {samples[-1][1]:8.1f} {current / 2**20:10.1f} "
-                  f"{app.md.typeset:8d} {textures(app):8d} {slug:>22}", flush=True)
+                  f"{typeset:8d} {kept:5d} {textures(app):9d} {slug:>22}",
+                  flush=True)
     seconds = time.perf_counter() - t0
     app.close()
     warm = [s for s in samples if s[0] >= args.frames * 0.1] or samples

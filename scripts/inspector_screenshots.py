@@ -32,7 +32,7 @@ def take(app, fx: float, fy: float) -> Path:
     end = time.perf_counter() + 30
     while time.perf_counter() < end:
         app.step()
-        if app.inspector_data().terms is not None and not app.formula.stale:
+        if app.inspector_data().terms is not None and app.formula.entry is not None:
             break
         time.sleep(0.01)
     app.ui.status = ""

@@ -405,7 +405,7 @@ class ViewerApp:
         self.inputs._attach_callbacks(self.window)
         imgui.backends.opengl3_init("#version 330")
         self.md = Markdown()
-        self.md.setup()
+        self.md.setup(self.ctx)  # lesson text: imgui_md; the formula: textures of ours
         self.widgets = Widgets()
         from .panels.sweep_dialog import SweepDialog  # noqa: PLC0415
 
@@ -481,6 +481,7 @@ class ViewerApp:
         imgui.backends.opengl3_new_frame()
         imgui.new_frame()
         self.widgets.begin_frame()
+        self.md.begin_frame()  # the last frame is drawn: formula textures may go now
         if self.font is not None:
             imgui.push_font(self.font, 0.0)
         before = self.scene
@@ -538,8 +539,8 @@ class ViewerApp:
     def _needs_frame(self) -> bool:
         if self._dirty > 0 or self.widgets.inject or self.files.window_pending is not None:
             return True
-        if self.imgui.get_io().want_text_input or self.formula.stale or self.md.pending:
-            return True  # a blinking cursor, or the formula's newest numbers
+        if self.imgui.get_io().want_text_input:
+            return True  # a blinking cursor
         if time.perf_counter() - self._drawn_at > self.MAX_IDLE_SECONDS:
             return True
         return self._state_key() != self._drawn_state

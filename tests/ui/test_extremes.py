@@ -71,7 +71,7 @@ def test_extreme_values_never_crash_and_never_show_nan(app, name, make, panel, e
     x, y = center(app, "view.gpu")
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     assert wait_until(app, lambda: app.inspector_data().terms is not None)
-    assert wait_until(app, lambda: not app.formula.stale)
+    assert wait_until(app, lambda: app.formula.entry is not None)  # made with the pixel
     data = app.inspector_data()
     assert not any(math.isnan(v) for v in _numbers(data.terms)), name
     texts = [app.formula.text, getattr(app.formula.text, "plain", ""), app.glcode.text,

@@ -1,48 +1,92 @@
-"""The formula panel does not typeset a new formula (a texture imgui_md keeps for good)
-for every frame of a slider drag: the moving numbers show as plain text, the formula is
-typeset once where the drag stops. Real frames of the headless viewer."""
+"""The formula panel typesets the numbers of every frame of a slider drag, and its memory
+stays bounded: the textures are ours (app/ui/tex_images.py), at most MAX_IMAGES of them
+between frames, the rest released, and imgui's own texture list (where imgui_md would leave
+one for every formula text) does not grow. Real frames of the headless viewer."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 
 import pytest
+from imgui_bundle import imgui
 
-from app.ui.panels.formula import FormulaText
+from app.ui.tex_images import TexImages
 from tests.ui.conftest import show, spot_scene
 
 
-def textures(app) -> int:
+def imgui_textures(app) -> int:
     app.imgui.set_current_context(app.imgui_ctx)
     return len(app.imgui.get_platform_io().textures)
 
 
-def test_moving_numbers_are_typeset_where_they_stop_not_on_every_frame(app):
-    """A light's colour changed on every frame, as a slider drag does (slower than the
-    formula panel's own 0.1 s throttle, faster than SETTLE_SECONDS)."""
+def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_bounded(app):
     if not app.md.latex:
-        pytest.skip("imgui_md without LaTeX here: nothing is typeset")
+        pytest.skip("MicroTeX cannot run here: formulas are plain text")
+    images = app.md.images
+    images.MAX_IMAGES = 12  # small, so that a short drag must evict (the class keeps 160)
     show(app, spot_scene(), {"lights", "formula"})
-    time.sleep(app.md.SETTLE_SECONDS + 0.05)
     for _ in range(3):
         app.step(force=True)
-    typeset, texs, plain = app.md.typeset, textures(app), app.md.shown_plain
-    texts = set()
+    before = imgui_textures(app)
+    typeset, released = images.typeset, images.released
     light = app.scene.lights[0]
-    for k in range(12):
-        g = 0.3 + 0.05 * k
-        app.set_scene(replace(app.scene, lights=(replace(light, diffuse=(g, g, g, 1.0)),)))
-        time.sleep(FormulaText.MIN_INTERVAL + 0.02)
+    for k in range(40):
+        g = 0.2 + 0.015 * k
+        app.set_scene(replace(app.scene, lights=(replace(light, diffuse=(g, 0.5, 0.5, 1.0)),)))
         app.step(force=True)
-        texts.add(str(app.formula.text))
-    assert len(texts) >= 8  # the formula's numbers changed on most frames...
-    assert app.md.shown_plain - plain >= 6  # ...shown as plain text meanwhile
-    assert app.md.typeset - typeset <= 1
-    time.sleep(app.md.SETTLE_SECONDS + 0.05)
-    assert app.md.pending
-    for _ in range(3):
-        app.step()  # the viewer draws the settled formula by itself (pending)
-    assert not app.md.pending
-    assert 1 <= app.md.typeset - typeset <= 2  # typeset where the numbers stopped
-    assert textures(app) - texs <= 2 * 12  # not a set of textures per frame
+        # this frame's formula carries this frame's value, typeset (not plain text)
+        assert f"{g:.3f}" in app.formula.text, k
+        assert any(f"{g:.3f}" in latex for latex in app.md.rich.drawn), k
+        assert not app.md.rich.as_text, app.md.rich.as_text
+        # what is kept between frames is bounded (the frame's own images on top)
+        assert len(images) <= images.MAX_IMAGES + len(app.md.rich.drawn)
+    app.step(force=True)
+    assert images.typeset - typeset >= 40  # new numbers: new images, on every frame
+    assert images.released - released >= 40 - images.MAX_IMAGES  # and the old ones went
+    assert len(images) <= images.MAX_IMAGES + len(app.md.rich.drawn)
+    assert images.nbytes <= images.MAX_BYTES
+    assert imgui_textures(app) == before  # imgui holds no texture per formula
+    assert not app.gl_errors
+
+
+def test_the_cache_releases_what_it_evicts_and_keeps_what_a_frame_draws(app):
+    """TexImages on its own: a texture drawn in the frame being built is never released,
+    and one evicted is released (its GL name is no longer a texture)."""
+    if not app.md.latex:
+        pytest.skip("MicroTeX cannot run here")
+    images = TexImages(app.ctx)
+    images.MAX_IMAGES = 2
+    images.begin_frame()
+    first = [images.get(rf"x_{{{k}}} = {k}", 18.0, 0xFFFFFFFF, True) for k in range(5)]
+    assert all(im is not None and im.width > 0 and im.height > 0 for im in first)
+    assert images.get(r"x_{0} = 0", 18.0, 0xFFFFFFFF, True) is first[0]  # a hit
+    images.begin_frame()  # all five were drawn last frame: none goes yet
+    assert len(images) == 5
+    images.get(r"x_{4} = 4", 18.0, 0xFFFFFFFF, True)
+    images.begin_frame()
+    images.begin_frame()
+    assert len(images) == 2 and images.released == 3
+    for im in first[1:4]:  # the least recently used went, and were released
+        assert type(im.texture.mglo).__name__ == "InvalidObject"
+    images.clear()
+    assert len(images) == 0 and images.nbytes == 0
+
+
+def test_rejected_latex_is_shown_as_its_source_not_dropped(app):
+    if not app.md.latex:
+        pytest.skip("MicroTeX cannot run here")
+    images = TexImages(app.ctx)
+    images.begin_frame()
+    assert images.get(r"x}", 18.0, 0xFFFFFFFF, True) is None  # MicroTeX raises on it
+    assert "closing" in images.failed[r"x}"]
+    app.md.begin_frame()
+    app.md.rich.images, kept = images, app.md.rich.images
+    try:
+        imgui.new_frame()  # a frame of our own, outside the viewer's step
+        imgui.begin("probe")
+        app.md.rich.draw("Text $x}$ and\n\n$$y}$$\n")
+        imgui.end()
+        imgui.end_frame()
+        assert app.md.rich.as_text == [r"x}", r"y}"]
+    finally:
+        app.md.rich.images = kept

@@ -152,7 +152,7 @@ def test_the_inspector_shows_the_terms_at_the_pointed_pixel(app):
     assert np.abs(data.gpu.astype(int) - data.cpu.astype(int)).max() <= 3
     # the formula panel now carries this pixel's numbers
     assert wait_until(app, lambda: app.formula._key[-1] == (data.pixel.x, data.pixel.y))
-    assert app.formula.text and not app.formula.stale
+    assert app.formula.text
     # a click pins the pixel; moving away keeps it
     click(app, "view.cpu")
     assert app.ui.pinned is not None

@@ -6,8 +6,6 @@ lesson 03's slide follows: the pixel's triangle with the scan line, x_a, x_b and
 
 from __future__ import annotations
 
-import time
-
 from imgui_bundle import imgui
 
 from ..state import PanelContext
@@ -15,17 +13,12 @@ from .markdown import Markdown
 
 
 class FormulaText:
-    """formula_markdown's text, computed once per (scene, lesson, lang, pixel terms), and
-    while a slider is dragged at most every MIN_INTERVAL seconds: each new text is typeset
-    anew by MicroTeX, which a frame on llvmpipe cannot afford every time. `stale` says a
-    newer text is due (the viewer draws another frame for it)."""
-
-    MIN_INTERVAL = 0.1
+    """formula_markdown's text, computed once per (scene, lesson, lang, pixel terms): about a
+    millisecond, so a slider drag shows its newest numbers in the frame it makes them (the
+    typesetting is as quick: app/ui/tex_images.py)."""
 
     def __init__(self) -> None:
         self._key: tuple | None = None
-        self._at = 0.0
-        self.stale = False
         self.text = ""
         self.error: str | None = None
         self.entry = None  # the pixel's FragmentRecord the text was made with, or None
@@ -46,14 +39,8 @@ class FormulaText:
         pixel_key: which pixel it is, the cache's key for the record (with the scene)."""
         key = (scene, id(lesson), lang, pixel_key)
         if key == self._key:
-            self.stale = False
             return self.text
-        now = time.perf_counter()
-        same_page = self._key is not None and self._key[1:3] == key[1:3]
-        if same_page and self.text and now - self._at < self.MIN_INTERVAL:
-            self.stale = True  # the same lesson and language, new numbers: soon
-            return self.text
-        self._key, self._at, self.stale = key, now, False
+        self._key = key
         self.entry = pixel_terms
         if self._fn is None:
             self.text = ""

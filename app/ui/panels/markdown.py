@@ -1,8 +1,18 @@
-"""Markdown with LaTeX inside imgui (imgui_md + MicroTeX), and the plain-text fallback.
+"""Markdown with LaTeX inside imgui, and the plain-text fallback.
 
-The markdown context comes from `app.ui.formulas.create_markdown_context`, which arranges
-MicroTeX's en_US.UTF-8 locale itself (TECH-NOTES.md). When the locale cannot be made, text
-with `$...$` formulas is shown as readable plain text instead of red raw LaTeX.
+Two paths, for two kinds of text:
+
+- the lesson texts (written once, shown as the lesson opens) go to imgui_md, which knows
+  all of Markdown and typesets their `$...$` with MicroTeX; its context comes from
+  `app.ui.formulas.create_markdown_context`, which arranges MicroTeX's en_US.UTF-8 locale
+  (TECH-NOTES.md);
+- the formula panel's text, which changes with every new set of live values, is drawn by
+  `panels.rich_text.RichText` with textures of our own in a bounded cache
+  (app/ui/tex_images.py): imgui_md keeps a texture for every formula text it has typeset
+  and never frees it (the viewer grew by gigabytes over a lecture of slider drags).
+
+When MicroTeX cannot run, text with `$...$` formulas is shown as readable plain text
+instead of red raw LaTeX.
 """
 
 from __future__ import annotations
@@ -11,44 +21,20 @@ from imgui_bundle import imgui
 
 
 class Markdown:
-    """imgui_md's context for the viewer: created after imgui's context and before the
-    first frame, destroyed before the renderer goes.
-
-    imgui_md typesets each new formula text into a texture of its own (an ImTextureData
-    registered with imgui) and never lets it go, not even when its context is destroyed;
-    the formula panel shows a new text for every new set of live values, so a slider
-    drag typeset one texture per frame (the viewer grew by about 50 MB per 1 000 frames
-    of edits). So a formula whose numbers are still moving is shown as plain text, and
-    typeset only once it has stayed the same for SETTLE_SECONDS: a drag costs one texture
-    where it stops, not one per frame. A formula not seen before (not only new numbers)
-    is typeset at once. And the memory stays bounded: after MAX_TYPESET formula texts, a
-    text not typeset yet stays plain text for the rest of the session (the lesson texts,
-    typeset once per lesson, are not counted). Only the text last typeset is shown
-    typeset again: imgui_md's own cache drops old entries and leaks their textures, so
-    going back to an older text makes new textures (tried: showing every text typeset so
-    far typeset again made twice as many textures in the soak)."""
-
-    SETTLE_SECONDS = 0.3
-    MAX_TYPESET = 150  # each a few textures of ~100 KB (llvmpipe): some 100 MB at most
+    """imgui_md's context and the formula typesetter for the viewer: `setup(ctx)` after
+    imgui's context and renderer backend, `begin_frame()` once a frame before any panel,
+    `shutdown()` before the renderer goes."""
 
     def __init__(self) -> None:
         self.available = False
-        self.latex = False
+        self.latex = False  # formulas are typeset (else shown as plain text)
         self._ctx = None
         self._md = None
-        self._moving: str | None = None  # the newest formula text, not typeset yet
-        self._moving_since = 0.0
-        self._typeset_shape: str | None = None  # the last typeset text, digits masked
-        self._shapes: set[str] = set()  # every formula typeset, its digits masked
-        self.typeset = 0  # formula texts typeset so far
-        self.shown_plain = 0  # frames that showed a moving formula as plain text
+        self.rich = None  # panels.rich_text.RichText, when MicroTeX runs
 
-    @property
-    def pending(self) -> bool:
-        """A moving formula waits to be typeset: draw another frame soon."""
-        return self._moving is not None
+    pending = False  # nothing waits to be typeset: every formula is typeset in its frame
 
-    def setup(self) -> None:
+    def setup(self, gl_ctx=None) -> None:
         try:
             from imgui_bundle import imgui_md  # noqa: PLC0415
 
@@ -61,22 +47,38 @@ class Markdown:
         except Exception:  # noqa: BLE001  (no imgui_md: plain text)
             self._ctx = self._md = None
             self.available = self.latex = False
+        if gl_ctx is not None and self.latex:
+            from ..tex_images import TexImages  # noqa: PLC0415
+            from .rich_text import RichText  # noqa: PLC0415
+
+            images = TexImages(gl_ctx)
+            self.rich = RichText(images) if images.available else None
+        self.latex = self.latex and self.rich is not None
+
+    @property
+    def images(self):
+        """The formula textures (tex_images.TexImages), or None."""
+        return self.rich.images if self.rich is not None else None
 
     def make_current(self) -> None:
         if self._md is not None and self._ctx is not None:
             self._md.set_current_context(self._ctx)
+
+    def begin_frame(self) -> None:
+        if self.rich is not None:
+            self.rich.begin_frame()
 
     def render(self, text: str) -> None:
         """Lesson text: Markdown, its formulas as LaTeX or, failing that, plain text."""
         if self._md is None:
             imgui.text_wrapped(plain(text))
             return
-        self._md.render_unindented(text if self.latex else plain(text))
+        self._md.render_unindented(text if self._md.has_latex() else plain(text))
 
     def render_formula(self, text: str) -> None:
         """formula_markdown's text (a str with a `.plain` twin for the fallback)."""
-        if self._md is not None and self.latex and self._settled(str(text)):
-            self._md.render_unindented(str(text))
+        if self.rich is not None and self.latex:
+            self.rich.draw(str(text))
             return
         from ..formulas import plain_ascii  # noqa: PLC0415
 
@@ -84,42 +86,10 @@ class Markdown:
         body = getattr(text, "plain", None) or plain(str(text))
         imgui.text_wrapped(plain_ascii(body, lambda ch: font.is_glyph_in_font(ord(ch))))
 
-    def _settled(self, text: str) -> bool:
-        """Typeset `text` now? Yes when it is the text last typeset or a new formula;
-        a new set of numbers in the same formula only once it stops changing."""
-        import re  # noqa: PLC0415
-        import time  # noqa: PLC0415
-
-        now = time.perf_counter()
-        shape = re.sub(r"[-+]?\d[\d.]*", "#", text)
-        if text == self._last_typeset:
-            self._moving = None
-            return True
-        if self.typeset >= self.MAX_TYPESET:  # the bound: plain text from now on
-            self._moving = None
-            self.shown_plain += 1
-            return False
-        if shape not in self._shapes:  # a formula new here: at once
-            self._moving = None
-            self._shapes.add(shape)
-            return self._typeset(text, shape)
-        if text != self._moving:
-            self._moving, self._moving_since = text, now
-        if now - self._moving_since >= self.SETTLE_SECONDS:
-            self._moving = None
-            return self._typeset(text, shape)
-        self.shown_plain += 1
-        return False
-
-    def _typeset(self, text: str, shape: str) -> bool:
-        if text != self._last_typeset:
-            self.typeset += 1
-        self._last_typeset, self._typeset_shape = text, shape
-        return True
-
-    _last_typeset: str | None = None
-
     def shutdown(self) -> None:
+        if self.rich is not None:
+            self.rich.images.clear()
+            self.rich = None
         if self._md is not None:
             try:
                 self._md.destroy_context(self._ctx)

@@ -1,0 +1,150 @@
+"""Formulas typeset by MicroTeX into textures the viewer owns, at most a bounded number.
+
+Why not imgui_md for the live formula: imgui_md typesets each new formula text into a texture
+(an ImTextureData registered with imgui) that it never frees, and the formula panel shows a
+new text for every new set of live values, so a lecture of slider dragging grew the viewer by
+gigabytes. Here MicroTeX only makes the pixels (`imgui_microtex.render`, about 0.2 ms for one
+of our formulas on this machine); the texture is a moderngl one of ours, kept in a cache
+keyed by (LaTeX, size, colour, style) and released when the cache is over its bound and the
+texture was not used in the frame being built. The bound is both a count and bytes, so a
+drag costs new textures but never more memory than the bound.
+
+Eviction happens in `begin_frame`, before the GUI names any texture: the previous frame's
+draw data, which may still name an evicted texture, has been drawn by then (Retired in
+app/ui/views.py explains what goes wrong otherwise).
+"""
+
+from __future__ import annotations
+
+import os
+from collections import OrderedDict
+from dataclasses import dataclass
+
+
+@dataclass
+class TexImage:
+    """One typeset formula: its texture and where its baseline is (pixels from the top)."""
+
+    texture: object  # moderngl.Texture
+    width: int
+    height: int
+    baseline: int
+    frame: int = 0  # the last frame that drew it
+
+    @property
+    def glo(self) -> int:
+        return self.texture.glo
+
+    @property
+    def nbytes(self) -> int:
+        return self.width * self.height * 4
+
+
+class TexImages:
+    """A bounded cache of formula textures. `get` typesets on a miss; `begin_frame` evicts.
+
+    MAX_IMAGES and MAX_BYTES bound what is kept between frames; one frame may use more (a
+    panel with more formulas than the bound shows them all), and the surplus goes at the
+    next `begin_frame`."""
+
+    MAX_IMAGES = 160
+    MAX_BYTES = 24 * 2**20
+
+    def __init__(self, ctx) -> None:
+        self.ctx = ctx
+        self._images: OrderedDict[tuple, TexImage | None] = OrderedDict()
+        self._bytes = 0
+        self.frame = 0
+        self.typeset = 0  # formulas typeset (cache misses) since the start
+        self.released = 0  # textures released by eviction
+        self.failed: dict[str, str] = {}  # LaTeX MicroTeX refused -> its error (a bug of ours)
+        self.available = _init_microtex()
+
+    def __len__(self) -> int:
+        return len(self._images)
+
+    @property
+    def nbytes(self) -> int:
+        return self._bytes
+
+    def begin_frame(self) -> None:
+        """A new frame: drop the least recently used images beyond the bound that the last
+        frame did not draw (it has been drawn already, so their textures can go)."""
+        self.frame += 1
+        while self._images and (len(self._images) > self.MAX_IMAGES
+                                or self._bytes > self.MAX_BYTES):
+            key, image = next(iter(self._images.items()))
+            if image is not None and image.frame >= self.frame - 1:
+                break  # everything older has gone; what is left was drawn last frame
+            self._drop(key)
+
+    def get(self, latex: str, size: float, color: int, display: bool) -> TexImage | None:
+        """The texture of `latex` at `size` pixels in `color` (imgui's ImU32), display
+        style for $$...$$; None when MicroTeX cannot typeset it (then show it as text)."""
+        key = (latex, round(float(size) * 4) / 4, int(color), bool(display))
+        if key in self._images:
+            self._images.move_to_end(key)
+            image = self._images[key]
+        else:
+            image = self._typeset(*key)
+            self._images[key] = image
+            if image is not None:
+                self._bytes += image.nbytes
+        if image is not None:
+            image.frame = self.frame
+        return image
+
+    def _typeset(self, latex: str, size: float, color: int, display: bool) -> TexImage | None:
+        if not self.available:
+            return None
+        from imgui_bundle import imgui_microtex as mt  # noqa: PLC0415
+
+        style = mt.TexStyle.display if display else mt.TexStyle.text
+        try:
+            f = mt.render(latex, size, color, style)
+        except Exception as e:  # noqa: BLE001  (a formula MicroTeX rejects: shown as text)
+            self.failed[latex] = f"{type(e).__name__}: {e}"
+            return None
+        if f.width <= 0 or f.height <= 0:
+            self.failed[latex] = "empty"
+            return None
+        pixels = f.pixels_as_array()
+        texture = self.ctx.texture((f.width, f.height), 4, pixels.tobytes())
+        texture.filter = (self.ctx.LINEAR, self.ctx.LINEAR)  # scaled when a line is too long
+        self.typeset += 1
+        return TexImage(texture, f.width, f.height, f.baseline_y)
+
+    def _drop(self, key) -> None:
+        image = self._images.pop(key)
+        if image is not None:
+            self._bytes -= image.nbytes
+            image.texture.release()
+            self.released += 1
+
+    def clear(self) -> None:
+        """Release every texture (before the GL context goes)."""
+        while self._images:
+            self._drop(next(iter(self._images)))
+
+
+def _init_microtex() -> bool:
+    """MicroTeX ready in this process (imgui_md may have started it already); False when
+    it cannot run here (no en_US.UTF-8 locale, no fonts): formulas then show as text."""
+    try:
+        from imgui_bundle import imgui_microtex as mt  # noqa: PLC0415
+
+        from .formulas import assets_folder  # noqa: PLC0415
+        from .locale_setup import ensure_microtex_locale  # noqa: PLC0415
+
+        if not ensure_microtex_locale():
+            return False
+        if not mt.is_initialized():
+            fonts = os.path.join(assets_folder(), "fonts", "latex")
+            mt.init(os.path.join(fonts, "latinmodern-math.clm1"),
+                    os.path.join(fonts, "latinmodern-math.otf"))
+        return bool(mt.is_initialized())
+    except Exception:  # noqa: BLE001  (no MicroTeX: plain text)
+        return False
+
+
+__all__ = ["TexImage", "TexImages"]
