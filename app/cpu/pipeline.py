@@ -84,11 +84,17 @@ class ObjectFragments:
     n_eye: np.ndarray  # (F, 3) interpolated normal, renormalized (floored length)
 
 
+# Fragments worked at a time where a computation makes several temporaries per fragment:
+# a block's stay in the core's L2 cache (interpolating one attribute to the icosphere's
+# 150 000 fragments: 4.3 -> 2.7 ms). Per fragment the operations are the same.
+BLOCK = 16384
+
+
 def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray:
     """sum_k w_k attr[vidx_k]: one attribute at every fragment, ((w_0 a_0) + (w_1 a_1)) +
-    (w_2 a_2). Worked channel by channel on contiguous (F,) planes (an (F, C) view of a
-    (C, F) array comes back): gathers and products over rows of three or four numbers
-    cost several times more."""
+    (w_2 a_2). Worked channel by channel on contiguous (F,) planes, BLOCK fragments at a
+    time (an (F, C) view of a (C, F) array comes back): gathers and products over rows of
+    three or four numbers cost several times more."""
     attr = np.asarray(attr)
     count, channels = len(w), attr.shape[1]
     out = np.empty((channels, count), dtype=attr.dtype)
@@ -96,28 +102,38 @@ def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray
         return out.T
     idx = [np.ascontiguousarray(vidx[:, k]) for k in range(3)]
     wk = [w[:, k] for k in range(3)]
-    term = np.empty(count, dtype=attr.dtype)
-    for c in range(channels):
-        col, o = np.ascontiguousarray(attr[:, c]), out[c]
-        np.take(col, idx[0], out=o)
-        o *= wk[0]
-        for k in (1, 2):  # in place: no temporary per term
-            np.take(col, idx[k], out=term)
-            term *= wk[k]
-            o += term
+    cols = [np.ascontiguousarray(attr[:, c]) for c in range(channels)]
+    term = np.empty(min(count, BLOCK), dtype=attr.dtype)
+    for a in range(0, count, BLOCK):
+        b = min(a + BLOCK, count)
+        tb = term[:b - a]
+        for c in range(channels):
+            o = out[c, a:b]
+            np.take(cols[c], idx[0][a:b], out=o)
+            o *= wk[0][a:b]
+            for k in (1, 2):  # in place: no temporary per term
+                np.take(cols[c], idx[k][a:b], out=tb)
+                tb *= wk[k][a:b]
+                o += tb
     return out.T
 
 
 def _normalize_rows(v: np.ndarray, floor: float) -> np.ndarray:
     """spaces.normalize of (N, 3) rows (the same sums and division), by columns."""
-    length = v[:, 0] * v[:, 0]
-    length += v[:, 1] * v[:, 1]
-    length += v[:, 2] * v[:, 2]
-    np.sqrt(length, out=length)
-    np.maximum(length, floor, out=length)
-    out = np.empty((3, len(v)))
-    for k in range(3):
-        np.divide(v[:, k], length, out=out[k])
+    count = len(v)
+    out = np.empty((3, count))
+    length = np.empty(min(count, BLOCK))
+    for a in range(0, count, BLOCK):
+        b = min(a + BLOCK, count)
+        x, y, z = v[a:b, 0], v[a:b, 1], v[a:b, 2]
+        ln = length[:b - a]
+        np.multiply(x, x, out=ln)
+        ln += y * y
+        ln += z * z
+        np.sqrt(ln, out=ln)
+        np.maximum(ln, floor, out=ln)
+        for k in range(3):
+            np.divide(v[a:b, k], ln, out=out[k, a:b])
     return out.T
 
 
@@ -187,12 +203,17 @@ class _Raster:
             if self.lam.given is not None:
                 lam = lam.copy()  # a view into the rasterizer's own
             cw = np.ascontiguousarray(self.clip_w.T)
-            for k in range(3):  # column by column: contiguous where lam is (3, F) planes
-                lam[:, k] /= np.take(cw[k], t)
-            total = lam[:, 0] + lam[:, 1]
-            total += lam[:, 2]  # the sum, in its order
-            for k in range(3):
-                lam[:, k] /= total
+            total = np.empty(min(len(t), BLOCK))
+            for a in range(0, len(t), BLOCK):
+                b = min(a + BLOCK, len(t))
+                part, tb = lam[a:b], t[a:b]
+                for k in range(3):  # column by column: contiguous where lam is planes
+                    part[:, k] /= np.take(cw[k], tb)
+                tot = total[:b - a]
+                np.add(part[:, 0], part[:, 1], out=tot)
+                tot += part[:, 2]  # the sum, in its order
+                for k in range(3):
+                    part[:, k] /= tot
         if self.wv is None:
             return lam
         return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
@@ -227,13 +248,24 @@ def _plane_depth(win: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
     with np.errstate(divide="ignore", invalid="ignore"):
         a, b = -n[:, 0] / n[:, 2], -n[:, 1] / n[:, 2]
     t = tri
-    x0, y0, z0 = (np.take(np.ascontiguousarray(p0[:, k]), t) for k in range(3))
-    x0 -= x + 0.5
-    x0 *= -np.take(a, t)  # a (x + 0.5 - x_0), in place
-    y0 -= y + 0.5
-    y0 *= -np.take(b, t)
-    z = z0 + x0
-    z += y0
+    px, py, pz = (np.ascontiguousarray(p0[:, k]) for k in range(3))
+    na, nb = -a, -b
+    count = len(t)
+    z = np.empty(count)
+    tx, ty = np.empty(min(count, BLOCK)), np.empty(min(count, BLOCK))
+    for s in range(0, count, BLOCK):  # BLOCK fragments at a time: in cache
+        e = min(s + BLOCK, count)
+        tb, u, v = t[s:e], tx[:e - s], ty[:e - s]
+        np.take(px, tb, out=u)
+        u -= x[s:e] + 0.5
+        u *= np.take(na, tb)  # a (x + 0.5 - x_0), in place
+        np.take(py, tb, out=v)
+        v -= y[s:e] + 0.5
+        v *= np.take(nb, tb)
+        zb = z[s:e]
+        np.take(pz, tb, out=zb)
+        zb += u
+        zb += v
     bad = ~np.isfinite(z)
     if bad.any():
         idx = np.flatnonzero(bad)
