@@ -86,3 +86,43 @@ def test_incremental_stepping_error_grows_in_float32_and_float16():
     assert errors[np.float64] < 1e-9
     assert errors[np.float32] > 1e-6
     assert errors[np.float16] > 0.1  # float16 stops moving: dI is lost against I
+
+
+def _dense_fixed_coverage(fixed: np.ndarray, width: int, height: int) -> set:
+    """Every centre of the screen tested against every snapped triangle by
+    `_covers_fixed`'s int64 edge functions: the reference the spans must reproduce."""
+    from app.cpu.raster import _covers_fixed, signed_area2  # noqa: PLC0415
+
+    fixed = fixed[signed_area2(fixed) != 0]
+    count = len(fixed)
+    px = np.broadcast_to(np.arange(width), (count, width))
+    py = np.broadcast_to(np.arange(height), (count, height))
+    t, y, x = np.nonzero(_covers_fixed(fixed, px, py))
+    return set(zip(t.tolist(), x.tolist(), y.tolist(), strict=True)), fixed
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_snapped_spans_cover_what_the_dense_edge_functions_cover(seed):
+    # Random, on-centre (multiples of 1/2 pixel), on-tie and sliver triangles, horizontal
+    # edges included: the per-row spans are exactly the int64 edge tests over the screen.
+    from app.cpu.raster import FIXED_ONE, _cover_spans, signed_area2  # noqa: PLC0415
+
+    rng = np.random.default_rng(seed)
+    width, height = 37, 29
+    fixed = rng.integers(-4 * FIXED_ONE, 41 * FIXED_ONE, (200, 3, 2))
+    fixed[:50] = fixed[:50] // (FIXED_ONE // 2) * (FIXED_ONE // 2)  # centres on edges
+    fixed[50:80, 1, 1] = fixed[50:80, 0, 1]  # a horizontal edge
+    fixed[80:100, 2] = (fixed[80:100, 0] + fixed[80:100, 1]) // 2 + 1  # slivers
+    want, kept = _dense_fixed_coverage(fixed, width, height)
+    lo, hi = kept.min(axis=1), kept.max(axis=1)
+    x0 = np.maximum(-(-lo[:, 0] // FIXED_ONE), 0)
+    y0 = np.maximum(-(-lo[:, 1] // FIXED_ONE), 0)
+    x1 = np.minimum(hi[:, 0] // FIXED_ONE, width - 1)
+    y1 = np.minimum(hi[:, 1] // FIXED_ONE, height - 1)
+    box = (x1 >= x0) & (y1 >= y0)
+    ids = np.flatnonzero(box)
+    f = _cover_spans(kept[ids], ids, x0[ids], y0[ids], (x1 - x0 + 1)[ids], (y1 - y0 + 1)[ids])
+    got = set(zip(f.tri.tolist(), f.x.tolist(), f.y.tolist(), strict=True))
+    assert len(got) == len(f.tri) and got == want and len(want) > 1000
+    assert (np.diff(f.tri) >= 0).all()  # triangle order, as GL draws them
+    assert signed_area2(kept).all()
