@@ -42,7 +42,10 @@ class Clipped:
     @property
     def original(self) -> np.ndarray:
         """(T', 3) bool: the vertices that are the source's own (not made by the clipper)."""
-        return (self.weights == 1.0).any(axis=2)
+        if self.unclipped:
+            return np.ones(self.weights.shape[:2], dtype=bool)
+        w = self.weights
+        return (w[..., 0] == 1.0) | (w[..., 1] == 1.0) | (w[..., 2] == 1.0)
 
 
 def _distances(c: np.ndarray, plane: int) -> np.ndarray:
@@ -179,9 +182,11 @@ def window32(clip32: np.ndarray, width: int, height: int,
         for axis, size in ((0, width), (1, height)):
             ndc = clip32[..., axis] * oow
             half = np.float32(size / 2)
-            plain = ndc * half + half
+            every = fused is not None and bool(np.all(fused))
+            plain = None if every else ndc * half + half
             if fused is not None:
+                # the exact product and sum in float64, rounded once to float32
                 fma = (ndc.astype(np.float64) * half + half).astype(np.float32)
-                plain = np.where(fused, fma, plain)
+                plain = fma if every else np.where(fused, fma, plain)
             out.append(plain)
     return np.stack(out, axis=-1)

@@ -312,7 +312,7 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
     width, height = size
     snap = snap and rasterizer != "scanline"
     cl = clip_triangles(clip_tris, MESA_PLANES if snap else DEPTH_PLANES, clip32)
-    cv = clip_tris[cl.src]
+    cv = clip_tris if cl.unclipped else clip_tris[cl.src]  # unclipped: src is 0, 1, 2, ...
     wv = None
     if not cl.unclipped:
         d = np.stack([cv[..., 2] + cv[..., 3], cv[..., 3] - cv[..., 2]])
@@ -320,10 +320,18 @@ def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str
         if cut.any():
             wv = np.where(cut[:, None, None], cl.weights, np.identity(3))
             cv = np.einsum("tjk,tkc->tjc", wv, cv)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ndc = cv[..., :3] / cv[..., 3:4]
     window = window_from_ndc(width, height)
-    win = ndc @ window[:3, :3].T + window[:3, 3]
+    # ndc = c / w, then the viewport's diagonal scale and offset, coordinate by coordinate
+    # (the same products and sums as the matrix, without a batched matmul)
+    win = np.empty(cv.shape[:-1] + (3,))
+    w = np.ascontiguousarray(cv[..., 3])
+    plane = np.empty(w.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for k in range(3):
+            np.divide(cv[..., k], w, out=plane)
+            plane *= window[k, k]
+            plane += window[k, 3]
+            win[..., k] = plane
     xy = win[..., :2]
     fixed = snap_gl(window32(cl.clip32, width, height, cl.original), height) if snap else None
     if rasterizer == "scanline":
