@@ -18,7 +18,7 @@ light's share as `light` added them, the scanline numbers under Gouraud and Phon
 blending. Nothing here adds terms up on its own: the sum shown is the record's shares.
 
 `formula_plain(...)` gives the same content as Unicode text (i_tot = a_glob ⊗ m_amb + ...),
-for when MicroTeX cannot run; `render_formula(markdown)` draws either.
+for when MicroTeX cannot run (app/ui/panels/markdown.py draws either).
 
 What MicroTeX (imgui-bundle 1.93) was seen to accept: \mathbf, \text (accents too), \otimes,
 \cdot, \max, \min, \frac, \left( \right), \lVert \rVert, \sum, \infty, \phi, \lambda,
@@ -40,7 +40,6 @@ from ..core import lighting as lt
 from ..core.features import Features
 from ..core.model import Light, Material, Scene
 from .i18n import strings
-from .locale_setup import ensure_microtex_locale
 
 # The formula names a lesson may ask for (app.core.lesson.FORMULAS), in the order shown.
 PARTS: tuple[str, ...] = (
@@ -305,7 +304,7 @@ def _to_plain(blocks: list[Block]) -> str:
 
 
 class FormulaText(str):
-    """The Markdown of a formula, carrying its plain version for `render_formula`."""
+    """The Markdown of a formula, carrying its plain version for when MicroTeX cannot run."""
 
     plain: str
 
@@ -1111,32 +1110,17 @@ def assets_folder() -> str:
 
 
 def create_markdown_context():
-    """For the viewer, after imgui.create_context() and the renderer backend's init: make the
-    en_US.UTF-8 locale usable, point imgui_md at imgui_bundle's assets and create a markdown
-    context with LaTeX on (off when the locale cannot be made). Returns the context; destroy it
-    with imgui_md.destroy_context(ctx) before the renderer shuts down."""
+    """For the viewer, after imgui.create_context() and the renderer backend's init: a
+    markdown context pointed at imgui_bundle's assets, for its fonts (app/ui/panels/
+    markdown.py: the text is drawn by rich_text, the formulas typeset by tex_images). LaTeX
+    is off: imgui_md would keep a texture of every formula for good. Destroy it with
+    imgui_md.destroy_context(ctx) before the renderer shuts down."""
     from imgui_bundle import imgui_md  # noqa: PLC0415
 
-    latex = ensure_microtex_locale()
     imgui_md.set_assets_folder(assets_folder())
     options = imgui_md.MarkdownOptions()
-    options.with_latex = latex
+    options.with_latex = False
     return imgui_md.create_context(options)
-
-
-def render_formula(markdown: str) -> None:
-    """Draw a formula inside the current imgui window: with imgui_md (MicroTeX) when the
-    locale works and a markdown context with LaTeX exists (`create_markdown_context`), else
-    the plain text, wrapped, with ASCII for glyphs the current font lacks."""
-    from imgui_bundle import imgui, imgui_md  # noqa: PLC0415
-
-    if ensure_microtex_locale() and imgui_md.get_current_context() is not None \
-            and imgui_md.has_latex():
-        imgui_md.render_unindented(str(markdown))
-        return
-    plain = getattr(markdown, "plain", None) or latex_to_plain(str(markdown))
-    font = imgui.get_font()
-    imgui.text_wrapped(plain_ascii(plain, lambda ch: font.is_glyph_in_font(ord(ch))))
 
 
 _TEX_WORDS = {r"\otimes": "⊗", r"\cdot": "·", r"\lVert": "‖", r"\rVert": "‖", r"\phi": "φ",
@@ -1169,5 +1153,4 @@ __all__ = [
     "formula_plain",
     "latex_to_plain",
     "plain_ascii",
-    "render_formula",
 ]

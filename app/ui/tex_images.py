@@ -29,7 +29,9 @@ class TexImage:
     width: int
     height: int
     baseline: int
+    key: tuple = ()
     frame: int = 0  # the last frame that drew it
+    alive: bool = True  # False once evicted: its texture is released
 
     @property
     def glo(self) -> int:
@@ -94,6 +96,15 @@ class TexImages:
             image.frame = self.frame
         return image
 
+    def touch(self, image: TexImage) -> bool:
+        """`image` is drawn again this frame (a layout kept from an earlier frame): True,
+        or False when it has been evicted meanwhile (lay out again)."""
+        if not image.alive:
+            return False
+        self._images.move_to_end(image.key)
+        image.frame = self.frame
+        return True
+
     def _typeset(self, latex: str, size: float, color: int, display: bool) -> TexImage | None:
         if not self.available:
             return None
@@ -112,13 +123,15 @@ class TexImages:
         texture = self.ctx.texture((f.width, f.height), 4, pixels.tobytes())
         texture.filter = (self.ctx.LINEAR, self.ctx.LINEAR)  # scaled when a line is too long
         self.typeset += 1
-        return TexImage(texture, f.width, f.height, f.baseline_y)
+        return TexImage(texture, f.width, f.height, f.baseline_y,
+                        key=(latex, size, color, display))
 
     def _drop(self, key) -> None:
         image = self._images.pop(key)
         if image is not None:
             self._bytes -= image.nbytes
             image.texture.release()
+            image.alive = False
             self.released += 1
 
     def clear(self) -> None:

@@ -425,34 +425,38 @@ _RENDER_SCRIPT = textwrap.dedent(r"""
     import json, sys
     import pyglet
     pyglet.options["headless"] = True
+    import moderngl
     import numpy as np
     import pyglet.window
     from pyglet import gl
-    from imgui_bundle import imgui, imgui_md
+    from imgui_bundle import imgui
     from app.core.model import Scene
-    from app.ui.formulas import FormulaText, create_markdown_context, formula_markdown
-    from app.ui.formulas import render_formula
+    from app.ui.formulas import FormulaText, formula_markdown
+    from app.ui.panels.markdown import Markdown
 
     W, H = 640, 200
     config = gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8, depth_size=24,
                        major_version=3, minor_version=3, forward_compatible=True)
     window = pyglet.window.Window(W, H, config=config, visible=False)
+    ctx = moderngl.create_context()
     imgui.create_context()
     io = imgui.get_io()
     io.set_ini_filename("")
     io.display_size = (W, H)
     imgui.backends.opengl3_init("#version 330")
-    ctx = create_markdown_context() if sys.argv[1] == "md" else None
+    md_view = Markdown()
+    md_view.setup(ctx if sys.argv[1] == "md" else None)  # without a GL context: plain text
     md = formula_markdown(Scene(), which=("lighting",))
     shown = FormulaText("\n\n".join(md.split("\n\n")[:2]), "\n".join(md.plain.splitlines()[:3]))
     for _ in range(3):
         io.delta_time = 1 / 60
         imgui.backends.opengl3_new_frame()
         imgui.new_frame()
+        md_view.begin_frame()
         imgui.set_next_window_pos((0, 0))
         imgui.set_next_window_size((W, H))
         imgui.begin("formula", flags=imgui.WindowFlags_.no_decoration)
-        render_formula(shown)
+        md_view.render_formula(shown)
         imgui.end()
         imgui.render()
         gl.glViewport(0, 0, W, H)
@@ -464,12 +468,12 @@ _RENDER_SCRIPT = textwrap.dedent(r"""
     a = np.frombuffer(buf, np.uint8).reshape(H, W, 4).astype(int)
     red = int(((a[..., 0] > 150) & (a[..., 1] < 110) & (a[..., 2] < 110)).sum())
     bright = int((a[..., :3].max(axis=-1) > 150).sum())
-    latex = bool(ctx is not None and imgui_md.has_latex())
-    if ctx is not None:
-        imgui_md.destroy_context(ctx)
+    latex = md_view.latex
+    typeset = list(md_view.rich.drawn) if md_view.rich is not None else []
+    md_view.shutdown()
     imgui.backends.opengl3_shutdown()
     imgui.destroy_context()
-    print(json.dumps({"red": red, "bright": bright, "latex": latex}))
+    print(json.dumps({"red": red, "bright": bright, "latex": latex, "typeset": typeset}))
 """)
 
 
@@ -483,21 +487,23 @@ def _render_offscreen(mode: str) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def test_imgui_md_renders_the_formula_offscreen_not_as_red_source():
-    """Headless pyglet (EGL) + imgui's OpenGL 3 renderer + imgui_md with MicroTeX: the title
-    and the equation are drawn, and nothing is red (imgui_md shows a formula it cannot typeset
-    as red `$...$` source)."""
+def test_the_formula_is_typeset_offscreen_not_as_red_source():
+    """Headless pyglet (EGL) + imgui's OpenGL 3 renderer + the viewer's Markdown (rich_text
+    with MicroTeX's textures): the title and the equation are drawn, the equation typeset,
+    and nothing is red (MicroTeX draws what it cannot parse in red)."""
     if not ensure_microtex_locale():
         pytest.skip("en_US.UTF-8 cannot be made here: formulas fall back to plain text")
     result = _render_offscreen("md")
     assert result["latex"]
+    assert any(r"\otimes" in tex for tex in result["typeset"]), result
     assert result["bright"] > 200, result
     assert result["red"] == 0, result
 
 
-def test_render_formula_falls_back_to_plain_text_without_a_markdown_context():
+def test_the_formula_falls_back_to_plain_text_without_the_typesetter():
     result = _render_offscreen("plain")
-    assert not result["latex"] and result["bright"] > 20 and result["red"] == 0, result
+    assert not result["latex"] and not result["typeset"], result
+    assert result["bright"] > 20 and result["red"] == 0, result
 
 
 def test_the_lesson_loader_names_the_viewers_panels_and_formulas():

@@ -1,15 +1,13 @@
 """Markdown with LaTeX inside imgui, and the plain-text fallback.
 
-Two paths, for two kinds of text:
-
-- the lesson texts (written once, shown as the lesson opens) go to imgui_md, which knows
-  all of Markdown and typesets their `$...$` with MicroTeX; its context comes from
-  `app.ui.formulas.create_markdown_context`, which arranges MicroTeX's en_US.UTF-8 locale
-  (TECH-NOTES.md);
-- the formula panel's text, which changes with every new set of live values, is drawn by
-  `panels.rich_text.RichText` with textures of our own in a bounded cache
-  (app/ui/tex_images.py): imgui_md keeps a texture for every formula text it has typeset
-  and never frees it (the viewer grew by gigabytes over a lecture of slider drags).
+The lesson texts and the formula panel are drawn by `panels.rich_text.RichText`, their
+formulas typeset by MicroTeX into textures of ours in a bounded cache (app/ui/tex_images.py).
+imgui_md (imgui_bundle's rich markdown) only lends its fonts (bold, italic, headings, code)
+and draws the text when MicroTeX cannot run: it typesets each formula text into a texture
+that it never frees, and the formula panel shows a new text for every new set of live values
+(the viewer grew by gigabytes over a lecture of slider drags; a lesson seen again made its
+formulas anew). Its context comes from `app.ui.formulas.create_markdown_context`, which
+arranges MicroTeX's en_US.UTF-8 locale (TECH-NOTES.md).
 
 When MicroTeX cannot run, text with `$...$` formulas is shown as readable plain text
 instead of red raw LaTeX.
@@ -21,7 +19,7 @@ from imgui_bundle import imgui
 
 
 class Markdown:
-    """imgui_md's context and the formula typesetter for the viewer: `setup(ctx)` after
+    """imgui_md's context (fonts) and the typesetter for the viewer: `setup(ctx)` after
     imgui's context and renderer backend, `begin_frame()` once a frame before any panel,
     `shutdown()` before the renderer goes."""
 
@@ -32,9 +30,9 @@ class Markdown:
         self._md = None
         self.rich = None  # panels.rich_text.RichText, when MicroTeX runs
 
-    pending = False  # nothing waits to be typeset: every formula is typeset in its frame
-
     def setup(self, gl_ctx=None) -> None:
+        """imgui_md's context for its fonts, and with `gl_ctx` (moderngl) the typesetter,
+        when MicroTeX runs here; else everything is shown as plain text."""
         try:
             from imgui_bundle import imgui_md  # noqa: PLC0415
 
@@ -43,17 +41,16 @@ class Markdown:
             self._ctx = create_markdown_context()
             self._md = imgui_md
             self.available = True
-            self.latex = bool(imgui_md.has_latex())
-        except Exception:  # noqa: BLE001  (no imgui_md: plain text)
+        except Exception:  # noqa: BLE001  (no imgui_md: imgui's own font, plain text)
             self._ctx = self._md = None
-            self.available = self.latex = False
-        if gl_ctx is not None and self.latex:
+            self.available = False
+        if gl_ctx is not None:
             from ..tex_images import TexImages  # noqa: PLC0415
             from .rich_text import RichText  # noqa: PLC0415
 
             images = TexImages(gl_ctx)
             self.rich = RichText(images) if images.available else None
-        self.latex = self.latex and self.rich is not None
+        self.latex = self.rich is not None
 
     @property
     def images(self):
@@ -70,10 +67,13 @@ class Markdown:
 
     def render(self, text: str) -> None:
         """Lesson text: Markdown, its formulas as LaTeX or, failing that, plain text."""
+        if self.rich is not None and self.latex:
+            self.rich.draw(text)
+            return
         if self._md is None:
             imgui.text_wrapped(plain(text))
             return
-        self._md.render_unindented(text if self._md.has_latex() else plain(text))
+        self._md.render_unindented(plain(text))  # never imgui_md's own typesetting
 
     def render_formula(self, text: str) -> None:
         """formula_markdown's text (a str with a `.plain` twin for the fallback)."""

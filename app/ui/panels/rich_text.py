@@ -1,107 +1,30 @@
-"""The formula panel's Markdown drawn by us: text and LaTeX laid out in lines, the LaTeX from
-a bounded cache of textures (app/ui/tex_images.py) instead of imgui_md's, which never frees.
+"""Markdown drawn by us: text and LaTeX laid out in lines, the LaTeX from a bounded cache of
+textures of ours (app/ui/tex_images.py) instead of imgui_md's, which it never frees.
 
-It reads the Markdown that `app.ui.formulas` writes, nothing more general: blocks separated by
-a blank line, each a heading (`### `), a displayed equation (`$$...$$`), a note (`> `) or a
-paragraph; inside a paragraph `$...$` (inline LaTeX), `` `code` ``, `**bold**`, `*italic*`
-and backslash escapes. Words wrap at the column's edge; an inline formula sits on the text's
-baseline; an equation too wide for the column is typeset a little smaller, then broken before a
-top-level `=` or `+`; only what still does not fit scrolls sideways.
+What it draws is what app/ui/md_parse.py reads (the lesson texts, the formula panel):
+headings, paragraphs, notes, list items, tables and displayed equations. Words wrap at the
+column's edge; an inline formula sits on the text's baseline; an equation too wide for the
+column is typeset a little smaller, then broken before a top-level `=` or `+`; only what
+still does not fit scrolls sideways.
 
-The fonts are imgui_md's (bold, italic, headings and code), so this text looks like the lesson
-text beside it.
+The fonts are imgui_md's (bold, italic, headings and code): imgui_md still gives those.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from collections import OrderedDict
+from dataclasses import dataclass, field
 
 from imgui_bundle import imgui
 
+from ..md_parse import Block, Run, blocks, runs
 from ..tex_images import TexImages
 
 FIT_SCALE = 0.8  # an equation is typeset down to this size to fit, then broken into lines
 MIN_SCALE = 0.6  # a line that cannot break is typeset down to this size, then scrolls
 MATH_SCALE = 1.05  # inline LaTeX against the text's size (MicroTeX's glyphs run small)
 DISPLAY_SCALE = 1.15
-
-
-@dataclass(frozen=True)
-class Run:
-    """A piece of a paragraph: text (bold and/or italic), code, or LaTeX."""
-
-    kind: str  # "text", "code" or "math"
-    text: str
-    bold: bool = False
-    italic: bool = False
-
-
-@dataclass(frozen=True)
-class Block:
-    kind: str  # "h", "eq", "note" or "p"
-    text: str  # the block's Markdown without its marker
-
-
-def blocks(markdown: str) -> list[Block]:
-    out = []
-    for part in re.split(r"\n\s*\n", markdown.strip()):
-        part = part.strip()
-        if not part:
-            continue
-        if part.startswith("### "):
-            out.append(Block("h", part[4:]))
-        elif part.startswith("$$") and part.endswith("$$") and len(part) >= 4:
-            out.append(Block("eq", part[2:-2].strip()))
-        elif part.startswith("> "):
-            out.append(Block("note", part[2:]))
-        else:
-            out.append(Block("p", part))
-    return out
-
-
-def runs(text: str) -> list[Run]:
-    """The inline pieces of a paragraph's Markdown."""
-    out: list[Run] = []
-    buf: list[str] = []
-    bold = italic = False
-    i, n = 0, len(text)
-
-    def flush() -> None:
-        if buf:
-            out.append(Run("text", "".join(buf), bold, italic))
-            buf.clear()
-
-    while i < n:
-        ch = text[i]
-        if ch == "\\" and i + 1 < n:
-            buf.append(text[i + 1])
-            i += 2
-        elif ch in "$`":
-            end = text.find(ch, i + 1)
-            if end < 0:
-                buf.append(ch)
-                i += 1
-                continue
-            flush()
-            out.append(Run("math" if ch == "$" else "code", text[i + 1:end], bold, italic))
-            i = end + 1
-        elif text.startswith("**", i):
-            flush()
-            bold = not bold
-            i += 2
-        elif ch == "*":
-            flush()
-            italic = not italic
-            i += 1
-        else:
-            buf.append(ch)
-            i += 1
-    flush()
-    return out
-
-
-# --- Layout ----------------------------------------------------------------------------------
 
 
 @dataclass
@@ -117,15 +40,31 @@ class _Piece:
     image: object = None  # TexImage for LaTeX
 
 
+@dataclass
+class _Layout:
+    """A paragraph laid out: draw operations (x, y from its top left, piece), its size, and
+    the formula images it names (kept alive while the layout is reused)."""
+
+    ops: list = field(default_factory=list)
+    width: float = 0.0
+    height: float = 0.0
+    images: list = field(default_factory=list)
+    latex: list = field(default_factory=list)
+    refused: list = field(default_factory=list)
+
+
 class RichText:
-    """Draws formula Markdown in the current imgui window. `drawn` lists the LaTeX of the
-    formulas the last `draw` showed typeset (what the tests read); `as_text` the LaTeX
+    """Draws Markdown in the current imgui window. `drawn` lists the LaTeX of the formulas
+    laid out typeset since `begin_frame` (scrolled out of sight or not); `as_text` the LaTeX
     MicroTeX refused, shown as its source instead."""
 
     def __init__(self, images: TexImages) -> None:
         self.images = images
         self.drawn: list[str] = []
         self.as_text: list[str] = []
+        self._layouts: OrderedDict[tuple, _Layout] = OrderedDict()
+        self._widths: dict[tuple, tuple[float, float, float]] = {}
+        self._fonts: dict[tuple, tuple] = {}
 
     def begin_frame(self) -> None:
         self.images.begin_frame()
@@ -134,22 +73,39 @@ class RichText:
 
     def draw(self, markdown: str) -> None:
         spacing = imgui.get_style().item_spacing.y
+        imgui.push_id(str(hash(markdown)))
         for k, b in enumerate(blocks(markdown)):
             if k:
                 imgui.dummy(imgui.ImVec2(0, spacing))
             if b.kind == "eq":
                 self._equation(b.text)
             elif b.kind == "h":
-                self._paragraph(runs(b.text), heading=True)
+                self._paragraph(runs(b.text), heading=b.level)
+                if b.level <= 2:
+                    imgui.separator()
             elif b.kind == "note":
                 self._note(runs(b.text))
+            elif b.kind == "li":
+                self._item(b)
+            elif b.kind == "table":
+                self._table(b, k)
             else:
                 self._paragraph(runs(b.text))
+        imgui.pop_id()
 
     # --- fonts ---
 
-    def _font(self, bold=False, italic=False, heading=False, code=False):
-        """(ImFont, size) of imgui_md's fonts, or the current font when there are none."""
+    def _font(self, bold=False, italic=False, heading=0, code=False):
+        """(ImFont, size) of imgui_md's fonts, or the current font when there are none; the
+        same tuple for the same font (a layout joins pieces in one font into one string)."""
+        key = (bold, italic, heading, code, imgui.get_font_size())
+        font = self._fonts.get(key)
+        if font is None:
+            font = self._fonts[key] = self._find_font(bold, italic, heading, code)
+        return font
+
+    @staticmethod
+    def _find_font(bold: bool, italic: bool, heading: int, code: bool):
         size = imgui.get_font_size()
         try:
             from imgui_bundle import imgui_md  # noqa: PLC0415
@@ -158,8 +114,8 @@ class RichText:
                 sf = imgui_md.get_code_font()
             else:
                 spec = imgui_md.MarkdownFontSpec()
-                spec.bold, spec.italic = bold or heading, italic
-                spec.header_level = 3 if heading else 0
+                spec.bold, spec.italic = bold or heading > 0, italic
+                spec.header_level = heading
                 sf = imgui_md.get_font(spec)
             if sf.font is not None:
                 return sf.font, (sf.size if sf.size > 0 else size)
@@ -167,23 +123,116 @@ class RichText:
             pass
         return imgui.get_font(), size
 
-    @staticmethod
-    def _measure(font, text: str) -> tuple[float, float, float]:
-        f, size = font
-        imgui.push_font(f, size)
-        try:
-            w = imgui.calc_text_size(text).x
-            baked = imgui.get_font_baked()
-            ascent, descent = baked.ascent, -baked.descent
-        finally:
-            imgui.pop_font()
-        return w, ascent, descent
+    def _measure(self, font, text: str) -> tuple[float, float, float]:
+        """Width, ascent and descent of `text` in `font` (ImFont, size), remembered."""
+        key = (id(font[0]), font[1], text)
+        got = self._widths.get(key)
+        if got is None:
+            if len(self._widths) > 20000:
+                self._widths.clear()
+            f, size = font
+            imgui.push_font(f, size)
+            try:
+                w = imgui.calc_text_size(text).x
+                baked = imgui.get_font_baked()
+                got = (w, baked.ascent, -baked.descent)
+            finally:
+                imgui.pop_font()
+            self._widths[key] = got
+        return got
 
-    # --- blocks ---
+    # --- paragraphs: words in lines ---
 
-    def _pieces(self, rs: list[Run], heading: bool) -> list[list[_Piece] | None]:
+    def _paragraph(self, rs: tuple[Run, ...], heading: int = 0, indent: float = 0.0) -> None:
+        """Runs laid out in lines at the cursor. The layout is kept (for a width, a font
+        size, a colour) while its formula images are in the cache: a frame that shows the
+        same text again only draws it."""
+        avail = max(imgui.get_content_region_avail().x - indent, 40.0)
+        color = imgui.get_color_u32(imgui.Col_.text)
+        key = (rs, heading, round(indent, 1), round(avail, 1), imgui.get_font_size(), color)
+        layout = self._layouts.get(key)
+        if layout is not None and all(self.images.touch(im) for im in layout.images):
+            self._layouts.move_to_end(key)
+        else:
+            layout = self._layout(rs, heading, avail, color)
+            self._layouts[key] = layout
+            while len(self._layouts) > self.MAX_LAYOUTS:
+                self._layouts.popitem(last=False)
+        self.drawn.extend(layout.latex)
+        self.as_text.extend(layout.refused)
+        box = imgui.ImVec2(max(layout.width + indent, 1.0), max(layout.height, 1.0))
+        if not imgui.is_rect_visible(box):  # scrolled away: its place only
+            imgui.dummy(box)
+            return
+        dl = imgui.get_window_draw_list()
+        origin = imgui.get_cursor_screen_pos()
+        x0, y0 = origin.x + indent, origin.y
+        for dx, dy, op in layout.ops:
+            if op.image is not None:
+                dl.add_image(imgui.ImTextureRef(op.image.glo), imgui.ImVec2(x0 + dx, y0 + dy),
+                             imgui.ImVec2(x0 + dx + op.width, y0 + dy + op.image.height))
+            else:
+                f, size = op.font
+                dl.add_text(f, size, imgui.ImVec2(x0 + dx, y0 + dy), op.color, op.text)
+        imgui.dummy(box)
+
+    MAX_LAYOUTS = 400
+
+    def _layout(self, rs, heading: int, avail: float, color: int) -> _Layout:
+        layout = _Layout()
+        words = self._words(rs, heading, color, layout)
+        space = self._measure(self._font(heading=heading), " ")[0]
+        lines: list[list[_Piece]] = [[]]
+        x = 0.0
+        pending_space = False
+        for word in self._fit_words(words, avail):
+            if word is None:
+                pending_space = bool(lines[-1])
+                continue
+            w = sum(p.width for p in word)
+            gap = space if pending_space else 0.0
+            if lines[-1] and x + gap + w > avail:
+                lines.append([])
+                x, gap = 0.0, 0.0
+            if gap:
+                prev = lines[-1][-1]
+                if prev.image is None and prev.font is not None:  # joins the text before
+                    lines[-1].append(_Piece(self._measure(prev.font, " ")[0], prev.ascent,
+                                            prev.descent, " ", prev.font, prev.color))
+                else:
+                    lines[-1].append(_Piece(gap, 0.0, 0.0))
+            lines[-1].extend(word)
+            x += gap + w
+            pending_space = False
+        _, line_a, line_d = self._measure(self._font(), "Ag")
+        y = 0.0
+        for line in lines:
+            ascent = max([line_a] + [p.ascent for p in line])
+            descent = max([line_d] + [p.descent for p in line])
+            x = 0.0
+            for p in line:
+                if p.image is None and p.font is None:  # a space between different fonts
+                    x += p.width
+                    continue
+                last = layout.ops[-1][2] if layout.ops else None
+                if p.image is None and last is not None and last.image is None \
+                        and last.font is p.font and last.color == p.color \
+                        and layout.ops[-1][1] == y + ascent - p.ascent \
+                        and abs(layout.ops[-1][0] + last.width - x) < 0.01:
+                    # the same font on, in the same line: one string, one draw call
+                    layout.ops[-1] = (layout.ops[-1][0], layout.ops[-1][1],
+                                      _Piece(last.width + p.width, last.ascent, last.descent,
+                                             last.text + p.text, last.font, last.color))
+                else:
+                    layout.ops.append((x, y + ascent - p.ascent, p))
+                x += p.width
+            layout.width = max(layout.width, x)
+            y += ascent + descent + 1.0
+        layout.height = y
+        return layout
+
+    def _words(self, rs, heading: int, text_color: int, layout: _Layout):
         """Words (lists of pieces with no space between them) and None for each space."""
-        text_color = imgui.get_color_u32(imgui.Col_.text)
         code_color = imgui.get_color_u32(imgui.ImVec4(0.62, 0.82, 1.0, 1.0))
         size = imgui.get_font_size()
         words: list[list[_Piece] | None] = []
@@ -199,11 +248,12 @@ class RichText:
             if r.kind == "math":
                 image = self.images.get(r.text, size * MATH_SCALE, text_color, False)
                 if image is not None:
-                    self.drawn.append(r.text)
+                    layout.images.append(image)
+                    layout.latex.append(r.text)
                     word.append(_Piece(image.width, image.baseline,
                                        image.height - image.baseline, image=image))
                     continue
-                self.as_text.append(r.text)
+                layout.refused.append(r.text)
                 r = Run("code", r.text)
             font = self._font(r.bold, r.italic, heading, code=r.kind == "code")
             color = code_color if r.kind == "code" else text_color
@@ -221,51 +271,71 @@ class RichText:
         end_word()
         return words
 
-    def _paragraph(self, rs: list[Run], heading: bool = False, indent: float = 0.0) -> None:
-        words = self._pieces(rs, heading)
-        space = self._measure(self._font(heading=heading), " ")[0]
-        avail = max(imgui.get_content_region_avail().x - indent, 40.0)
-        lines: list[list[_Piece]] = [[]]
-        x = 0.0
-        pending_space = False
+    def _fit_words(self, words, avail: float):
+        """The words, a text longer than the column (GL_ONE_MINUS_CONSTANT_ALPHA in a table
+        cell) cut after `_`, `-`, `,`, `/` or `(` (or, failing those, anywhere) into parts
+        that fit; the parts follow each other with no space, each may start a line."""
         for word in words:
-            if word is None:
-                pending_space = bool(lines[-1])
+            if word is None or sum(p.width for p in word) <= avail:
+                yield word
                 continue
-            w = sum(p.width for p in word)
-            gap = space if pending_space else 0.0
-            if lines[-1] and x + gap + w > avail:
-                lines.append([])
-                x, gap = 0.0, 0.0
-            if gap:
-                lines[-1].append(_Piece(gap, 0.0, 0.0))
-            lines[-1].extend(word)
-            x += gap + w
-            pending_space = False
-        self._draw_lines(lines, indent)
+            part: list[_Piece] = []
+            width = 0.0
+            for p in word:
+                for chunk in self._chunks(p, avail) if p.image is None else [p]:
+                    if part and width + chunk.width > avail:
+                        yield part
+                        part, width = [], 0.0
+                    part.append(chunk)
+                    width += chunk.width
+            if part:
+                yield part
 
-    def _draw_lines(self, lines: list[list[_Piece]], indent: float) -> None:
-        dl = imgui.get_window_draw_list()
-        origin = imgui.get_cursor_screen_pos()
-        _, line_a, line_d = self._measure(self._font(), "Ag")
-        y = origin.y
-        width = 0.0
-        for line in lines:
-            ascent = max([line_a] + [p.ascent for p in line])
-            descent = max([line_d] + [p.descent for p in line])
-            x = origin.x + indent
-            for p in line:
-                top = y + ascent - p.ascent
-                if p.image is not None:
-                    dl.add_image(imgui.ImTextureRef(p.image.glo), imgui.ImVec2(x, top),
-                                 imgui.ImVec2(x + p.width, top + p.image.height))
-                elif p.text:
-                    f, size = p.font
-                    dl.add_text(f, size, imgui.ImVec2(x, top), p.color, p.text)
-                x += p.width
-            width = max(width, x - origin.x)
-            y += ascent + descent + 1.0
-        imgui.dummy(imgui.ImVec2(max(width, 1.0), max(y - origin.y, 1.0)))
+    def _chunks(self, p: _Piece, avail: float) -> list[_Piece]:
+        if p.width <= avail:
+            return [p]
+        pieces = re.findall(r"[^-_,(/]*[-_,(/]|[^-_,(/]+$", p.text)
+        if len(pieces) <= 1:
+            pieces = list(p.text)
+        out = []
+        for t in pieces:
+            w, a, d = self._measure(p.font, t)
+            out.append(_Piece(w, a, d, text=t, font=p.font, color=p.color))
+        return out
+
+    def _item(self, b: Block) -> None:
+        """A list item: its marker, then its text indented (wrapped under itself)."""
+        indent = imgui.get_font_size() * (1.2 if b.marker == "•" else 1.6)
+        pos = imgui.get_cursor_screen_pos()
+        f, size = self._font()
+        imgui.get_window_draw_list().add_text(f, size, imgui.ImVec2(pos.x + indent * 0.2, pos.y),
+                                              imgui.get_color_u32(imgui.Col_.text), b.marker)
+        self._paragraph(runs(b.text), indent=indent)
+
+    def _table(self, b: Block, k: int) -> None:
+        """A table: the header row bold, each cell wrapped in its column."""
+        columns = max((len(r) for r in b.rows), default=0)
+        if columns == 0:
+            return
+        flags = (imgui.TableFlags_.borders | imgui.TableFlags_.row_bg
+                 | imgui.TableFlags_.sizing_stretch_prop)
+        if not imgui.begin_table(f"table{k}", columns, flags):
+            return
+        for c in range(columns):  # wider where the longest words are
+            cells = [r[c] for r in b.rows if c < len(r)]
+            longest = max((len(w) for cell in cells for w in cell.split()), default=1)
+            mean = sum(len(cell) for cell in cells) / max(len(cells), 1)
+            imgui.table_setup_column(f"c{c}", imgui.TableColumnFlags_.width_stretch,
+                                     longest + 0.3 * mean)
+        for r, row in enumerate(b.rows):
+            imgui.table_next_row()
+            for c in range(columns):
+                imgui.table_set_column_index(c)
+                cell = runs(row[c]) if c < len(row) else ()
+                if r == 0:
+                    cell = tuple(Run(x.kind, x.text, True, x.italic) for x in cell)
+                self._paragraph(cell)
+        imgui.end_table()
 
     def _note(self, rs: list[Run]) -> None:
         indent = imgui.get_font_size() * 0.9
@@ -280,26 +350,35 @@ class RichText:
     def _equation(self, latex: str) -> None:
         """A displayed equation, centred; one too wide for the column is typeset a little
         smaller (down to FIT_SCALE), then broken before a top-level `=` or `+` into lines
-        (the continuations indented), and only what still does not fit scrolls sideways."""
+        (the continuations indented), and only what still does not fit scrolls sideways.
+        The lines are kept, as a paragraph's layout is."""
         size = imgui.get_font_size() * DISPLAY_SCALE
         color = imgui.get_color_u32(imgui.Col_.text)
         avail = max(imgui.get_content_region_avail().x, 40.0)
-        image = self.images.get(latex, size, color, True)
-        if image is None:
-            self.as_text.append(latex)
-            imgui.text_wrapped(latex)
-            return
-        if image.width > avail:
-            scale = avail / image.width
-            if scale >= FIT_SCALE:  # a quarter-pixel grid of sizes, so a resize reuses them
-                image = self.images.get(latex, int(size * scale * 4) / 4, color, True) or image
-            else:
-                self._broken(latex, size * FIT_SCALE, color, avail)
-                return
-        self.drawn.append(latex)
-        self._image_line(image, avail, centre=True)
+        key = ("eq", latex, size, color, round(avail, 1))
+        lines = self._layouts.get(key)
+        if lines is not None and all(im is None or self.images.touch(im) for _, im, _ in lines):
+            self._layouts.move_to_end(key)
+        else:
+            lines = self._layouts[key] = self._equation_lines(latex, size, color, avail)
+        for line, image, indent in lines:
+            if image is None:
+                self.as_text.append(line)
+                imgui.text_wrapped(line)
+                continue
+            self.drawn.append(line)
+            self._image_line(image, avail, centre=indent is None, indent=indent or 0.0)
 
-    def _broken(self, latex: str, size: float, color: int, avail: float) -> None:
+    def _equation_lines(self, latex: str, size: float, color: int, avail: float) -> list:
+        """[(LaTeX, image or None, indent or None for centred)] for one equation."""
+        image = self.images.get(latex, size, color, True)
+        if image is None or image.width <= avail:
+            return [(latex, image, None)]
+        scale = avail / image.width
+        if scale >= FIT_SCALE:  # a quarter-pixel grid of sizes, so a resize reuses them
+            return [(latex, self.images.get(latex, int(size * scale * 4) / 4, color, True)
+                     or image, None)]
+        size *= FIT_SCALE
         indent = imgui.get_font_size() * 1.5
         pieces = break_points(latex)
         if any(self._too_wide(p, size, color, avail - indent) for p in pieces):
@@ -314,6 +393,7 @@ class RichText:
                     lines[-1] += piece
                     continue
             lines.append(piece)
+        out = []
         for k, line in enumerate(lines):
             if k:
                 line = "{}" + line  # so that TeX spaces the leading = or + as an operator
@@ -322,12 +402,8 @@ class RichText:
             if image is not None and image.width > room:  # a piece with no place to break
                 scale = max(room / image.width, MIN_SCALE / FIT_SCALE)
                 image = self.images.get(line, int(size * scale * 4) / 4, color, True) or image
-            if image is None:
-                self.as_text.append(line)
-                imgui.text_wrapped(line)
-                continue
-            self.drawn.append(line)
-            self._image_line(image, avail, indent=indent if k else 0.0)
+            out.append((line, image, indent if k else 0.0))
+        return out
 
     def _too_wide(self, latex: str, size: float, color: int, room: float) -> bool:
         image = self.images.get(latex, size, color, True)
@@ -379,4 +455,4 @@ def break_points(latex: str) -> list[str]:
     return [p for p in pieces if p]
 
 
-__all__ = ["Block", "RichText", "Run", "blocks", "break_points", "runs"]
+__all__ = ["RichText", "break_points"]
