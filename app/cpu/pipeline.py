@@ -411,15 +411,18 @@ def _resolve_opaque(rasters: list[_Raster], pixels: int, perspective: bool):
                      for k in ("z", "pixel", "seq"))
     nearest = np.ones(pixels)  # the cleared depth buffer: 1.0, and LESS
     np.minimum.at(nearest, pixel, z)
-    win = (z == nearest[pixel]) & (z < 1.0)
-    first = np.full(pixels, np.iinfo(np.int64).max)
-    np.minimum.at(first, pixel[win], seq[win])
-    win &= seq == first[pixel]
-    # At most one winner per pixel: the winners in pixel order from a pixel -> fragment
-    # table, not a sort; each object's ops are then computed straight into that order.
-    winners = np.flatnonzero(win)
+    winners = np.flatnonzero((z == nearest[pixel]) & (z < 1.0))
+    # The winners in pixel order from a pixel -> fragment table, not a sort; each object's
+    # ops are then computed straight into that order.
     at = np.full(pixels, -1)
-    at[pixel[winners]] = winners
+    px = pixel[winners]
+    at[px] = winners
+    if not np.array_equal(at[px], winners):  # equal depths at a pixel: the first drawn wins
+        first = np.full(pixels, np.iinfo(np.int64).max)
+        np.minimum.at(first, px, seq[winners])
+        winners = winners[seq[winners] == first[px]]
+        at[px] = -1
+        at[pixel[winners]] = winners
     order = at[at >= 0]
     n = len(order)
     if len(rasters) == 1:  # one object: its arrays are the ops

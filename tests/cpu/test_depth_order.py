@@ -103,3 +103,18 @@ def test_a_scene_with_nothing_in_view_or_no_objects_is_the_background():
     away = replace(empty, objects=(replace(quad(0.0, (1, 0, 0), 0.5, ALPHA),
                                            translate=(100.0, 0.0, 0.0)),))
     assert CpuRenderer().render(away, (4, 4)).rgba8[0, 0].tolist() == [51, 102, 153, 255]
+
+
+def test_equal_depths_at_some_pixels_keep_the_first_drawn_in_the_opaque_fast_path():
+    # Coplanar quads of two sizes: where both cover a pixel (a depth tie) the first drawn
+    # stays, elsewhere each is alone; the same as the general in-order path, both orders.
+    from dataclasses import replace  # noqa: PLC0415
+
+    big, small = quad(0.0, (1, 0, 0)), replace(quad(0.0, (0, 1, 0)), scale=(0.5, 0.5, 1.0))
+    away = replace(quad(0.0, (1, 1, 1), 0.5, ALPHA), translate=(100.0, 0.0, 0.0))
+    for objects in ((big, small), (small, big)):
+        fast = CpuRenderer().render(scene(*objects), (32, 32))
+        general = CpuRenderer().render(scene(*objects, away), (32, 32))
+        assert np.array_equal(fast.rgba8, general.rgba8)
+        first = objects[0].material.emission[:3]
+        assert fast.rgba8[16, 16, :3].tolist() == [255 * c for c in first]
