@@ -96,3 +96,28 @@ def test_every_lesson_text_is_typeset_and_seeing_it_again_costs_no_texture(app, 
     images = app.md.images
     assert images.nbytes <= images.MAX_BYTES
     assert len(images) <= images.MAX_IMAGES + len(app.md.rich.drawn)
+
+
+def test_presentation_text_is_drawn_at_the_size_it_was_measured_at(app):
+    """F5 scales the style's fonts; a draw list's add_text does not apply that scale, so the
+    text must be drawn at the size push_font gives (it was drawn small once, its words
+    spaced for the large size)."""
+    if not app.md.latex:
+        pytest.skip("MicroTeX cannot run here")
+    app.ui.presentation = True
+    try:
+        app.ui.open_panels |= {"lesson", "formula"}
+        app.md.rich._layouts.clear()  # only this mode's layouts
+        for _ in range(3):
+            app.step(force=True)
+        scale = app.imgui.get_style().font_scale_main
+        assert scale > 1.2
+        ops = [op for key, layout in app.md.rich._layouts.items() if key[0] != "eq"
+               for _, _, op in layout.ops if op.image is None]
+        assert len(ops) > 20
+        for op in ops:
+            _, pushed, drawn = op.font
+            assert drawn == pytest.approx(pushed * scale, rel=0.02), op.text
+    finally:
+        app.ui.presentation = False
+        app.step(force=True)

@@ -35,7 +35,7 @@ class _Piece:
     ascent: float
     descent: float
     text: str = ""
-    font: object = None  # (ImFont, size) for text
+    font: object = None  # for text: RichText._font's (ImFont, pushed size, drawn size)
     color: int = 0
     image: object = None  # TexImage for LaTeX
 
@@ -96,8 +96,10 @@ class RichText:
     # --- fonts ---
 
     def _font(self, bold=False, italic=False, heading=0, code=False):
-        """(ImFont, size) of imgui_md's fonts, or the current font when there are none; the
-        same tuple for the same font (a layout joins pieces in one font into one string)."""
+        """(ImFont, size to push it at, size it is drawn at: the style's font scale, F5's,
+        applies to the first, not to a draw list's add_text) of imgui_md's fonts, or the
+        current font when there are none; the same tuple for the same font (a layout joins
+        pieces in one font into one string)."""
         key = (bold, italic, heading, code, imgui.get_font_size())
         font = self._fonts.get(key)
         if font is None:
@@ -117,20 +119,23 @@ class RichText:
                 spec.bold, spec.italic = bold or heading > 0, italic
                 spec.header_level = heading
                 sf = imgui_md.get_font(spec)
-            if sf.font is not None:
-                return sf.font, (sf.size if sf.size > 0 else size)
+            font = (sf.font, sf.size if sf.size > 0 else size) if sf.font is not None else None
         except Exception:  # noqa: BLE001  (no imgui_md context: the current font)
-            pass
-        return imgui.get_font(), size
+            font = None
+        f, push = font or (imgui.get_font(), size)
+        imgui.push_font(f, push)  # what push_font gives, after the style's font scale
+        drawn = imgui.get_font_size()
+        imgui.pop_font()
+        return f, push, drawn
 
     def _measure(self, font, text: str) -> tuple[float, float, float]:
-        """Width, ascent and descent of `text` in `font` (ImFont, size), remembered."""
+        """Width, ascent and descent of `text` in `font` (see _font), remembered."""
         key = (id(font[0]), font[1], text)
         got = self._widths.get(key)
         if got is None:
             if len(self._widths) > 20000:
                 self._widths.clear()
-            f, size = font
+            f, size, _ = font
             imgui.push_font(f, size)
             try:
                 w = imgui.calc_text_size(text).x
@@ -172,7 +177,7 @@ class RichText:
                 dl.add_image(imgui.ImTextureRef(op.image.glo), imgui.ImVec2(x0 + dx, y0 + dy),
                              imgui.ImVec2(x0 + dx + op.width, y0 + dy + op.image.height))
             else:
-                f, size = op.font
+                f, _, size = op.font
                 dl.add_text(f, size, imgui.ImVec2(x0 + dx, y0 + dy), op.color, op.text)
         imgui.dummy(box)
 
@@ -307,7 +312,7 @@ class RichText:
         """A list item: its marker, then its text indented (wrapped under itself)."""
         indent = imgui.get_font_size() * (1.2 if b.marker == "•" else 1.6)
         pos = imgui.get_cursor_screen_pos()
-        f, size = self._font()
+        f, _, size = self._font()
         imgui.get_window_draw_list().add_text(f, size, imgui.ImVec2(pos.x + indent * 0.2, pos.y),
                                               imgui.get_color_u32(imgui.Col_.text), b.marker)
         self._paragraph(runs(b.text), indent=indent)
