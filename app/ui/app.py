@@ -165,6 +165,10 @@ class ViewerApp:
         )
         self.window.push_handlers(on_key_press=self._on_key_press, on_close=self._on_close,
                                   on_file_drop=self._on_file_drop)
+        # A key no handler takes ends in pyglet's own Window.on_key_press, which closes the
+        # window on Esc: a student leaving a text field with Esc lost the viewer. Esc only
+        # leaves a field, the help or presentation mode (_on_key_press); Ctrl+Q quits.
+        self.window.on_key_press = lambda symbol, modifiers: None
         self._windowed_size: tuple[int, int] | None = None  # before F11
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""

@@ -125,6 +125,33 @@ def test_arrows_and_undo_keys_belong_to_a_text_field_being_typed_in(deck):
     assert app.deck.index == 1
 
 
+def test_escape_in_a_text_field_leaves_the_field_and_never_closes_the_viewer(deck):
+    """pyglet's own Window.on_key_press closes the window on Esc: a student who pressed Esc
+    to give up typing a value lost the viewer and every edit (seen under Xvfb)."""
+    app = deck
+    show(app, spot_scene(), {"lights"})
+    x0, y0, x1, y1 = app.widgets.rects["light0.constant_attenuation"]
+    x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    app.step()
+    for _ in range(2):  # a double click: the drag field becomes a text field
+        app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
+        app.step()
+        app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
+        app.step()
+    assert app.imgui.get_io().want_text_input
+    before = app.scene
+    press_key(app, key.ESCAPE)
+    closed, app.closed = app.closed, False  # (the viewer goes on for the other tests)
+    app.step()
+    assert not closed
+    assert not app.imgui.get_io().want_text_input  # imgui got the key: the field is left
+    assert app.scene == before
+    press_key(app, key.ESCAPE)  # and with no field, Esc does not close either
+    closed, app.closed = app.closed, False
+    assert not closed
+
+
 def test_history_merges_a_gesture_and_forgets_redo_after_a_new_edit():
     a, b, c, d = (sphere_scene(model=m) for m in ("flat", "gouraud", "phong", "flat"))
     d = spot_scene()

@@ -234,6 +234,22 @@ CLASSROOM = textwrap.dedent(r"""
     saved = sorted(set(Path(sys.argv[1]).glob("*.toml")) - before)
     log["saved_equal"] = bool(saved) and load_lesson(saved[0]).scene == canonical_scene(
         app.scene)
+    # Esc while typing a value through the X server: the field is left, the viewer stays
+    scene_before = app.scene
+    x0, y0, x1, y1 = app.widgets.rects["light0.constant_attenuation"]
+    if xdotool:
+        subprocess.run([xdotool, "mousemove", "--window", wid(), str(int((x0 + x1) / 2)),
+                        str(int((y0 + y1) / 2))], check=True)
+        pump(3)
+        subprocess.run([xdotool, "click", "--repeat", "2", "--delay", "80", "1"], check=True)
+        pump(4)
+        log["typing"] = app.imgui.get_io().want_text_input
+        subprocess.run([xdotool, "type", "2.5"], check=True)
+        pump(3)
+        press("Escape"); pump(4)
+        log["esc_left_field"] = not app.imgui.get_io().want_text_input
+    log["esc_alive"] = not app.closed and app.scene == scene_before
+    app.closed = False
     app.wait_cpu(30)
     future = app.screenshot("window")
     app.step(force=True)
@@ -268,6 +284,9 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     assert log["errors"] == {}
     steps = {k: log[k] for k in ("edited", "edit_kept", "undone", "redone", "saved_equal")}
     assert all(steps.values()), steps
+    assert log["esc_alive"], "Esc in a text field closed the viewer"
+    if log["xdotool"]:
+        assert log["typing"] and log["esc_left_field"], log
     rgba, _ = read_png(log["shot"])
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"
