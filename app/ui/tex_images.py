@@ -7,7 +7,8 @@ gigabytes. Here MicroTeX only makes the pixels (`imgui_microtex.render`, about 0
 of our formulas on this machine); the texture is a moderngl one of ours, kept in a cache
 keyed by (LaTeX, size, colour, style) and released when the cache is over its bound and the
 texture was not used in the frame being built. The bound is both a count and bytes, so a
-drag costs new textures but never more memory than the bound.
+drag costs new images but never more memory than the bound; an evicted image's texture goes
+to a small pool, by size, for the next formula of that size.
 
 Eviction happens in `begin_frame`, before the GUI names any texture: the previous frame's
 draw data, which may still name an evicted texture, has been drawn by then (Retired in
@@ -19,6 +20,10 @@ from __future__ import annotations
 import os
 from collections import OrderedDict
 from dataclasses import dataclass
+
+import numpy as np
+
+POOL_W, POOL_H = 32, 16  # texture sizes are rounded up to these steps, to be reused
 
 
 @dataclass
@@ -38,8 +43,15 @@ class TexImage:
         return self.texture.glo
 
     @property
+    def uv(self) -> tuple[float, float]:
+        """The image's corner in its texture (which is rounded up to a pool size)."""
+        tw, th = self.texture.size
+        return self.width / tw, self.height / th
+
+    @property
     def nbytes(self) -> int:
-        return self.width * self.height * 4
+        tw, th = self.texture.size
+        return tw * th * 4
 
 
 class TexImages:
@@ -51,6 +63,7 @@ class TexImages:
 
     MAX_IMAGES = 160
     MAX_BYTES = 24 * 2**20
+    MAX_FREE = 64  # textures kept for reuse, beyond the images
 
     def __init__(self, ctx) -> None:
         self.ctx = ctx
@@ -58,7 +71,10 @@ class TexImages:
         self._bytes = 0
         self.frame = 0
         self.typeset = 0  # formulas typeset (cache misses) since the start
-        self.released = 0  # textures released by eviction
+        self.made = 0  # textures made (the others were reused from the pool)
+        self.released = 0  # images evicted (their textures pooled or released)
+        self._free: dict[tuple[int, int], list] = {}  # textures of evicted images, by size
+        self._free_count = 0
         self.failed: dict[str, str] = {}  # LaTeX MicroTeX refused -> its error (a bug of ours)
         self.available = _init_microtex()
 
@@ -119,9 +135,21 @@ class TexImages:
         if f.width <= 0 or f.height <= 0:
             self.failed[latex] = "empty"
             return None
-        pixels = f.pixels_as_array()
-        texture = self.ctx.texture((f.width, f.height), 4, pixels.tobytes())
-        texture.filter = (self.ctx.LINEAR, self.ctx.LINEAR)  # scaled when a line is too long
+        # The texture is rounded up to a pool size and reused: a drag's formulas have the
+        # same size frame after frame (the digits are as wide as each other), and making and
+        # freeing textures by the thousand left llvmpipe's heap growing.
+        tw, th = -(-f.width // POOL_W) * POOL_W, -(-f.height // POOL_H) * POOL_H
+        pixels = np.zeros((th, tw, 4), np.uint8)  # zeros around: what LINEAR blends with
+        pixels[:f.height, :f.width] = f.pixels_as_array()
+        free = self._free.get((tw, th))
+        if free:
+            texture = free.pop()
+            self._free_count -= 1
+            texture.write(pixels.tobytes())
+        else:
+            texture = self.ctx.texture((tw, th), 4, pixels.tobytes())
+            texture.filter = (self.ctx.LINEAR, self.ctx.LINEAR)
+            self.made += 1
         self.typeset += 1
         return TexImage(texture, f.width, f.height, f.baseline_y,
                         key=(latex, size, color, display))
@@ -130,14 +158,23 @@ class TexImages:
         image = self._images.pop(key)
         if image is not None:
             self._bytes -= image.nbytes
-            image.texture.release()
             image.alive = False
             self.released += 1
+            if self._free_count < self.MAX_FREE:
+                self._free.setdefault(image.texture.size, []).append(image.texture)
+                self._free_count += 1
+            else:
+                image.texture.release()
 
     def clear(self) -> None:
         """Release every texture (before the GL context goes)."""
         while self._images:
             self._drop(next(iter(self._images)))
+        for textures in self._free.values():
+            for texture in textures:
+                texture.release()
+        self._free.clear()
+        self._free_count = 0
 
 
 def _init_microtex() -> bool:

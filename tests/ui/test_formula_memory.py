@@ -28,7 +28,7 @@ def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_boun
     for _ in range(3):
         app.step(force=True)
     before = imgui_textures(app)
-    typeset, released = images.typeset, images.released
+    typeset, released, made = images.typeset, images.released, images.made
     light = app.scene.lights[0]
     for k in range(40):
         g = 0.2 + 0.015 * k
@@ -42,6 +42,7 @@ def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_boun
         assert len(images) <= images.MAX_IMAGES + len(app.md.rich.drawn)
     app.step(force=True)
     assert images.typeset - typeset >= 40  # new numbers: new images, on every frame
+    assert images.made - made <= (images.typeset - typeset) // 4  # textures mostly reused
     assert images.released - released >= 40 - images.MAX_IMAGES  # and the old ones went
     assert len(images) <= images.MAX_IMAGES + len(app.md.rich.drawn)
     assert images.nbytes <= images.MAX_BYTES
@@ -50,8 +51,9 @@ def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_boun
 
 
 def test_the_cache_releases_what_it_evicts_and_keeps_what_a_frame_draws(app):
-    """TexImages on its own: a texture drawn in the frame being built is never released,
-    and one evicted is released (its GL name is no longer a texture)."""
+    """TexImages on its own: an image drawn in the frame being built is never evicted; an
+    evicted one's texture is pooled for reuse (or released past the pool's bound), and
+    clear() releases every texture (their GL names are no longer textures)."""
     if not app.md.latex:
         pytest.skip("MicroTeX cannot run here")
     images = TexImages(app.ctx)
@@ -66,10 +68,19 @@ def test_the_cache_releases_what_it_evicts_and_keeps_what_a_frame_draws(app):
     images.begin_frame()
     images.begin_frame()
     assert len(images) == 2 and images.released == 3
-    for im in first[1:4]:  # the least recently used went, and were released
-        assert type(im.texture.mglo).__name__ == "InvalidObject"
+    assert [im.alive for im in first] == [True, False, False, False, True]  # LRU went
+    again = images.get(r"x_{1} = 1", 18.0, 0xFFFFFFFF, True)  # the same size: a pooled one
+    assert again is not first[1] and any(again.texture is im.texture for im in first[1:4])
+    assert images.made == 5
+    images.MAX_FREE = 0
+    images.begin_frame()
+    images.begin_frame()  # over the bound again, no pool: released
+    assert any(type(im.texture.mglo).__name__ == "InvalidObject" for im in first[:5])
+    kept = [im for im in (*first, again) if im.alive]
     images.clear()
     assert len(images) == 0 and images.nbytes == 0
+    for im in kept:
+        assert type(im.texture.mglo).__name__ == "InvalidObject"
 
 
 def test_rejected_latex_is_shown_as_its_source_not_dropped(app):

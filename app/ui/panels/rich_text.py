@@ -175,7 +175,8 @@ class RichText:
         for dx, dy, op in layout.ops:
             if op.image is not None:
                 dl.add_image(imgui.ImTextureRef(op.image.glo), imgui.ImVec2(x0 + dx, y0 + dy),
-                             imgui.ImVec2(x0 + dx + op.width, y0 + dy + op.image.height))
+                             imgui.ImVec2(x0 + dx + op.width, y0 + dy + op.image.height),
+                             imgui.ImVec2(0, 0), imgui.ImVec2(*op.image.uv))
             else:
                 f, _, size = op.font
                 dl.add_text(f, size, imgui.ImVec2(x0 + dx, y0 + dy), op.color, op.text)
@@ -420,7 +421,8 @@ class RichText:
         x = pos.x + (max((avail - image.width) / 2.0, 0.0) if centre else indent)
         imgui.get_window_draw_list().add_image(
             imgui.ImTextureRef(image.glo), imgui.ImVec2(x, pos.y),
-            imgui.ImVec2(x + image.width, pos.y + image.height))
+            imgui.ImVec2(x + image.width, pos.y + image.height), imgui.ImVec2(0, 0),
+            imgui.ImVec2(*image.uv))
         imgui.dummy(imgui.ImVec2(max(avail, x - pos.x + image.width), image.height))
 
 
