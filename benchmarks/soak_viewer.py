@@ -12,7 +12,8 @@ a lesson change every 300 frames; the formula, inspector and GL code panels open
 every panel the lesson opens), the pointer over the gpu view so that the inspector and
 the formula show a pixel's numbers. Printed every `--every` frames: the process's
 resident memory (RSS, from /proc/self/statm), Python's own allocations (tracemalloc),
-how many formulas the formula panel has typeset and how many of their textures it keeps
+how many formulas have been typeset, how many textures were made for them (the others
+reused from a pool) and how many it keeps
 (a bounded cache: app/ui/tex_images.py), and how many textures imgui holds (its font atlas
 and imgui_md's for the lesson texts' formulas, which it keeps for good). At the end: RSS
 after the warm-up (the first 10 % of the frames) against the last sample and the peak.
@@ -114,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     panels = {p for p in args.panels.split(",") if p}
     closed = {p for p in args.close.split(",") if p}
     tracemalloc.start()
-    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'kept':>5} "
+    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'made':>6} {'kept':>5} "
           f"{'imgui tex':>9} {'lesson':>22}")
     samples = []
     t0 = time.perf_counter()
@@ -136,9 +137,10 @@ def main(argv: list[str] | None = None) -> int:
             samples.append((n, rss_mb()))
             slug = app.lesson.slug if app.lesson else "-"
             images = app.md.images
-            typeset, kept = (images.typeset, len(images)) if images is not None else (0, 0)
+            typeset, made, kept = ((images.typeset, images.made, len(images))
+                                   if images is not None else (0, 0, 0))
             print(f"{n:7d} {samples[-1][1]:8.1f} {current / 2**20:10.1f} "
-                  f"{typeset:8d} {kept:5d} {textures(app):9d} {slug:>22}",
+                  f"{typeset:8d} {made:6d} {kept:5d} {textures(app):9d} {slug:>22}",
                   flush=True)
     seconds = time.perf_counter() - t0
     app.close()

@@ -159,10 +159,7 @@ class RichText:
         if layout is not None and all(self.images.touch(im) for im in layout.images):
             self._layouts.move_to_end(key)
         else:
-            layout = self._layout(rs, heading, avail, color)
-            self._layouts[key] = layout
-            while len(self._layouts) > self.MAX_LAYOUTS:
-                self._layouts.popitem(last=False)
+            layout = self._keep(key, self._layout(rs, heading, avail, color))
         self.drawn.extend(layout.latex)
         self.as_text.extend(layout.refused)
         box = imgui.ImVec2(max(layout.width + indent, 1.0), max(layout.height, 1.0))
@@ -182,7 +179,13 @@ class RichText:
                 dl.add_text(f, size, imgui.ImVec2(x0 + dx, y0 + dy), op.color, op.text)
         imgui.dummy(box)
 
-    MAX_LAYOUTS = 400
+    MAX_LAYOUTS = 400  # paragraphs and equations laid out, kept for the next frames
+
+    def _keep(self, key: tuple, layout):
+        self._layouts[key] = layout
+        while len(self._layouts) > self.MAX_LAYOUTS:
+            self._layouts.popitem(last=False)
+        return layout
 
     def _layout(self, rs, heading: int, avail: float, color: int) -> _Layout:
         layout = _Layout()
@@ -343,7 +346,7 @@ class RichText:
                 self._paragraph(cell)
         imgui.end_table()
 
-    def _note(self, rs: list[Run]) -> None:
+    def _note(self, rs: tuple[Run, ...]) -> None:
         indent = imgui.get_font_size() * 0.9
         top = imgui.get_cursor_screen_pos()
         self._paragraph(rs, indent=indent)
@@ -366,7 +369,7 @@ class RichText:
         if lines is not None and all(im is None or self.images.touch(im) for _, im, _ in lines):
             self._layouts.move_to_end(key)
         else:
-            lines = self._layouts[key] = self._equation_lines(latex, size, color, avail)
+            lines = self._keep(key, self._equation_lines(latex, size, color, avail))
         for line, image, indent in lines:
             if image is None:
                 self.as_text.append(line)
