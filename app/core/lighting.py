@@ -433,6 +433,7 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
         primary[c] = base[c]
     secondary[...] = 0.0
     per_light: list[LightTerms] = []
+    shares = None  # each light's (primary, secondary) share, reused unless kept
     phong = options.specular == "phong"
     e_spec = "E2" if phong else "E1"
     for el in lights:
@@ -452,7 +453,7 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
         spot = spot_cos = None  # c_spot = 1
         if li.type == "spot":
             sd = _components(el.spot_direction, t)
-            spot_cos = _dot3(tuple(-c for c in l_vec), sd, t)
+            spot_cos = _dot3(l_vec, tuple(-c for c in sd), t)  # -l . s_dir, exactly
             cos_cut = spot_cos_cutoff(li.spot_cutoff)
             if cos_cut <= -1.0 and "E6" not in lecture:
                 spot = np.ones(np.shape(spot_cos), dtype=t)
@@ -480,7 +481,11 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
             sum_lv = tuple(l_vec[k] + v[k] for k in range(3))
             s2 = _dot3(sum_lv, sum_lv, t)
             ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
-            inv_h = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(t)
+            everywhere = bool(np.all(ok))
+            if everywhere:  # the usual case: no point has l = -v
+                inv_h = np.asarray(1.0 / np.sqrt(s2)).astype(t, copy=False)
+            else:
+                inv_h = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(t)
             h = tuple(c * inv_h for c in sum_lv)
             if e_spec in lecture:  # E1: max(0, (h . v)^m), not depending on n
                 spec_dot = _dot3(h, v, t)
@@ -488,7 +493,8 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
             else:
                 spec_dot = _dot3(nv, h, t)
                 s = (n_l > 0.0).astype(t) * spec_pow(np.maximum(spec_dot, 0.0), m)
-            s = np.where(ok, s, 0.0)
+            if not everywhere:
+                s = np.where(ok, s, 0.0)
         s = np.broadcast_to(np.asarray(s, dtype=t), (count,))
         # this light's share (`light_share`): GL att spot (i_amb + i_diff), att spot i_spec;
         # E5 c_spot (i_amb + d i_diff), c_spot d i_spec
@@ -499,19 +505,22 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
             k_spec = c_s * a_d
         else:
             k = att if spot is None else spot if att is None else att * spot
-        share_p = np.empty((3, count), dtype=t)
-        share_s = np.empty((3, count), dtype=t)
-        for c in range(3):
-            dc = diff_scale * diff_rgb[c]  # i_diff
+        if breakdown or shares is None:
+            shares = np.empty((2, 3, count), dtype=t)
+        share_p, share_s = shares
+        for c in range(3):  # in place, each product and sum as written above
+            sp, ss = share_p[c], share_s[c]
+            np.multiply(diff_scale, diff_rgb[c], out=sp)  # i_diff
             if e5:
-                share_p[c] = c_s * (amb[c] + a_d * dc)
-                share_s[c] = k_spec * (s * spec_rgb[c])
-            elif k is None:  # d = c_spot = 1: nothing to scale
-                np.add(dc, amb[c], out=share_p[c])
-                np.multiply(s, spec_rgb[c], out=share_s[c])
-            else:
-                share_p[c] = k * (amb[c] + dc)
-                share_s[c] = k * (s * spec_rgb[c])
+                sp *= a_d
+            sp += amb[c]
+            np.multiply(s, spec_rgb[c], out=ss)  # i_spec
+            if e5:
+                sp *= c_s
+                ss *= k_spec
+            elif k is not None:  # else d = c_spot = 1: nothing to scale
+                sp *= k
+                ss *= k
         primary += share_p
         secondary += share_s
         if breakdown:
