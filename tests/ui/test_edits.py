@@ -92,20 +92,25 @@ def test_arrows_go_to_a_held_slider_and_the_page_keys_always_turn_the_page(deck)
     assert app.deck.index == 0 and app.scene == edited
 
 
-def test_arrows_and_undo_keys_belong_to_a_text_field_being_typed_in(deck):
-    app = deck
-    show(app, spot_scene(), {"lights"})
-    before = app.scene
-    x0, y0, x1, y1 = app.widgets.rects["light0.constant_attenuation"]
+def edit_as_text(app, wid: str) -> None:
+    """A double click on a drag field: it becomes a text field being typed in."""
+    x0, y0, x1, y1 = app.widgets.rects[wid]
     x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     app.step()
-    for _ in range(2):  # a double click: the drag field becomes a text field
+    for _ in range(2):
         app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
         app.step()
         app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
         app.step()
     assert app.imgui.get_io().want_text_input
+
+
+def test_arrows_and_undo_keys_belong_to_a_text_field_being_typed_in(deck):
+    app = deck
+    show(app, spot_scene(), {"lights"})
+    before = app.scene
+    edit_as_text(app, "light0.constant_attenuation")
     press_key(app, key.DOWN)
     press_key(app, key.LEFT)
     press_key(app, key.Z, key.MOD_CTRL)
@@ -130,16 +135,7 @@ def test_escape_in_a_text_field_leaves_the_field_and_never_closes_the_viewer(dec
     to give up typing a value lost the viewer and every edit (seen under Xvfb)."""
     app = deck
     show(app, spot_scene(), {"lights"})
-    x0, y0, x1, y1 = app.widgets.rects["light0.constant_attenuation"]
-    x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
-    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
-    app.step()
-    for _ in range(2):  # a double click: the drag field becomes a text field
-        app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
-        app.step()
-        app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
-        app.step()
-    assert app.imgui.get_io().want_text_input
+    edit_as_text(app, "light0.constant_attenuation")
     before = app.scene
     press_key(app, key.ESCAPE)
     closed, app.closed = app.closed, False  # (the viewer goes on for the other tests)
