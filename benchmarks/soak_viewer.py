@@ -8,7 +8,8 @@ A headless 1280x720 viewer goes through `--frames` frames of random edits as a l
 slider dragging makes them: `--burst` frames in a row with one edit each (a light's
 ambient, diffuse or position, a material's colours and shininess, blending on and off,
 the fog's mode and density), then `--pause` frames without (0: an edit every frame), and
-a lesson change every 300 frames; the formula, inspector and GL code panels open (and
+a lesson change every 300 frames, after a first visit of every lesson (--no-tour: without);
+the formula, inspector and GL code panels open (and
 every panel the lesson opens), the pointer over the gpu view so that the inspector and
 the formula show a pixel's numbers. Printed every `--every` frames: the process's
 resident memory (RSS, from /proc/self/statm), Python's own allocations (tracemalloc),
@@ -100,6 +101,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="frames of edits in a row (a slider dragged)...")
     parser.add_argument("--pause", type=int, default=30,
                         help="...then frames without (the lecturer explains); 0: edit always")
+    parser.add_argument("--no-tour", action="store_true",
+                        help="no first visit of every lesson before the frames are counted")
     parser.add_argument("--no-lessons", action="store_true",
                         help="stay on the first lesson (no lesson changes)")
     parser.add_argument("--seed", type=int, default=1)
@@ -114,6 +117,22 @@ def main(argv: list[str] | None = None) -> int:
     rng = random.Random(args.seed)
     panels = {p for p in args.panels.split(",") if p}
     closed = {p for p in args.close.split(",") if p}
+    tour = 0.0
+    if not args.no_tour:
+        # Each lesson's meshes, gpu programs and OBJ files are kept once seen (bounded by
+        # the lessons): visit every lesson once first, so that the frames below measure what
+        # a session of edits adds, not the deck being seen for the first time.
+        start = time.perf_counter()
+        for index in range(len(app.deck)):
+            app.goto(index)
+            app.ui.open_panels |= panels
+            for _ in range(5):
+                app.set_scene(random_edit(app.scene, rng))
+                app.step(force=True)
+            app.wait_cpu(30)
+        app.forget_edits()
+        tour = time.perf_counter() - start
+        print(f"(every lesson visited once first: {tour:.0f} s, RSS {rss_mb():.0f} MB)")
     tracemalloc.start()
     print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'made':>6} {'kept':>5} "
           f"{'imgui tex':>9} {'lesson':>22}")
@@ -143,6 +162,7 @@ def main(argv: list[str] | None = None) -> int:
                   f"{typeset:8d} {made:6d} {kept:5d} {textures(app):9d} {slug:>22}",
                   flush=True)
     seconds = time.perf_counter() - t0
+    trims = sorted(app.heap.seconds)
     app.close()
     warm = [s for s in samples if s[0] >= args.frames * 0.1] or samples
     base, last = warm[0][1], samples[-1][1]
@@ -151,6 +171,9 @@ def main(argv: list[str] | None = None) -> int:
           f"a frame); RSS after warm-up {base:.0f} MB, last {last:.0f} MB "
           f"({(last - base) / base * 100:+.1f} %), peak {peak:.0f} MB "
           f"({(peak - base) / base * 100:+.1f} %); target: within 10 %")
+    if trims:
+        print(f"malloc_trim (app/ui/heap.py): the last {len(trims)} took "
+              f"{trims[len(trims) // 2] * 1000:.1f} ms median, {trims[-1] * 1000:.1f} ms at most")
     return 0
 
 

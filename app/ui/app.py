@@ -30,6 +30,7 @@ from pathlib import Path
 
 from ..core.model import Scene
 from .edits import Edits
+from .heap import HeapTrimmer
 from .state import (
     EDIT_PANELS,
     LESSONS_DIR,
@@ -156,6 +157,7 @@ class ViewerApp:
         self._drawn_state: tuple | None = None
         self._drawn_at = 0.0
         self.skipped_frames = 0
+        self.heap = HeapTrimmer()
         self._status_at = 0.0
         dirty = self._mark_dirty
         self.window.push_handlers(
@@ -516,6 +518,7 @@ class ViewerApp:
             self._dirty = max(self._dirty, 1)
         self._drawn_state = drawn
         self._drawn_at = time.perf_counter()
+        self.heap.maybe(busy=imgui.is_any_item_active())  # freed memory back, now and then
         return True
 
     # Frames after an input event: imgui settles hover, active and release states over a

@@ -8,7 +8,7 @@ of our formulas on this machine); the texture is a moderngl one of ours, kept in
 keyed by (LaTeX, size, colour, style) and released when the cache is over its bound and the
 texture was not used in the frame being built. The bound is both a count and bytes, so a
 drag costs new images but never more memory than the bound; an evicted image's texture goes
-to a small pool, by size, for the next formula of that size.
+to a small pool (the oldest released first) for the next formula of its size.
 
 Eviction happens in `begin_frame`, before the GUI names any texture: the previous frame's
 draw data, which may still name an evicted texture, has been drawn by then (Retired in
@@ -63,7 +63,7 @@ class TexImages:
 
     MAX_IMAGES = 160
     MAX_BYTES = 24 * 2**20
-    MAX_FREE = 64  # textures kept for reuse, beyond the images
+    MAX_FREE = 64  # textures kept for reuse beyond the images; the oldest go first
 
     def __init__(self, ctx) -> None:
         self.ctx = ctx
@@ -73,8 +73,7 @@ class TexImages:
         self.typeset = 0  # formulas typeset (cache misses) since the start
         self.made = 0  # textures made (the others were reused from the pool)
         self.released = 0  # images evicted (their textures pooled or released)
-        self._free: dict[tuple[int, int], list] = {}  # textures of evicted images, by size
-        self._free_count = 0
+        self._free: list = []  # textures of evicted images, the oldest first
         self.failed: dict[str, str] = {}  # LaTeX MicroTeX refused -> its error (a bug of ours)
         self.available = _init_microtex()
 
@@ -141,10 +140,9 @@ class TexImages:
         tw, th = -(-f.width // POOL_W) * POOL_W, -(-f.height // POOL_H) * POOL_H
         pixels = np.zeros((th, tw, 4), np.uint8)  # zeros around: what LINEAR blends with
         pixels[:f.height, :f.width] = f.pixels_as_array()
-        free = self._free.get((tw, th))
-        if free:
-            texture = free.pop()
-            self._free_count -= 1
+        texture = next((t for t in reversed(self._free) if t.size == (tw, th)), None)
+        if texture is not None:
+            self._free.remove(texture)
             texture.write(pixels.tobytes())
         else:
             texture = self.ctx.texture((tw, th), 4, pixels.tobytes())
@@ -160,21 +158,17 @@ class TexImages:
             self._bytes -= image.nbytes
             image.alive = False
             self.released += 1
-            if self._free_count < self.MAX_FREE:
-                self._free.setdefault(image.texture.size, []).append(image.texture)
-                self._free_count += 1
-            else:
-                image.texture.release()
+            self._free.append(image.texture)  # the newest freed are the likeliest to fit
+            while len(self._free) > self.MAX_FREE:
+                self._free.pop(0).release()
 
     def clear(self) -> None:
         """Release every texture (before the GL context goes)."""
         while self._images:
             self._drop(next(iter(self._images)))
-        for textures in self._free.values():
-            for texture in textures:
-                texture.release()
+        for texture in self._free:
+            texture.release()
         self._free.clear()
-        self._free_count = 0
 
 
 def _init_microtex() -> bool:

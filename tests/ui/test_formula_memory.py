@@ -19,11 +19,12 @@ def imgui_textures(app) -> int:
     return len(app.imgui.get_platform_io().textures)
 
 
-def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_bounded(app):
+def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_bounded(
+        app, monkeypatch):
     if not app.md.latex:
         pytest.skip("MicroTeX cannot run here: formulas are plain text")
     images = app.md.images
-    images.MAX_IMAGES = 12  # small, so that a short drag must evict (the class keeps 160)
+    monkeypatch.setattr(images, "MAX_IMAGES", 12)  # a short drag must evict (160 otherwise)
     show(app, spot_scene(), {"lights", "formula"})
     for _ in range(3):
         app.step(force=True)

@@ -1,0 +1,47 @@
+"""Giving the heap's free memory back to the system now and then (glibc's malloc_trim).
+
+Why: over a long session of edits the viewer's resident memory crept up by some 3 MB per
+1 000 frames although nothing it keeps grows (Python's own allocations stay flat, imgui's
+textures too): the cpu reference, the coarse orbit view and the exercise run on threads, each
+with a malloc arena of its own, and the memory their numpy temporaries free stays in those
+arenas. `malloc_trim(0)` hands free pages back; measured with benchmarks/soak_viewer.py, the
+creep stopped. It is called at most every EVERY_SECONDS, and not while a widget is held (a
+slider drag must not wait for it). Elsewhere than glibc it does nothing.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import time
+
+
+class HeapTrimmer:
+    EVERY_SECONDS = 5.0
+
+    def __init__(self) -> None:
+        self._trim = None
+        try:
+            libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+            self._trim = libc.malloc_trim
+            self._trim.argtypes = [ctypes.c_size_t]
+            self._trim.restype = ctypes.c_int
+        except (OSError, AttributeError):  # not glibc: nothing to do
+            self._trim = None
+        self._last = time.perf_counter()
+        self.seconds: list[float] = []  # how long each trim took (the soak prints them)
+
+    def maybe(self, busy: bool) -> None:
+        """Trim if it is due and the user is not holding a widget (`busy`)."""
+        if self._trim is None or busy:
+            return
+        now = time.perf_counter()
+        if now - self._last < self.EVERY_SECONDS:
+            return
+        self._trim(0)
+        self._last = time.perf_counter()
+        self.seconds.append(self._last - now)
+        del self.seconds[:-100]
+
+
+__all__ = ["HeapTrimmer"]
