@@ -511,6 +511,12 @@ class ViewerApp:
             self.files.read_window(self.ctx, (fb_w, fb_h))
             self.say(self.ui.tr("saving"))
         self.window.flip()
+        if self.headless:
+            # A window's swap waits for the frame (llvmpipe's XPutImage reads it); a headless
+            # pbuffer's does not, and llvmpipe then queued frame after frame: a headless
+            # viewer stepped without pause grew by 300 KB a frame (1.7 GB in 6000 frames),
+            # a window stayed flat. So the frame is finished here, as a swap would.
+            self.ctx.finish()
         self.times.add("frame", time.perf_counter() - t0)
         self._dirty = max(self._dirty - 1, 0)
         drawn = self._state_key()

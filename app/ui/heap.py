@@ -1,12 +1,13 @@
 """Giving the heap's free memory back to the system now and then (glibc's malloc_trim).
 
-Why: over a long session of edits the viewer's resident memory crept up by some 3 MB per
-1 000 frames although nothing it keeps grows (Python's own allocations stay flat, imgui's
-textures too): the cpu reference, the coarse orbit view and the exercise run on threads, each
-with a malloc arena of its own, and the memory their numpy temporaries free stays in those
-arenas. `malloc_trim(0)` hands free pages back; measured with benchmarks/soak_viewer.py, the
-creep stopped. It is called at most every EVERY_SECONDS, and not while a widget is held (a
-slider drag must not wait for it). Elsewhere than glibc it does nothing.
+Why: over a long session of edits the viewer's resident memory crept up (benchmarks/
+soak_viewer.py, headless, 10 000 frames: +16 %) although nothing it keeps grows (Python's own
+allocations stay flat, imgui's textures too): the cpu reference, the coarse orbit view and
+the exercise run on threads, each with a malloc arena of its own, and what their numpy
+temporaries free stays in those arenas. `malloc_trim(0)` hands free pages back (the same run
+with it: flat from frame 3 000 on). It is called at most every EVERY_SECONDS and not while a
+widget is held (a slider drag must not wait for its few milliseconds). Elsewhere than glibc
+it does nothing.
 """
 
 from __future__ import annotations
