@@ -3,6 +3,7 @@ toggle, a light slider dragged, the lesson keys, the camera, the inspector."""
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import replace
 
@@ -196,3 +197,19 @@ def test_a_material_edit_reaches_the_cpu_view(app):
     assert app.wait_cpu()
     assert not np.array_equal(app.cpu_shown.frame.rgba8, before)
     assert app.diff.max <= 3, app.diff.max
+
+
+def test_a_headless_viewer_stepped_without_pause_does_not_queue_frames(app):
+    """A headless pbuffer's swap does not wait for the frame, and llvmpipe kept queueing
+    them: 300 KB a frame, 180 MB over these 600 frames, before step() finished each one."""
+    def rss_mb() -> float:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+    app.ui.open_panels = set()
+    for _ in range(100):
+        app.step(force=True)
+    before = rss_mb()
+    for _ in range(600):
+        app.step(force=True)
+    assert rss_mb() - before < 60
