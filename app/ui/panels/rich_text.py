@@ -65,6 +65,7 @@ class RichText:
         self._layouts: OrderedDict[tuple, _Layout] = OrderedDict()
         self._widths: dict[tuple, tuple[float, float, float]] = {}
         self._fonts: dict[tuple, tuple] = {}
+        self._plans: dict[tuple, tuple] = {}  # how an equation of a shape is cut and sized
 
     def begin_frame(self) -> None:
         self.images.begin_frame()
@@ -379,40 +380,63 @@ class RichText:
             self._image_line(image, avail, centre=indent is None, indent=indent or 0.0)
 
     def _equation_lines(self, latex: str, size: float, color: int, avail: float) -> list:
-        """[(LaTeX, image or None, indent or None for centred)] for one equation."""
+        """[(LaTeX, image or None, indent or None for centred)] for one equation. How it is
+        cut and sized depends on its shape, not on its digits (Latin Modern's are all as
+        wide): the plan made for one set of live numbers serves the next ones, so a slider
+        drag typesets only the lines it shows."""
+        shape = (_DIGIT.sub("0", latex), size, color, round(avail, 1))
+        plan = self._plans.get(shape)
+        if plan is None:
+            plan = self._plan_equation(latex, size, color, avail)
+            if len(self._plans) > self.MAX_LAYOUTS:
+                self._plans.clear()
+            self._plans[shape] = plan
+        strip, groups, sizes, indent = plan
+        pieces = break_points(_strip_left_right(latex) if strip else latex)
+        out = []
+        for k, ((i, j), line_size) in enumerate(zip(groups, sizes, strict=True)):
+            line = ("{}" if k else "") + "".join(pieces[i:j])  # {}: = or + spaced as operators
+            image = self.images.get(line, line_size, color, True)
+            out.append((line, image, None if len(groups) == 1 else (indent if k else 0.0)))
+        return out
+
+    def _plan_equation(self, latex: str, size: float, color: int, avail: float):
+        """(strip \\left \\right?, [(first piece, end piece)] per line, size per line, indent
+        of the continuation lines)."""
         image = self.images.get(latex, size, color, True)
+        whole = len(break_points(latex))
         if image is None or image.width <= avail:
-            return [(latex, image, None)]
+            return False, [(0, whole)], [size], 0.0
         scale = avail / image.width
         if scale >= FIT_SCALE:  # a quarter-pixel grid of sizes, so a resize reuses them
-            return [(latex, self.images.get(latex, int(size * scale * 4) / 4, color, True)
-                     or image, None)]
+            return False, [(0, whole)], [int(size * scale * 4) / 4], 0.0
         size *= FIT_SCALE
         indent = imgui.get_font_size() * 1.5
+        strip = False
         pieces = break_points(latex)
         if any(self._too_wide(p, size, color, avail - indent) for p in pieces):
             # a sum inside \left( \right) (a light's terms): plain brackets may break
-            pieces = break_points(re.sub(r"\\(?:left|right)(?=[()\[\]])", "", latex))
-        lines: list[str] = []
-        for piece in pieces:
-            if lines:
-                joined = self.images.get(lines[-1] + piece, size, color, True)
-                room = avail - (indent if len(lines) > 1 else 0.0)
+            strip = True
+            pieces = break_points(_strip_left_right(latex))
+        groups: list[list[int]] = []
+        for n in range(len(pieces)):
+            if groups:
+                joined = self.images.get("".join(pieces[groups[-1][0]:n + 1]), size, color, True)
+                room = avail - (indent if len(groups) > 1 else 0.0)
                 if joined is not None and joined.width <= room:
-                    lines[-1] += piece
+                    groups[-1][1] = n + 1
                     continue
-            lines.append(piece)
-        out = []
-        for k, line in enumerate(lines):
-            if k:
-                line = "{}" + line  # so that TeX spaces the leading = or + as an operator
+            groups.append([n, n + 1])
+        sizes = []
+        for k, (i, j) in enumerate(groups):
+            line = ("{}" if k else "") + "".join(pieces[i:j])
             image = self.images.get(line, size, color, True)
             room = avail - (indent if k else 0.0)
+            line_size = size
             if image is not None and image.width > room:  # a piece with no place to break
-                scale = max(room / image.width, MIN_SCALE / FIT_SCALE)
-                image = self.images.get(line, int(size * scale * 4) / 4, color, True) or image
-            out.append((line, image, indent if k else 0.0))
-        return out
+                line_size = int(size * max(room / image.width, MIN_SCALE / FIT_SCALE) * 4) / 4
+            sizes.append(line_size)
+        return strip, [tuple(g) for g in groups], sizes, indent
 
     def _too_wide(self, latex: str, size: float, color: int, room: float) -> bool:
         image = self.images.get(latex, size, color, True)
@@ -430,6 +454,12 @@ class RichText:
 
 
 _COMMAND = re.compile(r"\\([A-Za-z]+|.)", re.S)
+_DIGIT = re.compile(r"\d")
+
+
+def _strip_left_right(latex: str) -> str:
+    """\\left( and \\right) as plain brackets, which may be broken between."""
+    return re.sub(r"\\(?:left|right)(?=[()\[\]])", "", latex)
 
 
 def break_points(latex: str) -> list[str]:
