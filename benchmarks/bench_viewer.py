@@ -58,14 +58,14 @@ def ms(x: float) -> str:
 
 def frame(app, force: bool = False) -> float:
     """One step as `ViewerApp.run` makes it, timed with the gpu work finished; then the
-    rest of the 1/60 s, as `run` sleeps it (the cpu reference's thread runs meanwhile)."""
+    rest of the 1/60 s, as `run` waits it (the cpu reference's thread runs meanwhile; a
+    worker's finished render ends the wait, as in `run`)."""
     t0 = time.perf_counter()
+    app.views.ready.clear()
     app.step(force=force)
     app.ctx.finish()
     seconds = time.perf_counter() - t0
-    spare = 1.0 / 60.0 - seconds
-    if spare > 0:
-        time.sleep(spare)
+    app.wait_for_work(1.0 / 60.0 - seconds)
     return seconds
 
 

@@ -447,15 +447,22 @@ class ViewerApp:
     # --- the frame loop --------------------------------------------------------------------
 
     def run(self, max_frames: int | None = None) -> None:
-        """Frames until the window closes (or `max_frames` steps), at most 60 a second."""
+        """Frames until the window closes (or `max_frames` steps), at most 60 a second, and
+        one at once when a worker finishes a render (the coarse orbit view, the cpu view)."""
         n = 0
         while not self.closed and (max_frames is None or n < max_frames):
             n += 1
             t0 = time.perf_counter()
+            self.views.ready.clear()  # before the step: a result posted during it wakes us
             self.step()
-            spare = 1.0 / 60.0 - (time.perf_counter() - t0)
-            if spare > 0:
-                time.sleep(spare)
+            self.wait_for_work(1.0 / 60.0 - (time.perf_counter() - t0))
+
+    def wait_for_work(self, seconds: float) -> None:
+        """Sleep `seconds`, or less when a worker has a result to show: it is drawn in the
+        frame after it arrives, not at the next 1/60 s tick (on an orbit, up to a frame's
+        worth of the coarse view's 50 ms)."""
+        if seconds > 0:
+            self.views.ready.wait(seconds)
 
     def step(self, force: bool = False) -> bool:
         """One frame: events, finished renders, the GUI, the gpu view, drawing. A frame in

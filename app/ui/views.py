@@ -95,10 +95,13 @@ class Result:
 class RenderWorker:
     """One renderer, made and used on its own thread. `request` keeps only the newest
     (scene, size): a slider dragged faster than the renderer skips the frames in between.
-    `request_inspect` likewise; `submit` runs any function of the renderer (screenshots)."""
+    `request_inspect` likewise; `submit` runs any function of the renderer (screenshots).
+    `ready`, if given, is set whenever a render or an inspection finishes, so the frame loop
+    can draw it at once instead of at its next tick."""
 
-    def __init__(self, factory, name: str):
+    def __init__(self, factory, name: str, ready: threading.Event | None = None):
         self._factory = factory
+        self._ready = ready
         self._cond = threading.Condition()
         self._want: tuple | None = None
         self._want_inspect: tuple | None = None
@@ -201,6 +204,8 @@ class RenderWorker:
                 traceback.print_exc()
         with self._cond:
             self._result = Result(scene, size, frame, error, requested_at, time.perf_counter())
+        if self._ready is not None:
+            self._ready.set()
 
     def _inspect(self, scene: Scene, size: tuple[int, int], x: int, y: int) -> None:
         terms = None
@@ -211,6 +216,8 @@ class RenderWorker:
                 traceback.print_exc()
         with self._cond:
             self._inspect_result = (scene, size, x, y, terms)
+        if self._ready is not None:
+            self._ready.set()
 
 
 def make_cpu_renderer():

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import threading
 import time
 
 from ..core.model import Scene
@@ -52,17 +53,18 @@ class ViewSet:
         self.cpu_tex = ImageTexture(ctx, retired=self.retired)
         self.diff_tex = ImageTexture(ctx, retired=self.retired)
         self.fixed_tex = ImageTexture(ctx, retired=self.retired)
-        self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu")
+        self.ready = threading.Event()  # a worker has a result: draw it now (ViewerApp.run)
+        self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu", self.ready)
         # the coarse frames on a renderer of their own: they do not wait for a full render
         # in progress, nor evict its geometry pass
-        self.coarse_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu-coarse")
+        self.coarse_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu-coarse", self.ready)
         self.coarse_tex = ImageTexture(ctx, retired=self.retired)
         self.coarse_shown = None  # the Result in coarse_tex
         self.cpu_coarse = False  # the cpu view shows coarse_tex: newer than cpu_shown
         self._moved_at = -1e9  # perf_counter of the last camera gesture
         self._coarse_requested: tuple | None = None
-        self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed") if fixed \
-            else None
+        self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed",
+                                         self.ready) if fixed else None
         # exercise mode: the attempt judged on a thread of its own, the two pictures shown
         self.exercise = ExerciseChecker()
         self.target_tex = ImageTexture(ctx, retired=self.retired)

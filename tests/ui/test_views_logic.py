@@ -123,6 +123,22 @@ def test_the_worker_renders_only_the_newest_request_and_never_blocks():
         worker.close()
 
 
+def test_a_finished_render_wakes_the_frame_loop_at_once():
+    """The loop waits for its next tick on `ready`: a worker sets it when a render is done,
+    so the result is drawn in the next frame, not up to 1/60 s later."""
+    ready = threading.Event()
+    worker = RenderWorker(_SlowRenderer, "test-worker", ready)
+    try:
+        assert not ready.wait(0.02)  # nothing asked: nothing to wake for
+        t0 = time.perf_counter()
+        worker.request(Scene(), (8, 8))
+        assert ready.wait(5)
+        assert time.perf_counter() - t0 < 1.0
+        assert worker.poll() is not None
+    finally:
+        worker.close()
+
+
 def test_fixed_function_steps_aside_for_phong_and_the_lecture_only_forms():
     assert fixed_notes(Scene()) == []
     assert "fixed_phong" in fixed_notes(Scene(shading=Shading(model="phong")))
