@@ -36,7 +36,7 @@ class TexImage:
     baseline: int
     key: tuple = ()
     frame: int = 0  # the last frame that drew it
-    alive: bool = True  # False once evicted: its texture is released
+    alive: bool = True  # False once evicted: its texture pooled for another or released
 
     @property
     def glo(self) -> int:
