@@ -9,7 +9,7 @@ import pytest
 from pyglet.window import key, mouse
 
 from app.ui.edits import History
-from tests.ui.conftest import drag, press_key, show, sphere_scene, spot_scene
+from tests.ui.conftest import center, click, drag, press_key, show, sphere_scene, spot_scene
 
 
 @pytest.fixture
@@ -74,8 +74,7 @@ def test_a_slider_drag_is_one_undo_step_and_redo_has_both_keys(app):
 def test_arrows_go_to_a_held_slider_and_the_page_keys_always_turn_the_page(deck):
     app = deck
     show(app, spot_scene(), {"lights"})
-    x0, y0, x1, y1 = app.widgets.rects["light0.spot_cutoff"]
-    x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+    x, y = center(app, "light0.spot_cutoff")
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     app.step()
     app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
@@ -94,8 +93,7 @@ def test_arrows_go_to_a_held_slider_and_the_page_keys_always_turn_the_page(deck)
 
 def edit_as_text(app, wid: str) -> None:
     """A double click on a drag field: it becomes a text field being typed in."""
-    x0, y0, x1, y1 = app.widgets.rects[wid]
-    x, y = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
+    x, y = center(app, wid)
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     app.step()
     for _ in range(2):
@@ -116,14 +114,7 @@ def test_arrows_and_undo_keys_belong_to_a_text_field_being_typed_in(deck):
     press_key(app, key.Z, key.MOD_CTRL)
     assert app.deck.index == 0 and app.scene == before
     # a click on a view leaves the field; then the arrows turn the page again
-    vx0, vy0, vx1, vy1 = app.widgets.rects["view.gpu"]
-    vx, vy = (vx0 + vx1) / 2, app.window.height - (vy0 + vy1) / 2
-    app.window.dispatch_event("on_mouse_motion", vx, vy, 0, 0)
-    app.step()
-    app.window.dispatch_event("on_mouse_press", vx, vy, mouse.LEFT, 0)
-    app.step()
-    app.window.dispatch_event("on_mouse_release", vx, vy, mouse.LEFT, 0)
-    app.step()
+    click(app, "view.gpu")
     app.step()
     assert not app.imgui.get_io().want_text_input
     press_key(app, key.DOWN)
