@@ -154,6 +154,12 @@ CLASSROOM = textwrap.dedent(r"""
             app.window.dispatch_event("on_key_press", symbol, modifiers)
             app.window.dispatch_event("on_key_release", symbol, modifiers)
 
+    def point_at(widget):  # the pointer on a widget's centre, through the X server
+        x0, y0, x1, y1 = app.widgets.rects[widget]
+        subprocess.run([xdotool, "mousemove", "--window", wid(), str(int((x0 + x1) / 2)),
+                        str(int((y0 + y1) / 2))], check=True)
+        pump(3)
+
     pump(5)
     app.goto(10)  # lesson 11, the spotlight: the report's case
     pump(3)
@@ -188,18 +194,13 @@ CLASSROOM = textwrap.dedent(r"""
     app.goto(0)
     pump(2)
     seen = [app.deck.index]
-    for _ in range(len(app.deck) - 1):
-        index = app.deck.index
-        press("Next")
-        wait(lambda: app.deck.index != index, 10)
-        pump(1)
-        seen.append(app.deck.index)
-    for _ in range(len(app.deck) - 1):
-        index = app.deck.index
-        press("Prior")
-        wait(lambda: app.deck.index != index, 10)
-        pump(1)
-        seen.append(app.deck.index)
+    for name in ("Next", "Prior"):  # every lesson forward, then back
+        for _ in range(len(app.deck) - 1):
+            index = app.deck.index
+            press(name)
+            wait(lambda: app.deck.index != index, 10)
+            pump(1)
+            seen.append(app.deck.index)
     log["seen"] = seen
     log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
 
@@ -210,11 +211,8 @@ CLASSROOM = textwrap.dedent(r"""
     app.goto(app.deck.find(Path("lessons/11-argi-fokua.toml")))
     pump(5)
     original = app.scene
-    x0, y0, x1, y1 = app.widgets.rects["shading.model.flat"]
     if xdotool:  # a click through the X server on the flat shading button
-        subprocess.run([xdotool, "mousemove", "--window", wid(), str(int((x0 + x1) / 2)),
-                        str(int((y0 + y1) / 2))], check=True)
-        pump(3)
+        point_at("shading.model.flat")
         subprocess.run([xdotool, "click", "1"], check=True)
         pump(4)
     else:
@@ -236,11 +234,8 @@ CLASSROOM = textwrap.dedent(r"""
         app.scene)
     # Esc while typing a value through the X server: the field is left, the viewer stays
     scene_before = app.scene
-    x0, y0, x1, y1 = app.widgets.rects["light0.constant_attenuation"]
     if xdotool:
-        subprocess.run([xdotool, "mousemove", "--window", wid(), str(int((x0 + x1) / 2)),
-                        str(int((y0 + y1) / 2))], check=True)
-        pump(3)
+        point_at("light0.constant_attenuation")
         subprocess.run([xdotool, "click", "--repeat", "2", "--delay", "80", "1"], check=True)
         pump(4)
         log["typing"] = app.imgui.get_io().want_text_input
