@@ -24,8 +24,6 @@ class Markdown:
     `shutdown()` before the renderer goes."""
 
     def __init__(self) -> None:
-        self.available = False
-        self.latex = False  # formulas are typeset (else shown as plain text)
         self._ctx = None
         self._md = None
         self.rich = None  # panels.rich_text.RichText, when MicroTeX runs
@@ -40,17 +38,19 @@ class Markdown:
 
             self._ctx = create_markdown_context()
             self._md = imgui_md
-            self.available = True
         except Exception:  # noqa: BLE001  (no imgui_md: imgui's own font, plain text)
             self._ctx = self._md = None
-            self.available = False
         if gl_ctx is not None:
             from ..tex_images import TexImages  # noqa: PLC0415
             from .rich_text import RichText  # noqa: PLC0415
 
             images = TexImages(gl_ctx)
             self.rich = RichText(images) if images.available else None
-        self.latex = self.rich is not None
+
+    @property
+    def latex(self) -> bool:
+        """Formulas are typeset (else shown as plain text)."""
+        return self.rich is not None
 
     @property
     def images(self):
@@ -67,7 +67,7 @@ class Markdown:
 
     def render(self, text: str) -> None:
         """Lesson text: Markdown, its formulas as LaTeX or, failing that, plain text."""
-        if self.rich is not None and self.latex:
+        if self.rich is not None:
             self.rich.draw(text)
             return
         if self._md is None:
@@ -77,7 +77,7 @@ class Markdown:
 
     def render_formula(self, text: str) -> None:
         """formula_markdown's text (a str with a `.plain` twin for the fallback)."""
-        if self.rich is not None and self.latex:
+        if self.rich is not None:
             self.rich.draw(str(text))
             return
         from ..formulas import plain_ascii  # noqa: PLC0415
@@ -96,7 +96,6 @@ class Markdown:
             except TypeError:
                 self._md.destroy_context()
             self._md = self._ctx = None
-            self.available = False
 
 
 def plain(text: str) -> str:
