@@ -392,6 +392,8 @@ class RichText:
                 self._plans.clear()
             self._plans[shape] = plan
         strip, groups, sizes, indent = plan
+        if groups is None:  # one line, the equation as it is
+            return [(latex, self.images.get(latex, sizes[0], color, True), None)]
         pieces = break_points(_strip_left_right(latex) if strip else latex)
         out = []
         for k, ((i, j), line_size) in enumerate(zip(groups, sizes, strict=True)):
@@ -401,15 +403,14 @@ class RichText:
         return out
 
     def _plan_equation(self, latex: str, size: float, color: int, avail: float):
-        """(strip \\left \\right?, [(first piece, end piece)] per line, size per line, indent
-        of the continuation lines)."""
+        """(strip \\left \\right?, [(first piece, end piece)] per line or None for one line
+        left whole and centred, size per line, indent of the continuation lines)."""
         image = self.images.get(latex, size, color, True)
-        whole = len(break_points(latex))
         if image is None or image.width <= avail:
-            return False, [(0, whole)], [size], 0.0
+            return False, None, [size], 0.0
         scale = avail / image.width
         if scale >= FIT_SCALE:  # a quarter-pixel grid of sizes, so a resize reuses them
-            return False, [(0, whole)], [int(size * scale * 4) / 4], 0.0
+            return False, None, [int(size * scale * 4) / 4], 0.0
         size *= FIT_SCALE
         indent = imgui.get_font_size() * 1.5
         strip = False
