@@ -12,8 +12,8 @@ Memory over a long session: benchmarks/soak_viewer.py.
 
 A headless window of 1280x720 (--size) with the gpu, cpu and difference views on the sphere lesson
 (02-itzaldura-ereduak), panels as the lesson opens them. Each frame is `ViewerApp.step()`
-(events, GUI, gpu view, imgui drawing, flip) followed by ctx.finish(), timed with
-perf_counter, then the rest of the 1/60 s slept as `ViewerApp.run` does; medians after
+(events, GUI, gpu view, imgui drawing, flip, the headless ctx.finish()), timed with
+perf_counter, then the rest of the 1/60 s waited as `ViewerApp.run` does; medians after
 warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
 
   idle step         nothing changes: the viewer skips the frame (no redraw, no flip)
@@ -57,13 +57,13 @@ def ms(x: float) -> str:
 
 
 def frame(app, force: bool = False) -> float:
-    """One step as `ViewerApp.run` makes it, timed with the gpu work finished; then the
+    """One step as `ViewerApp.run` makes it, timed with the gpu work finished (a headless
+    step finishes its frame after the flip, as a window's swap waits for it); then the
     rest of the 1/60 s, as `run` waits it (the cpu reference's thread runs meanwhile; a
     worker's finished render ends the wait, as in `run`)."""
     t0 = time.perf_counter()
     app.views.ready.clear()
     app.step(force=force)
-    app.ctx.finish()
     seconds = time.perf_counter() - t0
     app.wait_for_work(1.0 / 60.0 - seconds)
     return seconds

@@ -411,7 +411,7 @@ class ViewerApp:
         self.inputs._attach_callbacks(self.window)
         imgui.backends.opengl3_init("#version 330")
         self.md = Markdown()
-        self.md.setup(self.ctx)  # lesson text: imgui_md; the formula: textures of ours
+        self.md.setup(self.ctx)  # imgui_md's fonts; the formulas in textures of ours
         self.widgets = Widgets()
         from .panels.sweep_dialog import SweepDialog  # noqa: PLC0415
 
