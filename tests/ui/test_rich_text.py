@@ -5,6 +5,7 @@ refused and no texture left behind in imgui (imgui_md kept one for every formula
 from __future__ import annotations
 
 import pytest
+from imgui_bundle import imgui
 
 from app.ui.md_parse import Block, Run, blocks, runs
 from app.ui.panels.lesson import lesson_text
@@ -107,7 +108,7 @@ def test_presentation_text_is_drawn_at_the_size_it_was_measured_at(app):
     app.ui.presentation = True
     try:
         app.ui.open_panels |= {"lesson", "formula"}
-        app.md.rich._layouts.clear()  # only this mode's layouts
+        app.md.rich._layouts.clear()  # only this mode's layouts (the widths stay cached)
         for _ in range(3):
             app.step(force=True)
         scale = app.imgui.get_style().font_scale_main
@@ -118,6 +119,18 @@ def test_presentation_text_is_drawn_at_the_size_it_was_measured_at(app):
         for op in ops:
             _, pushed, drawn = op.font
             assert drawn == pytest.approx(pushed * scale, rel=0.02), op.text
+        # and spaced for that size: each run's width is its text's width at this scale (the
+        # widths measured before F5 were once reused, and the words overlapped)
+        imgui.new_frame()  # a frame of our own, after the viewer's, at the same style
+        try:
+            for op in ops[:60]:
+                f, pushed, _ = op.font
+                imgui.push_font(f, pushed)
+                width = imgui.calc_text_size(op.text).x
+                imgui.pop_font()
+                assert op.width == pytest.approx(width, rel=0.02, abs=0.5), op.text
+        finally:
+            imgui.end_frame()
     finally:
         app.ui.presentation = False
         app.step(force=True)

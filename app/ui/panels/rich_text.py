@@ -131,7 +131,7 @@ class RichText:
 
     def _measure(self, font, text: str) -> tuple[float, float, float]:
         """Width, ascent and descent of `text` in `font` (see _font), remembered."""
-        key = (id(font[0]), font[1], text)
+        key = (id(font[0]), font[1], font[2], text)  # the drawn size: F5 changes only it
         got = self._widths.get(key)
         if got is None:
             if len(self._widths) > 20000:
