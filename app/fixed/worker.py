@@ -3,119 +3,32 @@ context current (a PyOpenGL bound to GLX only, a GLX context current on the thre
 
     worker = Worker()                  # starts `python -m app.fixed.worker`
     worker.call("render", scene, size) # -> what _Local.render returns there
-    worker.close()                     # the child exits; also done when `worker` is collected
+    worker.close()
 
-Why not `multiprocessing`: its spawn start re-imports the host's main module in the child,
-so a script without an `if __name__ == "__main__"` guard renders again in the child and
-dies, and an exception class the child cannot import fails to pickle. Here the child runs
-this module and nothing else, and errors come back as (class name, message).
-
-The protocol is pickle over the child's stdin and stdout: one `(method, args)` in, one
-`("ok", value)` or `("error", class name, message)` out. The child moves its own stdout to
-stderr first, so whatever Mesa or Python prints there cannot corrupt the stream. It exits
-when its stdin closes, so it never outlives this process either.
+The process, its protocol and its lifetime: `app/process_worker.py`.
 """
 
 from __future__ import annotations
 
-import os
-import pickle
-import subprocess
-import sys
-import weakref
-from pathlib import Path
+from ..process_worker import Worker as _Process
+from ..process_worker import WorkerError, serve
+
+__all__ = ["Worker", "WorkerError"]
 
 
-class WorkerError(RuntimeError):
-    """The worker process failed, or an exception was raised in it (its class name first)."""
-
-
-def _package_root() -> str:
-    """The folder holding the `app` package, so the child imports this very copy."""
-    return str(Path(__file__).resolve().parents[2])
-
-
-def _stop(process: subprocess.Popen) -> None:
-    if process.poll() is None:
-        try:
-            process.stdin.close()  # EOF: the child's loop ends and it exits
-            process.wait(timeout=10)
-        except (OSError, subprocess.TimeoutExpired):
-            process.kill()
-            process.wait()
-    for stream in (process.stdin, process.stdout):
-        if stream is not None and not stream.closed:
-            stream.close()
-
-
-class Worker:
+class Worker(_Process):
     """One child process with one fixed-function context for its lifetime."""
 
     def __init__(self) -> None:
-        env = dict(os.environ)
-        env["PYOPENGL_PLATFORM"] = "egl"
-        env["PYTHONPATH"] = os.pathsep.join(
-            p for p in (_package_root(), env.get("PYTHONPATH")) if p
-        )
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "app.fixed.worker"],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            env=env,
-            close_fds=True,
-        )
-        # Closed when the renderer that owns it is collected, or at interpreter exit.
-        self._finalizer = weakref.finalize(self, _stop, self.process)
-        self.pid = self.call("pid")
-
-    def call(self, method: str, *args):
-        if self.process.poll() is not None:
-            raise WorkerError(f"the fixed-function worker has exited ({self.process.returncode})")
-        try:
-            pickle.dump((method, args), self.process.stdin, protocol=pickle.HIGHEST_PROTOCOL)
-            self.process.stdin.flush()
-            reply = pickle.load(self.process.stdout)
-        except (OSError, EOFError, pickle.UnpicklingError) as error:
-            self.close()
-            raise WorkerError(f"the fixed-function worker died: {error}") from error
-        if reply[0] == "ok":
-            return reply[1]
-        raise WorkerError(f"{reply[1]}: {reply[2]}")
-
-    def close(self) -> None:
-        self._finalizer()
-
-    @property
-    def alive(self) -> bool:
-        return self.process.poll() is None
+        super().__init__("app.fixed.worker", "the fixed-function worker",
+                         {"PYOPENGL_PLATFORM": "egl"})
 
 
-def _serve() -> None:
-    requests = sys.stdin.buffer
-    replies = os.fdopen(os.dup(sys.stdout.fileno()), "wb")
-    os.dup2(sys.stderr.fileno(), sys.stdout.fileno())  # stray prints go to stderr
-
+def _make():
     from .renderer import _Local  # noqa: PLC0415  (binds PyOpenGL to EGL in this process)
 
-    local: _Local | None = None
-    while True:
-        try:
-            method, args = pickle.load(requests)
-        except EOFError:
-            return
-        try:
-            if method == "pid":
-                value = os.getpid()
-            else:
-                if local is None:
-                    local = _Local()
-                value = getattr(local, method)(*args)
-            reply = ("ok", value)
-        except Exception as error:  # sent back whole; the worker keeps serving
-            reply = ("error", type(error).__name__, str(error))
-        pickle.dump(reply, replies, protocol=pickle.HIGHEST_PROTOCOL)
-        replies.flush()
+    return _Local()
 
 
 if __name__ == "__main__":
-    _serve()
+    serve(_make)

@@ -228,6 +228,14 @@ def make_cpu_renderer():
     return CpuRenderer()
 
 
+def make_coarse_cpu_renderer():
+    """The cpu reference for the coarse frames while the camera orbits, in a process of its
+    own (app/cpu/worker.py says why)."""
+    from ..cpu.worker import ProcessCpuRenderer  # noqa: PLC0415
+
+    return ProcessCpuRenderer()
+
+
 def make_fixed_renderer():
     from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
 

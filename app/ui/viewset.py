@@ -26,6 +26,7 @@ from .views import (
     Retired,
     diff_heatmap,
     fixed_notes,
+    make_coarse_cpu_renderer,
     make_cpu_renderer,
     make_fixed_renderer,
 )
@@ -36,6 +37,10 @@ PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn fr
 # once no drag or wheel step has moved it for this long, and the full image is rendered.
 COARSE_DIVISOR = 4
 REST_SECONDS = 0.25
+# The frame loop waits at least this long for a coarse frame being rendered before it starts
+# the next frame (ViewerApp.wait_for_work): with a core free it takes 3 to 4 ms, but under
+# a frame's GUI and llvmpipe threads 10 to 30, which put it two frames after the move.
+COARSE_GRACE = 0.010
 
 
 def coarse_size(size) -> tuple[int, int]:
@@ -55,9 +60,10 @@ class ViewSet:
         self.fixed_tex = ImageTexture(ctx, retired=self.retired)
         self.ready = threading.Event()  # a worker has a result: draw it now (ViewerApp.run)
         self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu", self.ready)
-        # the coarse frames on a renderer of their own: they do not wait for a full render
-        # in progress, nor evict its geometry pass
-        self.coarse_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu-coarse", self.ready)
+        # the coarse frames on a renderer of their own, in a process of its own: they do not
+        # wait for a full render in progress, nor evict its geometry pass, nor wait for the GIL
+        self.coarse_worker = RenderWorker(make_coarse_cpu_renderer, "argitasuna-cpu-coarse",
+                                          self.ready)
         self.coarse_tex = ImageTexture(ctx, retired=self.retired)
         self.coarse_shown = None  # the Result in coarse_tex
         self.cpu_coarse = False  # the cpu view shows coarse_tex: newer than cpu_shown
@@ -109,6 +115,11 @@ class ViewSet:
         self._moved_at = time.perf_counter()
         if views.get("cpu") or views.get("diff"):
             self._request_coarse(scene, size)
+
+    @property
+    def coarse_pending(self) -> bool:
+        """A coarse frame is asked for and not yet back (rendering, or queued)."""
+        return self._coarse_requested is not None and not self.coarse_worker.idle
 
     def _request_coarse(self, scene: Scene, size) -> None:
         coarse = (scene, coarse_size(size))

@@ -15,6 +15,7 @@ from app.core.model import Light, Material, Object, Scene
 from app.fixed.binding import pyopengl_major
 from app.fixed.renderer import FixedRenderer
 from app.fixed.worker import WorkerError
+from tests.processes import alive
 
 from .conftest import CENTRE, triangle_scene
 
@@ -146,16 +147,6 @@ def test_a_script_without_a_main_guard_renders_in_the_worker(tmp_path):
     assert result.stdout.splitlines() == ["worker [209, 155, 39, 255]"], result.stdout
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    # A zombie has exited; its parent (us) just has not reaped it.
-    with open(f"/proc/{pid}/stat") as stat:
-        return stat.read().split(") ", 1)[1][0] != "Z"
-
-
 @pytest.mark.slow
 def test_the_worker_is_reused_and_ends_with_its_renderer():
     worker = FixedRenderer(isolate=True)
@@ -163,13 +154,13 @@ def test_the_worker_is_reused_and_ends_with_its_renderer():
     assert len(pids) == 1 and os.getpid() not in pids
     (pid,) = pids
     worker.close()
-    assert not _alive(pid)
+    assert not alive(pid)
 
     dropped = FixedRenderer(isolate=True)
     pid = dropped.render(gold_scene(), (16, 16)).info["pid"]
     del dropped
     gc.collect()
-    assert not _alive(pid)
+    assert not alive(pid)
 
 
 def test_an_error_in_the_worker_comes_back_named_and_the_worker_keeps_serving():

@@ -4,12 +4,14 @@ the camera rests the full image replaces them and the difference is of full imag
 
 from __future__ import annotations
 
+import os
 import time
 
 from pyglet.window import mouse
 
 from app.ui.i18n import ui_eu
 from app.ui.viewset import COARSE_DIVISOR
+from tests.processes import alive
 from tests.ui.conftest import center, show, sphere_scene, wait_until
 
 
@@ -96,3 +98,27 @@ def test_the_wheel_zooms_with_coarse_cpu_frames_then_the_full_image(app):
     assert wait_until(app, lambda: app.cpu_current() and app.diff_current())
     app.step()
     _full_checks(app, w, h)
+
+
+def test_the_coarse_frames_are_rendered_in_a_process_that_ends_with_the_views(app):
+    """Not on a thread of the viewer's process, where the GUI's GIL held a 4 ms render to
+    up to 57 ms (app/cpu/worker.py); and the process goes when the views close."""
+    from app.ui.viewset import ViewSet  # noqa: PLC0415
+
+    vs = ViewSet(app.ctx, fixed=False)
+    try:
+        end = time.perf_counter() + 30
+        while vs.coarse_worker.renderer is None and vs.coarse_worker.error is None \
+                and time.perf_counter() < end:
+            time.sleep(0.01)
+        pid = vs.coarse_worker.renderer.pid
+        assert pid != os.getpid() and alive(pid)
+        vs.coarse_worker.request(sphere_scene(), (16, 12))
+        while (r := vs.coarse_worker.poll()) is None:
+            assert time.perf_counter() < end, "no coarse frame from the process"
+            time.sleep(0.01)
+        assert r.error is None and r.frame.size == (16, 12)
+    finally:
+        vs.close_workers()
+        vs.release()
+    assert not alive(pid)
