@@ -66,6 +66,10 @@ def _import_pyglet(headless: bool):
         os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
     import pyglet.window  # noqa: PLC0415, F401
 
+    if not headless:
+        from .xdnd_target import mend  # noqa: PLC0415
+
+        mend()  # file drops that pyglet's X11 window mishandles (xdnd_target.py)
     return pyglet
 
 
@@ -138,6 +142,7 @@ class ViewerApp:
                                   minor_version=3, forward_compatible=True)
         self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
                                            resizable=True, visible=not headless,
+                                           file_drops=not headless,  # XdndAware: drops come
                                            caption=self._caption())
         self.caption = self._caption()
         import moderngl  # noqa: PLC0415

@@ -245,6 +245,22 @@ CLASSROOM = textwrap.dedent(r"""
         log["esc_left_field"] = not app.imgui.get_io().want_text_input
     log["esc_alive"] = not app.closed and app.scene == scene_before
     app.closed = False
+    # files dropped on the window through the X server, as a file manager drops them
+    from tests.ui.xdnd import XdndSource
+    source = XdndSource()
+    x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
+    at = (int((x0 + x1) / 2), int((y0 + y1) / 2))
+    n = len(app.scene.objects)
+    obj = Path("tests/core/data/pyramid.obj").resolve()
+    # one type offered, in XdndEnter itself (pyglet's own code died on it: xdnd_target.py)
+    log["drop_obj_finished"] = source.drop(int(wid()), [obj], *at, pump=lambda: pump(1))
+    log["dropped_obj"] = len(app.scene.objects) == n + 1 and app.scene.objects[-1].mesh == str(obj)
+    lesson = Path("lessons/03-gouraud-eskaneatzea.toml").resolve()
+    # five types, in the XdndTypeList property, as a file manager offers them
+    log["drop_lesson_finished"] = source.drop(int(wid()), [lesson], *at,
+                                              pump=lambda: pump(1), types=5)
+    log["dropped_lesson"] = app.lesson.path == lesson
+    source.close()
     app.wait_cpu(30)
     future = app.screenshot("window")
     app.step(force=True)
@@ -280,6 +296,9 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     steps = {k: log[k] for k in ("edited", "edit_kept", "undone", "redone", "saved_equal")}
     assert all(steps.values()), steps
     assert log["esc_alive"], "Esc in a text field closed the viewer"
+    drops = {k: log[k] for k in ("drop_obj_finished", "dropped_obj", "drop_lesson_finished",
+                                 "dropped_lesson")}
+    assert all(drops.values()), drops
     if log["xdotool"]:
         assert log["typing"] and log["esc_left_field"], log
     rgba, _ = read_png(log["shot"])
