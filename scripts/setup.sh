@@ -22,13 +22,14 @@ pins=(-c constraints.txt)
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${pins[@]}" -e ".[${extras}]"
 
 # Xvfb for the real-window tests, xdotool to resize the window and press keys from outside
-# as a window manager and a lecturer's clicker do (without it they drive pyglet directly).
-if [[ $want_tests == 1 ]] && ! { command -v Xvfb && command -v xdotool; } >/dev/null 2>&1; then
+# as a window manager and a lecturer's clicker do (without it they drive pyglet directly),
+# xclip to paste what the viewer copied, as another program does.
+if [[ $want_tests == 1 ]] && ! { command -v Xvfb && command -v xdotool && command -v xclip; } >/dev/null 2>&1; then
     if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
-        echo "setup: installing Xvfb and xdotool (for the real-window tests)"
+        echo "setup: installing Xvfb, xdotool and xclip (for the real-window tests)"
         apt-get update -qq >/dev/null
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xdotool >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xdotool xclip >/dev/null
     else
-        echo "setup: Xvfb or xdotool is missing and cannot be installed here; the real-window tests will skip or drive pyglet directly" >&2
+        echo "setup: Xvfb, xdotool or xclip is missing and cannot be installed here; the real-window tests will skip or drive pyglet directly" >&2
     fi
 fi

@@ -67,9 +67,9 @@ def _import_pyglet(headless: bool):
     import pyglet.window  # noqa: PLC0415, F401
 
     if not headless:
-        from .xdnd_target import mend  # noqa: PLC0415
+        from .x11_selections import mend  # noqa: PLC0415
 
-        mend()  # file drops that pyglet's X11 window mishandles (xdnd_target.py)
+        mend()  # file drops and the clipboard, which pyglet's X11 window mishandles
     return pyglet
 
 

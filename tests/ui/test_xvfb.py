@@ -252,7 +252,7 @@ CLASSROOM = textwrap.dedent(r"""
     at = (int((x0 + x1) / 2), int((y0 + y1) / 2))
     n = len(app.scene.objects)
     obj = Path("tests/core/data/pyramid.obj").resolve()
-    # one type offered, in XdndEnter itself (pyglet's own code died on it: xdnd_target.py)
+    # one type offered, in XdndEnter itself (pyglet's own code died on it: x11_selections.py)
     log["drop_obj_finished"] = source.drop(int(wid()), [obj], *at, pump=lambda: pump(1))
     log["dropped_obj"] = len(app.scene.objects) == n + 1 and app.scene.objects[-1].mesh == str(obj)
     lesson = Path("lessons/03-gouraud-eskaneatzea.toml").resolve()
@@ -261,6 +261,16 @@ CLASSROOM = textwrap.dedent(r"""
                                               pump=lambda: pump(1), types=5)
     log["dropped_lesson"] = app.lesson.path == lesson
     source.close()
+    # what the viewer copies, pasted by another program (xclip) through the X server
+    if shutil.which("xclip"):
+        text = "I = 0.392 ÷ x"
+        app.copy_to_clipboard(text)
+        paste = subprocess.Popen(["xclip", "-o", "-selection", "clipboard"],
+                                 stdout=subprocess.PIPE)
+        wait(lambda: paste.poll() is not None, 10)
+        if paste.poll() is None:
+            paste.kill()
+        log["pasted"] = paste.communicate()[0].decode("utf-8", "replace") == text
     app.wait_cpu(30)
     future = app.screenshot("window")
     app.step(force=True)
@@ -299,6 +309,7 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     drops = {k: log[k] for k in ("drop_obj_finished", "dropped_obj", "drop_lesson_finished",
                                  "dropped_lesson")}
     assert all(drops.values()), drops
+    assert log.get("pasted", True), "another program could not paste what the viewer copied"
     if log["xdotool"]:
         assert log["typing"] and log["esc_left_field"], log
     rgba, _ = read_png(log["shot"])
