@@ -12,12 +12,15 @@ a lesson change every 300 frames, after a first visit of every lesson (--no-tour
 the formula, inspector and GL code panels open (and
 every panel the lesson opens), the pointer over the gpu view so that the inspector and
 the formula show a pixel's numbers. Printed every `--every` frames: the process's
-resident memory (RSS, from /proc/self/statm), Python's own allocations (tracemalloc),
+resident memory (RSS, from /proc/self/statm) as sampled, and settled (once the workers have
+finished the frame's renders and the heap is trimmed, as the viewer does every 5 s: what it
+keeps, without a render's temporaries in flight), Python's own allocations (tracemalloc),
 how many formulas have been typeset, how many textures were made for them (the others
 reused from a pool) and how many it keeps
 (a bounded cache: app/ui/tex_images.py), and how many textures imgui holds (its font atlas
 and imgui_md's for the lesson texts' formulas, which it keeps for good). At the end: RSS
-after the warm-up (the first 10 % of the frames) against the last sample and the peak.
+after the warm-up (the first 10 % of the frames) against the last sample and the peak, both
+ways.
 """
 
 from __future__ import annotations
@@ -84,6 +87,20 @@ def random_edit(scene, rng: random.Random):
                                   color=(0.5, 0.5, 0.55, 1.0)))  # (lesson files check fog)
 
 
+def settled_rss_mb(app) -> float:
+    """RSS once the workers have finished the renders this frame asked for and the heap has
+    been trimmed, as app/ui/heap.py does every 5 s: what the viewer keeps, without the numpy
+    temporaries of a render in flight (they swing a sample by +-15 MB)."""
+    app.wait_cpu(30)
+    end = time.perf_counter() + 30
+    while not (app.views.exercise.idle and app.views.coarse_worker.idle) \
+            and time.perf_counter() < end:
+        app.step()
+        time.sleep(0.005)
+    app.heap.now()
+    return rss_mb()
+
+
 def textures(app) -> int:
     """The textures imgui knows: its font atlas, and one for each formula imgui_md has
     typeset in a lesson text (it never releases those; the formula panel's are ours)."""
@@ -134,8 +151,8 @@ def main(argv: list[str] | None = None) -> int:
         tour = time.perf_counter() - start
         print(f"(every lesson visited once first: {tour:.0f} s, RSS {rss_mb():.0f} MB)")
     tracemalloc.start()
-    print(f"{'frame':>7} {'RSS MB':>8} {'python MB':>10} {'typeset':>8} {'made':>6} {'kept':>5} "
-          f"{'imgui tex':>9} {'lesson':>22}")
+    print(f"{'frame':>7} {'RSS MB':>8} {'settled':>8} {'python MB':>10} {'typeset':>8} "
+          f"{'made':>6} {'kept':>5} {'imgui tex':>9} {'lesson':>22}")
     samples = []
     t0 = time.perf_counter()
     for n in range(1, args.frames + 1):
@@ -152,25 +169,28 @@ def main(argv: list[str] | None = None) -> int:
             app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
         app.step(force=True)
         if n % args.every == 0 or n == args.frames:
+            raw = rss_mb()
+            samples.append((n, raw, settled_rss_mb(app)))
             current, _ = tracemalloc.get_traced_memory()
-            samples.append((n, rss_mb()))
             slug = app.lesson.slug if app.lesson else "-"
             images = app.md.images
             typeset, made, kept = ((images.typeset, images.made, len(images))
                                    if images is not None else (0, 0, 0))
-            print(f"{n:7d} {samples[-1][1]:8.1f} {current / 2**20:10.1f} "
+            print(f"{n:7d} {raw:8.1f} {samples[-1][2]:8.1f} {current / 2**20:10.1f} "
                   f"{typeset:8d} {made:6d} {kept:5d} {textures(app):9d} {slug:>22}",
                   flush=True)
     seconds = time.perf_counter() - t0
     trims = sorted(app.heap.seconds)
     app.close()
     warm = [s for s in samples if s[0] >= args.frames * 0.1] or samples
-    base, last = warm[0][1], samples[-1][1]
-    peak = max(r for _, r in warm)
     print(f"\n{args.frames} frames in {seconds:.0f} s ({seconds / args.frames * 1000:.1f} ms "
-          f"a frame); RSS after warm-up {base:.0f} MB, last {last:.0f} MB "
-          f"({(last - base) / base * 100:+.1f} %), peak {peak:.0f} MB "
-          f"({(peak - base) / base * 100:+.1f} %); target: within 10 %")
+          f"a frame)")
+    for column, what in ((1, "RSS as sampled"), (2, "RSS settled")):
+        base, last = warm[0][column], samples[-1][column]
+        peak = max(s[column] for s in warm)
+        print(f"{what}: after warm-up {base:.0f} MB, last {last:.0f} MB "
+              f"({(last - base) / base * 100:+.1f} %), peak {peak:.0f} MB "
+              f"({(peak - base) / base * 100:+.1f} %); target: within 10 %")
     if trims:
         print(f"malloc_trim (app/ui/heap.py): the last {len(trims)} took "
               f"{trims[len(trims) // 2] * 1000:.1f} ms median, {trims[-1] * 1000:.1f} ms at most")

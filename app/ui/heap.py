@@ -32,6 +32,12 @@ class HeapTrimmer:
         self._last = time.perf_counter()
         self.seconds: list[float] = []  # how long each trim took (the soak prints them)
 
+    def now(self) -> None:
+        """Trim now (benchmarks/soak_viewer.py, to read what is kept between two trims)."""
+        if self._trim is not None:
+            self._trim(0)
+            self._last = time.perf_counter()
+
     def maybe(self, busy: bool) -> None:
         """Trim if it is due and the user is not holding a widget (`busy`)."""
         if self._trim is None or busy:
