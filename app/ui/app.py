@@ -391,6 +391,13 @@ class ViewerApp:
         regular = fonts / "Roboto" / "Roboto-Regular.ttf"
         if regular.exists():
             self.font = io.fonts.add_font_from_file_ttf(str(regular), BASE_FONT_SIZE)
+            # Roboto has no ⊗, ‖, ≤, Σ...: the math font fills in what it lacks (a variant's
+            # label, the inspector's "a_glob ⊗ m_amb" showed a missing-glyph box)
+            math = fonts / "latex" / "latinmodern-math.otf"
+            if math.exists():
+                merge = imgui.ImFontConfig()
+                merge.merge_mode = True
+                io.fonts.add_font_from_file_ttf(str(math), BASE_FONT_SIZE, merge)
         mono = fonts / "Inconsolata-Medium.ttf"
         if mono.exists():
             self.mono = io.fonts.add_font_from_file_ttf(str(mono), BASE_FONT_SIZE)
@@ -826,6 +833,8 @@ class ViewerApp:
             self.next_lesson()
         elif kind == "reset":
             self.reset()
+        elif kind == "variant" and self.lesson is not None:
+            self.scene = self.lesson.variants[args[0]].scene  # an edit: kept, undoable
         elif kind == "quit":
             self.closed = True
         elif kind == "reset_camera" and self.lesson is not None:

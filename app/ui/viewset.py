@@ -17,6 +17,7 @@ import collections
 import concurrent.futures
 import threading
 import time
+from pathlib import Path
 
 from ..core.model import Scene
 from .views import (
@@ -76,6 +77,8 @@ class ViewSet:
         self.target_tex = ImageTexture(ctx, retired=self.retired)
         self.attempt_tex = ImageTexture(ctx, retired=self.retired)
         self.target_shown = None  # the lesson whose target is in target_tex
+        self.picture_tex = ImageTexture(ctx, retired=self.retired)
+        self._picture_of = None  # the lesson whose reference picture is in picture_tex
         self.attempt_shown = None  # the Check whose picture is in attempt_tex
         self.times = FrameTimes(PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
         self.cpu_shown = None  # the Result in cpu_tex
@@ -273,6 +276,27 @@ class ViewSet:
 
     # --- what the panels show ---
 
+    def lesson_picture(self, lesson):
+        """The lesson's reference picture (lessons/NN-slug.png: its variants side by side,
+        scripts/make_references.py) as a texture; None when the lesson has no variants or no
+        such picture beside it (a PNG of another size there is not taken for one)."""
+        if lesson is None or not lesson.variants or lesson.path is None:
+            return None
+        if self._picture_of is not lesson:
+            self._picture_of = lesson
+            self.picture_tex.has_image = False
+            from ..analysis.reference import GAP  # noqa: PLC0415
+            from ..core.frame import read_png  # noqa: PLC0415
+
+            n, (w, h) = len(lesson.variants), lesson.size
+            try:
+                rgba, _ = read_png(Path(lesson.path).with_suffix(".png"))
+            except (OSError, ValueError):
+                return None
+            if rgba.shape[:2] == (h, n * w + (n - 1) * GAP):
+                self.picture_tex.upload(rgba)
+        return self.picture_tex if self.picture_tex.has_image else None
+
     def exercise_view(self, lesson, scene: Scene):
         """The lesson panel's ExerciseView (None without an exercise)."""
         from .panels.lesson import ExerciseView  # noqa: PLC0415
@@ -392,7 +416,7 @@ class ViewSet:
         self.retired.flush()
         self.gpu.release()
         for t in (self.cpu_tex, self.coarse_tex, self.diff_tex, self.fixed_tex, self.target_tex,
-                  self.attempt_tex):
+                  self.attempt_tex, self.picture_tex):
             t.release()
 
 

@@ -10,6 +10,9 @@ STRINGS: dict[str, str] = {
     "prev_lesson": "Previous",
     "next_lesson": "Next",
     "reset_lesson": "Reset",
+    "lesson_pictures": "The lesson's pictures",
+    "lesson_pictures_help": "The pictures the text speaks of, left to right. Click one (or its "
+                            "button) to see it in the views and edit it.",
     "reset_camera": "Reset camera",
     "lesson_list": "Lesson list",
     "no_lessons": "No lessons in lessons/",

@@ -13,6 +13,9 @@ STRINGS: dict[str, str] = {
     "prev_lesson": "Aurrekoa",
     "next_lesson": "Hurrengoa",
     "reset_lesson": "Berrezarri",
+    "lesson_pictures": "Ikasgaiaren irudiak",
+    "lesson_pictures_help": "Testuak aipatzen dituen irudiak, ezkerretik eskuinera. Sakatu "
+                            "bat (edo haren botoia) bistetan ikusi eta aldatzeko.",
     "reset_camera": "Kamera berrezarri",
     "lesson_list": "Ikasgaien zerrenda",
     "no_lessons": "Ez dago ikasgairik lessons/ karpetan",

@@ -3,7 +3,7 @@ formula with its live values, the pixel inspector, the GL code and the statistic
 columns; beyond three columns the last ones share tabs.
 
     actions = draw(InfoFrame(...), rect, window)
-    actions: ("goto", i), ("reset",), ("copy", text)
+    actions: ("goto", i), ("reset",), ("variant", i), ("copy", text)
 """
 
 from __future__ import annotations
@@ -119,7 +119,8 @@ def panel(f: InfoFrame, name: str) -> None:
             titles.append(f"{number} " + (lesson.lesson_title(le, ui.lang) if le else
                                           path.stem))
         action = lesson.draw(pc, f.lesson, titles, f.deck.index, f.lesson_error, f.md,
-                             f.vs.exercise_view(f.lesson, f.scene))
+                             f.vs.exercise_view(f.lesson, f.scene),
+                             f.vs.lesson_picture(f.lesson), f.scene)
         if action is not None:
             f.actions.append(tuple(action))
     elif name == "formula":

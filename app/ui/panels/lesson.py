@@ -6,7 +6,13 @@ The exercise, at the top where it stays in sight: the student's error against th
 on screen), the tolerance, "Ondo!" once within it, and a button that shows the target
 picture beside the student's. Its hint and answer follow the lesson's text.
 
-Returns what the user asked for: None, ("goto", index) or ("reset", None)."""
+The lesson's pictures, when it compares variants: its reference picture (the variants side
+by side, lessons/NN-slug.png), which is what the text's "left" and "right" speak of, each
+part numbered, and a button per variant; a click on a part or its button puts that variant
+in the views (an edit like any other: kept, undone with Ctrl+Z).
+
+Returns what the user asked for: None, ("goto", index), ("reset", None) or
+("variant", index)."""
 
 from __future__ import annotations
 
@@ -21,6 +27,7 @@ GREEN = (0.45, 0.9, 0.45, 1.0)
 AMBER = (1.0, 0.7, 0.35, 1.0)
 GREY = (0.65, 0.65, 0.65, 1.0)
 BADGE = (0.13, 0.5, 0.22, 1.0)  # behind "Ondo!"
+ACTIVE = (0.26, 0.59, 0.98, 1.0)  # the button of the variant in the views
 PICTURE_MAX_H = 200.0  # the two pictures side by side, at most this tall
 PICTURE_MIN_H = 64.0  # and at least this, the panel scrolling when it is short
 
@@ -164,8 +171,61 @@ def _pictures(pc: PanelContext, view: ExerciseView) -> None:
         imgui.end_group()
 
 
+def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
+    """The reference picture (`picture`: its texture, or None where the lesson has none)
+    with its parts numbered, and a button per variant, the one equal to `scene` marked.
+    The variant clicked, or None."""
+    w, tr, ui = pc.w, pc.tr, pc.ui
+    n = len(lesson.variants)
+    imgui.separator_text(tr("lesson_pictures"))
+    clicked = None
+    if picture is not None:
+        avail = imgui.get_content_region_avail().x
+        pw, ph = picture.size
+        scale = min(avail / pw, PICTURE_MAX_H / ph)
+        size = imgui.ImVec2(pw * scale, ph * scale)
+        pos = imgui.get_cursor_screen_pos()
+        imgui.image(imgui.ImTextureRef(picture.glo), size)
+        hovered, pressed = imgui.is_item_hovered(), imgui.is_item_clicked()
+        w.rects["lesson.picture"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
+        part = size.x / n  # the gap between parts is a few pixels: close enough to click
+        dl = imgui.get_window_draw_list()
+        for k in range(n):
+            x = pos.x + k * part + 3.0
+            dl.add_rect_filled(imgui.ImVec2(x, pos.y + 3.0),
+                               imgui.ImVec2(x + imgui.calc_text_size(str(k + 1)).x + 6.0,
+                                            pos.y + imgui.get_text_line_height() + 5.0),
+                               imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.6)), 3.0)
+            dl.add_text(imgui.ImVec2(x + 3.0, pos.y + 4.0),
+                        imgui.get_color_u32(imgui.ImVec4(1.0, 1.0, 1.0, 1.0)), str(k + 1))
+        if hovered:
+            imgui.set_tooltip(tr("lesson_pictures_help"))
+        if pressed:
+            k = int((imgui.get_mouse_pos().x - pos.x) // part)
+            clicked = min(max(k, 0), n - 1)
+    style = imgui.get_style()
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    for k, v in enumerate(lesson.variants):
+        label = f"{k + 1} {(v.label_en or v.label) if ui.lang == 'en' else v.label}"
+        shown = scene is v.scene or scene == v.scene
+        w.values[f"lesson.variant.{k}.shown"] = shown
+        if k:  # beside the last one when it fits, else on a line of its own
+            last = imgui.get_item_rect_max().x
+            need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x
+            if last + style.item_spacing.x + need <= right:
+                imgui.same_line()
+        if shown:
+            imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(*ACTIVE))
+        if w.button(f"lesson.variant.{k}", label):
+            clicked = k
+        if shown:
+            imgui.pop_style_color()
+    return clicked
+
+
 def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | None,
-         md: Markdown, exercise: ExerciseView | None = None):
+         md: Markdown, exercise: ExerciseView | None = None, picture=None,
+         scene=None):
     tr, ui = pc.tr, pc.ui
     action = navigation(pc, titles, index)
     if error:
@@ -179,7 +239,13 @@ def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | N
         imgui.separator_text(tr("exercise"))
         exercise_block(pc, exercise)
     imgui.separator()
-    md.render(f"## {lesson_title(lesson, ui.lang)}\n\n{lesson_text(lesson, ui.lang)}")
+    md.render(f"## {lesson_title(lesson, ui.lang)}")
+    if lesson.variants:  # before the text, which speaks of them
+        k = variants_block(pc, lesson, picture, scene)
+        if k is not None:
+            action = ("variant", k)
+        imgui.separator()
+    md.render(lesson_text(lesson, ui.lang))
     ex = lesson.exercise
     if ex is not None:
         imgui.separator_text(tr("exercise"))
