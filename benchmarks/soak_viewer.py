@@ -108,6 +108,24 @@ def textures(app) -> int:
     return len(app.imgui.get_platform_io().textures)
 
 
+def kept_mb(app) -> tuple[int, float]:
+    """The gpu programs compiled and kept (llvmpipe's JIT code lives in this process's
+    memory), and the MB of formula textures kept and pooled (app/ui/tex_images.py)."""
+    programs = len(app.gpu.renderer.programs)
+    images = app.md.images
+    if images is None:
+        return programs, 0.0
+    pooled = sum(t.size[0] * t.size[1] * 4 for t in images._free)
+    return programs, (images._bytes + pooled) / 2**20
+
+
+def atlas(app) -> str:
+    """The font atlas's size: imgui bakes glyphs at each size drawn, on demand."""
+    app.imgui.set_current_context(app.imgui_ctx)
+    tex = app.imgui.get_io().fonts.tex_data
+    return f"{tex.width}x{tex.height}"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=20000)
@@ -152,7 +170,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"(every lesson visited once first: {tour:.0f} s, RSS {rss_mb():.0f} MB)")
     tracemalloc.start()
     print(f"{'frame':>7} {'RSS MB':>8} {'settled':>8} {'python MB':>10} {'typeset':>8} "
-          f"{'made':>6} {'kept':>5} {'imgui tex':>9} {'lesson':>22}")
+          f"{'made':>6} {'kept':>5} {'tex MB':>6} {'progs':>5} {'imgui tex':>9} {'atlas':>9} "
+          f"{'lesson':>22}")
     samples = []
     t0 = time.perf_counter()
     for n in range(1, args.frames + 1):
@@ -173,11 +192,14 @@ def main(argv: list[str] | None = None) -> int:
             samples.append((n, raw, settled_rss_mb(app)))
             current, _ = tracemalloc.get_traced_memory()
             slug = app.lesson.slug if app.lesson else "-"
+            programs, tex_mb = kept_mb(app)
             images = app.md.images
             typeset, made, kept = ((images.typeset, images.made, len(images))
                                    if images is not None else (0, 0, 0))
             print(f"{n:7d} {raw:8.1f} {samples[-1][2]:8.1f} {current / 2**20:10.1f} "
-                  f"{typeset:8d} {made:6d} {kept:5d} {textures(app):9d} {slug:>22}",
+                  f"{typeset:8d} {made:6d} {kept:5d} {tex_mb:6.1f} {programs:5d} "
+                  f"{textures(app):9d} {atlas(app):>9} "
+                  f"{slug:>22}",
                   flush=True)
     seconds = time.perf_counter() - t0
     trims = sorted(app.heap.seconds)

@@ -135,9 +135,12 @@ def stage_source(features: Features, stage: str) -> str:
     return f"{first}\n{define_block(features, stage)}\n{rest}"
 
 
-# How many compiled programs stay cached (each a few hundred kB in llvmpipe); a session
-# that walks through light types and switches does not keep every one it met.
-PROGRAM_CACHE_SIZE = 64
+# How many compiled programs stay cached; a session that walks through light types and
+# switches does not keep every one it met. On llvmpipe a program holds its JIT code in this
+# process: 0.75 MB each alone, about 1.5 MB in the viewer with its state variants, and a
+# compile costs about 8 ms. With 64 the viewer's memory rose by 40 MB over 8 000 frames of
+# random edits as the cache filled (benchmarks/soak_viewer.py); a lesson uses one to three.
+PROGRAM_CACHE_SIZE = 16
 
 
 class ProgramCache:

@@ -148,6 +148,10 @@ class ViewerApp:
         import moderngl  # noqa: PLC0415
 
         self.ctx = moderngl.create_context()
+        # a software rasterizer (llvmpipe here) or a headless window: see step()
+        renderer = self.ctx.info.get("GL_RENDERER", "").lower()
+        self._finish_before_swap = headless or any(
+            name in renderer for name in ("llvmpipe", "softpipe", "swrast"))
         self.closed = False
         self.gl_errors: list[tuple[str, str]] = []  # (where, error): see _check_gl
         self._toggle_fullscreen = False  # F11 was pressed
@@ -534,13 +538,14 @@ class ViewerApp:
         if self.files.window_pending is not None:
             self.files.read_window(self.ctx, (fb_w, fb_h))
             self.say(self.ui.tr("saving"))
-        self.window.flip()
-        if self.headless:
-            # A window's swap waits for the frame (llvmpipe's XPutImage reads it); a headless
-            # pbuffer's does not, and llvmpipe then queued frame after frame: a headless
-            # viewer stepped without pause grew by 300 KB a frame (1.7 GB in 6000 frames),
-            # a window stayed flat. So the frame is finished here, as a swap would.
+        if self._finish_before_swap:
+            # A headless pbuffer's swap does not wait for the frame, and llvmpipe then queued
+            # frame after frame: a headless viewer stepped without pause grew by 300 KB a
+            # frame (1.7 GB in 6000 frames). In an X window llvmpipe's swap does wait, but
+            # more slowly than glFinish: 1920x1080 frames took 21 ms with the swap alone,
+            # 15 ms with glFinish first (Xvfb; the swap then only copies, 1.6 ms).
             self.ctx.finish()
+        self.window.flip()
         self.times.add("frame", time.perf_counter() - t0)
         self._dirty = max(self._dirty - 1, 0)
         drawn = self._state_key()
