@@ -8,6 +8,11 @@
 `--both`: the run as asked, then the same at 1920x1080 in presentation mode (a
 full-screen window on a 1080p projector; a headless window has no screen to fill, so
 fullscreen is measured as a window of the screen's size) in a process of its own.
+`--x11` runs a real X window on $DISPLAY instead of a headless one (`--fullscreen`: F11):
+
+    Xvfb :99 -screen 0 1920x1080x24 &
+    DISPLAY=:99 .venv/bin/python benchmarks/bench_viewer.py --x11 --fullscreen \
+        --size 1920x1080 --presentation
 Memory over a long session: benchmarks/soak_viewer.py.
 
 A headless window of 1280x720 (--size) with the gpu, cpu and difference views on the sphere lesson
@@ -118,6 +123,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", default="1280x720", help="the window, WIDTHxHEIGHT")
     parser.add_argument("--presentation", action="store_true",
                         help="presentation mode (F5): large fonts, the views large")
+    parser.add_argument("--x11", action="store_true",
+                        help="a real X window on $DISPLAY (e.g. Xvfb -screen 0 1920x1080x24), "
+                             "not a headless one: its swap copies the frame to the screen")
+    parser.add_argument("--fullscreen", action="store_true",
+                        help="with --x11: F11, the window fills the screen")
     parser.add_argument("--both", action="store_true",
                         help="this run, then 1920x1080 in presentation mode in a process of "
                              "its own (one headless viewer per process)")
@@ -136,8 +146,12 @@ def main(argv: list[str] | None = None) -> int:
     from app.ui.app import ViewerApp  # noqa: PLC0415
     from app.ui.views import orbit  # noqa: PLC0415
 
-    app = ViewerApp(str(resolve_lesson(args.lesson)), headless=True, size=size,
+    app = ViewerApp(str(resolve_lesson(args.lesson)), headless=not args.x11, size=size,
                     fixed=False, presentation=args.presentation)
+    if args.x11 and args.fullscreen:
+        app.toggle_fullscreen()
+        for _ in range(20):
+            frame(app)
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)
     for name in filter(None, args.panels.split(",")):
         if name.startswith("-"):
@@ -156,7 +170,10 @@ def main(argv: list[str] | None = None) -> int:
             frame(app)
         assert app.wait_cpu(30), "the cpu view never became current"
         w, h = app.render_size
-        mode = ", presentation" if args.presentation else ""
+        mode = (", presentation" if args.presentation else "") + (
+            ", X window" + (" fullscreen" if app.window.fullscreen else "") if args.x11
+            else ", headless")
+        size = tuple(app.window.get_size())
         print(f"lesson {app.lesson.slug}, window {size[0]}x{size[1]}{mode}, views "
               f"gpu+cpu+diff at {w}x{h}, {app.gl_renderer()}")
         from app.ui.state import INFO_PANELS  # noqa: PLC0415
