@@ -87,7 +87,11 @@ def center(app, wid: str) -> tuple[float, float]:
 
 
 def click(app, wid: str) -> None:
-    x, y = center(app, wid)
+    click_at(app, *center(app, wid))
+
+
+def click_at(app, x: float, y: float) -> None:
+    """Move there, press and release the left button, a frame each (pyglet's y up)."""
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     app.step()
     app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)

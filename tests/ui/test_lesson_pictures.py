@@ -7,12 +7,12 @@ from __future__ import annotations
 import re
 
 import pytest
-from pyglet.window import key, mouse
+from pyglet.window import key
 
 from app.analysis.reference import GAP
 from app.cli import lesson_paths
 from app.core.lesson import load_lesson
-from tests.ui.conftest import click, press_key
+from tests.ui.conftest import click, click_at, press_key
 
 LESSONS = [load_lesson(p) for p in lesson_paths()]
 # a text that speaks of pictures by their place
@@ -62,13 +62,7 @@ def test_a_variant_button_and_a_click_on_the_picture_put_it_in_the_views_undoabl
     assert app.scene == before
     # the left half of the picture is the first variant
     x0, y0, x1, y1 = app.widgets.rects["lesson.picture"]
-    x, y = x0 + (x1 - x0) * 0.25, app.window.height - (y0 + y1) / 2
-    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
-    app.step()
-    app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
-    app.step()
-    app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
-    app.step()
+    click_at(app, x0 + (x1 - x0) * 0.25, app.window.height - (y0 + y1) / 2)
     assert app.scene == lesson.variants[0].scene
 
 
