@@ -542,8 +542,8 @@ class ViewerApp:
             # A headless pbuffer's swap does not wait for the frame, and llvmpipe then queued
             # frame after frame: a headless viewer stepped without pause grew by 300 KB a
             # frame (1.7 GB in 6000 frames). In an X window llvmpipe's swap does wait, but
-            # more slowly than glFinish: 1920x1080 frames took 21 ms with the swap alone,
-            # 15 ms with glFinish first (Xvfb; the swap then only copies, 1.6 ms).
+            # more slowly than glFinish: 1920x1080 drag frames took 20-23 ms with the swap
+            # alone, 16-18 ms with glFinish first (Xvfb; the swap then only copies, 1.6 ms).
             self.ctx.finish()
         self.window.flip()
         self.times.add("frame", time.perf_counter() - t0)
