@@ -30,6 +30,7 @@ BADGE = (0.13, 0.5, 0.22, 1.0)  # behind "Ondo!"
 ACTIVE = (0.26, 0.59, 0.98, 1.0)  # the button of the variant in the views
 PICTURE_MAX_H = 200.0  # the two pictures side by side, at most this tall
 PICTURE_MIN_H = 64.0  # and at least this, the panel scrolling when it is short
+BUTTONS_BESIDE_W = 260.0  # room right of the lesson's picture for its variants' buttons
 
 
 @dataclass
@@ -182,7 +183,9 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
     if picture is not None:
         avail = imgui.get_content_region_avail().x
         pw, ph = picture.size
-        scale = min(avail / pw, PICTURE_MAX_H / ph)
+        # at most 40 % of the panel's height, so that the text shows under it (presentation)
+        top = max(min(PICTURE_MAX_H, 0.4 * imgui.get_window_height()), PICTURE_MIN_H)
+        scale = min(avail / pw, top / ph)
         size = imgui.ImVec2(pw * scale, ph * scale)
         pos = imgui.get_cursor_screen_pos()
         imgui.image(imgui.ImTextureRef(picture.glo), size)
@@ -204,12 +207,18 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
             k = int((imgui.get_mouse_pos().x - pos.x) // part)
             clicked = min(max(k, 0), n - 1)
     style = imgui.get_style()
+    # the buttons in a column beside the picture when the panel is wide (presentation),
+    # else under it
+    beside = picture is not None and avail - size.x >= BUTTONS_BESIDE_W
+    if beside:
+        imgui.same_line()
+        imgui.begin_group()
     right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
     for k, v in enumerate(lesson.variants):
         label = f"{k + 1} {(v.label_en or v.label) if ui.lang == 'en' else v.label}"
         shown = scene is v.scene or scene == v.scene
         w.values[f"lesson.variant.{k}.shown"] = shown
-        if k:  # beside the last one when it fits, else on a line of its own
+        if k and not beside:  # beside the last one when it fits, else on a line of its own
             last = imgui.get_item_rect_max().x
             need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x
             if last + style.item_spacing.x + need <= right:
@@ -220,6 +229,8 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
             clicked = k
         if shown:
             imgui.pop_style_color()
+    if beside:
+        imgui.end_group()
     return clicked
 
 
