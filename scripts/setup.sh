@@ -23,13 +23,16 @@ pins=(-c constraints.txt)
 
 # Xvfb for the real-window tests, xdotool to resize the window and press keys from outside
 # as a window manager and a lecturer's clicker do (without it they drive pyglet directly),
-# xclip to paste what the viewer copied, as another program does.
-if [[ $want_tests == 1 ]] && ! { command -v Xvfb && command -v xdotool && command -v xclip; } >/dev/null 2>&1; then
+# xclip to paste what the viewer copied, as another program does, openbox and wmctrl to
+# maximise it as a window manager does.
+if [[ $want_tests == 1 ]] && ! { command -v Xvfb && command -v xdotool && command -v xclip \
+        && command -v openbox && command -v wmctrl; } >/dev/null 2>&1; then
     if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null 2>&1; then
-        echo "setup: installing Xvfb, xdotool and xclip (for the real-window tests)"
+        echo "setup: installing Xvfb, xdotool, xclip, openbox and wmctrl (for the real-window tests)"
         apt-get update -qq >/dev/null
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xdotool xclip >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xdotool xclip openbox wmctrl \
+            >/dev/null
     else
-        echo "setup: Xvfb, xdotool or xclip is missing and cannot be installed here; the real-window tests will skip or drive pyglet directly" >&2
+        echo "setup: Xvfb, xdotool, xclip, openbox or wmctrl is missing and cannot be installed here; the real-window tests will skip or drive pyglet directly" >&2
     fi
 fi

@@ -315,3 +315,67 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     rgba, _ = read_png(log["shot"])
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"
+
+
+# Maximise needs a window manager: Xvfb has none, so this test starts openbox on a display
+# of its own and asks it (wmctrl, EWMH) to maximise the window and restore it.
+MAXIMISE = textwrap.dedent(r"""
+    import json, subprocess, sys, time
+    from app.ui.app import ViewerApp
+
+    app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
+    def wait(cond, timeout=20.0):
+        end = time.perf_counter() + timeout
+        while time.perf_counter() < end:
+            app.step(force=True)
+            if cond():
+                return True
+            time.sleep(0.01)
+        return False
+    wait(lambda: False, 0.5)
+    wid = hex(app.window._window)
+    log = {"before": list(app.window.get_size()), "render_before": list(app.render_size)}
+    def wm(action):
+        subprocess.run(["wmctrl", "-i", "-r", wid, "-b",
+                        f"{action},maximized_vert,maximized_horz"], check=True)
+    wm("add")
+    log["maximised"] = wait(lambda: app.window.get_size()[0] >= 1900)
+    wait(lambda: False, 0.5)
+    log["max_size"] = list(app.window.get_size())
+    log["render_max"] = list(app.render_size)
+    future = app.screenshot("window")
+    app.step(force=True)
+    log["shot"] = str(future.result(timeout=30))
+    wm("remove")
+    log["restored"] = wait(lambda: tuple(app.window.get_size()) == (1280, 720))
+    wait(lambda: False, 0.5)
+    log["gl_errors"] = app.gl_errors
+    log["alive"] = not app.closed
+    app.close()
+    print(json.dumps(log))
+""")
+
+
+def test_maximise_and_restore_under_a_window_manager(xvfb_display, tmp_path):
+    if not (shutil.which("openbox") and shutil.which("wmctrl")):
+        pytest.skip("openbox and wmctrl are not installed; setup.sh --test installs them")
+    env = dict(os.environ, DISPLAY=xvfb_display)
+    env.pop("PYOPENGL_PLATFORM", None)
+    wm = subprocess.Popen(["openbox"], env=env, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL)
+    try:
+        done = subprocess.run([sys.executable, "-c", MAXIMISE, str(tmp_path)], cwd=ROOT,
+                              env=env, capture_output=True, text=True, timeout=180,
+                              check=False)
+    finally:
+        wm.terminate()
+        wm.wait(timeout=10)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert "Traceback" not in done.stderr, done.stderr[-3000:]
+    log = json.loads(done.stdout.strip().splitlines()[-1])
+    assert log["maximised"] and log["restored"] and log["alive"], log
+    assert log["gl_errors"] == []
+    assert log["render_max"][0] > log["render_before"][0]  # the views grew with the window
+    rgba, _ = read_png(log["shot"])
+    assert rgba.shape[1] >= 1900
+    assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"
