@@ -137,8 +137,10 @@ class ViewerApp:
         self._open_target(target)
 
         self._pyglet = pyglet = _import_pyglet(headless)
+        # no depth buffer on the window: imgui does not use one and the gpu view draws into
+        # a framebuffer of its own; llvmpipe cleared 1920x1080 of depth every frame (2 ms)
         config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
-                                  depth_size=24, double_buffer=True, major_version=3,
+                                  depth_size=0, double_buffer=True, major_version=3,
                                   minor_version=3, forward_compatible=True)
         self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
                                            resizable=True, visible=not headless,
