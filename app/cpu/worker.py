@@ -15,11 +15,12 @@ from __future__ import annotations
 
 from ..core.frame import Frame
 from ..core.model import Scene
-from ..process_worker import Worker, serve
+from ..process_worker import Worker, WorkerError, serve
 
 
 class ProcessCpuRenderer:
-    """CpuRenderer's render() and close(), run by a child process (restarted if it died)."""
+    """CpuRenderer's render() and close(), run by a child process. One that died (killed,
+    out of memory) is replaced, and the render it was given is tried again in the new one."""
 
     def __init__(self) -> None:
         self._worker: Worker | None = None
@@ -36,7 +37,13 @@ class ProcessCpuRenderer:
         return None if self._worker is None else self._worker.pid
 
     def render(self, scene: Scene, size: tuple[int, int] = (512, 512)) -> Frame:
-        return self._start().call("render", scene, (int(size[0]), int(size[1])))
+        args = (scene, (int(size[0]), int(size[1])))
+        try:
+            return self._start().call("render", *args)
+        except WorkerError:
+            if self._worker is not None and self._worker.alive:
+                raise  # the renderer raised: its error, named
+            return self._start().call("render", *args)  # it died: once more, in a new one
 
     def close(self) -> None:
         if self._worker is not None:

@@ -7,7 +7,6 @@ from __future__ import annotations
 import gc
 import os
 import signal
-import time
 
 import numpy as np
 import pytest
@@ -59,10 +58,8 @@ def test_an_error_comes_back_named_and_a_dead_process_is_replaced(scene):
             remote.render(scene, (-4, 8))
         assert remote.render(scene, (8, 8)).rgba8.shape == (8, 8, 4)  # it kept serving
         first = remote.pid
-        os.kill(first, signal.SIGKILL)
-        while alive(first):
-            time.sleep(0.01)
+        os.kill(first, signal.SIGKILL)  # the render below finds it dead, or dying
         assert remote.render(scene, (8, 8)).rgba8.shape == (8, 8, 4)
-        assert remote.pid != first
+        assert remote.pid != first and not alive(first)
     finally:
         remote.close()
