@@ -108,6 +108,7 @@ def test_the_viewer_opens_a_real_window_draws_and_its_screenshot_shows_the_panel
 CLASSROOM = textwrap.dedent(r"""
     import json, shutil, subprocess, sys, time
     from dataclasses import replace
+    from pathlib import Path
     from app.ui.app import ViewerApp
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
@@ -185,6 +186,19 @@ CLASSROOM = textwrap.dedent(r"""
     log["fullscreen_on"] = wait(lambda: app.window.fullscreen, 10) and wait(
         lambda: tuple(app.window.get_size()) == (1920, 1080), 10)
     pump(3)
+    # presentation on the full screen: a variant of lesson 07 clicked in the lesson's
+    # pictures, whose buttons must be in sight in the short lesson strip
+    if xdotool:
+        app.goto(app.deck.find(Path("lessons/07-ispilu-isla-phong.toml")))
+        press("F5"); pump(5)
+        before_variant = app.scene
+        point_at("lesson.variant.3")
+        subprocess.run([xdotool, "click", "1"], check=True)
+        pump(4)
+        log["variant_clicked"] = app.scene == app.lesson.variants[3].scene
+        press("ctrl+z"); pump(3)
+        log["variant_undone"] = app.scene == before_variant
+        press("F5"); pump(3)
     press("F11")
     log["fullscreen_off"] = wait(lambda: not app.window.fullscreen, 10) and wait(
         lambda: tuple(app.window.get_size()) == (1280, 720), 10)
@@ -205,7 +219,6 @@ CLASSROOM = textwrap.dedent(r"""
     log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
 
     # an edit with the mouse, a lesson change and back, undo and redo, Ctrl+S
-    from pathlib import Path
     from app.core.lesson import load_lesson
     from app.core.scene_io import canonical_scene
     app.goto(app.deck.find(Path("lessons/11-argi-fokua.toml")))
@@ -312,6 +325,7 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
     assert log.get("pasted", True), "another program could not paste what the viewer copied"
     if log["xdotool"]:
         assert log["typing"] and log["esc_left_field"], log
+        assert log["variant_clicked"] and log["variant_undone"], log
     rgba, _ = read_png(log["shot"])
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].astype(float).mean(axis=2).std() > 10, "the screenshot is blank"

@@ -183,8 +183,9 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
     if picture is not None:
         avail = imgui.get_content_region_avail().x
         pw, ph = picture.size
-        # at most 40 % of the panel's height, so that the text shows under it (presentation)
-        top = max(min(PICTURE_MAX_H, 0.4 * imgui.get_window_height()), PICTURE_MIN_H)
+        # no taller than the panel has left in sight (presentation's strip is short)
+        room = imgui.get_content_region_avail().y - imgui.get_style().item_spacing.y
+        top = max(min(PICTURE_MAX_H, room), PICTURE_MIN_H)
         scale = min(avail / pw, top / ph)
         size = imgui.ImVec2(pw * scale, ph * scale)
         pos = imgui.get_cursor_screen_pos()
@@ -207,8 +208,7 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
             k = int((imgui.get_mouse_pos().x - pos.x) // part)
             clicked = min(max(k, 0), n - 1)
     style = imgui.get_style()
-    # the buttons in a column beside the picture when the panel is wide (presentation),
-    # else under it
+    # the buttons beside the picture when the panel is wide (presentation), else under it
     beside = picture is not None and avail - size.x >= BUTTONS_BESIDE_W
     if beside:
         imgui.same_line()
@@ -218,7 +218,7 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
         label = f"{k + 1} {(v.label_en or v.label) if ui.lang == 'en' else v.label}"
         shown = scene is v.scene or scene == v.scene
         w.values[f"lesson.variant.{k}.shown"] = shown
-        if k and not beside:  # beside the last one when it fits, else on a line of its own
+        if k:  # beside the last one when it fits, else on a line of its own
             last = imgui.get_item_rect_max().x
             need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x
             if last + style.item_spacing.x + need <= right:
