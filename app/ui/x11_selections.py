@@ -28,6 +28,7 @@ from __future__ import annotations
 from ctypes import POINTER, byref, c_ubyte, c_ulong, cast, create_string_buffer, memmove
 
 XA_ATOM = 4  # X11/Xatom.h
+XDND_VERSION = 5  # the newest version pyglet's target speaks
 
 
 def _drag_enter(self, ev) -> None:
@@ -37,7 +38,7 @@ def _drag_enter(self, ev) -> None:
     self._xdnd_source = data[0]
     self._xdnd_version = data[1] >> 24
     self._xdnd_format = None
-    if self._xdnd_version > 5:
+    if self._xdnd_version > XDND_VERSION:
         return
     if data[1] & 1:  # more than three types: the source's XdndTypeList property has them
         listed, count, _ = self.get_single_property(
@@ -64,7 +65,8 @@ def _selection_notify(self, ev) -> None:
     memmove(buffer, data, count)
     if data:
         xlib.XFree(data)
-    paths = self.parse_filenames(buffer.value.decode())
+    # a name that is not UTF-8 becomes a path that does not exist: the viewer says so
+    paths = self.parse_filenames(buffer.value.decode("utf-8", "replace"))
 
     done = xlib.XEvent()
     done.xclient.type = xlib.ClientMessage
