@@ -115,14 +115,11 @@ def serve(make) -> None:
         try:
             if method == "pid":
                 value = os.getpid()
-            elif method == "start":  # the renderer made now, not in the first frame's time
-                if renderer is None:
-                    renderer = make()
-                value = None
             else:
                 if renderer is None:
                     renderer = make()
-                value = getattr(renderer, method)(*args)
+                # "start": the renderer made now, not in the first frame's time
+                value = None if method == "start" else getattr(renderer, method)(*args)
             reply = ("ok", value)
         except Exception as error:  # sent back whole; the worker keeps serving
             reply = ("error", type(error).__name__, str(error))

@@ -115,8 +115,7 @@ def kept_mb(app) -> tuple[int, float]:
     images = app.md.images
     if images is None:
         return programs, 0.0
-    pooled = sum(t.size[0] * t.size[1] * 4 for t in images._free)
-    return programs, (images._bytes + pooled) / 2**20
+    return programs, (images.nbytes + images.pooled_nbytes) / 2**20
 
 
 def atlas(app) -> str:

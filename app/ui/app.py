@@ -478,12 +478,9 @@ class ViewerApp:
     def wait_for_work(self, seconds: float) -> None:
         """Sleep `seconds`, or less when a worker has a result to show: it is drawn in the
         frame after it arrives, not at the next 1/60 s tick (on an orbit, up to a frame's
-        worth of the coarse view's 50 ms). While the orbit's coarse frame is being rendered
-        the wait is at least COARSE_GRACE: the next frame would take both cores from it."""
-        if self.views.coarse_pending:
-            from .viewset import COARSE_GRACE  # noqa: PLC0415
-
-            seconds = max(seconds, COARSE_GRACE)
+        worth of the coarse view's 50 ms), or more while the orbit's coarse frame is being
+        rendered (ViewSet.wait_seconds)."""
+        seconds = self.views.wait_seconds(seconds)
         if seconds > 0:
             self.views.ready.wait(seconds)
 

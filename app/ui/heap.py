@@ -42,12 +42,11 @@ class HeapTrimmer:
         """Trim if it is due and the user is not holding a widget (`busy`)."""
         if self._trim is None or busy:
             return
-        now = time.perf_counter()
-        if now - self._last < self.EVERY_SECONDS:
+        start = time.perf_counter()
+        if start - self._last < self.EVERY_SECONDS:
             return
-        self._trim(0)
-        self._last = time.perf_counter()
-        self.seconds.append(self._last - now)
+        self.now()
+        self.seconds.append(self._last - start)
         del self.seconds[:-100]
 
 

@@ -84,6 +84,11 @@ class TexImages:
     def nbytes(self) -> int:
         return self._bytes
 
+    @property
+    def pooled_nbytes(self) -> int:
+        """The textures kept for reuse (MAX_FREE of them, outside MAX_BYTES)."""
+        return sum(t.size[0] * t.size[1] * 4 for t in self._free)
+
     def begin_frame(self) -> None:
         """A new frame: drop the least recently used images beyond the bound that the last
         frame did not draw (it has been drawn already, so their textures can go)."""

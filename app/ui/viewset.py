@@ -119,10 +119,12 @@ class ViewSet:
         if views.get("cpu") or views.get("diff"):
             self._request_coarse(scene, size)
 
-    @property
-    def coarse_pending(self) -> bool:
-        """A coarse frame is asked for and not yet back (rendering, or queued)."""
-        return self._coarse_requested is not None and not self.coarse_worker.idle
+    def wait_seconds(self, seconds: float) -> float:
+        """How long the frame loop waits for work, when it would wait `seconds`: at least
+        COARSE_GRACE while a coarse frame is asked for and not yet back."""
+        if self._coarse_requested is not None and not self.coarse_worker.idle:
+            return max(seconds, COARSE_GRACE)
+        return seconds
 
     def _request_coarse(self, scene: Scene, size) -> None:
         coarse = (scene, coarse_size(size))

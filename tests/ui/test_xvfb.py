@@ -106,10 +106,11 @@ def test_the_viewer_opens_a_real_window_draws_and_its_screenshot_shows_the_panel
 # PageDown through every lesson and back. Keys go through the X server (xdotool's XTEST) or,
 # without xdotool, through pyglet's event dispatch.
 CLASSROOM = textwrap.dedent(r"""
-    import json, shutil, subprocess, sys, time
+    import json, shutil, subprocess, sys
     from dataclasses import replace
     from pathlib import Path
     from app.ui.app import ViewerApp
+    from tests.ui import window_steps as steps
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
     xdotool = shutil.which("xdotool")
@@ -119,18 +120,10 @@ CLASSROOM = textwrap.dedent(r"""
     log = {"resizes": [], "during_cpu": 0, "after_lesson_change": 0, "xdotool": bool(xdotool)}
 
     def pump(frames=3):
-        for _ in range(frames):
-            app.step(force=True)
-            time.sleep(0.01)
+        steps.pump(app, frames)
 
     def wait(cond, timeout=20.0):
-        end = time.perf_counter() + timeout
-        while time.perf_counter() < end:
-            app.step(force=True)
-            if cond():
-                return True
-            time.sleep(0.01)
-        return False
+        return steps.wait(app, cond, timeout)
 
     def resize(w, h):
         if xdotool:
@@ -334,18 +327,13 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
 # Maximise needs a window manager: Xvfb has none, so this test starts openbox on a display
 # of its own and asks it (wmctrl, EWMH) to maximise the window and restore it.
 MAXIMISE = textwrap.dedent(r"""
-    import json, subprocess, sys, time
+    import json, subprocess, sys
     from app.ui.app import ViewerApp
+    from tests.ui.window_steps import wait as wait_for
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
     def wait(cond, timeout=20.0):
-        end = time.perf_counter() + timeout
-        while time.perf_counter() < end:
-            app.step(force=True)
-            if cond():
-                return True
-            time.sleep(0.01)
-        return False
+        return wait_for(app, cond, timeout)
     wait(lambda: False, 0.5)
     wid = hex(app.window._window)
     log = {"before": list(app.window.get_size()), "render_before": list(app.render_size)}
