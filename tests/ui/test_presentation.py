@@ -85,3 +85,35 @@ def test_the_lesson_navigation_stays_inside_a_small_window(sized, size):
     if len(app.deck) > 1:
         click(app, "lesson.next")
         assert app.deck.index == 1
+
+
+def test_in_presentation_every_variant_button_is_in_sight_in_the_lesson_strip(sized):
+    """Presentation's lesson strip is short: the variants' buttons beside the picture, with
+    only their numbers where the labels would run below it (a button out of sight could not
+    be clicked: seen under Xvfb on lessons 07 and 04b)."""
+    from app.cli import lesson_paths  # noqa: PLC0415
+    from app.core.lesson import load_lesson  # noqa: PLC0415
+    from app.ui.panels.lesson import PICTURE_MIN_H  # noqa: PLC0415
+
+    app = sized(1920, 1080)
+    app.ui.presentation = True
+    app.step(force=True)
+    compact = []
+    for path in lesson_paths():
+        lesson = load_lesson(path)
+        if not lesson.variants:
+            continue
+        app.goto(app.deck.find(path))
+        for _ in range(3):
+            app.step(force=True)
+        px0, py0, px1, py1 = app.widgets.rects["panel.lesson"]
+        qx0, qy0, qx1, qy1 = app.widgets.rects["lesson.picture"]
+        for k in range(len(lesson.variants)):
+            x0, y0, x1, y1 = app.widgets.rects[f"lesson.variant.{k}"]
+            assert x0 >= qx1 and y1 <= qy1 + 8, (lesson.slug, k)  # beside it, not below
+            # in sight with it, unless an exercise above pushed the picture out of sight
+            # (the panel scrolls then)
+            if qy0 + PICTURE_MIN_H <= py1:
+                assert px0 <= x0 and x1 <= px1 and py0 <= y0 and y1 <= py1, (lesson.slug, k)
+        compact.append(app.widgets.values["lesson.variant.numbers_only"])
+    assert any(compact) and not all(compact)  # the labels where they fit

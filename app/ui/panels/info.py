@@ -111,6 +111,8 @@ def draw(f: InfoFrame, rect, window, names: list[str] | None = None,
 
 def panel(f: InfoFrame, name: str) -> None:
     pc, ui = f.pc, f.pc.ui
+    pos, size = imgui.get_window_pos(), imgui.get_window_size()  # where it is seen (tests)
+    pc.w.rects[f"panel.{name}"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
     if name == "lesson":
         titles = []
         for path in f.deck.paths:

@@ -213,9 +213,16 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
     if beside:
         imgui.same_line()
         imgui.begin_group()
-    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
+    left = imgui.get_cursor_screen_pos().x
+    right = left + imgui.get_content_region_avail().x
+    names = [(v.label_en or v.label) if ui.lang == "en" else v.label for v in lesson.variants]
+    labels = [f"{k + 1} {name}" for k, name in enumerate(names)]
+    if beside and _flow_rows(labels, right - left) * imgui.get_frame_height_with_spacing() \
+            > size.y + style.item_spacing.y:
+        labels = [str(k + 1) for k in range(n)]  # beside a short picture: the numbers only
+    w.values["lesson.variant.numbers_only"] = labels[0] == "1"
     for k, v in enumerate(lesson.variants):
-        label = f"{k + 1} {(v.label_en or v.label) if ui.lang == 'en' else v.label}"
+        label = labels[k]
         shown = scene is v.scene or scene == v.scene
         w.values[f"lesson.variant.{k}.shown"] = shown
         if k:  # beside the last one when it fits, else on a line of its own
@@ -229,9 +236,28 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
             clicked = k
         if shown:
             imgui.pop_style_color()
+        if label != f"{k + 1} {names[k]}" and imgui.is_item_hovered():
+            imgui.set_tooltip(names[k])
     if beside:
         imgui.end_group()
     return clicked
+
+
+def _flow_rows(labels: list[str], width: float) -> int:
+    """How many rows `labels`' buttons take, placed side by side while they fit in `width`
+    (as variants_block places them; a label wider than `width` is wrapped, in rows of its
+    own)."""
+    style = imgui.get_style()
+    rows, x = 0, None
+    for label in labels:
+        need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x
+        if need > width:  # wrapped over several lines (Widgets.button), alone in its row
+            rows, x = rows + -(-need // max(width, 1.0)), width
+        elif x is None or x + style.item_spacing.x + need > width:
+            rows, x = rows + 1, need
+        else:
+            x += style.item_spacing.x + need
+    return rows
 
 
 def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | None,
