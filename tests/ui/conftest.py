@@ -134,3 +134,13 @@ def wait_until(app, condition, timeout: float = 15.0) -> bool:
             return True
         time.sleep(0.005)
     return False
+
+
+def imgui_textures(app) -> int:
+    """The textures imgui keeps: its font atlas, and any a formula left behind. An atlas that
+    grew (new glyphs baked) is replaced by a larger one, and the old one stays listed, marked
+    for destruction, until the backend has let it go: not kept, so not counted."""
+    imgui = app.imgui
+    imgui.set_current_context(app.imgui_ctx)
+    going = (imgui.ImTextureStatus.want_destroy, imgui.ImTextureStatus.destroyed)
+    return sum(1 for t in imgui.get_platform_io().textures if t.status not in going)

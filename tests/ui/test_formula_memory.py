@@ -11,12 +11,7 @@ import pytest
 from imgui_bundle import imgui
 
 from app.ui.tex_images import TexImages
-from tests.ui.conftest import show, spot_scene
-
-
-def imgui_textures(app) -> int:
-    app.imgui.set_current_context(app.imgui_ctx)
-    return len(app.imgui.get_platform_io().textures)
+from tests.ui.conftest import imgui_textures, show, spot_scene
 
 
 def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_bounded(

@@ -10,6 +10,7 @@ from imgui_bundle import imgui
 from app.ui.md_parse import Block, Run, blocks, runs
 from app.ui.panels.lesson import lesson_text
 from app.ui.panels.rich_text import break_points
+from tests.ui.conftest import imgui_textures
 
 LESSON = """## Title
 
@@ -64,11 +65,6 @@ def test_break_points_rejoin_and_never_cut_a_group(latex):
         assert p.count("{") - p.count(r"\{") == p.count("}") - p.count(r"\}")
         assert p.count(r"\left") == p.count(r"\right")
         assert p.count(r"\begin") == p.count(r"\end")
-
-
-def imgui_textures(app) -> int:
-    app.imgui.set_current_context(app.imgui_ctx)
-    return len(app.imgui.get_platform_io().textures)
 
 
 @pytest.mark.parametrize("lang", ["eu", "en"])
