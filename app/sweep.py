@@ -295,7 +295,7 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
 # The lecture's symbol and a short name for the keys a lecturer sweeps; others show the path.
 _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
     "shininess": ("m", "distira", "shininess"),
-    "spot_exponent": ("s_exp", "fokuaren berretzailea", "spot exponent"),
+    "spot_exponent": ("s_exp", "ahuldura-faktorea", "spot exponent"),
     "spot_cutoff": ("cutoff", "ebaketa-angelua", "cutoff angle"),
     "density": ("λ", "lanbroaren dentsitatea", "fog density"),
     "start": ("z_0", "lanbroaren hasiera", "fog start"),

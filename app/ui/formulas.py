@@ -790,7 +790,7 @@ def _scanline_numbers(ctx: _Ctx) -> list[Block]:
                               num(sl.y[k], trim=False))))
     a0, a1 = sl.edge_a
     blocks.append(_p(ctx, "scan_line", ys=cat(M("y_{s}", "y_s"), EQ, num(sl.y_s, trim=False)),
-                     edge=M(f"{a0}{a1}", f"{a0}{a1}")))
+                     edge=f"{a0}-{a1}"))  # plain text: in maths the hyphen is a minus
     blocks.append(_eq(cat(x("a"), EQ, num(sl.x_a, trim=False), SPACE, _q(q, "a"), EQ,
                           _val(q, sl.i_a))))
     blocks.append(_eq(cat(x("b"), EQ, num(sl.x_b, trim=False), SPACE, _q(q, "b"), EQ,

@@ -1,5 +1,6 @@
 """docs/GLOSSARY.md: the viewer's Basque strings and the lessons' Basque texts use the chosen
-spelling of each term, never a rejected one."""
+spelling of each term, never a rejected one; and every viewer label whose English names a
+term of the lecture uses the chosen Basque term (the positive list, the table's "UI (en)")."""
 
 from __future__ import annotations
 
@@ -16,18 +17,19 @@ from app.ui.i18n.ui_eu import STRINGS as UI_EU
 GLOSSARY = Path(__file__).resolve().parents[2] / "docs" / "GLOSSARY.md"
 
 
-def glossary_rows() -> list[tuple[str, list[str], list[str], list[str]]]:
-    """(row name, chosen spellings, scopes, rejected spellings) for each table row."""
+def glossary_rows() -> list[tuple[str, list[str], list[str], list[str], list[str]]]:
+    """(row name, chosen spellings, scopes, rejected spellings, English UI words) per row."""
     rows = []
     for line in GLOSSARY.read_text(encoding="utf-8").splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) != 5 or cells[0] in ("Euskara", "") or set(cells[0]) <= set("-"):
+        if len(cells) != 6 or cells[0] in ("Euskara", "") or set(cells[0]) <= set("-"):
             continue
         chosen = [c.strip() for c in re.split(r",|\(", cells[0]) if c.strip(" )")]
         chosen = [c.strip(" )") for c in chosen]
         scopes = [s.strip() for s in cells[3].split(",")]
         rejected = [r.strip() for r in cells[4].split(";") if r.strip()]
-        rows.append((cells[0], chosen, scopes, rejected))
+        english = [e.strip() for e in cells[5].split(";") if e.strip()]
+        rows.append((cells[0], chosen, scopes, rejected, english))
     return rows
 
 
@@ -68,7 +70,7 @@ def test_the_glossary_has_the_terms_of_the_lectures_material_list():
 
 @pytest.mark.parametrize("row", ROWS, ids=[r[0] for r in ROWS])
 def test_ui_strings_use_the_chosen_term(row):
-    _, chosen, _, rejected = row
+    _, chosen, _, rejected, _ = row
     bad = {key: found for key, text in {**UI_EU, **FORMULAS_EU}.items()
            if (found := offending(text, chosen, rejected))}
     assert not bad, f"rejected spellings in the viewer's Basque strings: {bad}"
@@ -79,7 +81,7 @@ def test_sweep_labels_use_the_chosen_term(row):
     """The Basque names `argitasuna sweep --label` writes on the frames (app/sweep.py)."""
     from app.sweep import _NAMES  # noqa: PLC0415
 
-    _, chosen, _, rejected = row
+    _, chosen, _, rejected, _ = row
     bad = {key: found for key, (_, eu, _) in _NAMES.items()
            if (found := offending(eu, chosen, rejected))}
     assert not bad, f"rejected spellings in the sweep's labels: {bad}"
@@ -88,7 +90,7 @@ def test_sweep_labels_use_the_chosen_term(row):
 @pytest.mark.parametrize("row", [r for r in ROWS if "ikasgaiak" in r[2]],
                          ids=[r[0] for r in ROWS if "ikasgaiak" in r[2]])
 def test_lesson_texts_use_the_chosen_term(row):
-    _, chosen, _, rejected = row
+    _, chosen, _, rejected, _ = row
     bad = {slug: found for slug, text in lesson_texts().items()
            if (found := offending(text, chosen, rejected))}
     assert not bad, f"rejected spellings in the lessons: {bad}"
@@ -101,3 +103,63 @@ def test_the_check_catches_a_rejected_spelling():
     assert offending("silueta lauak", ["itzaldura konstantea"], ["laua"]) == []
     assert offending("perspektiba zuzenduarekin", [], ["perspektiba zuzendu*"]) == [
         "perspektiba zuzendu*"]
+
+
+# --- the positive list: a label that names a lecture term uses the glossary's term ---------
+
+
+def stem(term: str) -> str:
+    """The part of a Basque term that its declined forms keep: the article -a (or -ak)
+    goes (posizioa: Posizioa, posizioaren; ispilu-isla: ispilu-islaren)."""
+    return re.sub(r"(ak|a)$", "", term.lower())
+
+
+def missing_term(english: str, basque: str, words: list[str], chosen: list[str]) -> bool:
+    """True when `english` names the concept (one of `words`, as whole words) and `basque`
+    holds none of the chosen spellings."""
+    names = any(re.search(rf"(?<![\w-]){re.escape(w)}(?![\w-])", english, re.IGNORECASE)
+                for w in words)
+    return names and not any(stem(c) in basque.lower() for c in chosen)
+
+
+def ui_labels() -> dict[str, tuple[str, str]]:
+    """Every viewer label: (English, Basque) by key, the sweep's frame labels included."""
+    from app.sweep import _NAMES  # noqa: PLC0415
+    from app.ui.i18n.ui_en import STRINGS as UI_EN  # noqa: PLC0415
+
+    labels = {key: (UI_EN[key], UI_EU[key]) for key in UI_EN}
+    labels.update({f"sweep:{key}": (en, eu) for key, (_, eu, en) in _NAMES.items()})
+    return labels
+
+
+@pytest.mark.parametrize("row", [r for r in ROWS if r[4]], ids=[r[0] for r in ROWS if r[4]])
+def test_ui_labels_that_name_a_term_use_the_glossarys_term(row):
+    _, chosen, _, _, words = row
+    bad = {key: eu for key, (en, eu) in ui_labels().items()
+           if missing_term(en, eu, words, chosen)}
+    assert not bad, f"labels naming {words} without {chosen}: {bad}"
+
+
+def test_the_positive_list_names_the_terms_the_issue_asked_for():
+    rows = {r[0]: r for r in ROWS}
+    for term, word in (("posizioa", "position"), ("argiztapen-eredua", "light model"),
+                       ("ahuldura-faktorea", "spot exponent"), ("distira-orbana", "highlight"),
+                       ("erdikaria, erdibideko bektorea", "halfway"),
+                       ("material-ezaugarriak", "material properties"),
+                       ("batez besteko normalak", "averaged")):
+        assert word in rows[term][4], term
+    labels = ui_labels()
+    assert labels["position"][1] == "Posizioa"
+    assert labels["spot_exponent"][1].startswith("Ahuldura-faktorea")
+    assert labels["panel_light_model"][1] == "Argiztapen-eredua"
+
+
+def test_the_positive_check_catches_a_label_without_the_term():
+    posizioa = ["posizioa"]
+    assert missing_term("Position", "Kokapena", ["position"], posizioa)
+    assert not missing_term("Position", "Posizioa", ["position"], posizioa)
+    assert not missing_term("the light's position", "argiaren posizioaren", ["position"],
+                            posizioa)
+    assert not missing_term("Direction", "Kokapena", ["position"], posizioa)  # not named
+    assert missing_term("Spot exponent s_exp", "Berretzailea", ["spot exponent"],
+                        ["ahuldura-faktorea"])

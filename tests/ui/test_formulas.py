@@ -120,8 +120,8 @@ def test_attenuation_and_emission_appear_when_used():
      "0 there; the computation floors it at 10⁻⁶ so as not to divide by zero, which is why it "
      "gives the large finite number d = 1000000)."),
     (2.0, "eu", "apunteen baldintza ez da betetzen", "d = ∞ (ez dago definituta: s_c = 0 denez, "
-     "izendatzailea 0 da bertan; kalkuluak 10⁻⁶-n mugatzen du zeroz ez zatitzeko, eta "
-     "horregatik ematen du d = 1000000 zenbaki finitu handia)."),
+     "izendatzailea 0 da bertan; kalkuluak behetik mugatzen du, 10⁻⁶ baliora, zeroz ez "
+     "zatitzeko, eta horregatik ematen du d = 1000000 zenbaki finitu handia)."),
 ])
 def test_e4_with_s_c_zero_says_d_at_the_source_is_not_defined(k2, lang, rule, undefined):
     """Issue 11, item 7: 1 / s_c at distance 0 has no value; the guard's 1 / 10⁻⁶ is named."""

@@ -49,7 +49,8 @@ STRINGS: dict[str, str] = {
     "inactive_emission": "The material emits no light: {m}.",
     # Diffuse
     "diffuse_text": "{n}: the unit surface normal; {l}: the unit vector from the point to the "
-    "light (for directional lights, the light's direction itself).",
+    "light (for a directional light, the (x, y, z) of its GL_POSITION, which points towards "
+    "the light).",
     "E7_note": "The lecture writes {lecture}; OpenGL uses {gl}. As written, the factor is "
     "negative on the dark side and takes light away.",
     # Specular
@@ -58,7 +59,8 @@ STRINGS: dict[str, str] = {
     "v_local": "{v}: the unit vector from the point to the viewer (local viewer, {gl} on).",
     "shininess": "Shininess: {m} ({gl}).",
     "E1_note": "The lecture writes {lecture}; OpenGL computes {gl}. The lecture's form does not "
-    "depend on the normal {n}: with a directional light the same highlight shows everywhere.",
+    "depend on the normal {n}: with a directional light and an infinite viewer the same "
+    "highlight shows everywhere.",
     "E2_note": "The lecture writes {lecture}; OpenGL computes {gl}. As written, an even {m} "
     "gives a highlight on the dark, unlit side too (a bright rim), and a fractional {m} "
     "gives NaN (a power of a negative number); CPU and GPU disagree.",
@@ -94,11 +96,11 @@ STRINGS: dict[str, str] = {
     "shading_gouraud": "Gouraud (`glShadeModel(GL_SMOOTH)`, the default): the intensity is "
     "computed at the vertices and interpolated across the pixels inside.",
     "shading_phong": "Phong: the vertices' normals are interpolated across the pixels inside, "
-    "and the intensity is computed at each pixel. OpenGL 2.1 does not do this (it lights "
-    "vertices only); our GLSL programs and the CPU do.",
-    "E8_note": "The lecture says \"OpenGL takes one vertex's value\"; OpenGL takes the colour of "
-    "the triangle's **last** vertex (the provoking vertex). When the vertices have different "
-    "colours, which vertex it is matters.",
+    "and the intensity is computed at each pixel. OpenGL 2.1's fixed function does not do "
+    "this (it lights the vertices only); our GLSL programs and the CPU do.",
+    "E8_note": "The lecture says \"OpenGL takes one vertex's value\"; OpenGL, precisely, takes "
+    "the colour of the triangle's **last** vertex (the provoking vertex). When the vertices "
+    "have different colours, which vertex it is matters.",
     "E8_lecture": "This scene computes the lecture's form: the polygon's normal, lit at the "
     "triangle's centroid.",
     "E8_gl": "This scene computes OpenGL's form: the last vertex's colour.",
@@ -146,7 +148,7 @@ STRINGS: dict[str, str] = {
     "triangle: the equation is solved at the vertices and their colours are interpolated.",
     "scan_vertices_I": "The vertices' colours, sorted by screen y (1 = top):",
     "scan_vertices_N": "The vertices' normals, sorted by screen y (1 = top):",
-    "scan_line": "The scan line {ys}; point a on edge {edge}, point b on edge 13:",
+    "scan_line": "The scan line {ys}; point a on edge {edge}, point b on edge 1-3:",
     "scan_step": "Incrementally, {d}: {n} steps from the pixel at {x0}, reaching {got}.",
     "scan_perspective_I": "Interpolation is perspective-correct: the pixel's weights are {w}, "
     "the screen-space ones {lam}; the colour is {v}, and its difference from the screen-space "

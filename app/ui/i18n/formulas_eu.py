@@ -58,7 +58,7 @@ STRINGS: dict[str, str] = {
     "inactive_emission": "Materialak ez du igorpenik: {m}.",
     # Diffuse
     "diffuse_text": "{n}: gainazalaren normal unitarioa; {l}: puntutik argirainoko bektore "
-    "unitarioa (argi norabidedunetan, argiaren norabidea bera).",
+    "unitarioa (argi norabidedunetan, GL_POSITION-en (x, y, z) bektorea, argirantz begira).",
     "E7_note": "Apunteek {lecture} idazten dute; OpenGL-k {gl} erabiltzen du. Idatzi bezala, "
     "alde ilunean biderkagaia negatiboa da eta argia kendu egiten du.",
     # Specular
@@ -68,7 +68,8 @@ STRINGS: dict[str, str] = {
     "aktibatuta).",
     "shininess": "Distira: {m} ({gl}).",
     "E1_note": "Apunteek {lecture} idazten dute; OpenGL-k {gl} kalkulatzen du. Apunteen forma "
-    "ez dago {n} normalaren menpe: argi norabidedun batekin distira bera ageri da nonahi.",
+    "ez dago {n} normalaren menpe: argi norabidedun batekin eta ikusle infinituarekin distira "
+    "bera ageri da nonahi.",
     "E2_note": "Apunteek {lecture} idazten dute; OpenGL-k {gl} kalkulatzen du. Idatzi bezala, "
     "{m} bikoitia denean alde ilunean ere distira agertzen da (argiak jotzen ez duen aldeko "
     "ertz distiratsu bat), eta {m} zatikia denean NaN "
@@ -79,15 +80,16 @@ STRINGS: dict[str, str] = {
     "E4_note": "Apunteek {rule} baldintza jartzen dute; OpenGL-k ez du baldintzarik (lehenetsia "
     "(1, 0, 0) da). Batura txiki batek argia handitu egiten du iturritik hurbil: {sc} bada, "
     "10 aldiz. Iturrian bertan (distantzia 0) d = 1/s_c da; s_c = 0 denean ez dago "
-    "definituta (∞), eta kalkuluak izendatzailea 10⁻⁶-n mugatzen du zeroz ez zatitzeko: "
+    "definituta (∞), eta kalkuluak izendatzailea behetik mugatzen du, 10⁻⁶ baliora, zeroz ez "
+    "zatitzeko: "
     "horregatik agertzen da d = 1000000 bezalako zenbaki finitu handi bat.",
     "E4_status": "Baldintza hori ez da kalkuluaren parte: eszena honek koefizienteak diren "
     "bezala erabiltzen ditu.",
     "E4_ok": "{sum}: apunteen baldintza betetzen da; iturrian bertan {d}.",
     "E4_bad": "{sum}: apunteen baldintza ez da betetzen; iturrian bertan {d}.",
     "E4_undefined": "{d} (ez dago definituta: {sc} denez, izendatzailea 0 da bertan; kalkuluak "
-    "{floor}-n mugatzen du zeroz ez zatitzeko, eta horregatik ematen du {guarded} zenbaki "
-    "finitu handia)",
+    "behetik mugatzen du, {floor} baliora, zeroz ez zatitzeko, eta horregatik ematen du "
+    "{guarded} zenbaki finitu handia)",
     "E5_note": "Apunteek {lecture} idazten dute: {amb} ingurune argia ez da ahultzen; OpenGL-k "
     "{gl} kalkulatzen du. Ahuldura piztuta dagoenean, argi bakoitzaren ingurune argia "
     "desberdina da bi formetan.",
@@ -105,10 +107,10 @@ STRINGS: dict[str, str] = {
     "shading_gouraud": "Gouraud (`glShadeModel(GL_SMOOTH)`, lehenetsia): intentsitatea "
     "erpinetan kalkulatzen da eta barneko pixeletan interpolatzen da.",
     "shading_phong": "Phong: erpinetako bektore normala barneko pixeletan interpolatzen da, eta "
-    "pixel bakoitzean intentsitatea kalkulatzen da. OpenGL 2.1-ek ez du hori egiten "
-    "(erpinetan bakarrik argiztatzen du); gure GLSL programak eta CPUak bai.",
-    "E8_note": "Apunteek «OpenGL: poligonoko erpin baten balioa hartu» diote; OpenGL-k "
-    "triangeluaren **azken** erpinaren kolorea hartzen du (erpin probokatzailea). Erpinek "
+    "pixel bakoitzean intentsitatea kalkulatzen da. OpenGL 2.1en funtzio finkoak ez du hori "
+    "egiten (erpinetan bakarrik argiztatzen du); gure GLSL programak eta CPUak bai.",
+    "E8_note": "Apunteek «OpenGL: poligonoko erpin baten balioa hartu» diote; OpenGL-k, "
+    "zehazki, triangeluaren **azken** erpinaren kolorea hartzen du (erpin probokatzailea). Erpinek "
     "kolore desberdinak badituzte, zein erpin den jakitea garrantzitsua da.",
     "E8_lecture": "Eszena honek apunteen forma kalkulatzen du: poligonoaren normala, "
     "triangeluaren erdigunean argiztatuta.",
@@ -159,7 +161,7 @@ STRINGS: dict[str, str] = {
     "kalkulatzen: ekuazioa erpinetan ebazten da, eta haien koloreak interpolatzen dira.",
     "scan_vertices_I": "Erpinetako koloreak, pantailako y-ren arabera ordenatuta (1 = goian):",
     "scan_vertices_N": "Erpinetako normalak, pantailako y-ren arabera ordenatuta (1 = goian):",
-    "scan_line": "Ekorketa-lerroa {ys}; a puntua {edge} ertzean, b puntua 13 ertzean:",
+    "scan_line": "Ekorketa-lerroa {ys}; a puntua {edge} ertzean, b puntua 1-3 ertzean:",
     "scan_step": "Gehikuntzaz, {d}: {x0} pixeletik {n} pauso, eta balio hau lortzen da: {got}.",
     "scan_perspective_I": "Interpolazio perspektiba-zuzena: pixelaren "
     "pisuak {w} dira, pantailakoak {lam}; kolorea {v}, eta pantailako formularekiko aldea {d}.",

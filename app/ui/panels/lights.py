@@ -139,7 +139,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
                 light = replace(light, **{field: x})
 
     if light.type == "spot":
-        heading(tr("spot") + "  c_spot = max(-l·s, 0)^e")
+        heading(tr("spot") + "  c_spot = max(-l·s_dir, 0)^s_exp")
         changed, v = w.vec3(f"{p}.spot_direction", tr("spot_direction"), light.spot_direction,
                             -1.0, 1.0, 0.01)
         if changed and any(abs(c) > 1e-6 for c in v):

@@ -186,7 +186,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             status = f"{vs.gpu.seconds * 1000:.1f} ms"
         else:
             overlay = ui.tr("unavailable")
-            status = vs.gpu.error or ""
+            status = ui.tr("error_detail").format(error=vs.gpu.error) if vs.gpu.error else ""
     elif name == "cpu":
         if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
             dl.add_image(imgui.ImTextureRef(vs.coarse_tex.glo), p0, p1)
@@ -199,7 +199,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             if not vs.moving:  # the camera rests: the full image is on its way
                 overlay = ui.tr("computing")
         elif r is not None and r.error and r.frame is None:
-            overlay, status = ui.tr("unavailable"), r.error
+            overlay, status = ui.tr("unavailable"), ui.tr("error_detail").format(error=r.error)
         elif not vs.cpu_current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
@@ -216,11 +216,13 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             dl.add_image(imgui.ImTextureRef(vs.fixed_tex.glo), p0, p1)
         r = vs.fixed_shown
         if r is not None and r.frame is None and r.error:
-            overlay, status = ui.tr("unavailable"), r.error
+            overlay, status = ui.tr("unavailable"), ui.tr("error_detail").format(error=r.error)
         elif not vs.fixed_current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
-            status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
+            mode = r.frame.info.get("fixed_mode", "")  # process | worker: where Mesa ran
+            status = f"{r.frame.seconds * 1000:.1f} ms · " + (ui.tr(f"fixed_mode_{mode}")
+                                                               if mode else "")
     p = ui.inspected
     if p is not None:  # the same pixel in every view: where the inspector reads
         mark_pixel(f, dl, pos, iw, ih, p, p.view == name)
