@@ -1,5 +1,6 @@
 """Shading: flat / Gouraud / Phong, Phong's or Blinn's specular, perspective-correct or
-screen-space interpolation, GL_LIGHTING, and for each erratum the lecture's form or GL's."""
+screen-space interpolation, GL_LIGHTING, the selected object's normals (its vertex normals or
+its faces', lesson 04b), and for each erratum the lecture's form or GL's."""
 
 from __future__ import annotations
 
@@ -9,7 +10,21 @@ from imgui_bundle import imgui
 
 from ...core.model import ERRATA, INTERPOLATIONS, SHADING_MODELS, SPECULAR_MODELS, Scene
 from ..state import PanelContext
+from .material import object_picker, set_object
 from .widgets import wrapped_tree_node
+
+NORMALS = ("vertex", "face")  # the mesh's own vertex normals, or each triangle's face normal
+
+
+def with_normals(scene: Scene, index: int, normals: str) -> Scene:
+    """Object `index` with its vertex normals (mesh_params without `smooth`, the default) or
+    its face normals (`smooth = false`: every triangle its own vertices, as glNormal once per
+    face would give)."""
+    obj = scene.objects[index]
+    params = tuple((k, v) for k, v in obj.mesh_params if k != "smooth")
+    if normals == "face":
+        params = tuple(sorted((*params, ("smooth", False))))
+    return set_object(scene, index, replace(obj, mesh_params=params))
 
 
 def draw(scene: Scene, pc: PanelContext) -> Scene:
@@ -30,6 +45,12 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     changed, on = w.checkbox("shading.lighting", tr("lighting_on"), scene.lighting)
     if changed:
         scene = replace(scene, lighting=on)
+    oi = object_picker(scene, pc, "shading.object")
+    smooth = bool(scene.objects[oi].params.get("smooth", True))
+    changed, normals = w.choice("shading.normals", tr("normals"), NORMALS[not smooth], NORMALS,
+                                [tr(f"normals_{n}") for n in NORMALS])
+    if changed:
+        scene = with_normals(scene, oi, normals)
 
     opened, w.rects["shading.errata"] = wrapped_tree_node(tr("errata"), "errata")
     if opened:
