@@ -63,7 +63,10 @@ def test_every_pixel_of_every_variant_within_1_255(path, gpu, fixed):
 
 def test_what_stays_different_is_a_depth_tie_not_coverage(gpu):
     # Lesson 17 at 1280x720: one pixel on the bottom edge of a cube standing on the floor.
+    # The camera as the lesson had it before issue 20 lowered it to frame the near ball (the
+    # lowered view has no such pixel at this size).
     scene = load_lesson(ROOT / "lessons" / "17-lanbroa.toml").scene
+    scene = replace(scene, camera=replace(scene.camera, target=(0.0, -0.6, -7.0)))
     size = (1280, 720)
     cpu, ref = CpuRenderer().render(scene, size), gpu.render(scene, size)
     d = np.abs(cpu.rgba8.astype(int) - ref.rgba8.astype(int)).max(axis=2)

@@ -144,15 +144,19 @@ def test_attenuation_lesson_has_the_physical_falloff():
 
 def test_fog_lesson_shows_the_three_modes():
     le = lesson("17-lanbroa")
-    modes = [(v.scene.fog.mode, "E3" in v.scene.lecture_form) for v in le.variants]
-    assert modes == [("linear", False), ("exp", False), ("exp2", False), ("exp", True)]
+    modes = [(v.scene.fog and v.scene.fog.mode, "E3" in v.scene.lecture_form)
+             for v in le.variants]
+    assert modes == [("linear", False), ("exp", False), ("exp2", False), ("exp", True),
+                     (None, False), ("linear", False)]
 
 
 def test_materials_lesson_has_the_lectures_three_and_the_classic_table():
     le = lesson("14-materialak")
     names = [v.scene.objects[0].material.name for v in le.variants]
-    assert names[1:4] == ["brass", "bronze", "gold"]
-    assert le.variants[0].scene.objects[0].color_material is not None
+    assert names[2:5] == ["brass", "bronze", "gold"]
+    modes = [v.scene.objects[0].color_material for v in le.variants[:2]]
+    assert [(cm.face, cm.mode) for cm in modes] == [("front", "diffuse"),
+                                                    ("front", "ambient_and_diffuse")]
     table = le.variants[-1].scene.objects
     assert sorted(o.material.name for o in table) == sorted(classic_materials())
     assert {o.mesh for o in table} == {"teapot"}
@@ -270,15 +274,18 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
          feat("gouraud", "lighting n_point=3")],
     ),
     "04-phong-normalak": (feat("phong", DIR1), [feat("gouraud", DIR1), feat("phong", DIR1)]),
-    "04b-normalak": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 3),
+    "04b-normalak": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 4),
     "05-ingurune-argia": (feat("gouraud", DIR1), [feat("gouraud", DIR1)] * 2),
     "06-isla-barreiatua": (
         feat("gouraud", DIR1),
-        [feat("gouraud", DIR1), feat("gouraud", DIR1 + " lecture_form=E7")],
+        [feat("gouraud", DIR1)] + [feat("gouraud", DIR1 + " emission")] * 2  # the ring glows
+        + [feat("gouraud", DIR1 + " lecture_form=E7")],
     ),
     "07-ispilu-isla-phong": (
         feat("phong", DIR1, "phong"),
-        [feat("phong", DIR1, "phong")] * 3 + [feat("phong", DIR1 + " lecture_form=E2", "phong")],
+        [feat("phong", DIR1, "phong")] * 3
+        + [feat("phong", DIR1 + " emission", "phong")] * 2
+        + [feat("phong", DIR1 + " lecture_form=E2", "phong")],
     ),
     "08-blinn-erdibidea": (
         feat("phong", DIR1),
@@ -287,7 +294,8 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     ),
     "09-argi-motak": (
         feat("phong", "lighting n_point=1"),
-        [feat("phong", DIR1), feat("phong", "lighting n_point=1"),
+        [feat("gouraud", DIR1), feat("gouraud", "lighting n_point=1"),
+         feat("gouraud", "lighting n_spot=1"), feat("gouraud", "lighting n_spot=1"),
          feat("phong", "lighting n_spot=1")],
     ),
     "10-ahuldura": (
@@ -299,12 +307,14 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     "11-argi-fokua": (
         feat("phong", "lighting n_spot=1"),
         [feat("phong", "lighting n_spot=1")] * 2
-        + [feat("phong", "lighting n_spot=1 lecture_form=E6")],
+        + [feat("phong", "lighting n_spot=1 lecture_form=E6")]
+        + [feat("gouraud", "lighting n_spot=1")] * 2,
     ),
     "12-ekuazio-osoa": (
         feat("phong", "lighting n_spot=1 attenuation emission"),
-        [feat("phong", "lighting n_spot=1 attenuation emission")] * 5
-        + [feat("phong", "lighting n_spot=1 attenuation emission lecture_form=E5")],
+        [feat("phong", "lighting n_spot=1 attenuation emission")] * 4
+        + [feat("gouraud", "lighting n_spot=1 attenuation emission")] * 3
+        + [feat("gouraud", "lighting n_spot=1 attenuation emission lecture_form=E5")],
     ),
     "13-opengl-argiak": (
         feat("gouraud", "lighting n_directional=3 two_side local_viewer"),
@@ -314,7 +324,7 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     ),
     "14-materialak": (
         feat("gouraud", DIR1),
-        [feat("gouraud", DIR1 + " color_material")] + [feat("gouraud", DIR1)] * 4,
+        [feat("gouraud", DIR1 + " color_material")] * 2 + [feat("gouraud", DIR1)] * 4,
     ),
     "15-nahasketa": (
         feat("gouraud", DIR1 + " blending"),
@@ -327,7 +337,8 @@ EXPECTED_FEATURES: dict[str, tuple[str, list[str]]] = {
     "17-lanbroa": (
         feat("gouraud", DIR1 + " fog=linear"),
         [feat("gouraud", DIR1 + " fog=linear"), feat("gouraud", DIR1 + " fog=exp"),
-         feat("gouraud", DIR1 + " fog=exp2"), feat("gouraud", DIR1 + " fog=exp lecture_form=E3")],
+         feat("gouraud", DIR1 + " fog=exp2"), feat("gouraud", DIR1 + " fog=exp lecture_form=E3"),
+         feat("gouraud", DIR1), feat("gouraud", DIR1 + " fog=linear")],
     ),
 }
 
@@ -552,8 +563,8 @@ def test_normals_lesson_shows_face_and_averaged_vertex_normals_under_gl_smooth()
     from app.core.mesh import build_mesh, vertex_normals  # noqa: PLC0415
 
     le = lesson("04b-normalak")
-    face, averaged, cube = (v.scene for v in le.variants)
-    assert {s.shading.model for s in (face, averaged, cube)} == {"gouraud"}
+    face, averaged, cube, round_cube = (v.scene for v in le.variants)
+    assert {s.shading.model for s in (face, averaged, cube, round_cube)} == {"gouraud"}
     assert dict(face.objects[0].mesh_params)["smooth"] is False
     assert face.objects[0].mesh == averaged.objects[0].mesh == "icosphere"
     # the "averaged" normals are what the text says: the area-weighted mean of the faces

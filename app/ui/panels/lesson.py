@@ -187,6 +187,10 @@ def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
         room = imgui.get_content_region_avail().y - imgui.get_style().item_spacing.y
         top = max(min(PICTURE_MAX_H, room), PICTURE_MIN_H)
         scale = min(avail / pw, top / ph)
+        if avail - pw * scale < BUTTONS_BESIDE_W <= avail / 3:
+            # a wide panel and a very wide picture (lesson 12's eight parts): narrower, so
+            # that the buttons still fit beside it
+            scale = (avail - BUTTONS_BESIDE_W - 1.0) / pw
         size = imgui.ImVec2(pw * scale, ph * scale)
         pos = imgui.get_cursor_screen_pos()
         imgui.image(imgui.ImTextureRef(picture.glo), size)
