@@ -13,6 +13,7 @@ numbers are null.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -20,10 +21,19 @@ from dataclasses import fields, is_dataclass
 
 import numpy as np
 
+from .cli_common import (
+    UsageError,
+    add_variant_argument,
+    load_target,
+    parse_size,
+    pick_variant,
+    resolve_lesson,
+    say,
+)
+from .cpu.pipeline import CpuRenderer
+
 
 def parse_pixel(text: str) -> tuple[int, int]:
-    import argparse  # noqa: PLC0415
-
     try:
         x, y = (int(v) for v in text.split(","))
     except ValueError:
@@ -137,9 +147,6 @@ def record_text(record) -> list[str]:
 
 
 def cmd_inspect(args) -> int:
-    from .cli import UsageError, load_target, pick_variant, resolve_lesson  # noqa: PLC0415
-    from .cpu.pipeline import CpuRenderer  # noqa: PLC0415
-
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
     scene, label = pick_variant(path, scene, lesson, args.variant)
@@ -150,16 +157,14 @@ def cmd_inspect(args) -> int:
                          f"(x in 0..{size[0] - 1}, y in 0..{size[1] - 1}, row 0 at the top)")
     record = CpuRenderer().inspect(scene, size, x, y)
     if args.json:
-        json.dump(record_json(record, str(path), label), sys.stdout, indent=1)
+        json.dump(record_json(record, str(path), label), sys.stdout, indent=1)  # ASCII
         sys.stdout.write("\n")
     else:
-        print("\n".join(record_text(record)))
+        say("\n".join(record_text(record)))
     return 0
 
 
 def register(sub) -> None:
-    from .cli import add_variant_argument, parse_size  # noqa: PLC0415
-
     p = sub.add_parser("inspect", help="how the cpu reference made one pixel (the inspector)")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
     p.add_argument("--pixel", required=True, type=parse_pixel,

@@ -10,21 +10,32 @@ not at all.
 
 from __future__ import annotations
 
+import argparse
 import re
-import sys
 import time
 from pathlib import Path
 
-from .core.output import check_output
-from .renderers import make_renderer
-from .sweep import SweepError, label_text, make_sweep, parse_set, sweep_to_toml
-from .sweep_write import ANIMATIONS, contact_sheet, draw_label, write_animation
+from .cli_common import (
+    RENDERERS,
+    UsageError,
+    add_output_arguments,
+    add_variant_argument,
+    claim_outputs,
+    load_target,
+    parse_size,
+    pick_variant,
+    resolve_lesson,
+    say,
+    shown,
+)
+from .sweep import SweepError, make_sweep, parse_set
+from .sweep_write import ANIMATIONS, export_sweep
 
 _GRID = re.compile(r"(\d+)[xX](\d+)")
 MAX_PIXELS = 1 << 27  # all frames together: 512 MiB of RGBA8 (copies while writing: < 2 GB)
 
 
-def _shown(path: Path) -> str:
+def _source(path: Path) -> str:
     """The path as the loader's errors name it: relative to the working folder if inside."""
     try:
         return path.absolute().relative_to(Path.cwd()).as_posix()
@@ -33,8 +44,6 @@ def _shown(path: Path) -> str:
 
 
 def parse_fps(text: str) -> float:
-    import argparse  # noqa: PLC0415
-
     try:
         fps = float(text)
     except ValueError:
@@ -45,8 +54,6 @@ def parse_fps(text: str) -> float:
 
 
 def parse_grid(text: str) -> tuple[int, int]:
-    import argparse  # noqa: PLC0415
-
     m = _GRID.fullmatch(text.strip())
     if not m or not (1 <= int(m.group(1)) <= 64 and 1 <= int(m.group(2)) <= 64):
         raise argparse.ArgumentTypeError(f"{text!r}: expected COLSxROWS, e.g. 4x3 (1..64 each)")
@@ -54,20 +61,16 @@ def parse_grid(text: str) -> tuple[int, int]:
 
 
 def _check_output(out: Path, sheet, force: bool) -> None:
-    from .cli import UsageError  # noqa: PLC0415
-
     ext = out.suffix.lower()
     if sheet is not None and ext != ".png":
-        raise UsageError(f"{out}: a contact sheet (--sheet) is written as a .png file")
+        raise UsageError(f"{shown(out)}: a contact sheet (--sheet) is written as a .png file")
     if ext not in ANIMATIONS:
-        raise UsageError(f"{out}: the output must end in .gif, .webp or .png (animated PNG), "
-                         "or be a .png with --sheet")
-    check_output(out, overwrite=force)  # a folder, a file kept without --force, no room
+        raise UsageError(f"{shown(out)}: the output must end in .gif, .webp or .png (animated "
+                         "PNG), or be a .png with --sheet")
+    claim_outputs([out], force)  # a folder, a file kept without --force, a name too long
 
 
 def cmd_sweep(args) -> int:
-    from .cli import UsageError, load_target, pick_variant, resolve_lesson  # noqa: PLC0415
-
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
     base, variant = pick_variant(path, scene, lesson, args.variant)  # E's, as render's
@@ -91,20 +94,19 @@ def cmd_sweep(args) -> int:
             raise SweepError(f"--frames {frames} of {w}x{h} is {frames * w * h / 1e6:.0f} "
                              f"million pixels; at most {MAX_PIXELS / 1e6:.0f} million (fewer "
                              "frames or a smaller --size)")
-        source = _shown(path)
+        source = _source(path)
         sweep = make_sweep(base, sets, frames, source)
     except SweepError as e:
         raise UsageError(str(e)) from None
     if len(set(sweep.values)) < sweep.frames:
-        print(f"sweep: only {len(set(sweep.values))} different values in {sweep.frames} frames "
-              "(rounded to integers); an animation merges repeated frames", file=sys.stderr)
+        say(f"sweep: only {len(set(sweep.values))} different values in {sweep.frames} frames "
+            "(rounded to integers); an animation merges repeated frames", err=True)
 
     def progress(k: int, values, seconds: float) -> None:
-        shown = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))
-        print(f"sweep: frame {k + 1}/{sweep.frames}  {shown}  {seconds * 1000:.0f} ms",
-              file=sys.stderr, flush=True)
+        moving = ", ".join(f"{s.key} = {v}" for s, v in zip(sweep.sets, values, strict=True))
+        say(f"sweep: frame {k + 1}/{sweep.frames}  {moving}  {seconds * 1000:.0f} ms", err=True)
 
-    about = {"lesson": lesson.path.name if lesson is not None else str(path),
+    about = {"lesson": shown(lesson.path.name if lesson is not None else path),
              "variant": variant}
     t0 = time.perf_counter()
     shape = export_sweep(sweep, out, renderer=args.renderer, size=size, label=args.label,
@@ -112,62 +114,20 @@ def cmd_sweep(args) -> int:
                          overwrite=args.force, progress=progress)
     seconds = time.perf_counter() - t0
     w, h = size
-    print(f"{out}: {sweep.frames} frames, {w}x{h} each, {shape}, {args.renderer}, "
-          f"{seconds:.1f} s")
+    say(f"{shown(out)}: {sweep.frames} frames, {w}x{h} each, {shape}, {args.renderer}, "
+        f"{seconds:.1f} s")
     return 0
 
 
-def render_frames(sweep, renderer: str, size, progress=None) -> list:
-    """Each frame's RGBA8, one renderer for all of them (a kept cpu renderer only re-shades
-    when the geometry stays); `progress(k, values, seconds)` after each frame."""
-    r = make_renderer(renderer)
-    images = []
-    try:
-        for k, (values, scene_k) in enumerate(zip(sweep.values, sweep.scenes, strict=True)):
-            frame = r.render(scene_k, tuple(size))
-            images.append(frame.rgba8)
-            if progress is not None:
-                progress(k, values, frame.seconds)
-    finally:  # gpu contexts and the fixed renderer's worker are let go of at once
-        r.close()
-    return images
-
-
-def export_sweep(sweep, out: Path, *, renderer: str = "cpu", size=(512, 512),
-                 label: bool = False, lang: str = "eu", fps: float = 8.0, sheet=None,
-                 about: dict | None = None, overwrite: bool = False, progress=None) -> str:
-    """Render the sweep and write it to `out` (an animation by its extension, or the
-    COLSxROWS `sheet`), the scene and the sweep embedded; the command and the viewer's
-    dialog both write through here. Returns a few words on what was written."""
-    from .core.scene_io import scene_to_toml, write_scene_png  # noqa: PLC0415
-
-    images = render_frames(sweep, renderer, size, progress)
-    labels = [label_text(sweep.sets, v, lang) for v in sweep.values]
-    about = {**(about or {}), "renderer": renderer, "size": list(size)}
-    text = {"argitasuna-scene": scene_to_toml(sweep.scenes[0]),
-            "argitasuna-renderer": renderer,
-            "argitasuna-sweep": sweep_to_toml(sweep, **about)}
-    if sheet is not None:
-        picture = contact_sheet(images, *sheet, captions=labels if label else None)
-        write_scene_png(out, picture, None, text, overwrite=overwrite)
-        return f"a {sheet[0]}x{sheet[1]} sheet, {picture.shape[1]}x{picture.shape[0]}"
-    if label:
-        images = [draw_label(im, lab) for im, lab in zip(images, labels, strict=True)]
-    write_animation(out, images, fps, text, overwrite=overwrite)
-    return f"{fps:g} frames/s"
-
-
 def register(sub) -> None:
-    from .cli import RENDERERS, add_variant_argument, parse_size  # noqa: PLC0415
-
     p = sub.add_parser("sweep", help="a value moving: an animation or a contact sheet")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
     p.add_argument("--set", action="append", default=[], metavar="KEY=FROM:TO[:lin|log]",
                    help="a key path as in the lesson file, e.g. "
                         "objects[0].material.shininess=1:128:log; several move together")
     p.add_argument("--frames", type=int, help="how many frames (default: the sheet's cells)")
-    p.add_argument("-o", "--output", required=True,
-                   help=".gif, .webp, .png (animated PNG), or .png with --sheet")
+    add_output_arguments(p, folder=False, required=True,
+                         help=".gif, .webp, .png (animated PNG), or .png with --sheet")
     p.add_argument("--renderer", choices=RENDERERS, default="cpu")
     p.add_argument("--size", type=parse_size,
                    help="WIDTHxHEIGHT of a frame (default: the lesson's)")
@@ -177,5 +137,4 @@ def register(sub) -> None:
     p.add_argument("--sheet", type=parse_grid, metavar="COLSxROWS",
                    help="one PNG contact sheet instead of an animation")
     p.add_argument("--fps", type=parse_fps, default=8.0, help="frames per second (default 8)")
-    p.add_argument("--force", action="store_true", help="overwrite an existing file")
     p.set_defaults(func=cmd_sweep)

@@ -113,3 +113,50 @@ def current_umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+# --- the shell's layering (issue 23, item 4) ---------------------------------------------------
+
+
+def _imports(path: Path) -> set[str]:
+    """The app modules `path` imports, anywhere in it (module level or in a function)."""
+    import ast  # noqa: PLC0415  (only this test parses source)
+
+    module = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+    package = module.rpartition(".")[0]
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1]
+            name = ".".join(base + [node.module] if node.module else base) if node.level \
+                else node.module
+            out.add(name)
+            out |= {f"{name}.{a.name}" for a in node.names}
+    return {m for m in out if m.startswith("app")}
+
+
+def command_modules() -> list[Path]:
+    return sorted([*(ROOT / "app").glob("*_cmd.py"), *(ROOT / "app" / "analysis").glob("*_cmd.py")])
+
+
+def test_every_command_module_is_in_the_shell_and_imports_neither_it_nor_another_command():
+    from app.cli import COMMANDS  # noqa: PLC0415
+
+    commands = command_modules()
+    assert len(commands) >= 8
+    registered = {m.__file__ for m in COMMANDS.values()}
+    names = {".".join(p.relative_to(ROOT).with_suffix("").parts) for p in commands}
+    for path in commands:
+        assert str(path) in registered, f"{path.name} is not in app.cli.COMMANDS"
+        wrong = {m for m in _imports(path) if m == "app.cli" or m in names}
+        assert not wrong, f"{path.name} imports {sorted(wrong)}"
+    assert not _imports(ROOT / "app" / "cli_common.py") & (names | {"app.cli"})
+
+
+def test_the_viewer_imports_no_command_module():
+    names = {".".join(p.relative_to(ROOT).with_suffix("").parts) for p in command_modules()}
+    for path in (ROOT / "app" / "ui").rglob("*.py"):
+        wrong = _imports(path) & (names | {"app.cli"})
+        assert not wrong, f"{path.relative_to(ROOT)} imports {sorted(wrong)}"

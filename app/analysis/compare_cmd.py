@@ -7,6 +7,22 @@ from pathlib import Path
 
 import numpy as np
 
+from ..cli_common import (
+    add_output_arguments,
+    add_variant_argument,
+    claim_outputs,
+    load_target,
+    parse_size,
+    pick_variant,
+    resolve_lesson,
+    say,
+    shown,
+)
+from ..core.frame import write_png_atomic
+from ..cpu.pipeline import CpuRenderer
+from ..renderers import make_renderer
+from .metrics import Metrics, compare, heat_map, silhouette_band
+
 # Lecture forms that Mesa's fixed function cannot express (it computes GL's equation).
 FIXED_CANNOT = frozenset({"E1", "E2", "E3", "E5", "E6", "E7", "E8"})
 HEAT_FULL_SCALE = 8.0  # 1/255 units at the top of the heat map's scale
@@ -34,8 +50,6 @@ def reference_band(ref) -> np.ndarray:
     silhouettes and colour creases on top, and the edges of everything seen through a
     blended surface (each write layer's own object boundaries). With the cpu's coverage
     snapped as Mesa's (the default), `run_compare` masks it only for blended scenes."""
-    from .metrics import silhouette_band  # noqa: PLC0415
-
     band = silhouette_band(ref.info["object_ids"], ref.depth,
                            triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
     layers = ref.info["layer_object_ids"]
@@ -56,10 +70,6 @@ def needs_band(scene, snap: bool = True) -> bool:
 def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = True) -> dict:
     """Render with each renderer that applies; metrics of each against cpu (`snap`: the
     cpu's coverage as Mesa's, or exact)."""
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
-    from ..renderers import make_renderer  # noqa: PLC0415
-    from .metrics import compare  # noqa: PLC0415
-
     frames = {"cpu": CpuRenderer(snap=snap).render(scene, size)}
     skipped = {}
     for name in renderers:
@@ -78,50 +88,55 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = Tru
     return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}
 
 
-def cmd_compare(args) -> int:
-    from ..cli import load_target, pick_variant, resolve_lesson  # noqa: PLC0415
-    from ..core.frame import write_png_atomic  # noqa: PLC0415
-    from .metrics import Metrics, heat_map  # noqa: PLC0415
+def compare_files(out: Path, stem: str, scene) -> list[Path]:
+    """The files `compare -o out` writes for `scene`: each renderer's picture, each heat
+    map against the cpu, the masked band."""
+    names = ["cpu", "gpu"] + (["fixed"] if fixed_applies(scene)[0] else [])
+    return ([out / f"{stem}-{n}.png" for n in names]
+            + [out / f"{stem}-diff-{n}.png" for n in names if n != "cpu"]
+            + [out / f"{stem}-band.png"])
 
+
+def cmd_compare(args) -> int:
     path = resolve_lesson(args.lesson)
     scene, lesson = load_target(path)
     scene, _ = pick_variant(path, scene, lesson, args.variant)
     size = args.size or (lesson.size if lesson is not None else (512, 512))
+    out, stem = (Path(args.output) if args.output else None), path.stem
+    if out is not None:  # every file it will write, before rendering
+        claim_outputs(compare_files(out, stem, scene), args.force)
     result = run_compare(scene, size, snap=not args.exact)
     masked = (f"silhouette band of {result['band'].sum()} px masked" if result["band"].any()
               else "every pixel compared")
-    print(f"{path.name} at {size[0]}x{size[1]}: against the cpu reference, in 1/255 units "
-          f"({masked}{'; exact cpu coverage' if args.exact else ''})")
-    print(f"{'renderer':10s} {Metrics.HEADER} {'ms':>7s}")
-    print(f"{'cpu':10s} {'(reference)':>49s} {1000 * result['frames']['cpu'].seconds:7.1f}")
+    say(f"{shown(path.name)} at {size[0]}x{size[1]}: against the cpu reference, in 1/255 "
+        f"units ({masked}{'; exact cpu coverage' if args.exact else ''})")
+    say(f"{'renderer':10s} {Metrics.HEADER} {'ms':>7s}")
+    say(f"{'cpu':10s} {'(reference)':>49s} {1000 * result['frames']['cpu'].seconds:7.1f}")
     for name, m in result["metrics"].items():
-        print(f"{name:10s} {m.row()} {1000 * result['frames'][name].seconds:7.1f}")
+        say(f"{name:10s} {m.row()} {1000 * result['frames'][name].seconds:7.1f}")
     for name, why in result["skipped"].items():
-        print(f"{name:10s} not compared: {why}")
-    if args.output:
-        out = Path(args.output)
-        stem = path.stem
+        say(f"{name:10s} not compared: {why}")
+    if out is not None:
+        keep = {"overwrite": args.force}
         ref = result["frames"]["cpu"].rgba8
         for name, frame in result["frames"].items():
-            write_png_atomic(out / f"{stem}-{name}.png", frame.rgba8)
+            write_png_atomic(out / f"{stem}-{name}.png", frame.rgba8, **keep)
             if name != "cpu":
                 heat = heat_map(ref, frame.rgba8, HEAT_FULL_SCALE)
                 write_png_atomic(out / f"{stem}-diff-{name}.png", heat,
-                                 {"scale": f"black 0 .. yellow {HEAT_FULL_SCALE:.0f}/255"})
+                                 {"scale": f"black 0 .. yellow {HEAT_FULL_SCALE:.0f}/255"}, **keep)
         band = np.repeat(result["band"][..., None].astype(np.uint8) * 255, 4, axis=2)
         band[..., 3] = 255
-        write_png_atomic(out / f"{stem}-band.png", band)
-        print(f"images in {out}/ (heat maps: black 0, yellow >= {HEAT_FULL_SCALE:.0f}/255)")
+        write_png_atomic(out / f"{stem}-band.png", band, **keep)
+        say(f"images in {shown(out)}/ (heat maps: black 0, yellow >= {HEAT_FULL_SCALE:.0f}/255)")
     return 0
 
 
 def register(sub) -> None:
-    from ..cli import add_variant_argument, parse_size  # noqa: PLC0415
-
     p = sub.add_parser("compare", help="all renderers against the cpu reference")
     p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
-    p.add_argument("-o", "--output", help="folder for the images and heat maps "
-                   "(missing folders are created)")
+    add_output_arguments(p, folder=True, help="folder for the images and heat maps "
+                         "(missing folders are created)")
     p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--exact", action="store_true",
                    help="cpu coverage by exact float64 edge functions instead of Mesa's "

@@ -1242,10 +1242,15 @@ def markdown(report: Report) -> str:
     return "\n".join(lines)
 
 
-def write_report(report: Report, out_dir: str | Path) -> list[Path]:
+def report_files(out_dir: str | Path) -> list[Path]:
+    """What write_report writes into `out_dir` (the command claims them before the run)."""
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = [out / "report.csv", out / "report.md", out / "report.png", out / "stepping.png"]
+    return [out / "report.csv", out / "report.md", out / "report.png", out / "stepping.png"]
+
+
+def write_report(report: Report, out_dir: str | Path) -> list[Path]:
+    paths = report_files(out_dir)
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
     write_csv(report.rows, paths[0])
     atomic_write_text(paths[1], markdown(report))
     plot_pareto(report.rows, paths[2])

@@ -1122,13 +1122,26 @@ def _findings(results: list[CaseResult]) -> list[str]:
     return out
 
 
+def case_keys() -> list[str]:
+    """Every case's key, in order (the cases are made in a folder removed at once)."""
+    with tempfile.TemporaryDirectory(prefix="argitasuna-stability-") as tmp:
+        return [c.key for c in cases(Path(tmp))]
+
+
+def stability_files(out_dir: str | Path, keys) -> list[Path]:
+    """What write_stability writes into `out_dir` for the cases `keys` (the command claims
+    them before the run): the table, the CSV, one picture a case."""
+    out = Path(out_dir)
+    return [out / "stability.md", out / "stability.csv", *(out / f"{k}.png" for k in keys)]
+
+
 def write_stability(results: list[CaseResult], out_dir: str | Path, seconds: float = 0.0,
                     machine: str = "") -> list[Path]:
     from ..core.frame import write_png_atomic  # noqa: PLC0415
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = [out / "stability.md", out / "stability.csv"]
+    paths = stability_files(out, [])
     atomic_write_text(paths[0], markdown(results, seconds, machine))
     write_csv(results, paths[1])
     for r in results:

@@ -1,6 +1,6 @@
 """The viewer's "Sweep this value...": a slider's right-click menu opens a small dialog
 (from, to, frames, lin/log, format, label) that writes the animation next to the
-screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_cmd).
+screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_write).
 
 Hooks (the viewer's, two lines):
 
@@ -23,6 +23,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ...core.model import Scene
+from ...sweep import SweepSet, make_sweep, parse_key_path
+from ...sweep_write import export_sweep
 
 FORMATS = ("gif", "png", "webp", "sheet")  # .png: animated PNG; sheet: one PNG contact sheet
 _LIGHT = re.compile(r"light(\d+)\.(spot_exponent|spot_cutoff|constant_attenuation|"
@@ -90,9 +92,6 @@ def write_request(req: SweepRequest, scene: Scene, folder: Path, stem: str,
                   ) -> Path:
     """Validate, render and write `req` for `scene` under a new numbered name in `folder`
     (never replacing a file). LessonError / SweepError for a value the loader refuses."""
-    from ...sweep import SweepSet, make_sweep, parse_key_path  # noqa: PLC0415
-    from ...sweep_cmd import export_sweep  # noqa: PLC0415
-
     s = SweepSet(req.key, parse_key_path(req.key), req.start, req.end, req.spacing)
     sweep = make_sweep(scene, [s], req.frames, lesson_name or "<viewer>")
     ext = ".png" if req.fmt == "sheet" else f".{req.fmt}"
