@@ -346,7 +346,7 @@ def sweep_to_toml(sweep: Sweep, **about: Any) -> str:
          "values": [vals[i] for vals in sweep.values]}
         for i, s in enumerate(sweep.sets)
     ]
-    return "# Argitasuna sweep\n" + dumps_toml(d)
+    return "# Argitasuna sweep\n" + dumps_toml(d, exact=True)  # every frame rebuilt exactly
 
 
 def sweep_from_toml(text: str, source: str = "<sweep>") -> tuple[dict, Sweep]:

@@ -2,6 +2,8 @@
 
     text = scene_to_toml(scene)          # what a PNG screenshot embeds
     scene_from_toml(text) == scene       # exact: floats are written with repr
+    dumps_toml(data)                     # a lesson to read: each float the shortest decimal
+                                         # of its float32 (50.9); exact=True: repr
 
 `scene_to_dict` writes every value explicitly (GL defaults included), so the text says
 what was drawn without knowing the defaults. A light is written with the keys its type
@@ -34,6 +36,7 @@ wrong with the file is a LessonError naming it.
 
 from __future__ import annotations
 
+import math
 import os
 import struct
 import zlib
@@ -41,6 +44,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from .frame import write_png_atomic
 from .lesson import (
     MISSING,
     LessonError,
@@ -193,9 +199,36 @@ def _is_array_of_tables(v: Any) -> bool:
     return isinstance(v, list | tuple) and len(v) > 0 and all(isinstance(x, dict) for x in v)
 
 
-def dumps_toml(data: dict[str, Any]) -> str:
+def float32_text(x: float) -> float:
+    """The float whose repr is the shortest decimal that reads back to the same float32 as
+    `x` (50.900001525878906, a slider's float32 50.9, gives 50.9): what GL is given, written
+    as a person would write it."""
+    if not math.isfinite(x):
+        return x
+    with np.errstate(over="ignore"):
+        short = np.float32(x)
+    return float(str(short)) if math.isfinite(short) else x  # beyond float32: as it is
+
+
+def _shortened(v: Any) -> Any:
+    if isinstance(v, float):
+        return float32_text(v)
+    if isinstance(v, dict):
+        return {k: _shortened(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_shortened(x) for x in v]
+    return v
+
+
+def dumps_toml(data: dict[str, Any], exact: bool = False) -> str:
     """TOML text for `data`: plain values first, then a [table] per top-level dict and
-    [[array]] entries per top-level list of dicts; anything deeper is written inline."""
+    [[array]] entries per top-level list of dicts; anything deeper is written inline.
+
+    Floats are written as the shortest decimal that reads back to the same float32 (a saved
+    lesson says `spot_cutoff = 50.9`, not 50.900001525878906); exact=True writes repr, which
+    reads back to the same float64 (what a PNG embeds, so its scene is the one drawn)."""
+    if not exact:
+        data = _shortened(data)
     head: list[str] = []
     body: list[str] = []
     for key, value in data.items():
@@ -216,7 +249,8 @@ def dumps_toml(data: dict[str, Any]) -> str:
 
 
 def scene_to_toml(scene: Scene) -> str:
-    return "# Argitasuna scene\n" + dumps_toml(scene_to_dict(scene))
+    """The scene as TOML, exactly (scene_from_toml gives it back equal)."""
+    return "# Argitasuna scene\n" + dumps_toml(scene_to_dict(scene), exact=True)
 
 
 def scene_from_toml(
@@ -259,7 +293,7 @@ def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, st
                 pass
     if not any(absolute):
         return dict(text)
-    return {**text, SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data),
+    return {**text, SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data, exact=True),
             MESHES_KEY: dumps_toml({"paths": absolute})}
 
 
@@ -267,8 +301,6 @@ def write_scene_png(path: str | Path, rgba8, scene: Scene | None = None,
                     text: dict[str, str] | None = None, overwrite: bool = True) -> Path:
     """Write `rgba8` with `scene` (or the SCENE_KEY already in `text`) embedded, atomically
     (`write_png_atomic`; overwrite=False: an existing file is a FileExistsError)."""
-    from .frame import write_png_atomic  # noqa: PLC0415
-
     chunks = dict(text or {})
     if scene is not None:
         chunks[SCENE_KEY] = scene_to_toml(scene)
