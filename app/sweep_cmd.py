@@ -32,7 +32,10 @@ from .sweep import SweepError, make_sweep, parse_set
 from .sweep_write import ANIMATIONS, export_sweep
 
 _GRID = re.compile(r"(\d+)[xX](\d+)")
-MAX_PIXELS = 1 << 27  # all frames together: 512 MiB of RGBA8 (copies while writing: < 2 GB)
+# All frames together: 512 MiB of RGBA8. Peaks measured at this limit (32 frames of 2048x2048,
+# cpu, benchmarks/bench_sweep_memory.py): a --label sheet 856 MiB (written band by band; one
+# render alone is 524 MiB), an APNG, GIF or WebP 1.2 GiB (each frame held once, plus Pillow's).
+MAX_PIXELS = 1 << 27
 
 
 def _source(path: Path) -> str:

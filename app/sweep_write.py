@@ -37,7 +37,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont, PngImagePlugin
 
 from .core.lesson import LessonError, stat_regular_file
-from .core.output import atomic_write
+from .core.output import atomic_write, readable
 from .core.png_rows import PngRows
 from .core.scene_io import embed_scene_text, scene_to_toml
 from .renderers import make_renderer
@@ -133,14 +133,15 @@ def write_animation(path: str | Path, images: list, fps: float, text: dict[str, 
     if ext not in ANIMATIONS:
         raise ValueError(f"{path}: an animation is .gif, .webp or .png")
     duration = max(1, round(1000 / fps))
+    sweep = readable(text.get("argitasuna-sweep", ""))  # UTF-8 whatever the file names are
     if ext == ".gif":
         frames = [_pil(im, "RGB") for im in images]
-        options = {"comment": text.get("argitasuna-sweep", "")}
+        options = {"comment": sweep}
     else:
         frames = [_pil(im, "RGBA") for im in images]
         if ext == ".webp":
-            options = {"lossless": True, "quality": 100, "method": 4, "xmp": xmp_packet(
-                {"argitasuna-sweep": text.get("argitasuna-sweep", "")})}
+            options = {"lossless": True, "quality": 100, "method": 4,
+                       "xmp": xmp_packet({"argitasuna-sweep": sweep})}
         else:
             info = PngImagePlugin.PngInfo()
             for key, value in embed_scene_text(text, path).items():  # OBJ paths as render

@@ -12,8 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
+from PIL import Image, ImageDraw
 
+from app.core import mesh as meshes
 from app.core.frame import write_png_atomic
 from app.core.lesson import LessonError, load_lesson, parse_scene
 from app.core.scene_io import scene_from_toml, scene_to_toml
@@ -26,7 +27,15 @@ from app.sweep import (
     sweep_from_toml,
     sweep_to_toml,
 )
-from app.sweep_write import GAP, _covers, _font, read_xmp, write_animation
+from app.sweep_write import (
+    GAP,
+    _covers,
+    _font,
+    read_xmp,
+    sheet_layout,
+    write_animation,
+    write_sheet,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 L07 = ROOT / "lessons" / "07-ispilu-isla-phong.toml"
@@ -321,3 +330,78 @@ def test_a_variant_is_the_start_scene(tmp_path):
     assert about["variant"] == lesson.variants[1].label and sweep.base == lesson.variants[1].scene
     assert [s.fog.density for s in sweep.scenes] == [0.02, 0.2]
     assert all(s.fog.mode == "exp" for s in sweep.scenes)
+
+
+# --- memory: the sheet written band by band, the mesh cache bounded by bytes (issue 21) ----------
+
+
+def whole_sheet(images, cols, rows, captions):
+    """The sheet drawn whole, as the writer drew it before it went band by band: the
+    reference the banded writer must equal."""
+    h, w = images[0].shape[:2]
+    width, height, cap_h, px = sheet_layout((w, h), cols, rows, captions)
+    sheet = Image.new("RGB", (width, height), (255, 255, 255))
+    draw = ImageDraw.Draw(sheet)
+    font = _font(px, "".join(captions))
+    for k, im in enumerate(images):
+        r, c = divmod(k, cols)
+        x, y = GAP + c * (w + GAP), GAP + r * (h + cap_h + GAP)
+        sheet.paste(Image.fromarray(np.ascontiguousarray(im[..., :3]), "RGB"), (x, y))
+        draw.multiline_text((x + w // 2, y + h + px // 4), captions[k], font=font,
+                            fill=(0, 0, 0), anchor="ma", align="center")
+    return np.asarray(sheet)
+
+
+def test_the_sheet_written_band_by_band_is_the_sheet_drawn_whole(tmp_path):
+    rng = np.random.default_rng(7)
+    images = [rng.integers(0, 256, (60, 80, 4), dtype=np.uint8) for _ in range(7)]
+    captions = [f"distira m = {k}\nlanbroaren dentsitatea λ = 0.{k}" for k in range(7)]
+    size = write_sheet(tmp_path / "s.png", iter(images), 3, 3, (80, 60), captions,
+                       {"argitasuna-x": "y"})
+    with Image.open(tmp_path / "s.png") as im:
+        got, text = np.asarray(im.convert("RGB")), dict(im.text)
+    assert got.shape == (size[1], size[0], 3) and text == {"argitasuna-x": "y"}
+    assert np.array_equal(got, whole_sheet(images, 3, 3, captions))
+
+
+SHEET_PEAK = """
+import sys, numpy as np
+from app.sweep_write import write_sheet
+def hwm():
+    return next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM:"))
+def frames():
+    for k in range(32):
+        yield np.full((1024, 1024, 4), 8 * k, np.uint8)  # each made as rendered, then dropped
+captions = [f"distira m = {k}" for k in range(32)]
+before = hwm()
+write_sheet(sys.argv[1], frames(), 8, 4, (1024, 1024), captions, {})
+print((hwm() - before) // 1024)
+"""
+
+
+def test_a_sheet_holds_one_row_of_cells_never_the_whole_sheet(tmp_path):
+    # 8x4 cells of 1024x1024: the whole sheet is 8228x4xxx RGB, 101 MB (its RGBA copy 135 MB),
+    # the frames 134 MB; one row of cells with its captions is 27 MB
+    out = tmp_path / "sheet.png"
+    r = subprocess.run([sys.executable, "-c", SHEET_PEAK, str(out)], cwd=ROOT,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    grown_mb = int(r.stdout)
+    assert grown_mb < 70, f"the sheet's writer grew the peak by {grown_mb} MB"
+    with Image.open(out) as im:
+        assert im.size == sheet_layout((1024, 1024), 8, 4, ["x"])[:2]
+
+
+def test_the_mesh_cache_is_bounded_by_bytes_as_a_mesh_sweep_fills_it(monkeypatch):
+    monkeypatch.setattr(meshes, "CACHE_BYTES", 4 << 20)
+    monkeypatch.setattr(meshes, "_CACHE", type(meshes._CACHE)())
+    sizes = []
+    for segments in range(400, 440):  # a sweep of segments: every frame a new sphere
+        m = meshes.build_mesh("sphere", (("segments", segments), ("rings", 40)))
+        sizes.append(meshes.mesh_nbytes(m))
+        assert meshes.cached_nbytes() <= 4 << 20
+    assert sum(sizes) > 10 * (4 << 20)  # without the bound: ten times as much
+    again = meshes.build_mesh("sphere", (("segments", 439), ("rings", 40)))
+    assert again is m  # the newest stays cached
+    huge = meshes.build_mesh("sphere", (("segments", 4000), ("rings", 40)))
+    assert meshes.mesh_nbytes(huge) > 4 << 20 and list(meshes._CACHE.values()) == [huge]

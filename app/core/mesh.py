@@ -21,7 +21,6 @@ meshes are wound CCW seen from outside. `MESHES` lists them with their parameter
 from __future__ import annotations
 
 import collections
-import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -279,13 +278,14 @@ MESHES: dict[str, tuple] = {
 }
 
 
-@functools.lru_cache(maxsize=64)
 def _build_cached(name: str, params: tuple) -> Mesh:
+    key = ("mesh", name, params)
+    mesh = _CACHE.get(key)
+    if mesh is not None:
+        _CACHE.move_to_end(key)
+        return mesh
     builder, _ = MESHES[name]
-    mesh = builder(**dict(params))
-    for array in (mesh.positions, mesh.normals, mesh.triangles):
-        array.flags.writeable = False  # shared by every caller of the cache
-    return mesh
+    return _keep(key, builder(**dict(params)))
 
 
 def _check_params(name: str, params: dict) -> None:
@@ -304,12 +304,35 @@ def _check_params(name: str, params: dict) -> None:
             )
 
 
-# OBJ meshes read this process, newest last: {(path, mtime_ns, size): Mesh}. Bounded by
-# count and by triangles, so editing a file or opening many keeps memory flat; shared by
-# every renderer, so a command reads each file once.
-_OBJ_CACHE: collections.OrderedDict = collections.OrderedDict()
-OBJ_CACHE_ENTRIES = 8
-OBJ_CACHE_TRIANGLES = 8_000_000
+# Meshes made or read this process, newest last: {("mesh", name, params) or ("obj", path,
+# mtime_ns, size): Mesh}, shared by every renderer, so a command builds each mesh and reads
+# each file once. Bounded by count and by bytes, so a sweep of a mesh parameter (24 spheres
+# of 40 000 segments are 1.7 GB) or many OBJ files keep memory flat; the newest always stays.
+# 512 MiB holds a scene at MAX_SCENE_TRIANGLES (8M triangles of shared vertices, ~300 MB),
+# so a big scene's meshes are not read again every frame.
+_CACHE: collections.OrderedDict = collections.OrderedDict()
+CACHE_ENTRIES = 64
+CACHE_BYTES = 512 << 20
+
+
+def mesh_nbytes(mesh: Mesh) -> int:
+    return mesh.positions.nbytes + mesh.normals.nbytes + mesh.triangles.nbytes
+
+
+def cached_nbytes() -> int:
+    """What the mesh cache holds now, in bytes."""
+    return sum(mesh_nbytes(m) for m in _CACHE.values())
+
+
+def _keep(key: tuple, mesh: Mesh) -> Mesh:
+    for array in (mesh.positions, mesh.normals, mesh.triangles):
+        array.flags.writeable = False  # shared by every caller of the cache
+    _CACHE[key] = mesh
+    total = cached_nbytes()
+    while len(_CACHE) > 1 and (len(_CACHE) > CACHE_ENTRIES or total > CACHE_BYTES):
+        _, old = _CACHE.popitem(last=False)
+        total -= mesh_nbytes(old)
+    return mesh
 
 
 def _read_obj_cached(path: Path) -> Mesh:
@@ -317,24 +340,17 @@ def _read_obj_cached(path: Path) -> Mesh:
 
     try:
         st = path.stat()
-        key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+        key = ("obj", str(path.resolve()), st.st_mtime_ns, st.st_size)
     except OSError:
         return read_obj(path)  # it names the file and the reason
-    mesh = _OBJ_CACHE.get(key)
+    mesh = _CACHE.get(key)
     if mesh is not None:
-        _OBJ_CACHE.move_to_end(key)
+        _CACHE.move_to_end(key)
         return mesh
     mesh = read_obj(path)
-    for array in (mesh.positions, mesh.normals, mesh.triangles):
-        array.flags.writeable = False  # shared by every caller of the cache
-    for old in [k for k in _OBJ_CACHE if k[0] == key[0]]:
-        del _OBJ_CACHE[old]  # an older version of the same file
-    _OBJ_CACHE[key] = mesh
-    while len(_OBJ_CACHE) > OBJ_CACHE_ENTRIES or (
-            len(_OBJ_CACHE) > 1
-            and sum(len(m.triangles) for m in _OBJ_CACHE.values()) > OBJ_CACHE_TRIANGLES):
-        _OBJ_CACHE.popitem(last=False)
-    return mesh
+    for old in [k for k in _CACHE if k[:2] == key[:2]]:
+        del _CACHE[old]  # an older version of the same file
+    return _keep(key, mesh)
 
 
 def build_mesh(name: str, params: tuple = (), smooth: bool = True) -> Mesh:

@@ -101,21 +101,20 @@ def check_output(path: str | Path, folder: bool = False, overwrite: bool = True)
     written (or, with folder=True, the folder to fill). Missing folders are fine (writing
     creates them) if the nearest existing one takes new files; nothing is created here."""
     path = Path(path)
+    holder = path if folder else path.parent
+    base = _nearest_existing(Path(os.path.abspath(holder)))
+    _check_length(path, base)  # first: a stat of a name too long fails with ENAMETOOLONG
     if folder:
         if path.exists() and not path.is_dir():
             raise OutputError(f"{shown(path)}: exists and is not a folder")
-        holder = path
     else:
         if path.is_dir():
             raise OutputError(f"{shown(path)}: is a folder, not a file name")
         if os.path.lexists(path) and not overwrite:
             raise OutputError(exists_message(path))
-        holder = path.parent
-    base = _nearest_existing(Path(os.path.abspath(holder)))
     if not base.is_dir():
         raise OutputError(f"{shown(path)}: cannot be written: {shown(base)} is a file, not a "
                           "folder")
-    _check_length(path, base)
     try:
         fd, probe = tempfile.mkstemp(prefix=".argitasuna-probe.", dir=base)
     except OSError as e:

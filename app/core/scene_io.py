@@ -57,6 +57,7 @@ from .lesson import (
     toml_value,
 )
 from .model import Light, Material, Object, Scene
+from .output import readable
 
 _LIGHT_DEFAULTS = Light()
 
@@ -264,6 +265,7 @@ def scene_from_toml(
 
 SCENE_KEY = "argitasuna-scene"
 MESHES_KEY = "argitasuna-meshes"  # TOML: paths = [absolute path of each object's OBJ, or ""]
+# and, where a path is not UTF-8, mesh_bytes / path_bytes = [its bytes in hex, or ""]
 MAX_TEXT_BYTES = 4 << 20  # one text chunk, inflated; a scene's TOML is a few KB
 MAX_TEXT_TOTAL = 16 << 20  # all text chunks of one file together
 MAX_CHUNKS = 1_000_000  # an 8192x8192 screenshot has a few thousand (64 KB pixel chunks)
@@ -275,14 +277,23 @@ def _is_obj(mesh: Any) -> bool:
     return isinstance(mesh, str) and mesh.lower().endswith(".obj")
 
 
+def _utf8(path: str) -> bool:
+    """Whether `path` can go into a text chunk as it is (a Latin-1 byte in a file name is
+    kept by Python as a lone surrogate, which UTF-8 cannot write)."""
+    return readable(path) == path
+
+
 def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, str]:
     """`text` as written into the PNG at `png_path`: the scene's OBJ paths relative to the
-    PNG's folder, and MESHES_KEY with their absolute paths (the fallback)."""
+    PNG's folder, and MESHES_KEY with their absolute paths (the fallback). A path that is
+    not UTF-8 is written readable (U+FFFD) and, in MESHES_KEY, as its bytes in hex
+    (`mesh_bytes` relative, `path_bytes` absolute), which the reader tries; every other
+    text is made readable, so the file can always be written."""
     if SCENE_KEY not in text:
-        return dict(text)
+        return {k: readable(v) for k, v in text.items()}
     data = parse_toml_text(text[SCENE_KEY], f"<{SCENE_KEY}>")
     folder = os.path.abspath(Path(png_path).parent)
-    absolute = []
+    absolute, mesh_bytes, path_bytes = [], [], []
     for o in data.get("objects", []):
         mesh = o.get("mesh") if isinstance(o, dict) else None
         absolute.append(mesh if _is_obj(mesh) and os.path.isabs(mesh) else "")
@@ -291,10 +302,19 @@ def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, st
                 o["mesh"] = Path(os.path.relpath(mesh, folder)).as_posix()
             except ValueError:  # another drive (Windows): only the absolute path works
                 pass
-    if not any(absolute):
-        return dict(text)
-    return {**text, SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data, exact=True),
-            MESHES_KEY: dumps_toml({"paths": absolute})}
+        rel = o.get("mesh") if isinstance(o, dict) and _is_obj(o.get("mesh")) else ""
+        mesh_bytes.append("" if _utf8(rel) else os.fsencode(rel).hex())
+        path_bytes.append("" if _utf8(absolute[-1]) else os.fsencode(absolute[-1]).hex())
+        if rel:
+            o["mesh"] = readable(rel)
+    if not any(absolute) and not any(mesh_bytes):
+        return {k: readable(v) for k, v in text.items()}
+    meshes: dict[str, Any] = {"paths": [readable(a) for a in absolute]}
+    if any(mesh_bytes) or any(path_bytes):
+        meshes.update(mesh_bytes=mesh_bytes, path_bytes=path_bytes)
+    return {**{k: readable(v) for k, v in text.items()},
+            SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data, exact=True),
+            MESHES_KEY: dumps_toml(meshes)}
 
 
 def write_scene_png(path: str | Path, rgba8, scene: Scene | None = None,
@@ -401,24 +421,42 @@ def read_scene_png(path: str | Path) -> tuple[Scene, dict[str, str]]:
     scene_source = f"{source} [{SCENE_KEY}]"
     data = parse_toml_text(text[SCENE_KEY], scene_source)
     folder = Path(os.path.abspath(Path(path).parent))
-    fallback: list = []
+    meshes = {}
     if MESHES_KEY in text:
-        fallback = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]").get("paths", [])
-        fallback = fallback if isinstance(fallback, list) else []
+        meshes = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]")
     objects = data.get("objects") if isinstance(data, dict) else None
     for i, o in enumerate(objects if isinstance(objects, list) else []):
         mesh = o.get("mesh") if isinstance(o, dict) else None
-        if not _is_obj(mesh) or (folder / mesh).is_file():
+        if not _is_obj(mesh):
             continue
-        old = fallback[i] if i < len(fallback) and isinstance(fallback[i], str) else ""
-        if old and os.path.isabs(old) and Path(old).is_file():
-            o["mesh"] = old
+        relative = [mesh, _from_hex(meshes, "mesh_bytes", i)]
+        absolute = [_entry(meshes, "paths", i), _from_hex(meshes, "path_bytes", i)]
+        found = next((p for p in relative if p and (folder / p).is_file()), None) or next(
+            (p for p in absolute if p and os.path.isabs(p) and Path(p).is_file()), None)
+        if found is not None:
+            o["mesh"] = found
             continue
         tried = os.path.normpath(folder / mesh)
-        if old:
-            tried += f" (from the PNG's folder) nor {old} (where it was when the PNG was written)"
+        if absolute[0]:
+            tried += (f" (from the PNG's folder) nor {absolute[0]} (where it was when the PNG "
+                      "was written)")
         raise LessonError(scene_source, f"objects[{i}].mesh", mesh, f"no such OBJ file: {tried}")
     return scene_from_dict(data, scene_source, folder), text
+
+
+def _entry(table: Any, key: str, i: int) -> str:
+    """Entry i of the list `key` in MESHES_KEY's table, or "" (missing or not a string)."""
+    items = table.get(key) if isinstance(table, dict) else None
+    v = items[i] if isinstance(items, list) and i < len(items) else ""
+    return v if isinstance(v, str) else ""
+
+
+def _from_hex(table: Any, key: str, i: int) -> str:
+    """A path kept as its bytes in hex (not UTF-8), as the OS names it; "" if none."""
+    try:
+        return os.fsdecode(bytes.fromhex(_entry(table, key, i)))
+    except ValueError:
+        return ""
 
 
 __all__ = [
