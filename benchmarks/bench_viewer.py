@@ -53,6 +53,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from app.ui.app import wait_cpu
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -96,18 +98,18 @@ def orbit_latencies(app, trials: int, settle) -> tuple[list[float], list[float]]
         app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
         frame(app)
         frame(app)
-        before = app.scene
+        before = app.session.scene
         t0 = time.perf_counter()
         app.window.dispatch_event("on_mouse_drag", x + 6, y, 6, 0, mouse.LEFT, 0)
         while time.perf_counter() - t0 < 5.0:
             frame(app)
-            c = vs.coarse_shown
-            if vs.cpu_coarse and app.scene is not before and c.scene is app.scene:
+            c = vs.coarse.shown
+            if vs.cpu_coarse and app.session.scene is not before and c.scene is app.session.scene:
                 break
         else:
             raise RuntimeError("no coarse cpu image within 5 s of a camera move")
         latencies.append(time.perf_counter() - t0)
-        renders.append(vs.coarse_shown.frame.seconds)
+        renders.append(vs.coarse.shown.frame.seconds)
         app.window.dispatch_event("on_mouse_release", x + 6, y, mouse.LEFT, 0)
         frame(app)
     return latencies, renders
@@ -143,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     size = tuple(int(v) for v in args.size.lower().split("x"))
 
     from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415
+    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
     from app.ui.views import orbit  # noqa: PLC0415
 
     app = ViewerApp(str(resolve_lesson(args.lesson)), headless=not args.x11, size=size,
@@ -168,14 +170,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for _ in range(10):
             frame(app)
-        assert app.wait_cpu(30), "the cpu view never became current"
+        assert wait_cpu(app, 30), "the cpu view never became current"
         w, h = app.render_size
         mode = (", presentation" if args.presentation else "") + (
             ", X window" + (" fullscreen" if app.window.fullscreen else "") if args.x11
             else ", headless")
         size = tuple(app.window.get_size())
-        print(f"lesson {app.lesson.slug}, window {size[0]}x{size[1]}{mode}, views "
-              f"gpu+cpu+diff at {w}x{h}, {app.gl_renderer()}")
+        print(f"lesson {app.session.lesson.slug}, window {size[0]}x{size[1]}{mode}, views "
+              f"gpu+cpu+diff at {w}x{h}, {app.views.gl_renderer()}")
         from app.ui.state import INFO_PANELS  # noqa: PLC0415
 
         # the first two info panels have columns, the rest share tabs (the first one shown)
@@ -190,32 +192,33 @@ def main(argv: list[str] | None = None) -> int:
         redraw = [frame(app, force=True) for _ in range(args.frames)]
 
         # A light slider dragged: a new diffuse colour every frame
-        base = app.scene
+        base = app.session.scene
         light = base.lights[0]
         drag = []
         for k in range(args.frames):
             g = 0.5 + 0.5 * ((k % 50) / 50)
-            app.set_scene(replace(base, lights=(replace(light, diffuse=(g, g, g, 1.0)),
+            app.session.scene = (replace(base, lights=(replace(light, diffuse=(g, g, g, 1.0)),
                                                 *base.lights[1:])))
             drag.append(frame(app))
-        gpu_draw = app.gpu.renderer.time_frame(app.scene, app.render_size, repeats=30)
-        app.wait_cpu(30)
+        gpu_draw = app.views.gpu.renderer.time_frame(app.session.scene, app.render_size, repeats=30)
+        wait_cpu(app, 30)
 
         # From a slider change to the cpu view being current
         def settle() -> None:
             """The cpu view current and the exercise's judge idle: each trial on its own."""
-            app.wait_cpu(30)
+            wait_cpu(app, 30)
             checker = getattr(app, "exercise", None)
             while checker is not None and not checker.idle:
                 frame(app)
 
         def latency(change) -> float:
             settle()
-            app.set_scene(change(app.scene))
+            app.session.scene = change(app.session.scene)
             t0 = time.perf_counter()
             while True:
                 frame(app)
-                if app.cpu_current() and app.diff_current():
+                now = (app.session.scene, app.render_size)
+                if app.views.cpu.current(*now) and app.views.diff_current(*now):
                     return time.perf_counter() - t0
 
         slider = [latency(lambda s, k=k: replace(s, lights=(replace(
@@ -228,15 +231,15 @@ def main(argv: list[str] | None = None) -> int:
         if open_to_exercise is not None:
             for k in range(args.trials):
                 settle()
-                s = app.scene
-                app.set_scene(replace(s, lights=(replace(
+                s = app.session.scene
+                app.session.scene = (replace(s, lights=(replace(
                     s.lights[0], diffuse=(0.3 + 0.04 * k, 0.8, 0.8, 1.0)), *s.lights[1:])))
                 t0 = time.perf_counter()
                 frame(app)
                 while exercise().computing:
                     frame(app)
                 judged.append(time.perf_counter() - t0)
-        cpu_shade = app.cpu_shown.frame.seconds
+        cpu_shade = app.views.cpu.shown.frame.seconds
     finally:
         app.close()
 

@@ -34,6 +34,8 @@ import tracemalloc
 from dataclasses import replace
 from pathlib import Path
 
+from app.ui.app import wait_cpu
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -91,9 +93,9 @@ def settled_rss_mb(app) -> float:
     """RSS once the workers have finished the renders this frame asked for and the heap has
     been trimmed, as app/ui/heap.py does every 5 s: what the viewer keeps, without the numpy
     temporaries of a render in flight (they swing a sample by +-15 MB)."""
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     end = time.perf_counter() + 30
-    while not (app.views.exercise.idle and app.views.coarse_worker.idle) \
+    while not (app.views.exercise.idle and app.views.coarse.worker.idle) \
             and time.perf_counter() < end:
         app.step()
         time.sleep(0.005)
@@ -111,7 +113,7 @@ def textures(app) -> int:
 def kept_mb(app) -> tuple[int, float]:
     """The gpu programs compiled and kept (llvmpipe's JIT code lives in this process's
     memory), and the MB of formula textures kept and pooled (app/ui/tex_images.py)."""
-    programs = len(app.gpu.renderer.programs)
+    programs = len(app.views.gpu.renderer.programs)
     images = app.md.images
     if images is None:
         return programs, 0.0
@@ -145,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     import pyglet  # noqa: PLC0415
 
     pyglet.options["headless"] = True
-    from app.ui.app import ViewerApp  # noqa: PLC0415
+    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     app = ViewerApp(None, headless=True, size=(1280, 720), fixed=False)
     rng = random.Random(args.seed)
@@ -157,14 +159,14 @@ def main(argv: list[str] | None = None) -> int:
         # the lessons): visit every lesson once first, so that the frames below measure what
         # a session of edits adds, not the deck being seen for the first time.
         start = time.perf_counter()
-        for index in range(len(app.deck)):
-            app.goto(index)
+        for index in range(len(app.session.deck)):
+            app.do("goto", index)
             app.ui.open_panels |= panels
             for _ in range(5):
-                app.set_scene(random_edit(app.scene, rng))
+                app.session.scene = random_edit(app.session.scene, rng)
                 app.step(force=True)
-            app.wait_cpu(30)
-        app.forget_edits()
+            wait_cpu(app, 30)
+        app.session.forget()
         tour = time.perf_counter() - start
         print(f"(every lesson visited once first: {tour:.0f} s, RSS {rss_mb():.0f} MB)")
     tracemalloc.start()
@@ -175,11 +177,11 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     for n in range(1, args.frames + 1):
         if n % 300 == 1 and not args.no_lessons:
-            app.goto(rng.randrange(len(app.deck)))
+            app.do("goto", rng.randrange(len(app.session.deck)))
         app.ui.open_panels |= panels
         app.ui.open_panels -= closed
         if args.pause == 0 or (n - 1) % (args.burst + args.pause) < args.burst:
-            app.set_scene(random_edit(app.scene, rng))
+            app.session.scene = random_edit(app.session.scene, rng)
         if "view.gpu" in app.widgets.rects:  # the pointer over the gpu view: a pixel's terms
             x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
             x = rng.uniform(x0 + 1, x1 - 1)
@@ -190,7 +192,7 @@ def main(argv: list[str] | None = None) -> int:
             raw = rss_mb()
             samples.append((n, raw, settled_rss_mb(app)))
             current, _ = tracemalloc.get_traced_memory()
-            slug = app.lesson.slug if app.lesson else "-"
+            slug = app.session.lesson.slug if app.session.lesson else "-"
             programs, tex_mb = kept_mb(app)
             images = app.md.images
             typeset, made, kept = ((images.typeset, images.made, len(images))

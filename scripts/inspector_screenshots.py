@@ -18,6 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from app.ui.app import wait_cpu
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -25,14 +27,16 @@ sys.path.insert(0, str(ROOT))
 def take(app, fx: float, fy: float) -> Path:
     for _ in range(3):
         app.step()
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     x0, y0, x1, y1 = app.widgets.rects["view.cpu"]
     app.window.dispatch_event("on_mouse_motion", x0 + (x1 - x0) * fx,
                               app.window.height - (y0 + (y1 - y0) * fy), 0, 0)
     end = time.perf_counter() + 30
     while time.perf_counter() < end:
         app.step()
-        if app.inspector_data().terms is not None and app.formula.entry is not None:
+        data = app.views.inspector_data(app.session.scene, app.render_size, app.ui.inspected,
+                                        app.ui.pinned is not None)
+        if data.terms is not None and app.formula.entry is not None:
             break
         time.sleep(0.01)
     app.ui.status = ""
@@ -56,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     fx, fy = (float(v) for v in args.at.split(","))
 
     from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415
+    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
@@ -65,16 +69,17 @@ def main(argv: list[str] | None = None) -> int:
         app.ui.lang = args.lang
         try:
             for name in args.lessons:
-                index = app.deck.add(resolve_lesson(name))
-                if not app.goto(index):
-                    print(f"{name}: {app.lesson_error}", file=sys.stderr)
+                index = app.session.deck.add(resolve_lesson(name))
+                app.do("goto", index)
+                if app.session.lesson_error:
+                    print(f"{name}: {app.session.lesson_error}", file=sys.stderr)
                     continue
                 app.ui.open_panels = set(app.ui.open_panels) | {"inspector", "formula"}
                 shot = take(app, fx, fy)
                 suffix = "" if args.lang == "eu" else f"-{args.lang}"
-                dest = out / f"{app.lesson.slug}{suffix}.png"
+                dest = out / f"{app.session.lesson.slug}{suffix}.png"
                 os.replace(shot, dest)
-                print(f"{dest}: {app.lesson.title}")
+                print(f"{dest}: {app.session.lesson.title}")
         finally:
             app.close()
     return 0

@@ -27,6 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from app.ui.app import wait_cpu, wait_fixed
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -49,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     w, h = (int(v) for v in args.size.lower().split("x"))
 
     from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415
+    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     paths = [resolve_lesson(name) for name in args.lessons] if args.lessons else None
     exercise = {resolve_lesson(name).resolve() for name in args.exercise}
@@ -62,32 +64,35 @@ def main(argv: list[str] | None = None) -> int:
         app.ui.panels_folded = not args.unfolded
         app.ui.show_help = args.help_panel
         try:
-            targets = paths or list(app.deck.paths)
+            targets = paths or list(app.session.deck.paths)
             for path in targets:
-                index = app.deck.add(path)
-                if not app.goto(index):
-                    print(f"{path.name}: {app.lesson_error}", file=sys.stderr)
+                index = app.session.deck.add(path)
+                app.do("goto", index)
+                if app.session.lesson_error:
+                    print(f"{path.name}: {app.session.lesson_error}", file=sys.stderr)
                     continue
                 suffix = "" if (w, h) == (1280, 720) else f"-{w}x{h}"
                 suffix += "-presentation" if args.presentation else ""
                 suffix += "-panels" if args.presentation and args.unfolded else ""
                 suffix += "-help" if args.help_panel else ""
                 suffix += "" if args.lang == "eu" else f"-{args.lang}"
-                dest = out_dir / f"{app.lesson.slug}{suffix}.png"
+                dest = out_dir / f"{app.session.lesson.slug}{suffix}.png"
                 if dest.exists() and not args.force:
                     print(f"{dest}: exists, left alone (--force replaces it)")
                     continue
                 shot = take(app)
                 os.replace(shot, dest) if args.force else os.link(shot, dest)
-                print(f"{dest}: {app.lesson.title}")
-                if path.resolve() in exercise and app.lesson.exercise is not None:
-                    dest = out_dir / f"{app.lesson.slug}-ariketa{suffix}.png"
+                print(f"{dest}: {app.session.lesson.title}")
+                if path.resolve() in exercise and app.session.lesson.exercise is not None:
+                    dest = out_dir / f"{app.session.lesson.slug}-ariketa{suffix}.png"
                     if dest.exists() and not args.force:
                         print(f"{dest}: exists, left alone (--force replaces it)")
                         continue
                     shot = take_exercise(app)
                     os.replace(shot, dest) if args.force else os.link(shot, dest)
-                    print(f"{dest}: {app.lesson.title}, {app.exercise_status()}")
+                    s = app.session
+                    status = app.views.exercise.status(s.lesson, s.scene)
+                    print(f"{dest}: {s.lesson.title}, {status}")
         finally:
             app.close()
     return 0
@@ -97,9 +102,9 @@ def take(app) -> Path:
     """Wait for the views to be current, inspect the middle pixel, save the window."""
     for _ in range(3):
         app.step()
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     if "fixed" in app.visible_views():
-        app.wait_fixed(60)
+        wait_fixed(app, 60)
     wait_exercise(app)
     x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
     app.window.dispatch_event("on_mouse_motion", (x0 + x1) / 2,
@@ -107,7 +112,8 @@ def take(app) -> Path:
     end = time.perf_counter() + 30
     while time.perf_counter() < end:
         app.step()
-        if app.inspector_data().terms is not None:
+        if app.views.inspector_data(app.session.scene, app.render_size, app.ui.inspected,
+                                      app.ui.pinned is not None).terms is not None:
             break
         time.sleep(0.01)
     app.ui.status = ""  # no "saved" message of the lesson before
@@ -124,9 +130,9 @@ def wait_exercise(app, pictures: bool = False, timeout: float = 60.0) -> None:
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
         app.step()
-        st = app.exercise_status()
+        st = app.views.exercise.status(app.session.lesson, app.session.scene)
         if st is None or (not st.computing and (not pictures or (
-                app.target_tex.has_image and app.attempt_tex.has_image))):
+                app.views.target_tex.has_image and app.views.attempt_tex.has_image))):
             return
         time.sleep(0.01)
 
@@ -136,14 +142,14 @@ def take_exercise(app) -> Path:
     student's picture, the statistics panel beside it; saved once every number is current."""
     from app.ui.state import EDIT_PANELS  # noqa: PLC0415
 
-    app.goto(app.deck.index)  # the lesson's own scene and panels, no pixel pinned
+    app.do("goto", app.session.deck.index)  # the lesson's own scene and panels, no pixel pinned
     app.ui.open_panels = {p for p in app.ui.open_panels if p in EDIT_PANELS} | {"lesson",
                                                                                  "stats"}
     app.ui.show_target = True
     app.ui.hover = app.ui.pinned = None
     app.window.dispatch_event("on_mouse_motion", 1, 1, 0, 0)  # the pointer off the views
     wait_exercise(app, pictures=True)
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     for _ in range(30):  # a few frames in the plot
         app.step(force=True)
     app.ui.status = ""

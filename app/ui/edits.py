@@ -89,6 +89,14 @@ class Edits:
         h = self._by_lesson.get(path)
         return h is not None and h.current != original
 
+    def items(self) -> list[tuple[Path | None, History]]:
+        """Every lesson's (path, History): what the session file keeps (app/ui/hot_exit.py)."""
+        return list(self._by_lesson.items())
+
+    def put(self, path: Path | None, history: History) -> None:
+        """A History read back from the session file, for the lesson at `path`."""
+        self._by_lesson[path] = history
+
     def forget(self) -> None:
         """Every lesson back to its own Scene, no history (a new session)."""
         self._by_lesson.clear()

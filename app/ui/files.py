@@ -66,9 +66,9 @@ class Files:
 
             future = self.writer.submit(diff_job)
         elif target == "fixed":
-            if views.fixed_worker is None:
+            if views.fixed is None:
                 raise ValueError("the fixed renderer is off")
-            rendered = views.fixed_worker.submit(lambda r: r.render(scene, size))
+            rendered = views.fixed.worker.submit(lambda r: r.render(scene, size))
             future = concurrent.futures.Future()
 
             def after_fixed(f):

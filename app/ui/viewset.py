@@ -6,9 +6,12 @@ pictures. Everything is asked for a Scene and a render size; nothing here draws 
     vs = ViewSet(ctx, fixed=True)
     vs.poll(lesson)               finished frames into their textures; True: redraw
     vs.render(scene, size, ...)   after the panels edited the Scene: gpu now, others queued
-    vs.cpu_current(scene, size)   the cpu view shows this Scene at this size
+    vs.cpu.current(scene, size)   the cpu view shows this Scene at this size
     vs.camera_moved(scene, ...)   a drag or the wheel moved the camera: coarse cpu frames
     vs.close_workers(); vs.release()
+
+Each view rendered off the UI thread (the cpu view, its coarse frames, the fixed view) is a
+`RenderedView`: its worker, its texture, the Result shown and the (scene, size) last asked for.
 """
 
 from __future__ import annotations
@@ -17,13 +20,16 @@ import collections
 import concurrent.futures
 import threading
 import time
-from pathlib import Path
 
+from ..analysis.report import FrameTimes, live_error
 from ..core.model import Scene
+from .exercise import ExerciseChecker
+from .panels.inspector import InspectorData
 from .views import (
     GpuView,
     ImageTexture,
     RenderWorker,
+    Result,
     Retired,
     diff_heatmap,
     fixed_notes,
@@ -39,7 +45,7 @@ PLOTTED_FRAMES = 120  # the statistics panel's plot: the last this many drawn fr
 COARSE_DIVISOR = 4
 REST_SECONDS = 0.25
 # The frame loop waits at least this long for a coarse frame being rendered before it starts
-# the next frame (ViewerApp.wait_for_work): with a core free it takes 3 to 4 ms, but under
+# the next frame (ViewerApp.run): with a core free it takes 3 to 4 ms, but under
 # a frame's GUI and llvmpipe threads 10 to 30, which put it two frames after the move.
 COARSE_GRACE = 0.010
 
@@ -48,41 +54,64 @@ def coarse_size(size) -> tuple[int, int]:
     return (max(1, int(size[0]) // COARSE_DIVISOR), max(1, int(size[1]) // COARSE_DIVISOR))
 
 
+class RenderedView:
+    """A view whose frames a worker renders: `request` asks for (scene, size) once (the
+    same pair again is not asked for twice), `poll` puts a finished frame in `tex` and
+    keeps its Result in `shown`."""
+
+    def __init__(self, ctx, retired: Retired, factory, name: str, ready: threading.Event):
+        self.worker = RenderWorker(factory, name, ready)
+        self.tex = ImageTexture(ctx, retired=retired)
+        self.shown: Result | None = None  # the Result whose frame is in tex
+        self.requested: tuple | None = None  # the (scene, size) last asked for
+
+    def request(self, scene: Scene, size) -> bool:
+        """Ask for `scene` at `size` unless it was the last thing asked for; True if asked."""
+        want = (scene, tuple(size))
+        if _same(self.requested, want):
+            return False
+        self.worker.request(*want)
+        self.requested = want
+        return True
+
+    def poll(self) -> Result | None:
+        """The newest finished render (its frame now in `tex`), or None."""
+        r = self.worker.poll()
+        if r is not None:
+            if r.frame is not None:
+                self.tex.upload(r.frame.rgba8)
+            self.shown = r
+        return r
+
+    def current(self, scene: Scene, size) -> bool:
+        r = self.shown
+        return r is not None and r.frame is not None and r.matches(scene, size)
+
+
 class ViewSet:
     def __init__(self, ctx, fixed: bool = True):
-        from ..analysis.report import FrameTimes  # noqa: PLC0415
-        from .exercise import ExerciseChecker  # noqa: PLC0415
-
         self.ctx = ctx
         self.retired = Retired()  # textures replaced this frame: released after drawing
         self.gpu = GpuView(ctx, self.retired)
-        self.cpu_tex = ImageTexture(ctx, retired=self.retired)
         self.diff_tex = ImageTexture(ctx, retired=self.retired)
-        self.fixed_tex = ImageTexture(ctx, retired=self.retired)
         self.ready = threading.Event()  # a worker has a result: draw it now (ViewerApp.run)
-        self.cpu_worker = RenderWorker(make_cpu_renderer, "argitasuna-cpu", self.ready)
+        r = (ctx, self.retired)
+        self.cpu = RenderedView(*r, make_cpu_renderer, "argitasuna-cpu", self.ready)
         # the coarse frames on a renderer of their own, in a process of its own: they do not
         # wait for a full render in progress, nor evict its geometry pass, nor wait for the GIL
-        self.coarse_worker = RenderWorker(make_coarse_cpu_renderer, "argitasuna-cpu-coarse",
-                                          self.ready)
-        self.coarse_tex = ImageTexture(ctx, retired=self.retired)
-        self.coarse_shown = None  # the Result in coarse_tex
-        self.cpu_coarse = False  # the cpu view shows coarse_tex: newer than cpu_shown
+        self.coarse = RenderedView(*r, make_coarse_cpu_renderer, "argitasuna-cpu-coarse",
+                                   self.ready)
+        self.cpu_coarse = False  # the cpu view shows coarse.tex: newer than cpu.shown
         self._moved_at = -1e9  # perf_counter of the last camera gesture
-        self._coarse_requested: tuple | None = None
-        self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed",
-                                         self.ready) if fixed else None
+        self.fixed = RenderedView(*r, make_fixed_renderer, "argitasuna-fixed",
+                                  self.ready) if fixed else None
         # exercise mode: the attempt judged on a thread of its own, the two pictures shown
         self.exercise = ExerciseChecker()
         self.target_tex = ImageTexture(ctx, retired=self.retired)
         self.attempt_tex = ImageTexture(ctx, retired=self.retired)
         self.target_shown = None  # the lesson whose target is in target_tex
-        self.picture_tex = ImageTexture(ctx, retired=self.retired)
-        self._picture_of = None  # the lesson whose reference picture is in picture_tex
         self.attempt_shown = None  # the Check whose picture is in attempt_tex
         self.times = FrameTimes(PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
-        self.cpu_shown = None  # the Result in cpu_tex
-        self.fixed_shown = None
         self.diff = None  # DiffResult in diff_tex
         self._diff_key: tuple | None = None
         self._diff_gpu = None  # the gpu view read back for the difference (RGBA8)
@@ -96,16 +125,10 @@ class ViewSet:
         self._gpu_pixel = None
         self._fixed_notes_key = None
         self._fixed_notes: list[str] = []
-        self._requested: tuple | None = None
-        self._fixed_requested: tuple | None = None
         self._inspect_requested: tuple | None = None
         self.messages: collections.deque = collections.deque()  # for the status line
 
     # --- what is current ---
-
-    def cpu_current(self, scene: Scene, size) -> bool:
-        r = self.cpu_shown
-        return r is not None and r.frame is not None and r.matches(scene, size)
 
     @property
     def moving(self) -> bool:
@@ -122,29 +145,22 @@ class ViewSet:
     def wait_seconds(self, seconds: float) -> float:
         """How long the frame loop waits for work, when it would wait `seconds`: at least
         COARSE_GRACE while a coarse frame is asked for and not yet back."""
-        if self._coarse_requested is not None and not self.coarse_worker.idle:
+        if self.coarse.requested is not None and not self.coarse.worker.idle:
             return max(seconds, COARSE_GRACE)
         return seconds
 
     def _request_coarse(self, scene: Scene, size) -> None:
-        coarse = (scene, coarse_size(size))
-        if not _same(self._coarse_requested, coarse):
-            self.coarse_worker.request(*coarse)
-            self._coarse_requested = coarse
-
-    def fixed_current(self, scene: Scene, size) -> bool:
-        r = self.fixed_shown
-        return r is not None and r.frame is not None and r.matches(scene, size)
+        self.coarse.request(scene, coarse_size(size))
 
     def diff_current(self, scene: Scene, size) -> bool:
         return self.diff is not None and self._diff_key == self._diff_key_now(scene, size)
 
     def _diff_key_now(self, scene: Scene, size):
-        if self.cpu_coarse or not self.cpu_current(scene, size) or self.gpu.scene is None:
+        if self.cpu_coarse or not self.cpu.current(scene, size) or self.gpu.scene is None:
             return None  # never a coarse cpu image against the full gpu one
         if not (self.gpu.scene is scene or self.gpu.scene == scene):
             return None
-        return (id(self.cpu_shown), self.gpu.draws)
+        return (id(self.cpu.shown), self.gpu.draws)
 
     def fixed_notes(self, scene: Scene) -> list[str]:
         """Why the fixed-function view cannot draw `scene` (i18n keys); [] when it can."""
@@ -161,30 +177,23 @@ class ViewSet:
     def poll(self, scene: Scene, size, lesson) -> bool:
         """Finished frames into their textures; True when something new is to be shown."""
         dirty = False
-        r = self.cpu_worker.poll()
+        r = self.cpu.poll()
         if r is not None:
             dirty = True
             if r.frame is not None:
-                self.cpu_tex.upload(r.frame.rgba8)
                 self.times.add("cpu", r.frame.seconds)
-            self.cpu_shown = r
-            c = self.coarse_shown
+            c = self.coarse.shown
             if self.cpu_coarse and (c is None or r.requested_at >= c.requested_at):
                 self.cpu_coarse = False  # asked for after the coarse one: it replaces it
             self._update_diff(scene, size)
         dirty |= self.poll_coarse()
-        if not self.moving and self._coarse_requested is not None:
+        if not self.moving and self.coarse.requested is not None:
             # the camera rests: the full image, even if no frame is drawn meanwhile
-            self._coarse_requested = None
+            self.coarse.requested = None
             dirty = True
-        if self.fixed_worker is not None:
-            r = self.fixed_worker.poll()
-            if r is not None:
-                dirty = True
-                if r.frame is not None:
-                    self.fixed_tex.upload(r.frame.rgba8)
-                self.fixed_shown = r
-        got = self.cpu_worker.poll_inspect()
+        if self.fixed is not None and self.fixed.poll() is not None:
+            dirty = True
+        got = self.cpu.worker.poll_inspect()
         if got is not None:
             self.inspect_result = got
             dirty = True
@@ -206,13 +215,14 @@ class ViewSet:
         """A finished coarse frame into its texture, unless a full one asked for later is
         shown; also called just before the views are drawn, so that a frame finished
         while the edit column was drawn is shown in this frame, not the next."""
-        r = self.coarse_worker.poll()
+        coarse = self.coarse
+        r = coarse.worker.poll()
         if r is None or r.frame is None:
             return False
-        full = self.cpu_shown
+        full = self.cpu.shown
         if full is None or full.frame is None or r.requested_at > full.requested_at:
-            self.coarse_tex.upload(r.frame.rgba8)
-            self.coarse_shown = r
+            coarse.tex.upload(r.frame.rgba8)
+            coarse.shown = r
             self.cpu_coarse = True
         return True
 
@@ -220,32 +230,28 @@ class ViewSet:
                inspected) -> None:
         """After the GUI has edited the Scene: the gpu view now, the others on their threads.
         `judge`: the lesson panel is open, so an exercise is judged."""
-        want = (scene, size)
         cpu_wanted = views.get("cpu") or views.get("diff")
         if cpu_wanted and self.moving:
             self._request_coarse(scene, size)
-        elif cpu_wanted and not _same(self._requested, want):
-            self.cpu_worker.request(scene, size)
-            self._requested = want
-        elif self.cpu_coarse and self.cpu_current(scene, size):
+        elif cpu_wanted and self.cpu.request(scene, size):
+            pass
+        elif self.cpu_coarse and self.cpu.current(scene, size):
             self.cpu_coarse = False  # the camera came back to where the full image is
-        if self.fixed_worker is not None and views.get("fixed") and self.fixed_applies(scene):
-            if not _same(self._fixed_requested, want):
-                self.fixed_worker.request(scene, size)
-                self._fixed_requested = want
+        if self.fixed is not None and views.get("fixed") and self.fixed_applies(scene):
+            self.fixed.request(scene, size)
         if self.gpu.draw(scene, size):
             self.times.add("gpu", self.gpu.seconds)
         self._update_diff(scene, size)
         if inspected is not None and not self.moving:  # the full renderer: not mid-orbit
             key = (scene, size, inspected.x, inspected.y)
             if self._inspect_requested != key:
-                self.cpu_worker.request_inspect(scene, size, inspected.x, inspected.y)
+                self.cpu.worker.request_inspect(scene, size, inspected.x, inspected.y)
                 self._inspect_requested = key
         if judge and lesson is not None and lesson.exercise is not None:
             # judged once the cpu view has caught up (or failed, or is off): the view comes
             # first on two cores, and a drag is judged where it stops, not all the way
             self.exercise.prepare(lesson)
-            r = self.cpu_shown
+            r = self.cpu.shown
             if not cpu_wanted or (r is not None and r.matches(scene, size)):
                 self.exercise.request(lesson, scene)
 
@@ -254,7 +260,7 @@ class ViewSet:
         if key is None or key == self._diff_key:
             return
         self._diff_gpu = self.gpu.read()
-        self.diff = diff_heatmap(self._diff_gpu, self.cpu_shown.frame.rgba8)
+        self.diff = diff_heatmap(self._diff_gpu, self.cpu.shown.frame.rgba8)
         self.diff_tex.upload(self.diff.rgba8)
         self._diff_key = key
 
@@ -278,51 +284,11 @@ class ViewSet:
 
     # --- what the panels show ---
 
-    def lesson_picture(self, lesson):
-        """The lesson's reference picture (lessons/NN-slug.png: its variants side by side,
-        scripts/make_references.py) as a texture; None when the lesson has no variants or no
-        such picture beside it (a PNG of another size there is not taken for one)."""
-        if lesson is None or not lesson.variants or lesson.path is None:
-            return None
-        if self._picture_of is not lesson:
-            self._picture_of = lesson
-            self.picture_tex.has_image = False
-            from ..analysis.reference import GAP  # noqa: PLC0415
-            from ..core.frame import read_png  # noqa: PLC0415
-
-            n, (w, h) = len(lesson.variants), lesson.size
-            try:
-                rgba, _ = read_png(Path(lesson.path).with_suffix(".png"))
-            except (OSError, ValueError):
-                return None
-            if rgba.shape[:2] == (h, n * w + (n - 1) * GAP):
-                self.picture_tex.upload(rgba)
-        return self.picture_tex if self.picture_tex.has_image else None
-
-    def exercise_view(self, lesson, scene: Scene):
-        """The lesson panel's ExerciseView (None without an exercise)."""
-        from .panels.lesson import ExerciseView  # noqa: PLC0415
-
-        status = self.exercise.status(lesson, scene)
-        if status is None:
-            return None
-        target = self.target_tex if self.target_shown is lesson and \
-            self.target_tex.has_image else None
-        attempt = self.attempt_tex if self.attempt_shown is not None and \
-            self.attempt_shown.lesson is lesson and self.attempt_tex.has_image else None
-        failure = None
-        got = self.exercise.target(lesson)
-        if got is not None:
-            failure = got[1]
-        return ExerciseView(status, target, attempt, failure)
-
     def live_error(self, scene: Scene, size):
         """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
         None while the cpu view is not current for `scene` or the numbers for it are still
         being computed. Once per difference, when asked (the statistics panel), on a
         thread: it takes milliseconds a frame cannot spare."""
-        from ..analysis.report import live_error  # noqa: PLC0415
-
         if not self.diff_current(scene, size) or self._diff_gpu is None:
             return None
         key = self._diff_key
@@ -331,12 +297,10 @@ class ViewSet:
         if self._live_job is None or self._live_job[0] != key:
             # the arrays are never written again: _update_diff makes new ones
             self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
-                                                           self.cpu_shown.frame))
+                                                           self.cpu.shown.frame))
         return None
 
     def inspector_data(self, scene: Scene, size, pixel, pinned: bool):
-        from .panels.inspector import InspectorData  # noqa: PLC0415
-
         p = pixel
         w, h = size
         if p is None or not (0 <= p.x < w and 0 <= p.y < h):  # the views were resized
@@ -353,45 +317,10 @@ class ViewSet:
             if self._gpu_pixel_key != key:
                 self._gpu_pixel_key, self._gpu_pixel = key, self.gpu.pixel(p.x, p.y)
             data.gpu = self._gpu_pixel
-        if self.cpu_current(scene, size) and p.y < self.cpu_shown.frame.rgba8.shape[0] \
-                and p.x < self.cpu_shown.frame.rgba8.shape[1]:
-            data.cpu = self.cpu_shown.frame.rgba8[p.y, p.x].copy()
+        rgba = self.cpu.shown.frame.rgba8 if self.cpu.current(scene, size) else None
+        if rgba is not None and p.y < rgba.shape[0] and p.x < rgba.shape[1]:
+            data.cpu = rgba[p.y, p.x].copy()
         return data
-
-    def stats(self, scene: Scene, size, views: dict, tr) -> dict[str, str]:
-        from ..core.features import Features  # noqa: PLC0415
-
-        times = self.times
-        out = {}
-        if times.series("frame").size:
-            out["frame_time"] = f"{times.median_ms('frame'):.1f} ms"
-        gpu_median = times.median_ms("gpu")
-        out["gpu_time"] = f"{self.gpu.seconds * 1000:.2f} ms"
-        if gpu_median == gpu_median:  # not NaN: there were draws
-            out["gpu_time"] = tr("median_of", last=out["gpu_time"],
-                                 median=f"{gpu_median:.2f} ms")
-        if self.cpu_shown is not None and self.cpu_shown.frame is not None:
-            out["cpu_time"] = tr("median_of",
-                                 last=f"{self.cpu_shown.frame.seconds * 1000:.0f} ms",
-                                 median=f"{times.median_ms('cpu'):.0f} ms")
-        if self.fixed_shown is not None and self.fixed_shown.frame is not None:
-            out["fixed_time"] = f"{self.fixed_shown.frame.seconds * 1000:.1f} ms"
-        live = self.live_error(scene, size)
-        if not (views.get("cpu") or views.get("diff")):
-            out["live_error"] = tr("live_off")
-        elif self.cpu_coarse:
-            out["live_error"] = tr("diff_coarse")
-        elif live is None:
-            out["live_error"] = tr("computing")
-        else:
-            out["live_max"] = f"{live.max_abs:.0f}/255"
-            out["live_rmse"] = f"{live.rmse:.2f}/255"
-            out["live_over_2"] = f"{live.over_2 * 100:.2f} %"
-            out["live_pixels"] = f"{live.pixels}"
-        w, h = size
-        out["view_size"] = f"{w}x{h}"
-        out["features"] = Features.from_scene(scene).describe()
-        return out
 
     def gl_renderer(self) -> str:
         return f"{self.ctx.info.get('GL_RENDERER', '?')} ({self.ctx.info.get('GL_VERSION', '?')})"
@@ -407,9 +336,9 @@ class ViewSet:
             self.ctx.screen.use()
 
     def close_workers(self) -> None:
-        for worker in (self.cpu_worker, self.coarse_worker, self.fixed_worker):
-            if worker is not None:
-                worker.close()
+        for view in (self.cpu, self.coarse, self.fixed):
+            if view is not None:
+                view.worker.close()
         self.exercise.close()
         self._stats_pool.shutdown(wait=True)
 
@@ -417,8 +346,8 @@ class ViewSet:
         """The GL objects, while the context is still current."""
         self.retired.flush()
         self.gpu.release()
-        for t in (self.cpu_tex, self.coarse_tex, self.diff_tex, self.fixed_tex, self.target_tex,
-                  self.attempt_tex, self.picture_tex):
+        textures = [v.tex for v in (self.cpu, self.coarse, self.fixed) if v is not None]
+        for t in (*textures, self.diff_tex, self.target_tex, self.attempt_tex):
             t.release()
 
 

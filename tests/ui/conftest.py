@@ -15,7 +15,8 @@ from pyglet.window import mouse  # noqa: E402
 
 from app.core.materials import classic_materials  # noqa: E402
 from app.core.model import Camera, Light, Object, Scene, Shading  # noqa: E402
-from app.ui.app import ViewerApp  # noqa: E402
+from app.ui.app import ViewerApp, wait_cpu, wait_fixed  # noqa: E402, F401  (for the tests)
+from app.ui.panels.stats import numbers  # noqa: E402
 
 
 def sphere_scene(**shading) -> Scene:
@@ -64,16 +65,16 @@ def app(viewer):
     viewer.ui.lang = "eu"
     viewer.ui.pinned = viewer.ui.hover = None
     viewer.widgets.inject.clear()
-    viewer.forget_edits()  # each test starts from the lessons' own scenes
-    if len(viewer.deck):
-        viewer.goto(0)
+    viewer.session.forget()  # each test starts from the lessons' own scenes
+    if len(viewer.session.deck):
+        viewer.do("goto", 0)
     viewer.step()
     return viewer
 
 
 def show(app, scene: Scene, panels: set[str] | None = None) -> None:
     """Put `scene` in the viewer with `panels` open and let a frame draw it."""
-    app.set_scene(scene)
+    app.session.scene = scene
     if panels is not None:
         app.ui.open_panels = set(panels)
     app.step()
@@ -144,3 +145,15 @@ def imgui_textures(app) -> int:
     imgui.set_current_context(app.imgui_ctx)
     going = (imgui.ImTextureStatus.want_destroy, imgui.ImTextureStatus.destroyed)
     return sum(1 for t in imgui.get_platform_io().textures if t.status not in going)
+
+
+def stats_of(app) -> dict[str, str]:
+    """The statistics panel's rows for the scene on screen."""
+    return numbers(app.views, app.session.scene, app.render_size, app.ui.views, app.ui.tr)
+
+
+def inspector_of(app):
+    """The inspector's InspectorData for the pixel inspected now."""
+    ui = app.ui
+    return app.views.inspector_data(app.session.scene, app.render_size, ui.inspected,
+                                    ui.pinned is not None)

@@ -14,7 +14,7 @@ from tests.ui.conftest import center, click, drag, press_key, show, sphere_scene
 
 @pytest.fixture
 def deck(app):
-    if len(app.deck) < 2:
+    if len(app.session.deck) < 2:
         pytest.skip("fewer than two lessons in lessons/")
     return app
 
@@ -23,24 +23,24 @@ def test_an_edit_survives_other_lessons_until_reset_and_undo_brings_it_back(deck
     app = deck
     show(app, spot_scene(), {"lights"})
     drag(app, "light0.spot_cutoff", 0.3, 0.8)
-    edited = app.scene
+    edited = app.session.scene
     assert edited != spot_scene()
     press_key(app, key.PAGEDOWN)
-    assert app.deck.index == 1 and app.scene == app.lesson.scene
+    assert app.session.deck.index == 1 and app.session.scene == app.session.lesson.scene
     press_key(app, key.PAGEUP)
-    assert app.deck.index == 0 and app.scene == edited
+    assert app.session.deck.index == 0 and app.session.scene == edited
     press_key(app, key.HOME, key.MOD_CTRL)  # Reset
-    assert app.scene == app.lesson.scene
+    assert app.session.scene == app.session.lesson.scene
     press_key(app, key.PAGEDOWN)
     press_key(app, key.PAGEUP)
-    assert app.scene == app.lesson.scene  # reset stays reset
+    assert app.session.scene == app.session.lesson.scene  # reset stays reset
     press_key(app, key.Z, key.MOD_CTRL)  # the reset was one step too
-    assert app.scene == edited
+    assert app.session.scene == edited
 
 
 def test_a_slider_drag_is_one_undo_step_and_redo_has_both_keys(app):
     show(app, spot_scene(), {"lights"})
-    start = app.scene
+    start = app.session.scene
     cutoffs = []
     x0, y0, x1, y1 = app.widgets.rects["light0.spot_cutoff"]
     y = app.window.height - (y0 + y1) / 2
@@ -55,20 +55,20 @@ def test_a_slider_drag_is_one_undo_step_and_redo_has_both_keys(app):
         app.window.dispatch_event("on_mouse_drag", x, y, x - prev, 0, mouse.LEFT, 0)
         app.step()
         prev = x
-        cutoffs.append(app.scene.lights[0].spot_cutoff)
+        cutoffs.append(app.session.scene.lights[0].spot_cutoff)
     app.window.dispatch_event("on_mouse_release", prev, y, mouse.LEFT, 0)
     app.step()
     assert len(set(cutoffs)) >= 4, cutoffs  # many Scenes on the way...
-    dragged = app.scene
+    dragged = app.session.scene
     press_key(app, key.Z, key.MOD_CTRL)  # ...one step back
-    assert app.scene == start
+    assert app.session.scene == start
     press_key(app, key.Z, key.MOD_CTRL | key.MOD_SHIFT)
-    assert app.scene == dragged
+    assert app.session.scene == dragged
     press_key(app, key.Z, key.MOD_CTRL)
     press_key(app, key.Y, key.MOD_CTRL)
-    assert app.scene == dragged
+    assert app.session.scene == dragged
     press_key(app, key.Y, key.MOD_CTRL)  # nothing more to redo: nothing changes
-    assert app.scene == dragged
+    assert app.session.scene == dragged
 
 
 def test_arrows_go_to_a_held_slider_and_the_page_keys_always_turn_the_page(deck):
@@ -80,15 +80,15 @@ def test_arrows_go_to_a_held_slider_and_the_page_keys_always_turn_the_page(deck)
     app.window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
     app.step()
     press_key(app, key.DOWN)  # the slider is held: not a lesson key
-    assert app.deck.index == 0
+    assert app.session.deck.index == 0
     app.window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
     app.step()
     app.step()
-    edited = app.scene
+    edited = app.session.scene
     press_key(app, key.DOWN)  # nothing held or focused: the next lesson
-    assert app.deck.index == 1
+    assert app.session.deck.index == 1
     press_key(app, key.UP)
-    assert app.deck.index == 0 and app.scene == edited
+    assert app.session.deck.index == 0 and app.session.scene == edited
 
 
 def edit_as_text(app, wid: str) -> None:
@@ -107,18 +107,18 @@ def edit_as_text(app, wid: str) -> None:
 def test_arrows_and_undo_keys_belong_to_a_text_field_being_typed_in(deck):
     app = deck
     show(app, spot_scene(), {"lights"})
-    before = app.scene
+    before = app.session.scene
     edit_as_text(app, "light0.constant_attenuation")
     press_key(app, key.DOWN)
     press_key(app, key.LEFT)
     press_key(app, key.Z, key.MOD_CTRL)
-    assert app.deck.index == 0 and app.scene == before
+    assert app.session.deck.index == 0 and app.session.scene == before
     # a click on a view leaves the field; then the arrows turn the page again
     click(app, "view.gpu")
     app.step()
     assert not app.imgui.get_io().want_text_input
     press_key(app, key.DOWN)
-    assert app.deck.index == 1
+    assert app.session.deck.index == 1
 
 
 def test_escape_in_a_text_field_leaves_the_field_and_never_closes_the_viewer(deck):
@@ -127,13 +127,13 @@ def test_escape_in_a_text_field_leaves_the_field_and_never_closes_the_viewer(dec
     app = deck
     show(app, spot_scene(), {"lights"})
     edit_as_text(app, "light0.constant_attenuation")
-    before = app.scene
+    before = app.session.scene
     press_key(app, key.ESCAPE)
     closed, app.closed = app.closed, False  # (the viewer goes on for the other tests)
     app.step()
     assert not closed
     assert not app.imgui.get_io().want_text_input  # imgui got the key: the field is left
-    assert app.scene == before
+    assert app.session.scene == before
     press_key(app, key.ESCAPE)  # and with no field, Esc does not close either
     closed, app.closed = app.closed, False
     assert not closed

@@ -11,17 +11,18 @@ from imgui_bundle import implot
 
 from app.core.model import Blend
 from app.ui.state import tr
-from tests.ui.conftest import click, show, sphere_scene, wait_until
+from tests.ui.conftest import click, show, sphere_scene, stats_of, wait_cpu, wait_until
 
 EXERCISE_LESSON = "15-nahasketa.toml"
 ANSWER = Blend("ONE_MINUS_DST_COLOR", "ONE")
 
 
 def goto_lesson(app, name: str) -> None:
-    index = next((i for i, p in enumerate(app.deck.paths) if p.name == name), None)
+    index = next((i for i, p in enumerate(app.session.deck.paths) if p.name == name), None)
     if index is None:
         pytest.skip(f"{name} is not in lessons/")
-    assert app.goto(index)
+    app.do("goto", index)
+    assert app.session.lesson_error is None
     app.step()
 
 
@@ -35,8 +36,9 @@ def settle(app, timeout: float = 30.0) -> int:
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
         app.step()
-        latest = app.exercise.latest
-        if app.exercise.idle and latest is not None and latest.matches(app.lesson, app.scene):
+        latest = app.views.exercise.latest
+        s = app.session
+        if app.views.exercise.idle and latest is not None and latest.matches(s.lesson, s.scene):
             break
         time.sleep(0.005)
     else:
@@ -50,9 +52,9 @@ def settle(app, timeout: float = 30.0) -> int:
 
 def test_the_blending_exercise_is_solved_by_the_answer_and_stays_honest(app):
     goto_lesson(app, EXERCISE_LESSON)
-    assert app.lesson.exercise is not None and "lesson" in app.ui.open_panels
+    assert app.session.lesson.exercise is not None and "lesson" in app.ui.open_panels
     assert settle(app) <= 3
-    st = app.exercise_status()
+    st = app.views.exercise.status(app.session.lesson, app.session.scene)
     assert st.error > st.tolerance == 3
     assert state(app) == "above"
     assert app.widgets.values["exercise.error"] == st.error
@@ -64,11 +66,12 @@ def test_the_blending_exercise_is_solved_by_the_answer_and_stays_honest(app):
     app.step()
     app.widgets.inject["blend.dst"] = ANSWER.dst
     app.step()
-    assert app.scene.objects[1].blend == ANSWER
+    assert app.session.scene.objects[1].blend == ANSWER
     assert state(app) == "computing"  # no verdict carried over from the scene before
     assert settle(app) <= 3
     assert state(app) == "solved"
-    assert app.exercise_status().solved and app.exercise_status().error <= 3
+    st = app.views.exercise.status(app.session.lesson, app.session.scene)
+    assert st.solved and st.error <= 3
 
     # an edit away from the answer: never "Ondo!" for a scene that was not judged
     app.widgets.inject["blend.dst"] = "ZERO"
@@ -82,11 +85,12 @@ def test_the_blending_exercise_is_solved_by_the_answer_and_stays_honest(app):
     app.step()
     click(app, "exercise.target")
     assert app.ui.show_target
-    assert wait_until(app, lambda: app.target_tex.has_image and app.attempt_tex.has_image)
+    vs = app.views
+    assert wait_until(app, lambda: vs.target_tex.has_image and vs.attempt_tex.has_image)
     app.step()
     assert {"exercise.picture.target", "exercise.picture.yours"} <= set(app.widgets.rects)
-    h, w = app.target_tex.size[1], app.target_tex.size[0]
-    assert (w, h) == tuple(app.lesson.size)
+    h, w = app.views.target_tex.size[1], app.views.target_tex.size[0]
+    assert (w, h) == tuple(app.session.lesson.size)
 
 
 def test_the_exercise_says_it_in_english_too(app):
@@ -102,23 +106,24 @@ def test_the_stats_panel_shows_the_live_error_and_plots_the_frame_times(app):
     assert app.implot_ctx is not None
     assert implot.get_current_context() is not None
     show(app, sphere_scene(), {"stats", "shading"})
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     app.step(force=True)  # the panel asks for the numbers: computed off the UI thread
-    assert wait_until(app, lambda: app.live_error() is not None)
+    assert wait_until(app, lambda: app.views.live_error(app.session.scene, app.render_size)
+                      is not None)
     app.step(force=True)
     live = app.widgets.values["stats.live"]
     assert set(live) == {"live_max", "live_rmse", "live_over_2", "live_pixels"}, live
-    err = app.live_error()
+    err = app.views.live_error(app.session.scene, app.render_size)
     assert err.pixels > 1000 and err.max_abs <= 3 and err.rmse <= err.max_abs
     assert live["live_max"] == f"{err.max_abs:.0f}/255"
     assert app.widgets.values["stats.plot"] > 0 and "stats.plot" in app.widgets.rects
-    stats = app.stats()
+    stats = stats_of(app)
     assert {"frame_time", "gpu_time", "cpu_time"} <= set(stats)
     # an edit: the gpu view is new, the cpu one is not yet, so no error is claimed
     app.widgets.inject["shading.model"] = "phong"
     app.step()
     assert app.widgets.values["stats.live"] == {"live_error": tr("computing")}
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     assert wait_until(app, lambda: "live_max" in app.widgets.values["stats.live"])
 
 

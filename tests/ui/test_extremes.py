@@ -12,7 +12,16 @@ import numpy as np
 import pytest
 
 from app.core.model import Fog, Light
-from tests.ui.conftest import center, show, sphere_scene, spot_scene, wait_until
+from tests.ui.conftest import (
+    center,
+    inspector_of,
+    show,
+    sphere_scene,
+    spot_scene,
+    stats_of,
+    wait_cpu,
+    wait_until,
+)
 
 
 def point_scene():
@@ -66,19 +75,19 @@ def test_extreme_values_never_crash_and_never_show_nan(app, name, make, panel, e
     for wid, value in edits:
         got = app.widgets.values[wid]
         assert got == pytest.approx(value), wid
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     # the inspector at the centre of the gpu view
     x, y = center(app, "view.gpu")
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
-    assert wait_until(app, lambda: app.inspector_data().terms is not None)
+    assert wait_until(app, lambda: inspector_of(app).terms is not None)
     assert wait_until(app, lambda: app.formula.entry is not None)  # made with the pixel
-    data = app.inspector_data()
+    data = inspector_of(app)
     assert not any(math.isnan(v) for v in _numbers(data.terms)), name
     texts = [app.formula.text, getattr(app.formula.text, "plain", ""), app.glcode.text,
-             " ".join(app.stats().values()), app.ui.status]
+             " ".join(stats_of(app).values()), app.ui.status]
     for text in texts:
         assert "nan" not in text.lower().replace("nahasketa", ""), (name, text[:300])
     # the views agree: no renderer drew garbage where the other drew a picture
-    assert app.diff.max <= 8 or app.diff.share_over_2 < 1.0, (name, app.diff.max,
-                                                              app.diff.share_over_2)
+    assert app.views.diff.max <= 8 or app.views.diff.share_over_2 < 1.0, (name, app.views.diff.max,
+                                                              app.views.diff.share_over_2)
 

@@ -49,7 +49,7 @@ def test_f1_shows_every_shortcut_in_both_languages_and_escape_closes_it(app):
 def test_ctrl_s_saves_a_lesson_that_loads_back_to_the_same_scene_and_never_overwrites(app):
     show(app, spot_scene(), {"lights"})
     drag(app, "light0.spot_cutoff", 0.3, 0.8)
-    edited = app.scene
+    edited = app.session.scene
     folder = app.ui.shot_dir
     before = set(folder.glob("*.toml")) if folder.exists() else set()
     press_key(app, key.S, key.MOD_CTRL)
@@ -59,42 +59,44 @@ def test_ctrl_s_saves_a_lesson_that_loads_back_to_the_same_scene_and_never_overw
     text = path.read_text(encoding="utf-8")
     lesson = load_lesson(path)
     assert lesson.scene == canonical_scene(edited)
-    assert lesson.title.startswith(app.lesson.title) and "aldatua" in lesson.title
-    assert app.lesson.text.strip()[:40] in lesson.text  # the text kept, a note added
+    assert lesson.title.startswith(app.session.lesson.title) and "aldatua" in lesson.title
+    assert app.session.lesson.text.strip()[:40] in lesson.text  # the text kept, a note added
     press_key(app, key.S, key.MOD_CTRL)
     again = set(folder.glob("*.toml")) - before - {path}
     assert len(again) == 1 and path.read_text(encoding="utf-8") == text
     assert not list(folder.glob(".*.tmp"))
     # it opens like any lesson, dropped on the window
-    app.reset()
+    app.do("reset")
     app.window.dispatch_event("on_file_drop", 10, 10, [str(path)])
     app.step()
-    assert app.lesson.path == path.resolve() and app.scene == canonical_scene(edited)
-    assert str(path.absolute()) in app.recent
+    s = app.session
+    assert s.lesson.path == path.resolve() and s.scene == canonical_scene(edited)
+    assert str(path.absolute()) in app.session.recent
 
 
 def test_dropped_files_open_an_obj_a_screenshot_and_refuse_others(app, tmp_path):
     show(app, spot_scene(), {"lights"})
-    n = len(app.scene.objects)
+    n = len(app.session.scene.objects)
     app.window.dispatch_event("on_file_drop", 10, 10, [str(OBJ)])
     app.step()
-    assert len(app.scene.objects) == n + 1 and app.scene.objects[-1].mesh.endswith(".obj")
-    assert app.gpu.scene is app.scene  # drawn
+    objects = app.session.scene.objects
+    assert len(objects) == n + 1 and objects[-1].mesh.endswith(".obj")
+    assert app.views.gpu.scene is app.session.scene  # drawn
     shot_scene = replace(spot_scene(), background=(0.3, 0.1, 0.1, 1.0))
-    app.set_scene(shot_scene)
+    app.session.scene = shot_scene
     app.step()
     path = app.screenshot("gpu", (32, 32)).result(timeout=30)
-    app.reset()
+    app.do("reset")
     app.window.dispatch_event("on_file_drop", 10, 10, [str(path)])
     app.step()
-    assert app.scene == shot_scene
+    assert app.session.scene == shot_scene
     for bad in (tmp_path / "notes.txt", tmp_path / "missing.toml", tmp_path / "broken.obj"):
         if bad.name != "missing.toml":
             bad.write_text("v 1 2\nf 1 2 3\n" if bad.suffix == ".obj" else "x")
-        before = app.scene
+        before = app.session.scene
         app.window.dispatch_event("on_file_drop", 10, 10, [str(bad)])
         app.step()
-        assert app.scene == before
+        assert app.session.scene == before
         assert bad.name in app.ui.status, (bad, app.ui.status)
 
 

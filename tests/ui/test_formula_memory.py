@@ -25,10 +25,11 @@ def test_every_frame_of_a_drag_is_typeset_with_its_numbers_and_memory_stays_boun
         app.step(force=True)
     before = imgui_textures(app)
     typeset, released, made = images.typeset, images.released, images.made
-    light = app.scene.lights[0]
+    light = app.session.scene.lights[0]
     for k in range(40):
         g = 0.2 + 0.015 * k
-        app.set_scene(replace(app.scene, lights=(replace(light, diffuse=(g, 0.5, 0.5, 1.0)),)))
+        app.session.scene = replace(app.session.scene,
+                                    lights=(replace(light, diffuse=(g, 0.5, 0.5, 1.0)),))
         app.step(force=True)
         # this frame's formula carries this frame's value, typeset (not plain text)
         assert f"{g:.3f}" in app.formula.text, k

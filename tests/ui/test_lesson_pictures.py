@@ -20,7 +20,7 @@ PLACES = re.compile(r"\b(ezker|eskuin|left|right)", re.IGNORECASE)
 
 
 def _open(app, lesson) -> None:
-    app.goto(app.deck.find(lesson.path))
+    app.do("goto", app.session.deck.find(lesson.path))
     app.ui.open_panels.add("lesson")
     for _ in range(3):
         app.step(force=True)
@@ -36,7 +36,7 @@ def test_every_lesson_with_variants_shows_its_picture_and_a_button_per_variant(a
     for k in range(n):
         assert f"lesson.variant.{k}" in app.widgets.rects
     shown = [k for k in range(n) if app.widgets.values[f"lesson.variant.{k}.shown"]]
-    assert shown == [k for k, v in enumerate(lesson.variants) if v.scene == app.scene]
+    assert shown == [k for k, v in enumerate(lesson.variants) if v.scene == app.session.scene]
 
 
 def test_a_text_that_speaks_of_left_and_right_has_the_pictures_to_point_at():
@@ -50,20 +50,20 @@ def test_a_text_that_speaks_of_left_and_right_has_the_pictures_to_point_at():
 def test_a_variant_button_and_a_click_on_the_picture_put_it_in_the_views_undoably(app):
     lesson = next(le for le in LESSONS if le.slug.startswith("01-"))
     _open(app, lesson)
-    before = app.scene
+    before = app.session.scene
     assert before == lesson.variants[1].scene  # the lesson opens on its lit variant
     click(app, "lesson.variant.0")
-    assert app.scene == lesson.variants[0].scene and not app.scene.lighting
+    assert app.session.scene == lesson.variants[0].scene and not app.session.scene.lighting
     app.step()
     assert app.widgets.values["lesson.variant.0.shown"]
     assert not app.widgets.values["lesson.variant.1.shown"]
-    assert app.gpu.scene is app.scene  # drawn
+    assert app.views.gpu.scene is app.session.scene  # drawn
     press_key(app, key.Z, key.MOD_CTRL)
-    assert app.scene == before
+    assert app.session.scene == before
     # the left half of the picture is the first variant
     x0, y0, x1, y1 = app.widgets.rects["lesson.picture"]
     click_at(app, x0 + (x1 - x0) * 0.25, app.window.height - (y0 + y1) / 2)
-    assert app.scene == lesson.variants[0].scene
+    assert app.session.scene == lesson.variants[0].scene
 
 
 def test_every_label_the_panels_write_has_its_glyphs_in_the_ui_font(app):

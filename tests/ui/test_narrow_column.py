@@ -26,8 +26,9 @@ def test_no_edit_widget_is_cut_on_the_right(sized, size, lang):  # noqa: F811
     app.ui.lang = lang
     cut = {}
     errata_opened = False
-    for index in range(len(app.deck)):
-        if not app.goto(index):
+    for index in range(len(app.session.deck)):
+        app.do("goto", index)
+        if app.session.lesson_error:
             continue
         app.ui.open_panels.update(EDIT_PANELS)
         app.step(force=True)
@@ -40,6 +41,6 @@ def test_no_edit_widget_is_cut_on_the_right(sized, size, lang):  # noqa: F811
         assert "window.edit" in app.widgets.rects
         bad = overflowing(app)
         if bad:
-            cut[app.lesson.slug] = bad
+            cut[app.session.lesson.slug] = bad
     assert errata_opened
     assert not cut, cut

@@ -93,14 +93,14 @@ CASES = [
                          ids=[c[2] for c in CASES])
 def test_a_widget_value_goes_into_the_scene_and_comes_back(app, panel, make, wid, value, held):
     show(app, make(), {panel})
-    before = app.scene
+    before = app.session.scene
     app.step()
-    assert app.scene is before, "a frame without input must not touch the Scene"
+    assert app.session.scene is before, "a frame without input must not touch the Scene"
     assert wid in app.widgets.values, sorted(app.widgets.values)
     app.widgets.inject[wid] = value
     app.step()
-    assert app.scene is not before
-    got = held(app.scene)
+    assert app.session.scene is not before
+    got = held(app.session.scene)
     assert got == pytest.approx(value) if not isinstance(value, str) else got == value
     app.step()
     shown = app.widgets.values.get(wid)
@@ -116,14 +116,14 @@ def test_blend_factors_every_one_of_the_eleven(app):
     for src in BLEND_FACTORS:
         app.widgets.inject["blend.src"] = src
         app.step()
-        assert app.scene.objects[1].blend.src == src
+        assert app.session.scene.objects[1].blend.src == src
     for dst in BLEND_FACTORS:
         app.widgets.inject["blend.dst"] = dst
         app.step()
         if dst == "SRC_ALPHA_SATURATE":  # GL allows it as a source factor only
-            assert app.scene.objects[1].blend.dst != dst
+            assert app.session.scene.objects[1].blend.dst != dst
         else:
-            assert app.scene.objects[1].blend.dst == dst
+            assert app.session.scene.objects[1].blend.dst == dst
 
 
 def test_blend_presets_are_the_lectures_examples(app):
@@ -132,34 +132,35 @@ def test_blend_presets_are_the_lectures_examples(app):
     app.step()
     app.widgets.inject["blend.preset_half"] = True
     app.step()
-    obj = app.scene.objects[1]
+    obj = app.session.scene.objects[1]
     assert obj.blend == Blend("SRC_ALPHA", "SRC_ALPHA") and obj.material.diffuse[3] == 0.5
     app.widgets.inject["blend.preset_quarter"] = True
     app.step()
-    obj = app.scene.objects[1]
+    obj = app.session.scene.objects[1]
     assert obj.blend == Blend("SRC_ALPHA", "ONE_MINUS_SRC_ALPHA")
     assert obj.material.diffuse[3] == 0.75
     app.widgets.inject["blend.preset_additive"] = True
     app.step()
-    assert app.scene.objects[1].blend == Blend("SRC_ALPHA", "ONE")
+    assert app.session.scene.objects[1].blend == Blend("SRC_ALPHA", "ONE")
     # 3D: opaque first, the transparent ones after with glDepthMask(GL_FALSE)
-    app.set_scene(replace(app.scene, objects=tuple(reversed(app.scene.objects))))
+    s = app.session
+    s.scene = replace(s.scene, objects=tuple(reversed(s.scene.objects)))
     app.step()
     app.widgets.inject["blend.preset_3d"] = True
     app.step()
-    objs = app.scene.objects
+    objs = app.session.scene.objects
     assert objs[0].blend is None and objs[0].depth_mask
     assert objs[1].blend is not None and not objs[1].depth_mask
 
 
 def test_draw_order_moves_the_selected_object(app):
     show(app, two_objects(), {"blend"})
-    names = [o.name or o.mesh for o in app.scene.objects]
+    names = [o.name or o.mesh for o in app.session.scene.objects]
     app.ui.selected_object = 1
     app.step()
     app.widgets.inject["blend.up"] = True
     app.step()
-    assert [o.name or o.mesh for o in app.scene.objects] == names[::-1]
+    assert [o.name or o.mesh for o in app.session.scene.objects] == names[::-1]
     assert app.ui.selected_object == 0
 
 
@@ -168,10 +169,10 @@ def test_the_material_table_picker_sets_a_classic_material(app):
     assert "material.pick.emerald" in app.widgets.rects
     app.widgets.inject["material.pick.emerald"] = True
     app.step()
-    assert app.scene.objects[0].material == classic_materials()["emerald"]
+    assert app.session.scene.objects[0].material == classic_materials()["emerald"]
     app.widgets.inject["material.shininess"] = 3.0
     app.step()
-    assert app.scene.objects[0].material.name == ""  # edited: no longer the table's
+    assert app.session.scene.objects[0].material.name == ""  # edited: no longer the table's
 
 
 def test_fog_panel_round_trips_mode_start_end_density_distance(app):
@@ -184,7 +185,7 @@ def test_fog_panel_round_trips_mode_start_end_density_distance(app):
                              ("fog.density", 0.35, lambda f: f.density)]:
         app.widgets.inject[wid] = value
         app.step()
-        got = held(app.scene.fog)
+        got = held(app.session.scene.fog)
         assert (got == value if isinstance(value, str) else got == pytest.approx(value)), (wid, got)
     app.step()
     plot = app.widgets.values["fog.plot"]
@@ -196,23 +197,23 @@ def test_lights_add_up_to_eight_remove_and_change_type(app):
     for n in range(2, 9):
         app.widgets.inject["lights.add"] = True
         app.step()
-        assert len(app.scene.lights) == n
-        assert app.scene.lights[-1].diffuse[:3] != (0.0, 0.0, 0.0)
+        assert len(app.session.scene.lights) == n
+        assert app.session.scene.lights[-1].diffuse[:3] != (0.0, 0.0, 0.0)
     app.step()
     assert "lights.add" not in app.widgets.rects  # GL has GL_LIGHT0..7
     app.ui.selected_light = 3
     app.step()
     app.widgets.inject["light3.type"] = "spot"
     app.step()
-    spot = app.scene.lights[3]
+    spot = app.session.scene.lights[3]
     assert spot.type == "spot" and spot.spot_cutoff <= 90
     app.widgets.inject["light3.type"] = "directional"
     app.step()
-    d = app.scene.lights[3]
+    d = app.session.scene.lights[3]
     assert d.type == "directional" and d.spot_cutoff == Light().spot_cutoff
     app.widgets.inject["lights.remove"] = True
     app.step()
-    assert len(app.scene.lights) == 7
+    assert len(app.session.scene.lights) == 7
 
 
 def test_sliders_keep_to_gls_ranges(app):
@@ -227,9 +228,10 @@ def test_sliders_keep_to_gls_ranges(app):
     ]:
         app.widgets.inject[wid] = value
         app.step()
-        assert held(app.scene) == limit, wid
-    assert app.scene.objects[0].material.diffuse[1] == 0.0
-    assert app.scene.objects[0].material.diffuse[2] == app.scene.objects[0].material.diffuse[2]
+        assert held(app.session.scene) == limit, wid
+    assert app.session.scene.objects[0].material.diffuse[1] == 0.0
+    objects = app.session.scene.objects
+    assert objects[0].material.diffuse[2] == objects[0].material.diffuse[2]
 
 
 def test_every_panel_draws_in_both_languages_without_touching_the_scene(app):
@@ -240,5 +242,5 @@ def test_every_panel_draws_in_both_languages_without_touching_the_scene(app):
         app.ui.lang = lang
         app.step()
         app.step()
-        assert app.scene is scene
+        assert app.session.scene is scene
     assert isinstance(app.widgets, Widgets) and len(app.widgets.values) > 30

@@ -63,7 +63,7 @@ def test_f5_gives_the_views_most_of_the_window_and_tab_brings_the_panels(sized, 
     app.step(force=True)
     assert app.ui.presentation and not app.ui.panels_folded
     click(app, "shading.model.flat")
-    assert app.scene.shading.model == "flat"
+    assert app.session.scene.shading.model == "flat"
     assert any(k.startswith("light0.") for k in app.widgets.rects)
     assert any(k.startswith("material.") for k in app.widgets.rects)
     click(app, "views.panels")  # the toolbar's button folds them again
@@ -82,9 +82,9 @@ def test_the_lesson_navigation_stays_inside_a_small_window(sized, size):
     for wid in ("lesson.prev", "lesson.next", "lesson.reset", "view.gpu"):
         x0, y0, x1, y1 = app.widgets.rects[wid]
         assert 0 <= x0 and x1 <= w and 0 <= y0 and y1 <= h, (wid, (x0, y0, x1, y1))
-    if len(app.deck) > 1:
+    if len(app.session.deck) > 1:
         click(app, "lesson.next")
-        assert app.deck.index == 1
+        assert app.session.deck.index == 1
 
 
 def test_in_presentation_every_variant_button_is_in_sight_in_the_lesson_strip(sized):
@@ -103,7 +103,7 @@ def test_in_presentation_every_variant_button_is_in_sight_in_the_lesson_strip(si
         lesson = load_lesson(path)
         if not lesson.variants:
             continue
-        app.goto(app.deck.find(path))
+        app.do("goto", app.session.deck.find(path))
         for _ in range(3):
             app.step(force=True)
         px0, py0, px1, py1 = app.widgets.rects["panel.lesson"]

@@ -75,17 +75,18 @@ def test_every_lesson_text_is_typeset_and_seeing_it_again_costs_no_texture(app, 
     counts = []
     seen: set[str] = set()
     for _ in range(2):
-        for index in range(len(app.deck)):
-            if not app.goto(index):
+        for index in range(len(app.session.deck)):
+            app.do("goto", index)
+            if app.session.lesson_error:
                 continue
             app.ui.open_panels |= {"lesson", "formula"}
             app.step(force=True)
             app.step(force=True)
-            assert not app.md.rich.as_text, (app.lesson.slug, app.md.rich.as_text)
-            text = lesson_text(app.lesson, lang)
+            assert not app.md.rich.as_text, (app.session.lesson.slug, app.md.rich.as_text)
+            text = lesson_text(app.session.lesson, lang)
             inline = {r.text for b in blocks(text) if b.kind in ("p", "li", "note")
                       for r in runs(b.text) if r.kind == "math"}
-            assert inline <= set(app.md.rich.drawn), (app.lesson.slug, inline)  # typeset
+            assert inline <= set(app.md.rich.drawn), (app.session.lesson.slug, inline)  # typeset
             seen |= inline
         counts.append(imgui_textures(app))
     assert len(seen) > 50  # the lessons' inline formulas

@@ -12,8 +12,8 @@ from pyglet.window import key
 from app.core.frame import read_png, write_png_atomic
 from app.core.scene_io import scene_from_toml
 from app.ui import screenshot as shot
-from app.ui.app import TargetError, ViewerApp
-from app.ui.state import LessonDeck, UiState
+from app.ui.session import LessonSession, TargetError
+from app.ui.state import LessonDeck
 from app.ui.views import orbit
 from tests.ui.conftest import press_key, show, spot_scene, wait_until
 
@@ -31,21 +31,21 @@ def test_a_view_screenshot_embeds_the_scene_and_reloads_equal(app):
         rgba, text = read_png(path)
         assert rgba.shape == (64, 96, 4)
         assert text[shot.VIEW_KEY] == view
-        assert scene_from_toml(text[shot.SCENE_KEY]) == app.scene
+        assert scene_from_toml(text[shot.SCENE_KEY]) == app.session.scene
         scene, lesson_name, _ = shot.load(path)
-        assert scene == app.scene
-        if app.lesson is not None:
-            assert lesson_name == app.lesson.path.name
+        assert scene == app.session.scene
+        if app.session.lesson is not None:
+            assert lesson_name == app.session.lesson.path.name
 
 
 def test_the_window_screenshot_is_the_window_with_the_scene(app):
     show(app, edited_scene(app), {"lights", "shading"})
     press_key(app, key.F12)  # F12: the window, read back at the end of the frame
-    path = app.last_shot.result(timeout=30)
+    path = app.files.last_shot.result(timeout=30)
     rgba, text = read_png(path)
     assert rgba.shape == (720, 1280, 4)
     assert rgba[..., :3].std() > 10
-    assert scene_from_toml(text[shot.SCENE_KEY]) == app.scene
+    assert scene_from_toml(text[shot.SCENE_KEY]) == app.session.scene
     assert wait_until(app, lambda: str(path) in app.ui.status)
 
 
@@ -65,20 +65,19 @@ def test_screenshots_get_new_numbered_names_and_never_overwrite(tmp_path):
 
 def test_opening_a_screenshot_restores_its_scene(app, tmp_path):
     show(app, edited_scene(app), {"lights"})
-    wanted = app.scene
+    wanted = app.session.scene
     path = app.screenshot("gpu", (32, 32)).result(timeout=30)
-    app.reset()  # (a lesson change keeps the edit now)
-    assert app.scene != wanted
-    app._open_target(str(path))
-    assert app.scene == wanted
+    app.do("reset")  # (a lesson change keeps the edit now)
+    assert app.session.scene != wanted
+    app.session.open_target(str(path))
+    assert app.session.scene == wanted
 
 
 def test_a_png_without_a_scene_is_refused_with_one_line(tmp_path):
     p = write_png_atomic(tmp_path / "plain.png", np.zeros((2, 2, 4), np.uint8))
-    app = ViewerApp.__new__(ViewerApp)  # only the target logic: no window
-    app.ui, app.deck, app.lesson, app.lesson_error = UiState(), LessonDeck([]), None, None
+    session = LessonSession(LessonDeck([]))  # only the target logic: no window
     with pytest.raises(TargetError) as e:
-        app._open_target(str(p))
+        session.open_target(str(p))
     assert "argitasuna-scene" in str(e.value) and "\n" not in str(e.value)
 
 
@@ -90,7 +89,7 @@ def test_every_attenuation_0_saves_and_reopens(app):
     show(app, replace(s, lights=(light,)), {"lights"})
     path = app.screenshot("gpu", (16, 16)).result(timeout=30)
     assert wait_until(app, lambda: str(path) in app.ui.status)
-    assert shot.load(path)[0] == app.scene
+    assert shot.load(path)[0] == app.session.scene
 
 
 def test_a_scene_that_would_not_reopen_is_named_when_saved():

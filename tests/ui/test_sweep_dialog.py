@@ -80,7 +80,7 @@ def test_the_dialog_writes_a_log_sweep_beside_the_screenshots(app):
         assert im.n_frames == 4
         _, sweep = sweep_from_toml(im.info["comment"].decode())
     assert [v[0] for v in sweep.values] == pytest.approx([1, 128 ** (1 / 3), 128 ** (2 / 3), 128])
-    assert sweep.base == app.scene
+    assert sweep.base == app.session.scene
     assert dialog.request is None  # the dialog closed
 
 

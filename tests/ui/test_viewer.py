@@ -16,92 +16,96 @@ from tests.ui.conftest import (
     center,
     click,
     drag,
+    inspector_of,
     press_key,
     show,
     sphere_scene,
     spot_scene,
+    wait_cpu,
+    wait_fixed,
     wait_until,
 )
 
 
 def test_clicking_the_shading_toggle_changes_the_scene_and_the_gpu_pixels(app):
     show(app, sphere_scene(model="gouraud"), {"shading", "lights"})
-    before = app.gpu.read()
+    before = app.views.gpu.read()
     click(app, "shading.model.flat")
-    assert app.scene.shading.model == "flat"
-    assert app.gpu.scene is app.scene  # drawn in the frame of the click
-    after = app.gpu.read()
+    assert app.session.scene.shading.model == "flat"
+    assert app.views.gpu.scene is app.session.scene  # drawn in the frame of the click
+    after = app.views.gpu.read()
     changed = np.abs(after.astype(int) - before.astype(int)).max(axis=2) > 0
     assert changed.mean() > 0.01, "flat shading should change many pixels of the sphere"
     click(app, "shading.model.phong")
-    assert app.scene.shading.model == "phong"
+    assert app.session.scene.shading.model == "phong"
 
 
 def test_dragging_a_light_slider_updates_the_gpu_and_the_cpu_view(app):
     show(app, spot_scene(), {"lights"})
-    assert app.wait_cpu()
-    gpu_before, cpu_before = app.gpu.read(), app.cpu_shown.frame.rgba8.copy()
-    cutoff_before = app.scene.lights[0].spot_cutoff
+    assert wait_cpu(app)
+    gpu_before, cpu_before = app.views.gpu.read(), app.views.cpu.shown.frame.rgba8.copy()
+    cutoff_before = app.session.scene.lights[0].spot_cutoff
     drag(app, "light0.spot_cutoff", 0.3, 0.8)
-    cutoff = app.scene.lights[0].spot_cutoff
+    cutoff = app.session.scene.lights[0].spot_cutoff
     assert cutoff > cutoff_before + 10, (cutoff_before, cutoff)
-    assert app.gpu.scene is app.scene
-    assert not np.array_equal(app.gpu.read(), gpu_before)
-    assert app.wait_cpu()
-    cpu_after = app.cpu_shown.frame.rgba8
-    assert app.cpu_shown.scene == app.scene
+    assert app.views.gpu.scene is app.session.scene
+    assert not np.array_equal(app.views.gpu.read(), gpu_before)
+    assert wait_cpu(app)
+    cpu_after = app.views.cpu.shown.frame.rgba8
+    assert app.views.cpu.shown.scene == app.session.scene
     assert not np.array_equal(cpu_after, cpu_before)
     # both views show the same wider cone
-    assert app.diff.max <= 8, app.diff.max
+    assert app.views.diff.max <= 8, app.views.diff.max
 
 
 def test_the_cpu_view_renders_off_the_ui_thread_and_says_so_until_current(app):
     show(app, spot_scene(), {"lights"})
-    assert app.wait_cpu()
-    light = app.scene.lights[0]
-    app.set_scene(replace(app.scene, lights=(replace(light, spot_exponent=20.0),)))
+    assert wait_cpu(app)
+    light = app.session.scene.lights[0]
+    app.session.scene = replace(app.session.scene, lights=(replace(light, spot_exponent=20.0),))
     t0 = time.perf_counter()
     app.step()
     step_seconds = time.perf_counter() - t0
-    assert not app.cpu_current()  # "kalkulatzen..." over the old picture
-    assert app.gpu.scene is app.scene
-    assert app.wait_cpu()
+    # "kalkulatzen..." over the old picture
+    assert not app.views.cpu.current(app.session.scene, app.render_size)
+    assert app.views.gpu.scene is app.session.scene
+    assert wait_cpu(app)
     # the frame that sent the edit did not wait for the cpu reference
-    assert step_seconds < app.cpu_shown.frame.seconds + 0.05
+    assert step_seconds < app.views.cpu.shown.frame.seconds + 0.05
 
 
 def test_lesson_keys_move_between_lessons(app):
-    if len(app.deck) < 3:
+    if len(app.session.deck) < 3:
         pytest.skip("fewer than three lessons in lessons/")
-    assert app.deck.index == 0
+    assert app.session.deck.index == 0
     press_key(app, key.PAGEDOWN)
-    assert app.deck.index == 1 and app.scene == app.lesson.scene
+    assert app.session.deck.index == 1 and app.session.scene == app.session.lesson.scene
     press_key(app, key.RIGHT)
-    assert app.deck.index == 2
+    assert app.session.deck.index == 2
     press_key(app, key.PAGEUP)
-    assert app.deck.index == 1
+    assert app.session.deck.index == 1
     press_key(app, key.LEFT)
     press_key(app, key.UP)  # stays on the first: a clicker pressed once too often
-    assert app.deck.index == 0
+    assert app.session.deck.index == 0
     press_key(app, key.DOWN)
-    assert app.deck.index == 1
-    assert app.caption.endswith(app.lesson.title)
+    assert app.session.deck.index == 1
+    assert app.caption.endswith(app.session.lesson.title)
 
 
 def test_lesson_buttons_and_reset(app):
-    if len(app.deck) < 2:
+    if len(app.session.deck) < 2:
         pytest.skip("fewer than two lessons in lessons/")
     app.ui.open_panels.add("lesson")
     app.step()
     click(app, "lesson.next")
-    assert app.deck.index == 1
-    lesson_scene = app.lesson.scene
-    app.set_scene(replace(app.scene, camera=Camera(eye=(3.0, 1.0, 2.0))))
+    assert app.session.deck.index == 1
+    lesson_scene = app.session.lesson.scene
+    app.session.scene = replace(app.session.scene, camera=Camera(eye=(3.0, 1.0, 2.0)))
     app.step()
     click(app, "lesson.reset")
-    assert app.scene == lesson_scene
+    assert app.session.scene == lesson_scene
     click(app, "lesson.prev")
-    assert app.deck.index == 0
+    assert app.session.deck.index == 0
 
 
 def test_f5_is_presentation_mode_with_large_fonts(app):
@@ -116,7 +120,7 @@ def test_f5_is_presentation_mode_with_large_fonts(app):
 
 def test_dragging_a_view_orbits_the_camera_and_the_wheel_zooms(app):
     show(app, sphere_scene(), {"shading"})
-    cam = app.scene.camera
+    cam = app.session.scene.camera
     r0 = np.linalg.norm(np.subtract(cam.eye, cam.target))
     x, y = center(app, "view.gpu")
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
@@ -128,23 +132,23 @@ def test_dragging_a_view_orbits_the_camera_and_the_wheel_zooms(app):
         app.step()
     app.window.dispatch_event("on_mouse_release", x + 30, y, mouse.LEFT, 0)
     app.step()
-    moved = app.scene.camera
+    moved = app.session.scene.camera
     assert moved.eye != cam.eye
     assert np.linalg.norm(np.subtract(moved.eye, moved.target)) == pytest.approx(r0)
-    assert app.gpu.scene is app.scene
+    assert app.views.gpu.scene is app.session.scene
     app.window.dispatch_event("on_mouse_scroll", x, y, 0, 2)
     app.step()
-    r = np.linalg.norm(np.subtract(app.scene.camera.eye, app.scene.camera.target))
+    r = np.linalg.norm(np.subtract(app.session.scene.camera.eye, app.session.scene.camera.target))
     assert r < r0 * 0.9
 
 
 def test_the_inspector_shows_the_terms_at_the_pointed_pixel(app):
     show(app, sphere_scene(model="phong"), {"shading", "inspector", "formula"})
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     x, y = center(app, "view.cpu")
     app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
-    assert wait_until(app, lambda: app.inspector_data().terms is not None)
-    data = app.inspector_data()
+    assert wait_until(app, lambda: inspector_of(app).terms is not None)
+    data = inspector_of(app)
     assert data.pixel.view == "cpu"
     frags = data.terms.fragments
     assert len(frags) == 1 and frags[0].lighting is not None
@@ -175,28 +179,28 @@ def test_the_fixed_function_view_draws_where_it_applies(app):
     app.ui.views["fixed"] = True
     app.step()
     assert "fixed" in app.visible_views()
-    if not app.wait_fixed(timeout=60):
-        err = app.fixed_shown.error if app.fixed_shown else "no answer"
+    if not wait_fixed(app, timeout=60):
+        err = app.views.fixed.shown.error if app.views.fixed.shown else "no answer"
         pytest.skip(f"Mesa's fixed function is not available here: {err}")
-    assert app.wait_cpu()
-    fixed = app.fixed_shown.frame.rgba8.astype(int)
-    cpu = app.cpu_shown.frame.rgba8.astype(int)
+    assert wait_cpu(app)
+    fixed = app.views.fixed.shown.frame.rgba8.astype(int)
+    cpu = app.views.cpu.shown.frame.rgba8.astype(int)
     assert np.abs(fixed - cpu).max(axis=2).mean() < 1.0
     # Phong shading is not fixed function's: the view steps aside and says why
     click(app, "shading.model.phong")
     assert "fixed" not in app.visible_views()
-    assert "fixed_phong" in app.fixed_notes()
+    assert "fixed_phong" in app.views.fixed_notes(app.session.scene)
 
 
 def test_a_material_edit_reaches_the_cpu_view(app):
     show(app, sphere_scene(), {"material"})
-    assert app.wait_cpu()
-    before = app.cpu_shown.frame.rgba8.copy()
+    assert wait_cpu(app)
+    before = app.views.cpu.shown.frame.rgba8.copy()
     app.widgets.inject["material.pick.emerald"] = True
     app.step()
-    assert app.wait_cpu()
-    assert not np.array_equal(app.cpu_shown.frame.rgba8, before)
-    assert app.diff.max <= 3, app.diff.max
+    assert wait_cpu(app)
+    assert not np.array_equal(app.views.cpu.shown.frame.rgba8, before)
+    assert app.views.diff.max <= 3, app.views.diff.max
 
 
 def test_a_headless_viewer_stepped_without_pause_does_not_queue_frames(app):

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 SCRIPT = textwrap.dedent(r"""
     import json, sys
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
     app.ui.open_panels |= {"shading", "lights", "material", "lesson", "formula"}
@@ -32,13 +32,13 @@ SCRIPT = textwrap.dedent(r"""
     for _ in range(5):
         app.step()
         frames += 1
-    current = app.wait_cpu(30)
+    current = wait_cpu(app, 30)
     future = app.screenshot("window")
     app.step()
     path = str(future.result(timeout=30))
     out = {"path": path, "frames": frames, "cpu_current": current,
            "window": type(app.window).__name__, "rects": app.widgets.rects,
-           "scene": app.scene.__repr__()[:80]}
+           "scene": app.session.scene.__repr__()[:80]}
     app.close()
     print(json.dumps(out))
 """)
@@ -109,7 +109,7 @@ CLASSROOM = textwrap.dedent(r"""
     import json, shutil, subprocess, sys
     from dataclasses import replace
     from pathlib import Path
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu
     from tests.ui import window_steps as steps
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])
@@ -155,25 +155,25 @@ CLASSROOM = textwrap.dedent(r"""
         pump(3)
 
     pump(5)
-    app.goto(10)  # lesson 11, the spotlight: the report's case
+    app.do("goto", 10)  # lesson 11, the spotlight: the report's case
     pump(3)
     sizes = [(640, 480), (800, 600), (1920, 1080), (1024, 768), (640, 480), (1280, 720),
              (1600, 900), (700, 520), (1366, 768), (1920, 1080), (800, 600), (1280, 720)]
     for k, (w, h) in enumerate(sizes):
         if k % 3 == 1:  # right after a lesson change
-            index = app.deck.index
+            index = app.session.deck.index
             press("Next")
-            wait(lambda: app.deck.index != index, 10)
+            wait(lambda: app.session.deck.index != index, 10)
             log["after_lesson_change"] += 1
         elif k % 3 == 2:  # while the cpu reference renders a new scene
-            cam = app.scene.camera
-            app.set_scene(replace(app.scene, camera=replace(
+            cam = app.session.scene.camera
+            app.session.scene = (replace(app.session.scene, camera=replace(
                 cam, eye=(cam.eye[0] + 0.3, cam.eye[1], cam.eye[2]))))
             app.step(force=True)
-            if not app.cpu_worker.idle:
+            if not app.views.cpu.worker.idle:
                 log["during_cpu"] += 1
         resize(w, h)
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
 
     press("F11")
     log["fullscreen_on"] = wait(lambda: app.window.fullscreen, 10) and wait(
@@ -182,15 +182,15 @@ CLASSROOM = textwrap.dedent(r"""
     # presentation on the full screen: a variant of lesson 07 clicked in the lesson's
     # pictures, whose buttons must be in sight in the short lesson strip
     if xdotool:
-        app.goto(app.deck.find(Path("lessons/07-ispilu-isla-phong.toml")))
+        app.do("goto", app.session.deck.find(Path("lessons/07-ispilu-isla-phong.toml")))
         press("F5"); pump(5)
-        before_variant = app.scene
+        before_variant = app.session.scene
         point_at("lesson.variant.3")
         subprocess.run([xdotool, "click", "1"], check=True)
         pump(4)
-        log["variant_clicked"] = app.scene == app.lesson.variants[3].scene
+        log["variant_clicked"] = app.session.scene == app.session.lesson.variants[3].scene
         press("ctrl+z"); pump(3)
-        log["variant_undone"] = app.scene == before_variant
+        log["variant_undone"] = app.session.scene == before_variant
         press("F5"); pump(3)
     press("F11")
     log["fullscreen_off"] = wait(lambda: not app.window.fullscreen, 10) and wait(
@@ -198,48 +198,49 @@ CLASSROOM = textwrap.dedent(r"""
     log["size_after_fullscreen"] = list(app.window.get_size())
     pump(3)
 
-    app.goto(0)
+    app.do("goto", 0)
     pump(2)
-    seen = [app.deck.index]
+    seen = [app.session.deck.index]
     for name in ("Next", "Prior"):  # every lesson forward, then back
-        for _ in range(len(app.deck) - 1):
-            index = app.deck.index
+        for _ in range(len(app.session.deck) - 1):
+            index = app.session.deck.index
             press(name)
-            wait(lambda: app.deck.index != index, 10)
+            wait(lambda: app.session.deck.index != index, 10)
             pump(1)
-            seen.append(app.deck.index)
+            seen.append(app.session.deck.index)
     log["seen"] = seen
-    log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
+    log["errors"] = {str(k): v for k, v in app.session.deck.errors.items()}
 
     # an edit with the mouse, a lesson change and back, undo and redo, Ctrl+S
     from app.core.lesson import load_lesson
     from app.core.scene_io import canonical_scene
-    app.goto(app.deck.find(Path("lessons/11-argi-fokua.toml")))
+    app.do("goto", app.session.deck.find(Path("lessons/11-argi-fokua.toml")))
     pump(5)
-    original = app.scene
+    original = app.session.scene
     if xdotool:  # a click through the X server on the flat shading button
         point_at("shading.model.flat")
         subprocess.run([xdotool, "click", "1"], check=True)
         pump(4)
     else:
-        app.set_scene(replace(app.scene, shading=replace(app.scene.shading, model="flat")))
+        s = app.session
+        s.scene = replace(s.scene, shading=replace(s.scene.shading, model="flat"))
         pump(2)
-    edited = app.scene
+    edited = app.session.scene
     log["edited"] = edited != original
     press("Next"); pump(3)
     press("Prior"); pump(3)
-    log["edit_kept"] = app.scene == edited
+    log["edit_kept"] = app.session.scene == edited
     press("ctrl+z"); pump(3)
-    log["undone"] = app.scene == original
+    log["undone"] = app.session.scene == original
     press("ctrl+shift+z"); pump(3)
-    log["redone"] = app.scene == edited
+    log["redone"] = app.session.scene == edited
     before = set(Path(sys.argv[1]).glob("*.toml"))
     press("ctrl+s"); pump(3)
     saved = sorted(set(Path(sys.argv[1]).glob("*.toml")) - before)
     log["saved_equal"] = bool(saved) and load_lesson(saved[0]).scene == canonical_scene(
-        app.scene)
+        app.session.scene)
     # Esc while typing a value through the X server: the field is left, the viewer stays
-    scene_before = app.scene
+    scene_before = app.session.scene
     if xdotool:
         point_at("light0.constant_attenuation")
         subprocess.run([xdotool, "click", "--repeat", "2", "--delay", "80", "1"], check=True)
@@ -249,23 +250,24 @@ CLASSROOM = textwrap.dedent(r"""
         pump(3)
         press("Escape"); pump(4)
         log["esc_left_field"] = not app.imgui.get_io().want_text_input
-    log["esc_alive"] = not app.closed and app.scene == scene_before
+    log["esc_alive"] = not app.closed and app.session.scene == scene_before
     app.closed = False
     # files dropped on the window through the X server, as a file manager drops them
     from tests.ui.xdnd import XdndSource
     source = XdndSource()
     x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
     at = (int((x0 + x1) / 2), int((y0 + y1) / 2))
-    n = len(app.scene.objects)
+    n = len(app.session.scene.objects)
     obj = Path("tests/core/data/pyramid.obj").resolve()
     # one type offered, in XdndEnter itself (pyglet's own code died on it: x11_selections.py)
     log["drop_obj_finished"] = source.drop(int(wid()), [obj], *at, pump=lambda: pump(1))
-    log["dropped_obj"] = len(app.scene.objects) == n + 1 and app.scene.objects[-1].mesh == str(obj)
+    objects = app.session.scene.objects
+    log["dropped_obj"] = len(objects) == n + 1 and objects[-1].mesh == str(obj)
     lesson = Path("lessons/03-gouraud-eskaneatzea.toml").resolve()
     # five types, in the XdndTypeList property, as a file manager offers them
     log["drop_lesson_finished"] = source.drop(int(wid()), [lesson], *at,
                                               pump=lambda: pump(1), types=5)
-    log["dropped_lesson"] = app.lesson.path == lesson
+    log["dropped_lesson"] = app.session.lesson.path == lesson
     source.close()
     # what the viewer copies, pasted by another program (xclip) through the X server
     if shutil.which("xclip"):
@@ -277,12 +279,12 @@ CLASSROOM = textwrap.dedent(r"""
         if paste.poll() is None:
             paste.kill()
         log["pasted"] = paste.communicate()[0].decode("utf-8", "replace") == text
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     future = app.screenshot("window")
     app.step(force=True)
     log["shot"] = str(future.result(timeout=30))
     log["gl_errors"] = app.gl_errors
-    log["lessons"] = len(app.deck)
+    log["lessons"] = len(app.session.deck)
     app.close()
     print(json.dumps(log))
 """)
@@ -328,7 +330,7 @@ def test_a_classroom_session_resizes_fullscreen_and_every_lesson_keep_the_window
 # of its own and asks it (wmctrl, EWMH) to maximise the window and restore it.
 MAXIMISE = textwrap.dedent(r"""
     import json, subprocess, sys
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu
     from tests.ui.window_steps import wait as wait_for
 
     app = ViewerApp(None, headless=False, size=(1280, 720), fixed=False, shot_dir=sys.argv[1])

@@ -7,24 +7,11 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
+from .. import actions
 from ..state import PanelContext
 
-# (what to press, what it does): the keys are the same in every language but the arrows
-KEYS: tuple[tuple[str, str], ...] = (
-    ("F1", "help_help"),
-    ("PgDn / PgUp", "help_pages"),
-    ("@help_arrow_keys", "help_arrows"),
-    ("Ctrl+Home", "help_reset"),
-    ("Ctrl+Z", "help_undo"),
-    ("Ctrl+Shift+Z, Ctrl+Y", "help_redo"),
-    ("Ctrl+S", "help_save"),
-    ("F5", "help_presentation"),
-    ("Tab", "help_tab"),
-    ("F11", "help_fullscreen"),
-    ("F12", "help_screenshot"),
-    ("Esc", "help_escape"),
-    ("Ctrl+Q", "help_quit"),
-)
+# the keys' lines come from the action table (app/ui/actions.py), in its order
+KEYS: tuple = tuple(a for a in actions.ACTIONS if a.help)
 MOUSE: tuple[tuple[str, str], ...] = (
     ("help_m_drag", "help_m_drag_d"),
     ("help_m_wheel", "help_m_wheel_d"),
@@ -38,8 +25,7 @@ MOUSE: tuple[tuple[str, str], ...] = (
 
 def rows(tr) -> list[tuple[str, str]]:
     """Every line of the help, in words: (keys or gesture, what it does)."""
-    out = [(tr(k[1:]) if k.startswith("@") else k, tr(d)) for k, d in KEYS]
-    return out + [(tr(g), tr(d)) for g, d in MOUSE]
+    return actions.help_rows(tr) + [(tr(g), tr(d)) for g, d in MOUSE]
 
 
 def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]]) -> None:
@@ -78,12 +64,12 @@ def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
         pc.w.rects["window.help"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
         lines = rows(tr)
         pc.w.values["help.rows"] = lines
+        if pc.w.button("help.close", tr("help_close")):  # first: in sight, however long
+            ui.show_help = False
         imgui.separator_text(tr("help_keys"))
         _table(pc, "help.keys", lines[:len(KEYS)])
         imgui.separator_text(tr("help_mouse"))
         _table(pc, "help.mouse", lines[len(KEYS):])
-        if pc.w.button("help.close", tr("help_close")):
-            ui.show_help = False
     imgui.end()
     if not still_open:
         ui.show_help = False

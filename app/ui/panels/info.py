@@ -32,6 +32,7 @@ class InfoFrame:
     formula: formula.FormulaText
     glcode: glcode.GlCode
     mono: object | None = None  # the monospace font
+    picture: lesson.LessonPicture | None = None  # the lesson's reference picture
     actions: list[tuple] = field(default_factory=list)
 
     def inspector_data(self):
@@ -121,8 +122,8 @@ def panel(f: InfoFrame, name: str) -> None:
             titles.append(f"{number} " + (lesson.lesson_title(le, ui.lang) if le else
                                           path.stem))
         action = lesson.draw(pc, f.lesson, titles, f.deck.index, f.lesson_error, f.md,
-                             f.vs.exercise_view(f.lesson, f.scene),
-                             f.vs.lesson_picture(f.lesson), f.scene)
+                             lesson.exercise_view(f.vs, f.lesson, f.scene),
+                             f.picture.get(f.lesson) if f.picture else None, f.scene)
         if action is not None:
             f.actions.append(tuple(action))
     elif name == "formula":
@@ -141,4 +142,4 @@ def panel(f: InfoFrame, name: str) -> None:
         if glcode.draw(pc, text, f.mono):
             f.actions.append(("copy", text))
     elif name == "stats":
-        stats.draw(pc, f.vs.stats(f.scene, f.size, ui.views, ui.tr), f.vs.times)
+        stats.draw(pc, stats.numbers(f.vs, f.scene, f.size, ui.views, ui.tr), f.vs.times)

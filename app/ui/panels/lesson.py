@@ -17,10 +17,14 @@ Returns what the user asked for: None, ("goto", index), ("reset", None) or
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 from imgui_bundle import imgui
 
+from ...analysis.reference import GAP
+from ...core.frame import read_png
 from ..state import PanelContext
+from ..views import ImageTexture
 from .markdown import Markdown
 
 GREEN = (0.45, 0.9, 0.45, 1.0)
@@ -42,6 +46,48 @@ class ExerciseView:
     target: object | None = None
     attempt: object | None = None
     target_failure: str | None = None
+
+
+def exercise_view(vs, lesson, scene) -> ExerciseView | None:
+    """What the panel shows of the view set's exercise (app/ui/viewset.py) for `scene`
+    (None without an exercise)."""
+    status = vs.exercise.status(lesson, scene)
+    if status is None:
+        return None
+    target = vs.target_tex if vs.target_shown is lesson and vs.target_tex.has_image else None
+    attempt = vs.attempt_tex if vs.attempt_shown is not None and \
+        vs.attempt_shown.lesson is lesson and vs.attempt_tex.has_image else None
+    got = vs.exercise.target(lesson)
+    return ExerciseView(status, target, attempt, got[1] if got is not None else None)
+
+
+class LessonPicture:
+    """The lesson's reference picture (lessons/NN-slug.png: its variants side by side,
+    scripts/make_references.py) in a texture, read once per lesson."""
+
+    def __init__(self, ctx, retired=None):
+        self.tex = ImageTexture(ctx, retired=retired)
+        self._of = None  # the lesson whose picture is in tex
+
+    def get(self, lesson) -> ImageTexture | None:
+        """The texture, or None when the lesson has no variants or no such picture beside
+        it (a PNG of another size there is not taken for one)."""
+        if lesson is None or not lesson.variants or lesson.path is None:
+            return None
+        if self._of is not lesson:
+            self._of = lesson
+            self.tex.has_image = False
+            n, (w, h) = len(lesson.variants), lesson.size
+            try:
+                rgba, _ = read_png(Path(lesson.path).with_suffix(".png"))
+            except (OSError, ValueError):
+                return None
+            if rgba.shape[:2] == (h, n * w + (n - 1) * GAP):
+                self.tex.upload(rgba)
+        return self.tex if self.tex.has_image else None
+
+    def release(self) -> None:
+        self.tex.release()
 
 
 def lesson_title(lesson, lang: str) -> str:

@@ -1,11 +1,10 @@
-"""The main menu bar: lessons, panels, views, display, screenshot; the status line at its
-right. Panel, view and language toggles change the UiState directly; what the viewer must
-do (change lesson, reset, quit, take a screenshot...) comes back as actions:
+"""The main menu bar: file, lessons, panels, views, display, screenshot, help; the status
+line at its right. Panel and view toggles change the UiState directly; what the viewer must
+do comes back as actions, named as in app/ui/actions.py's table (which gives each item its
+label and its shortcut):
 
-    height, actions = draw(pc, deck, fixed_available)
-    actions: ("goto", i), ("prev",), ("next",), ("reset",), ("quit",), ("reset_camera",),
-             ("screenshot",), ("fullscreen",), ("lang", "eu"), ("undo",), ("redo",),
-             ("save",), ("open", path)
+    height, actions = draw(pc, deck, fullscreen, recent)
+    actions: ("goto", i), ("open", path), ("lang", "eu"), ("next",), ("save",), ...
 """
 
 from __future__ import annotations
@@ -14,8 +13,16 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
+from .. import actions as table
 from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
 from .lesson import lesson_title
+
+
+def item(pc: PanelContext, out: list, name: str, selected: bool = False) -> None:
+    """The action `name`'s menu item: its label and shortcut from the table."""
+    a = table.find(name)
+    if imgui.menu_item(pc.tr(a.label), table.shortcut(a), selected)[0]:
+        out.append((name,))
 
 
 def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None
@@ -24,27 +31,8 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
     actions: list[tuple] = []
     if not imgui.begin_main_menu_bar():
         return 0.0, actions
-    if imgui.begin_menu(ui.tr("menu_lesson")):
-        for i, path in enumerate(deck.paths):
-            lesson = deck.lessons.get(path)
-            name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
-            number = path.stem.split("-", 1)[0]  # the file's own number: 04b sits after 04
-            if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
-                actions.append(("goto", i))
-        imgui.separator()
-        if imgui.menu_item(ui.tr("prev_lesson"), "PgUp", False)[0]:
-            actions.append(("prev",))
-        if imgui.menu_item(ui.tr("next_lesson"), "PgDn", False)[0]:
-            actions.append(("next",))
-        if imgui.menu_item(ui.tr("reset_lesson"), "Ctrl+Home", False)[0]:
-            actions.append(("reset",))
-        if imgui.menu_item(ui.tr("undo"), "Ctrl+Z", False)[0]:
-            actions.append(("undo",))
-        if imgui.menu_item(ui.tr("redo"), "Ctrl+Y", False)[0]:
-            actions.append(("redo",))
-        imgui.separator()
-        if imgui.menu_item(ui.tr("save_lesson"), "Ctrl+S", False)[0]:
-            actions.append(("save",))
+    if imgui.begin_menu(ui.tr("menu_file")):
+        item(pc, actions, "open_dialog")
         if imgui.begin_menu(ui.tr("menu_recent")):
             for k, path in enumerate(recent or []):
                 if imgui.menu_item(f"{Path(path).name}##recent{k}", "", False)[0]:
@@ -55,8 +43,27 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
                 imgui.text_disabled(ui.tr("no_recent"))
             imgui.end_menu()
         imgui.separator()
-        if imgui.menu_item(ui.tr("quit"), "Ctrl+Q", False)[0]:
-            actions.append(("quit",))
+        item(pc, actions, "save")
+        item(pc, actions, "save_all")
+        imgui.separator()
+        imgui.text_disabled(ui.tr("output_folder", path=str(ui.shot_dir)))
+        if imgui.menu_item(ui.tr("choose_output"), "", False)[0]:
+            actions.append(("choose_output",))
+        if imgui.menu_item(ui.tr("open_output"), "", False)[0]:
+            actions.append(("open_output",))
+        imgui.separator()
+        item(pc, actions, "quit")
+        imgui.end_menu()
+    if imgui.begin_menu(ui.tr("menu_lesson")):
+        for i, path in enumerate(deck.paths):
+            lesson = deck.lessons.get(path)
+            name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
+            number = path.stem.split("-", 1)[0]  # the file's own number: 04b sits after 04
+            if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
+                actions.append(("goto", i))
+        imgui.separator()
+        for name in ("prev", "next", "reset", "undo", "redo"):
+            item(pc, actions, name)
         imgui.end_menu()
     if imgui.begin_menu(ui.tr("menu_panels")):
         for name in EDIT_PANELS + INFO_PANELS:
@@ -73,22 +80,19 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
             actions.append(("reset_camera",))
         imgui.end_menu()
     if imgui.begin_menu(ui.tr("menu_display")):
-        if imgui.menu_item(ui.tr("presentation"), "F5", ui.presentation)[0]:
-            ui.presentation = not ui.presentation
-        if imgui.menu_item(ui.tr("fullscreen"), "F11", fullscreen)[0]:
-            actions.append(("fullscreen",))
+        item(pc, actions, "presentation", ui.presentation)
+        item(pc, actions, "fullscreen", fullscreen)
         imgui.separator()
         for lang in ("eu", "en"):
             if imgui.menu_item(ui.tr(f"lang_{lang}"), "", ui.lang == lang)[0]:
                 actions.append(("lang", lang))
         imgui.end_menu()
     if imgui.begin_menu(ui.tr("menu_screenshot")):
-        if imgui.menu_item(ui.tr("screenshot"), "F12", False)[0]:
-            actions.append(("screenshot",))
+        item(pc, actions, "screenshot")
+        item(pc, actions, "copy_picture")
         imgui.end_menu()
     if imgui.begin_menu(ui.tr("menu_help")):
-        if imgui.menu_item(ui.tr("help_title"), "F1", ui.show_help)[0]:
-            ui.show_help = not ui.show_help
+        item(pc, actions, "help", ui.show_help)
         imgui.end_menu()
     if ui.status:
         imgui.same_line(0, 30)

@@ -4,13 +4,18 @@ view against the cpu reference (app/analysis/report.py's `live_error`: max, RMSE
 2/255, pixels compared, silhouettes masked; "kalkulatzen..." until the cpu view is current);
 and an implot line plot of the last drawn frames' times.
 
-Cheap on purpose: the numbers come ready from the app (the live error is computed once per
-difference), and the plot is one short line over a fixed number of frames."""
+Cheap on purpose: the numbers come ready from the view set (the live error is computed once
+per difference, on its thread), and the plot is one short line over a fixed number of frames.
+
+    numbers(vs, scene, size, views, tr)     the panel's rows, also for tests
+    draw(pc, numbers, times)
+"""
 
 from __future__ import annotations
 
 from imgui_bundle import imgui, implot
 
+from ...core.features import Features
 from ..state import PanelContext
 
 PLOT_HEIGHT = 90.0
@@ -29,6 +34,41 @@ def _table(pc: PanelContext, wid: str, rows: list[tuple[str, str]]) -> None:
 
 
 TIMES = ("frame_time", "gpu_time", "cpu_time", "fixed_time")
+
+
+def numbers(vs, scene, size, views: dict, tr) -> dict[str, str]:
+    """What the panel shows of the view set `vs` (app/ui/viewset.py) for `scene` at `size`."""
+    times = vs.times
+    out = {}
+    if times.series("frame").size:
+        out["frame_time"] = f"{times.median_ms('frame'):.1f} ms"
+    gpu_median = times.median_ms("gpu")
+    out["gpu_time"] = f"{vs.gpu.seconds * 1000:.2f} ms"
+    if gpu_median == gpu_median:  # not NaN: there were draws
+        out["gpu_time"] = tr("median_of", last=out["gpu_time"], median=f"{gpu_median:.2f} ms")
+    cpu = vs.cpu.shown
+    if cpu is not None and cpu.frame is not None:
+        out["cpu_time"] = tr("median_of", last=f"{cpu.frame.seconds * 1000:.0f} ms",
+                             median=f"{times.median_ms('cpu'):.0f} ms")
+    fixed = vs.fixed.shown if vs.fixed is not None else None
+    if fixed is not None and fixed.frame is not None:
+        out["fixed_time"] = f"{fixed.frame.seconds * 1000:.1f} ms"
+    live = vs.live_error(scene, size)
+    if not (views.get("cpu") or views.get("diff")):
+        out["live_error"] = tr("live_off")
+    elif vs.cpu_coarse:
+        out["live_error"] = tr("diff_coarse")
+    elif live is None:
+        out["live_error"] = tr("computing")
+    else:
+        out["live_max"] = f"{live.max_abs:.0f}/255"
+        out["live_rmse"] = f"{live.rmse:.2f}/255"
+        out["live_over_2"] = f"{live.over_2 * 100:.2f} %"
+        out["live_pixels"] = f"{live.pixels}"
+    w, h = size
+    out["view_size"] = f"{w}x{h}"
+    out["features"] = Features.from_scene(scene).describe()
+    return out
 
 
 def draw(pc: PanelContext, stats: dict[str, str], times=None) -> None:

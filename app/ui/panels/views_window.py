@@ -88,7 +88,7 @@ def shot_toolbar(f: ViewsFrame) -> None:
     if w.button("shot.take", ui.tr("screenshot")):
         f.actions.append("screenshot")
     imgui.same_line()
-    targets = ["window", *[v for v in VIEWS if v != "fixed" or f.vs.fixed_worker]]
+    targets = ["window", *[v for v in VIEWS if v != "fixed" or f.vs.fixed]]
     labels = [ui.tr("shot_window"), *[ui.tr(f"view_{v}") for v in targets[1:]]]
     imgui.set_next_item_width(170)
     _, ui.shot_target = w.choice("shot.target", "", ui.shot_target, targets, labels,
@@ -125,7 +125,7 @@ def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
     says it then). Large fonts at 1280x720 do not fit the full pair."""
     ui = f.pc.ui
     hint = ui.tr("drag_hint")
-    if not (ui.views.get("fixed") and f.vs.fixed_worker is not None
+    if not (ui.views.get("fixed") and f.vs.fixed is not None
             and not f.vs.fixed_applies(f.scene)):
         return hint, ""
     full = ui.tr("view_fixed") + ": " + ui.tr("fixed_not_here") + " (?)"
@@ -173,8 +173,8 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     dl = imgui.get_window_draw_list()
     p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
     has_image = {"gpu": vs.gpu.texture is not None and vs.gpu.renderer is not None,
-                 "cpu": vs.cpu_tex.has_image, "diff": vs.diff is not None,
-                 "fixed": vs.fixed_tex.has_image}[name]
+                 "cpu": vs.cpu.tex.has_image, "diff": vs.diff is not None,
+                 "fixed": vs.fixed is not None and vs.fixed.tex.has_image}[name]
     if not has_image:  # an opaque image needs no backdrop (llvmpipe pays for each layer)
         dl.add_rect_filled(p0, p1, imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 1.0)))
     status, overlay = "", None
@@ -189,18 +189,18 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             status = vs.gpu.error or ""
     elif name == "cpu":
         if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
-            dl.add_image(imgui.ImTextureRef(vs.coarse_tex.glo), p0, p1)
-        elif vs.cpu_tex.has_image:
-            dl.add_image(imgui.ImTextureRef(vs.cpu_tex.glo), p0, p1)
-        r = vs.cpu_shown
+            dl.add_image(imgui.ImTextureRef(vs.coarse.tex.glo), p0, p1)
+        elif vs.cpu.tex.has_image:
+            dl.add_image(imgui.ImTextureRef(vs.cpu.tex.glo), p0, p1)
+        r = vs.cpu.shown
         if coarse:
-            c = vs.coarse_shown.frame
+            c = vs.coarse.shown.frame
             status = f"{c.size[0]}x{c.size[1]}, {c.seconds * 1000:.0f} ms"
             if not vs.moving:  # the camera rests: the full image is on its way
                 overlay = ui.tr("computing")
         elif r is not None and r.error and r.frame is None:
             overlay, status = ui.tr("unavailable"), r.error
-        elif not vs.cpu_current(f.scene, f.size):
+        elif not vs.cpu.current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
             status = f"{r.frame.seconds * 1000:.0f} ms"
@@ -212,12 +212,12 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         elif not vs.diff_current(f.scene, f.size):
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
-        if vs.fixed_tex.has_image:
-            dl.add_image(imgui.ImTextureRef(vs.fixed_tex.glo), p0, p1)
-        r = vs.fixed_shown
+        if vs.fixed.tex.has_image:
+            dl.add_image(imgui.ImTextureRef(vs.fixed.tex.glo), p0, p1)
+        r = vs.fixed.shown
         if r is not None and r.frame is None and r.error:
             overlay, status = ui.tr("unavailable"), r.error
-        elif not vs.fixed_current(f.scene, f.size):
+        elif not vs.fixed.current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
             status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"

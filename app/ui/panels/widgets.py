@@ -290,3 +290,15 @@ def wrapped_tree_node(text: str, wid: str) -> tuple[bool, Rect]:
     if opened:
         imgui.tree_push(wid)
     return opened, rect
+
+
+def fixed_window(name: str, rect, title: str | None = None, flags: int = 0) -> bool:
+    """Begin a window at `rect` (x, y, w, h) that the user cannot move, resize or fold: the
+    viewer's windows tile the screen. imgui.end() follows, whatever this returns."""
+    x, y, w, h = rect
+    imgui.set_next_window_pos(imgui.ImVec2(x, y))
+    imgui.set_next_window_size(imgui.ImVec2(w, h))
+    f = (imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize
+         | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_saved_settings | flags)
+    expanded, _ = imgui.begin(f"{title or name}###{name}", None, f)
+    return expanded
