@@ -74,7 +74,8 @@ def test_the_decimal_is_the_shortest_that_reads_back_to_the_float32(x):
     mantissa = written.lower().split("e")[0].replace("-", "").replace(".", "")
     digits = len(mantissa.strip("0")) or 1  # significant digits
     for fewer in range(1, digits):  # no decimal with fewer significant digits reads back to it
-        assert np.float32(float(f"{x:.{fewer}g}")) != np.float32(x), (written, fewer)
+        with np.errstate(over="ignore"):  # 4e+38, rounded up from float32's largest, is inf
+            assert np.float32(float(f"{x:.{fewer}g}")) != np.float32(x), (written, fewer)
 
 
 def test_integers_and_booleans_stay_what_they_are():
