@@ -18,17 +18,17 @@ def test_a_click_gives_the_selected_object_face_normals_and_ctrl_z_takes_them_ba
     show(app, averaged, {"shading"})
     assert app.widgets.values["shading.normals"] == "vertex"
     click(app, "shading.normals.face")
-    assert app.scene == face, "the face-normal icosphere is lesson 04b's first picture"
+    assert app.session.scene == face, "the face-normal icosphere is lesson 04b's first picture"
     assert app.widgets.values["shading.normals"] == "face"
     app.step()
     app.step()
-    assert app.gpu.scene is app.scene
+    assert app.views.gpu.scene is app.session.scene
     click(app, "shading.normals.vertex")
-    assert app.scene == averaged  # no `smooth` left behind: the mesh's own normals again
+    assert app.session.scene == averaged  # no `smooth` left behind: the mesh's own normals again
     press_key(app, key.Z, key.MOD_CTRL)
-    assert app.scene == face
+    assert app.session.scene == face
     press_key(app, key.Z, key.MOD_CTRL)
-    assert app.scene == averaged
+    assert app.session.scene == averaged
 
 
 def test_the_switch_on_the_obj_cube_is_the_24_vertex_cube(app):
@@ -38,8 +38,8 @@ def test_the_switch_on_the_obj_cube_is_the_24_vertex_cube(app):
     round_cube, face_cube = le.variants[3].scene, le.variants[2].scene
     show(app, round_cube, {"shading"})
     click(app, "shading.normals.face")
-    assert dict(app.scene.objects[0].mesh_params) == {"smooth": False}
+    assert dict(app.session.scene.objects[0].mesh_params) == {"smooth": False}
     cpu = make_renderer("cpu")
-    a = cpu.render(app.scene, le.size).rgba8.astype(int)
+    a = cpu.render(app.session.scene, le.size).rgba8.astype(int)
     b = cpu.render(face_cube, le.size).rgba8.astype(int)
     assert np.abs(a - b).max() <= 1
