@@ -151,7 +151,7 @@ def cmd_view(args) -> int:
     target = None
     if args.target:
         target = str(resolve_lesson(args.target))
-    return run_viewer(target, presentation=args.presentation, lang=args.lang)
+    return run_viewer(target, presentation=args.presentation, lang=args.lang, fresh=args.fresh)
 
 
 def _version() -> str:
@@ -174,6 +174,8 @@ def build_parser() -> argparse.ArgumentParser:
     view.add_argument("--presentation", action="store_true", help="large fonts for a projector")
     view.add_argument("--lang", choices=("eu", "en"),
                       help="the viewer's language (default: the last one used, else eu)")
+    view.add_argument("--fresh", action="store_true",
+                      help="start without the last session's edits (they are kept aside)")
     view.set_defaults(func=cmd_view)
 
     render = sub.add_parser("render", help="render a lesson to PNG without a window")

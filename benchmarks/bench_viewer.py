@@ -151,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
     app = ViewerApp(str(resolve_lesson(args.lesson)), headless=not args.x11, size=size,
                     fixed=False, presentation=args.presentation)
     if args.x11 and args.fullscreen:
-        app.toggle_fullscreen()
+        app.do("fullscreen")
         for _ in range(20):
             frame(app)
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)

@@ -106,7 +106,7 @@ def settled_rss_mb(app) -> float:
 def textures(app) -> int:
     """The textures imgui knows: its font atlas, and one for each formula imgui_md has
     typeset in a lesson text (it never releases those; the formula panel's are ours)."""
-    app.imgui.set_current_context(app.imgui_ctx)
+    app.imgui.set_current_context(app.gui.imgui_ctx)
     return len(app.imgui.get_platform_io().textures)
 
 
@@ -122,7 +122,7 @@ def kept_mb(app) -> tuple[int, float]:
 
 def atlas(app) -> str:
     """The font atlas's size: imgui bakes glyphs at each size drawn, on demand."""
-    app.imgui.set_current_context(app.imgui_ctx)
+    app.imgui.set_current_context(app.gui.imgui_ctx)
     tex = app.imgui.get_io().fonts.tex_data
     return f"{tex.width}x{tex.height}"
 

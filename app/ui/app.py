@@ -25,21 +25,26 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
+import signal
 import sys
 import threading
 import time
 from pathlib import Path
 
-import imgui_bundle
 import moderngl
-from imgui_bundle import imgui, implot
+import numpy as np
+from imgui_bundle import imgui
 
-from . import actions
+from . import actions, clipboard
 from . import config as cfg
 from .files import Files
 from .heap import HeapTrimmer
+from .hot_exit import SessionFile, session_path
+from .imgui_window import ImguiWindow
+from .pacing import FramePacer
 from .panels import edit_column, info, menu, views_window
 from .panels import help as help_panel
+from .panels.file_dialog import FileDialog, open_folder
 from .panels.formula import FormulaText
 from .panels.glcode import GlCode
 from .panels.lesson import LessonPicture, lesson_title
@@ -47,7 +52,16 @@ from .panels.markdown import Markdown
 from .panels.sweep_dialog import SweepDialog
 from .panels.widgets import Widgets, fixed_window
 from .session import LessonSession, TargetError
-from .state import LESSONS_DIR, VIEWS, LessonDeck, PanelContext, UiState, both, panels_for
+from .state import (
+    LESSONS_DIR,
+    VIEWS,
+    LessonDeck,
+    PanelContext,
+    UiState,
+    both,
+    panels_for,
+    rescaled,
+)
 from .views import layout
 from .viewset import ViewSet
 
@@ -55,7 +69,6 @@ __all__ = ["TargetError", "ViewerApp", "run_viewer", "wait_cpu", "wait_fixed"]
 
 DEFAULT_WINDOW = (1280, 720)
 PRESENTATION_FONT_SCALE = 1.5
-BASE_FONT_SIZE = 16.0
 # the actions that change the lesson: with a text field being typed in, it is committed in
 # its own lesson first (the page turns in the next frame)
 LESSON_CHANGES = ("next", "prev", "goto")
@@ -88,13 +101,15 @@ def _has_display() -> bool:
     return bool(os.environ.get("DISPLAY"))
 
 
-def run_viewer(target: str | None, presentation: bool = False, lang: str | None = None
-               ) -> int:
-    """Open the viewer on `target` (a lesson file, a screenshot PNG, or None for the first
-    lesson) and run it until the window closes. Without a display it says so and returns 2.
-    The language, presentation mode, window size and recent files come from the config
-    file (app/ui/config.py; `lang` and `presentation` from the command line win) and go
-    back to it on exit. ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts),
+def run_viewer(target: str | None, presentation: bool = False, lang: str | None = None,
+               fresh: bool = False) -> int:
+    """Open the viewer on `target` (a lesson file, a screenshot PNG, or None for the lesson
+    on screen when it last closed) and run it until the window closes, Ctrl+Q, SIGTERM or
+    SIGHUP. Without a display it says so and returns 2. The language, presentation mode,
+    window size, recent files and output folder come from the config file (app/ui/config.py;
+    `lang` and `presentation` from the command line win) and go back to it on exit; the
+    session (every lesson's edits) from the session file (app/ui/hot_exit.py) unless
+    `fresh`. ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts),
     ARGITASUNA_FRAMES=N stops it after N frames."""
     headless = os.environ.get("ARGITASUNA_HEADLESS") == "1"
     if not headless and not _has_display():
@@ -103,47 +118,56 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
     settings, problem = cfg.load()
     if problem:  # reported, never fatal
         print(f"argitasuna: {problem}", file=sys.stderr)
+    store = SessionFile(session_path())
+    if fresh and store.path.exists():  # set aside, not destroyed
+        store.path.replace(store.path.with_name(store.path.name + ".previous"))
     try:
         app = ViewerApp(target, headless=headless,
                         presentation=presentation or settings.presentation,
                         size=settings.window, lang=lang or settings.lang,
-                        recent=settings.recent)
+                        recent=settings.recent, shot_dir=settings.output, hot=store)
     except TargetError as e:
         print(f"argitasuna: {e}", file=sys.stderr)
+        store.close()
         return 2
     if problem:
         app.say(problem)
+    for sig in (signal.SIGTERM, signal.SIGHUP):  # a logout: as Ctrl+Q, nothing lost
+        signal.signal(sig, lambda signum, frame: setattr(app, "closed", True))
     try:
         frames = os.environ.get("ARGITASUNA_FRAMES")
         app.run(int(frames) if frames else None)
-        try:
-            cfg.save(app.settings())
-        except OSError as e:
-            print(f"argitasuna: {cfg.config_path()}: not saved ({e})", file=sys.stderr)
     finally:
+        for save, path in ((lambda: cfg.save(app.settings()), cfg.config_path()),
+                           (lambda: store.write_now(app.session), store.path)):
+            try:
+                save()
+            except OSError as e:
+                print(f"argitasuna: {path}: not saved ({e})", file=sys.stderr)
+        store.close()
         app.close()
     return 0
 
 
-def _load_fonts(io) -> tuple[object | None, object | None]:
-    """Roboto for the text (the math font merged in for what it lacks) and Inconsolata for
-    code; (None, None) where imgui-bundle ships neither."""
-    fonts = Path(imgui_bundle.__file__).parent / "assets" / "fonts"
-    font = mono = None
-    regular = fonts / "Roboto" / "Roboto-Regular.ttf"
-    if regular.exists():
-        font = io.fonts.add_font_from_file_ttf(str(regular), BASE_FONT_SIZE)
-        # Roboto has no ⊗, ‖, ≤, Σ...: the math font fills in what it lacks (a variant's
-        # label, the inspector's "a_glob ⊗ m_amb" showed a missing-glyph box)
-        math = fonts / "latex" / "latinmodern-math.otf"
-        if math.exists():
-            merge = imgui.ImFontConfig()
-            merge.merge_mode = True
-            io.fonts.add_font_from_file_ttf(str(math), BASE_FONT_SIZE, merge)
-    path = fonts / "Inconsolata-Medium.ttf"
-    if path.exists():
-        mono = io.fonts.add_font_from_file_ttf(str(path), BASE_FONT_SIZE)
-    return font, mono
+def _toggle_fullscreen(window) -> tuple[int, int] | None:
+    """The window to the whole screen and back; the size to come back to (None: back)."""
+    windowed = None if window.fullscreen else tuple(window.get_size())
+    window.set_fullscreen(not window.fullscreen)
+    # pyglet makes a new X window: the keys held now (F11 itself) are released on the
+    # old one, so pyglet would take the next F11 for auto-repeat (its pressed_keys) and
+    # imgui would think it still held. Release them here.
+    held = getattr(window, "pressed_keys", None)
+    if held:
+        for symbol in list(held):
+            window.dispatch_event("on_key_release", symbol, 0)
+        held.clear()
+    return windowed
+
+
+def _frame_state(app) -> tuple:
+    """What a drawn frame shows, cheaply: a frame with the same state need not be drawn."""
+    s = app.session
+    return id(s.scene), repr(app.ui), app.window.get_size(), id(s.lesson), s.deck.index
 
 
 def _preload(deck: LessonDeck, app) -> None:
@@ -165,25 +189,26 @@ def _check_gl(ctx, errors: list, where: str) -> None:
 
 
 class ViewerApp:
-    # Frames after an input event: imgui settles hover, active and release states over a
-    # couple of frames.
-    FRAMES_AFTER_EVENT = 3
-    MAX_IDLE_SECONDS = 0.5  # redraw at least this often, whatever happens
     STATUS_SECONDS = 6.0  # how long a message stays in the menu bar
 
     def __init__(self, target: str | Path | None = None, headless: bool = False,
                  size: tuple[int, int] = DEFAULT_WINDOW, presentation: bool = False,
                  lessons_dir: Path | None = None, fixed: bool = True,
-                 shot_dir: Path | None = None, lang: str = "eu",
-                 recent: list[str] | None = None):
+                 shot_dir: Path | str | None = None, lang: str = "eu",
+                 recent: list[str] | None = None, hot: SessionFile | None = None):
         self.headless = headless
         self.ui = UiState(presentation=presentation, lang=lang)
         if shot_dir is not None:
             self.ui.shot_dir = Path(shot_dir)
-        self.session = LessonSession(LessonDeck.from_dir(lessons_dir or LESSONS_DIR), recent)
-        self.session.open_target(target)
+        self._output = str(shot_dir) if shot_dir is not None else None  # kept in the config
+        self.session = s = LessonSession(LessonDeck.from_dir(lessons_dir or LESSONS_DIR), recent)
+        s.open_target(target)
+        self.hot = hot  # the session file (hot exit); None: the session is not kept
+        restored = hot.restore(s, keep_lesson=target is not None) if hot is not None else []
         self._shown = None  # (lesson, lang) the panels and caption were set for
         self._pending: tuple | None = None  # an action waiting for a text field to end
+        self._copy_views = False  # "Copy picture": read the views back after this frame
+        self._close_popups = False  # Esc: the open menu or dialog closes in the next frame
 
         self._pyglet = pyglet = _import_pyglet(headless)
         # no depth buffer on the window: imgui does not use one and the gpu view draws into
@@ -203,25 +228,31 @@ class ViewerApp:
         self.closed = False
         self.gl_errors: list[tuple[str, str]] = []  # (where, error): see _check_gl
         self._toggle_fullscreen = False  # F11 was pressed
-        self._setup_imgui()
+        self.imgui = imgui
+        self.gui = ImguiWindow(self.window, headless)
+        self.md = Markdown()
+        self.md.setup(self.ctx)  # imgui_md's fonts; the formulas in textures of ours
+        self.widgets = Widgets()
+        self.sweep_dialog = SweepDialog()  # a slider's right click: "Sweep this value..."
+        self.widgets.on_context = self.sweep_dialog.context_menu
+        self.file_dialog = FileDialog()  # File > Open..., the output folder
         self.views = ViewSet(self.ctx, fixed)  # renderers, workers, textures, difference
         self.files = Files()  # screenshots
         self.formula = FormulaText()
         self.glcode = GlCode()
         self.picture = LessonPicture(self.ctx, self.views.retired)
         self._follow_lesson()
+        for key, fmt in restored:
+            self.say(self.ui.tr(key, **fmt))
         # The lesson list shows titles: read the other lessons off the UI thread.
-        self._preload = threading.Thread(target=_preload, args=(self.session.deck, self),
+        self._preload = threading.Thread(target=_preload, args=(s.deck, self),
                                          daemon=True, name="argitasuna-lessons")
         self._preload.start()
 
-        self._dirty = self.FRAMES_AFTER_EVENT
-        self._drawn_state: tuple | None = None
-        self._drawn_at = 0.0
-        self.skipped_frames = 0
+        self.pacer = FramePacer()  # which frames are drawn
         self.heap = HeapTrimmer()
         self._status_at = 0.0
-        dirty = self._mark_dirty
+        dirty = self.pacer.event
         self.window.push_handlers(
             on_mouse_motion=dirty, on_mouse_press=dirty, on_mouse_release=dirty,
             on_mouse_drag=dirty, on_mouse_scroll=dirty, on_key_release=dirty, on_text=dirty,
@@ -237,45 +268,6 @@ class ViewerApp:
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
         self._layout = None
-
-    def _setup_imgui(self) -> None:
-        # imgui-bundle's pyglet backend imports PyOpenGL, which binds EGL or GLX on import:
-        # after _import_pyglet has chosen (and set PYOPENGL_PLATFORM for headless)
-        from imgui_bundle.python_backends.pyglet_backend import PygletMixin  # noqa: PLC0415
-
-        self.imgui = imgui
-        self.imgui_ctx = imgui.create_context()
-        self.implot = implot
-        self.implot_ctx = implot.create_context()  # the statistics panel's frame-time plot
-        io = imgui.get_io()
-        io.set_ini_filename("")  # a fixed layout: nothing to remember between runs
-        self.font, self.mono = _load_fonts(io)
-        imgui.style_colors_dark()
-        style = imgui.get_style()
-        # The windows tile the screen without overlapping, so the clear colour can be their
-        # background: on llvmpipe each full-screen window background costs milliseconds of
-        # blending per frame, and imgui draws none for a transparent one. Popups, menus and
-        # tooltips keep theirs (PopupBg).
-        bg = style.color_(imgui.Col_.window_bg)
-        self.clear_color = (bg.x * bg.w, bg.y * bg.w, bg.z * bg.w, 1.0)
-        style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(0.0, 0.0, 0.0, 0.0))
-        style.window_rounding = 0.0
-        style.frame_rounding = 2.0
-
-        class _Inputs(PygletMixin):
-            pass
-
-        self.inputs = _Inputs()
-        self.inputs._set_pixel_ratio(self.window)
-        if not self.headless:
-            self.inputs._init_clipboard(self.window)
-        self.inputs._attach_callbacks(self.window)
-        imgui.backends.opengl3_init("#version 330")
-        self.md = Markdown()
-        self.md.setup(self.ctx)  # imgui_md's fonts; the formulas in textures of ours
-        self.widgets = Widgets()
-        self.sweep_dialog = SweepDialog()  # a slider's right click: "Sweep this value..."
-        self.widgets.on_context = self.sweep_dialog.context_menu
 
     # --- what the viewer does: keys, menus, buttons --------------------------------------
 
@@ -293,29 +285,38 @@ class ViewerApp:
         elif name == "open":
             notes = s.open_file(args[0])
             self._follow_lesson()
-        elif name == "save":
-            notes = s.save(ui.shot_dir)
-        elif name == "save_all":
-            notes = s.save_all(ui.shot_dir)
+        elif name in ("save", "save_all"):
+            notes = getattr(s, name)(ui.shot_dir)
+        elif name == "open_dialog":
+            self.file_dialog.open("file", ui.shot_dir, ui.tr)
+        elif name == "choose_output":
+            self.file_dialog.open("folder", ui.shot_dir, ui.tr)
+        elif name == "output":
+            ui.shot_dir, self._output = Path(args[0]), str(args[0])
+            self.say(ui.tr("output_chosen", path=args[0]))
+        elif name == "open_output" and not open_folder(ui.shot_dir):
+            self.say(ui.tr("no_file_manager", path=str(ui.shot_dir)))
         elif name == "quit":
             self.closed = True
         elif name == "screenshot":
             self.screenshot()
+        elif name == "copy_picture":
+            self._copy_views = True  # the views as this frame draws them
         elif name == "fullscreen":
             self._toggle_fullscreen = True  # after this frame's events: a new X window
-        elif name == "presentation":
-            ui.presentation = not ui.presentation
-        elif name == "help":
-            ui.show_help = not ui.show_help
-        elif name == "fold":
-            ui.panels_folded = not ui.panels_folded
+        elif name in ("presentation", "help", "fold"):
+            attr = {"help": "show_help", "fold": "panels_folded"}.get(name, name)
+            setattr(ui, attr, not getattr(ui, attr))
         elif name == "lang":
             ui.lang = args[0]
             self._follow_lesson()
         elif name == "copy":
-            self.copy_to_clipboard(args[0])
-        elif name == "escape":  # the topmost thing only: never the window, in front of a class
-            if ui.show_help:
+            self.clipboard = args[0]
+            self.say(ui.tr("copied") if clipboard.copy_text(self.window, args[0]) else "")
+        elif name == "escape":  # the topmost thing only; never the window, before a class
+            if self.file_dialog.showing:
+                self.file_dialog.close()
+            elif ui.show_help:
                 ui.show_help = False
             else:
                 ui.presentation = False
@@ -323,12 +324,12 @@ class ViewerApp:
             self.say(ui.tr(key, **fmt))
 
     def _on_key_press(self, symbol, modifiers):
-        self._mark_dirty()
-        io = self.imgui.get_io()
+        self.pacer.event()
+        io = imgui.get_io()
         allowed = {actions.ALWAYS}
         if not io.want_text_input:  # else the keys belong to the field (its own undo)
             allowed.add(actions.NO_TEXT)
-            if not (self.imgui.is_any_item_active() or self.imgui.is_any_item_focused()):
+            if not (imgui.is_any_item_active() or imgui.is_any_item_focused()):
                 allowed.add(actions.NO_WIDGET)  # a widget held or focused gets the arrows
         found = actions.matching(symbol, modifiers, self._pyglet.window.key, allowed)
         if not found:
@@ -336,13 +337,17 @@ class ViewerApp:
         action = found[0]
         if action.name == "escape" and io.want_text_input:
             return None  # imgui's: it leaves the text field
+        if action.name == "escape" and imgui.is_popup_open("", imgui.PopupFlags_.any_popup):
+            self._close_popups = True  # a menu, a dialog: imgui leaves them open on Esc
+            self.file_dialog.close()
+            return self._pyglet.event.EVENT_HANDLED
         if action.name == "fold" and not self.ui.presentation:
             return None
         args = () if action.arg is None else (action.arg,)
         if action.name in LESSON_CHANGES and io.want_text_input:
-            # the field ends now and its lesson's panels take its value in the next frame;
-            # the page turns after them (step)
-            self.imgui.internal.clear_active_id()
+            # the field ends now and its own lesson's panels take its value in the next
+            # frame; the page turns after them (step)
+            imgui.internal.clear_active_id()
             self._pending = (action.name, *args)
         else:
             self.do(action.name, *args)
@@ -351,7 +356,7 @@ class ViewerApp:
     def _on_file_drop(self, x, y, paths) -> None:
         for p in paths:
             self.do("open", p)
-        self._mark_dirty()
+        self.pacer.event()
 
     def _on_close(self):
         self.closed = True
@@ -382,7 +387,8 @@ class ViewerApp:
         size = self._windowed_size or tuple(self.window.get_size())
         return cfg.Config(lang=self.ui.lang, presentation=self.ui.presentation,
                           window=(max(int(size[0]), 640), max(int(size[1]), 480)),
-                          recent=list(self.session.recent))
+                          recent=list(self.session.recent),
+                          output=self._output)
 
     def say(self, text: str) -> None:
         """A message in the menu bar, for a few seconds."""
@@ -401,35 +407,6 @@ class ViewerApp:
             self.say(self.ui.tr("saving"))
         return future
 
-    def copy_to_clipboard(self, text: str) -> None:
-        self.clipboard = text
-        try:
-            self.window.set_clipboard_text(text)
-        except Exception:  # noqa: BLE001  (a headless window has no clipboard)
-            pass
-        self.say(self.ui.tr("copied"))
-
-    def toggle_fullscreen(self) -> None:
-        """F11: the whole screen and back to the window's size before. A headless window
-        has no screen to fill."""
-        if self.headless:
-            return
-        window = self.window
-        if not window.fullscreen:
-            self._windowed_size = tuple(window.get_size())
-        window.set_fullscreen(not window.fullscreen)
-        if not window.fullscreen:
-            self._windowed_size = None
-        # pyglet makes a new X window: the keys held now (F11 itself) are released on the
-        # old one, so pyglet would take the next F11 for auto-repeat (its pressed_keys) and
-        # imgui would think it still held. Release them here.
-        held = getattr(window, "pressed_keys", None)
-        if held:
-            for symbol in list(held):
-                window.dispatch_event("on_key_release", symbol, 0)
-            held.clear()
-        self._mark_dirty()
-
     # --- the frame loop --------------------------------------------------------------------
 
     @property
@@ -437,10 +414,8 @@ class ViewerApp:
         return self._layout.render if self._layout is not None else (256, 256)
 
     def run(self, max_frames: int | None = None) -> None:
-        """Frames until the window closes (or `max_frames` steps), at most 60 a second, and
-        one at once when a worker finishes a render (the coarse orbit view, the cpu view):
-        between frames it sleeps, or less when a worker has a result to show, or more while
-        the orbit's coarse frame is being rendered (ViewSet.wait_seconds)."""
+        """Frames until the window closes (or `max_frames` steps), at most 60 a second, one
+        at once when a worker has a result (ViewSet.wait_seconds: the coarse orbit frame)."""
         n = 0
         while not self.closed and (max_frames is None or n < max_frames):
             n += 1
@@ -459,38 +434,36 @@ class ViewerApp:
         if self.closed:
             return False
         t0 = time.perf_counter()
-        imgui.set_current_context(self.imgui_ctx)  # another imgui user may have switched it
-        implot.set_current_context(self.implot_ctx)
+        self.gui.make_current()
         self.md.make_current()
         self.window.switch_to()
         self.window.dispatch_events()
         if self.closed:
             return False
-        if self._toggle_fullscreen:
+        if self._toggle_fullscreen:  # F11: the whole screen and back (a headless window has none)
             self._toggle_fullscreen = False
-            self.toggle_fullscreen()
-        if self.views.poll(self.session.scene, self.render_size, self.session.lesson):
-            self._dirty = max(self._dirty, 1)
+            if not self.headless:
+                self._windowed_size = _toggle_fullscreen(self.window)
+                self.pacer.event()
+        s, ui = self.session, self.ui
+        if self.views.poll(s.scene, self.render_size, s.lesson):
+            self.pacer.wake()
         for queue in (self.views.messages, self.files.messages):
             while queue:
                 self.say(queue.popleft())
-        if not force and not self._needs_frame():
-            self.skipped_frames += 1
-            return False
-        state_before = self._state_key()
-        imgui.get_style().font_scale_main = self._font_scale()
-        self.inputs.process_inputs()
-        imgui.backends.opengl3_new_frame()
-        imgui.new_frame()
+        if self.hot is not None:
+            self.hot.maybe_write(s)  # hot exit: the session file, at most twice a second
+        urgent = bool(self.widgets.inject) or self.files.window_pending is not None \
+            or imgui.get_io().want_text_input or self.file_dialog.native is not None \
+            or self.file_dialog.showing
+        state_before = _frame_state(self)
+        if not force and not self.pacer.needs(state_before, urgent):
+            return False  # (a text field's cursor blinks; a desktop dialog may answer)
+        self.gui.new_frame(PRESENTATION_FONT_SCALE if ui.presentation else 1.0)
         self.widgets.begin_frame()
         self.md.begin_frame()  # the last frame is drawn: formula textures may go now
-        if self.font is not None:
-            imgui.push_font(self.font, 0.0)
-        s = self.session
         before = s.scene
         self._gui()
-        if self.font is not None:
-            imgui.pop_font()
         if s.scene is not before and s.scene != before:
             self.scene_changed_at = time.perf_counter()
         # one undo step per gesture: a slider held (an active item) keeps adding to it
@@ -498,20 +471,19 @@ class ViewerApp:
         if self._pending is not None:  # the text field has ended in its own lesson
             pending, self._pending = self._pending, None
             self.do(*pending)
-        ui = self.ui
         self.views.render(s.scene, self.render_size, ui.views, s.lesson,
                           "lesson" in ui.open_panels, ui.inspected)
-        imgui.render()
-        fb_w, fb_h = self.window.get_framebuffer_size()
-        self.ctx.screen.use()
-        self.ctx.viewport = (0, 0, fb_w, fb_h)
-        self.ctx.clear(*self.clear_color)
-        imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+        self.gui.end_frame()
+        fb = self.window.get_framebuffer_size()
+        self.gui.draw(self.ctx, fb)
         self.views.retired.flush()  # imgui has drawn the textures this frame named
         _check_gl(self.ctx, self.gl_errors, "frame")
         if self.files.window_pending is not None:
-            self.files.read_window(self.ctx, (fb_w, fb_h))
+            self.files.read_window(self.ctx, fb)
             self.say(ui.tr("saving"))
+        if self._copy_views:
+            self._copy_views = False
+            self.say(_views_picture(self, fb))
         if self._finish_before_swap:
             # A headless pbuffer's swap does not wait for the frame, and llvmpipe then queued
             # frame after frame: a headless viewer stepped without pause grew by 300 KB a
@@ -521,31 +493,9 @@ class ViewerApp:
             self.ctx.finish()
         self.window.flip()
         self.views.times.add("frame", time.perf_counter() - t0)
-        self._dirty = max(self._dirty - 1, 0)
-        drawn = self._state_key()
-        if drawn != state_before:  # the GUI changed something: show it in one more frame
-            self._dirty = max(self._dirty, 1)
-        self._drawn_state = drawn
-        self._drawn_at = time.perf_counter()
+        self.pacer.drawn(state_before, _frame_state(self))
         self.heap.maybe(busy=imgui.is_any_item_active())  # freed memory back, now and then
         return True
-
-    def _mark_dirty(self, *args) -> None:
-        self._dirty = self.FRAMES_AFTER_EVENT
-
-    def _state_key(self) -> tuple:
-        s = self.session
-        return (id(s.scene), repr(self.ui), self.window.get_size(), id(s.lesson),
-                s.deck.index)
-
-    def _needs_frame(self) -> bool:
-        if self._dirty > 0 or self.widgets.inject or self.files.window_pending is not None:
-            return True
-        if imgui.get_io().want_text_input:
-            return True  # a blinking cursor
-        if time.perf_counter() - self._drawn_at > self.MAX_IDLE_SECONDS:
-            return True
-        return self._state_key() != self._drawn_state
 
     def step_until(self, condition, timeout: float = 10.0, pause: float = 0.005) -> bool:
         """Step until `condition()` holds (False after `timeout` seconds): for tests,
@@ -567,18 +517,13 @@ class ViewerApp:
         self.files.close()
         self.sweep_dialog.close()
         self.md.shutdown()
-        imgui.backends.opengl3_shutdown()
-        implot.destroy_context(self.implot_ctx)
-        imgui.destroy_context(self.imgui_ctx)
+        self.gui.shutdown()
         self.picture.release()
         self.views.release()
         _ = self.ctx.error  # pyglet checks glGetError when it lets the context go
         self.window.close()
 
     # --- the GUI -----------------------------------------------------------------------------
-
-    def _font_scale(self) -> float:
-        return PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
 
     def visible_views(self) -> list[str]:
         v = [name for name in VIEWS if self.ui.views.get(name)]
@@ -593,6 +538,9 @@ class ViewerApp:
         if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
             ui.status = ""
         pc = PanelContext(self.widgets, ui, s.lesson)
+        if self._close_popups:
+            self._close_popups = False
+            imgui.internal.close_popup_to_level(0, True)
         top, asked = menu.draw(pc, s.deck, bool(getattr(self.window, "fullscreen", False)),
                                s.recent)
         w, h = self.window.get_size()
@@ -601,10 +549,14 @@ class ViewerApp:
         if s.lesson is not None and s.lesson.size[1]:
             lesson_size = tuple(s.lesson.size)
             aspect = lesson_size[0] / lesson_size[1]
+        old = self.render_size
         self._layout = layout(w, h, top, len(visible), aspect, ui.presentation,
                               imgui.get_text_line_height_with_spacing(),
                               imgui.get_frame_height_with_spacing(), lesson_size,
                               folded=ui.panels_folded)
+        if self._layout.render != old:  # the inspected pixel stays where it was, in sight
+            ui.hover, ui.pinned = (rescaled(p, old, self.render_size)
+                                   for p in (ui.hover, ui.pinned))
         if self._layout.left[2] > 0:
             s.scene = edit_column.draw(pc, s.scene, self._layout.left, s.key)
         title = lesson_title(s.lesson, ui.lang) if s.lesson is not None \
@@ -619,7 +571,7 @@ class ViewerApp:
         asked += [(a,) for a in shown]
         sources = info.InfoFrame(pc, self.views, s.scene, self.render_size, s.deck,
                                  s.lesson, s.lesson_error, self.md, self.formula,
-                                 self.glcode, self.mono, self.picture)
+                                 self.glcode, self.gui.mono, self.picture)
         if self._layout.side is not None:  # presentation: the formula over the lesson
             asked += info.draw(sources, self._layout.side, fixed_window,
                                ["formula", "lesson"], vertical=True)
@@ -628,11 +580,37 @@ class ViewerApp:
                                ["formula", "lesson"])
         else:
             asked += info.draw(sources, self._layout.bottom, fixed_window,
-                               font_scale=self._font_scale())
+                               font_scale=PRESENTATION_FONT_SCALE if ui.presentation else 1.0)
         self.sweep_dialog.draw(self.widgets, s.scene, ui, s.lesson, self.say)
+        answer = self.file_dialog.draw(pc)
+        if answer is not None:
+            asked.append(answer)
         help_panel.draw(pc, (w, h))
         for action in asked:
             self.do(*action)
+
+
+def _views_picture(app: ViewerApp, fb: tuple[int, int]) -> str:
+    """"Copy picture": the views as drawn this frame (read back from the window, before the
+    swap) on the clipboard as a PNG; what to say in the status line."""
+    rects = [r for k, r in app.widgets.rects.items() if k.startswith("view.") and
+             k.count(".") == 1]
+    w, h = app.window.get_size()
+    if not rects or not w or not h:
+        return app.ui.tr("no_clipboard_image")
+    sx, sy = fb[0] / w, fb[1] / h
+    x0, y0 = int(min(r[0] for r in rects) * sx), int(min(r[1] for r in rects) * sy)
+    x1, y1 = int(max(r[2] for r in rects) * sx), int(max(r[3] for r in rects) * sy)
+    x0, y0, x1, y1 = max(x0, 0), max(y0, 0), min(x1, fb[0]), min(y1, fb[1])
+    data = app.ctx.screen.read(viewport=(x0, fb[1] - y1, x1 - x0, y1 - y0), components=4,
+                               alignment=1)
+    _ = app.ctx.error  # reading the default framebuffer may leave an error flag behind
+    rgba = np.frombuffer(data, np.uint8).reshape(y1 - y0, x1 - x0, 4)[::-1].copy()
+    rgba[..., 3] = 255
+    app.copied_picture = rgba  # (what went on the clipboard: tests look at it)
+    if not clipboard.copy_picture(app.window, rgba):
+        return app.ui.tr("no_clipboard_image")
+    return app.ui.tr("picture_copied", size=f"{x1 - x0}x{y1 - y0}")
 
 
 def wait_cpu(app: ViewerApp, timeout: float = 10.0) -> bool:

@@ -1,7 +1,8 @@
 """What the viewer remembers between runs: the language, presentation mode, the window
-size and the recent files, in `$XDG_CONFIG_HOME/argitasuna/viewer.toml` (falling back to
-`~/.config/argitasuna/`). A broken file is reported in one line and ignored: the viewer
-starts with the defaults and writes a good file when it closes.
+size, the recent files and the output folder, in `$XDG_CONFIG_HOME/argitasuna/viewer.toml`
+(falling back to `~/.config/argitasuna/`). A broken file is reported in one line and set
+aside as `viewer.toml.broken` (never destroyed: the user's recent files may be in it); the
+viewer starts with the defaults and writes a good file when it closes.
 
     config, problem = load()          problem: None, or the line saying what was wrong
     save(config)                      atomic: a temporary file renamed over the old one
@@ -13,6 +14,9 @@ import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from ..core.lesson import toml_string
+from ..core.output import atomic_write_text
 
 LANGS = ("eu", "en")
 MAX_RECENT = 8
@@ -26,6 +30,7 @@ class Config:
     presentation: bool = False
     window: tuple[int, int] = (1280, 720)
     recent: list[str] = field(default_factory=list)
+    output: str | None = None  # where screenshots and saved lessons go (None: ./screenshots)
 
     def remember(self, path: str | Path) -> None:
         """`path` first in the recent files (once), at most MAX_RECENT."""
@@ -50,10 +55,10 @@ def _check(data: dict, path: Path) -> Config:
     def fail(key, value, allowed):
         raise ConfigError(f"{path}: {key} = {value!r}: {allowed}")
 
-    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent"})
+    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent", "output"})
     if unknown:
         fail(unknown[0], data[unknown[0]], "unknown key (known: lang, presentation, window, "
-             "recent)")
+             "recent, output)")
     if "lang" in data:
         if data["lang"] not in LANGS:
             fail("lang", data["lang"], "allowed: eu, en")
@@ -74,7 +79,26 @@ def _check(data: dict, path: Path) -> Config:
         if not (isinstance(r, list) and all(isinstance(v, str) for v in r)):
             fail("recent", r, "a list of file paths")
         c.recent = r[:MAX_RECENT]
+    if "output" in data:
+        if not (isinstance(data["output"], str) and Path(data["output"]).is_absolute()):
+            fail("output", data["output"], "an absolute folder path")
+        c.output = data["output"]
     return c
+
+
+def _set_aside(path: Path) -> Path | None:
+    """A broken file moved to `<name>.broken` (or .broken.2, ... when that is taken), so
+    that the good one written on exit destroys nothing; None if it could not be moved."""
+    for n in range(1, 100):
+        target = path.with_name(path.name + ".broken" + (f".{n}" if n > 1 else ""))
+        if target.exists():
+            continue
+        try:
+            path.rename(target)
+            return target
+        except OSError:
+            return None
+    return None
 
 
 def load(path: Path | None = None) -> tuple[Config, str | None]:
@@ -91,28 +115,25 @@ def load(path: Path | None = None) -> tuple[Config, str | None]:
         data = tomllib.loads(raw.decode("utf-8"))
         return _check(data, path), None
     except UnicodeDecodeError:
-        return Config(), f"{path}: not UTF-8 text; using the defaults"
+        problem = f"{path}: not UTF-8 text"
     except tomllib.TOMLDecodeError as e:
-        return Config(), f"{path}: not TOML ({e}); using the defaults"
+        problem = f"{path}: not TOML ({e})"
     except ConfigError as e:
-        return Config(), f"{e}; using the defaults"
+        problem = str(e)
+    kept = _set_aside(path)
+    where = f"kept as {kept.name}" if kept is not None else "left as it is"
+    return Config(), f"{problem}; using the defaults ({where})"
 
 
 def dumps(c: Config) -> str:
-    from ..core.lesson import toml_string  # noqa: PLC0415
-
     recent = ", ".join(toml_string(r) for r in c.recent)
     return (f"# Argitasuna viewer settings (written on exit)\n"
             f"lang = {toml_string(c.lang)}\n"
             f"presentation = {'true' if c.presentation else 'false'}\n"
             f"window = [{int(c.window[0])}, {int(c.window[1])}]\n"
-            f"recent = [{recent}]\n")
+            f"recent = [{recent}]\n"
+            + (f"output = {toml_string(c.output)}\n" if c.output else ""))
 
 
 def save(c: Config, path: Path | None = None) -> Path:
-    path = Path(path) if path is not None else config_path()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(dumps(c), encoding="utf-8")
-    os.replace(tmp, path)
-    return path
+    return atomic_write_text(Path(path) if path is not None else config_path(), dumps(c))

@@ -11,12 +11,17 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import os
 from pathlib import Path
 
 import numpy as np
 
 from ..core.model import Scene
+from ..core.scene_io import dumps_toml, scene_to_dict
+from ..cpu.pipeline import CpuRenderer
+from . import screenshot as shot
 from .state import tr
+from .views import diff_heatmap
 
 
 class Files:
@@ -32,8 +37,6 @@ class Files:
         """Export the window (read back at the end of this frame) or one view rendered at
         `size` (default: ui.shot_size) to a new numbered PNG with the Scene embedded. The
         future gives the path; `messages` gets where it went."""
-        from . import screenshot as shot  # noqa: PLC0415
-
         target = target or ui.shot_target
         size = tuple(size or ui.shot_size)
         lesson_path = lesson.path if lesson is not None else None
@@ -60,8 +63,6 @@ class Files:
             gpu_rgba = views.gpu_frame(scene, size).rgba8
 
             def diff_job():
-                from .views import diff_heatmap  # noqa: PLC0415
-
                 return write(diff_heatmap(gpu_rgba, _cpu_render(scene, size).rgba8).rgba8)
 
             future = self.writer.submit(diff_job)
@@ -123,18 +124,40 @@ MODIFIED_NOTE = {"eu": "*Ikasgai honen bertsio aldatua, ikustailean gordea.*",
                  "en": "*A modified version of this lesson, saved from the viewer.*"}
 
 
-def lesson_toml(scene: Scene, lesson) -> str:
-    """A lesson file of `scene`: the lesson's title and text kept (a "modified" note
-    added), its formula overlays, panels and size; its exercise and variants left out
-    (they belong to the original scene)."""
-    from ..core.scene_io import dumps_toml, scene_to_dict  # noqa: PLC0415
+LEFT_OUT = {"eu": "*Kopia honek ez ditu {name} ikasgaiaren {what}: ireki hura haientzat.*",
+            "en": "*This copy leaves out the {what} of the lesson {name}: open that lesson "
+                  "for them.*"}
+PARTS = {"eu": ("irudiak ({n} aldaera)", "ariketa", " eta "),
+         "en": ("pictures ({n} variants)", "exercise", " and ")}
 
+
+def left_out(lesson, lang: str) -> str:
+    """The sentence that says which parts of `lesson` a saved copy does not carry (its
+    variants, the pictures its text speaks of, and its exercise): "" when none."""
+    pictures, exercise, joint = PARTS[lang]
+    parts = []
+    if lesson.variants:
+        parts.append(pictures.format(n=len(lesson.variants)))
+    if lesson.exercise is not None:
+        parts.append(exercise)
+    if not parts:
+        return ""
+    return LEFT_OUT[lang].format(name=lesson.path.name, what=joint.join(parts))
+
+
+def lesson_toml(scene: Scene, lesson) -> str:
+    """A lesson file of `scene`: the lesson's title and text kept, with a "modified" note
+    that says what the copy leaves out (the variants and the exercise belong to the
+    original scene: the note names the original file, where they are), its formula
+    overlays, panels and size."""
     meta: dict = {}
     if lesson is not None:
+        notes = {lang: "\n\n".join(filter(None, (MODIFIED_NOTE[lang], left_out(lesson, lang))))
+                 for lang in ("eu", "en")}
         meta["title"] = f"{lesson.title} (aldatua)"
         meta["title_en"] = f"{lesson.title_en or lesson.title} (modified)"
-        meta["text"] = MODIFIED_NOTE["eu"] + "\n\n" + lesson.text
-        meta["text_en"] = MODIFIED_NOTE["en"] + "\n\n" + (lesson.text_en or lesson.text)
+        meta["text"] = notes["eu"] + "\n\n" + lesson.text
+        meta["text_en"] = notes["en"] + "\n\n" + (lesson.text_en or lesson.text)
         meta["formula"] = list(lesson.formula)
         meta["panels"] = list(lesson.panels)
         meta["size"] = [int(v) for v in lesson.size]
@@ -151,8 +174,6 @@ def write_new(folder: Path, stem: str, suffix: str, text: str) -> Path:
     """`text` in the first free `<stem>-NNN<suffix>` of `folder`, atomically (a temporary
     file linked to its name: a file that exists, or appears meanwhile, is never
     replaced)."""
-    import os  # noqa: PLC0415
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     tmp = folder / f".{stem}.{os.getpid()}.tmp"
@@ -172,13 +193,9 @@ def write_new(folder: Path, stem: str, suffix: str, text: str) -> Path:
 
 def save_lesson(scene: Scene, lesson, folder: Path) -> Path:
     """Ctrl+S: the edited scene as a new lesson file in `folder`; never over another."""
-    from .screenshot import slug  # noqa: PLC0415
-
     base = lesson.slug if lesson is not None else "argitasuna"
-    return write_new(folder, slug(f"{base}-aldatua"), ".toml", lesson_toml(scene, lesson))
+    return write_new(folder, shot.slug(f"{base}-aldatua"), ".toml", lesson_toml(scene, lesson))
 
 
 def _cpu_render(scene: Scene, size):
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
-
     return CpuRenderer().render(scene, tuple(size))

@@ -159,3 +159,13 @@ class LessonDeck:
         if not self.paths:
             return 0
         return min(max(self.index + delta, 0), len(self.paths) - 1)
+
+
+def rescaled(p: Pixel | None, old: tuple[int, int], new: tuple[int, int]) -> Pixel | None:
+    """The pixel `p` of a view rendered at `old` at the same place in one rendered at `new`
+    (the window was resized): the inspector's ring stays on the same spot, inside the view."""
+    if p is None or not old[0] or not old[1]:
+        return p
+    x = min(int((p.x + 0.5) * new[0] / old[0]), new[0] - 1)
+    y = min(int((p.y + 0.5) * new[1] / old[1]), new[1] - 1)
+    return Pixel(p.view, max(x, 0), max(y, 0))

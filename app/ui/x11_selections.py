@@ -17,6 +17,8 @@ program through X selection events. Each was broken where the viewer meets it:
   heard that the drop was taken. It goes to the source, naming the target window.
 - A paste got the copied text cut short by one byte per non-ASCII character (its length was
   counted in characters, written in UTF-8 bytes): "I = 0.392 ÷ x" arrived without its "x".
+- pyglet offers text only. `offer_png(window, data)` puts a picture on the clipboard (the
+  views, "Copy picture", for slides): TARGETS then names image/png, and a paste gets the PNG.
 
 `mend()` patches the class once, before a window is made: pyglet binds its X event handlers
 to each window when it is created. tests/ui/xdnd.py is the drag source that the real-window
@@ -32,7 +34,7 @@ XDND_VERSION = 5  # the newest version pyglet's target speaks
 
 
 def _drag_enter(self, ev) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     data = ev.xclient.data.l
     self._xdnd_source = data[0]
@@ -54,7 +56,7 @@ def _drag_enter(self, ev) -> None:
 
 
 def _selection_notify(self, ev) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     sel = ev.xselection
     if sel.property == 0 or sel.selection != self._xdnd_atoms["XdndSelection"] \
@@ -84,7 +86,7 @@ def _selection_notify(self, ev) -> None:
 
 def _selection_request(self, ev) -> None:
     """Another program asks for the clipboard we own: its targets, or its UTF-8 text."""
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     req = ev.xselectionrequest
     reply = xlib.XEvent()
@@ -95,14 +97,21 @@ def _selection_request(self, ev) -> None:
     reply.xselection.time = req.time
     reply.xselection.target = reply.xselection.property = 0  # refused, unless below
     text = self._clipboard_str
-    ours = (req.selection == self._clipboard_atom and text is not None and
-            xlib.XGetSelectionOwner(self._x_display, self._clipboard_atom) == self._window)
+    png = getattr(self, "_argitasuna_png", None)
+    png_atom = xlib.XInternAtom(self._x_display, b"image/png", False)
+    ours = (req.selection == self._clipboard_atom and (text is not None or png is not None)
+            and xlib.XGetSelectionOwner(self._x_display, self._clipboard_atom) == self._window)
     if ours and req.target == self._target_atom:
-        atoms = (c_ulong * 2)(self._target_atom, self._utf8_atom)
+        atoms = (c_ulong * 2)(self._target_atom, png_atom if png else self._utf8_atom)
         xlib.XChangeProperty(self._x_display, req.requestor, req.property, XA_ATOM, 32,
                              xlib.PropModeReplace, cast(atoms, POINTER(c_ubyte)), 2)
         reply.xselection.target, reply.xselection.property = req.target, req.property
-    elif ours and req.target == self._utf8_atom:
+    elif ours and png is not None and req.target == png_atom:
+        xlib.XChangeProperty(self._x_display, req.requestor, req.property, png_atom, 8,
+                             xlib.PropModeReplace, (c_ubyte * len(png)).from_buffer_copy(png),
+                             len(png))
+        reply.xselection.target, reply.xselection.property = req.target, req.property
+    elif ours and png is None and req.target == self._utf8_atom:
         data = text.encode("utf-8")
         xlib.XChangeProperty(self._x_display, req.requestor, req.property, req.target, 8,
                              xlib.PropModeReplace, (c_ubyte * len(data)).from_buffer_copy(data),
@@ -113,7 +122,7 @@ def _selection_request(self, ev) -> None:
 
 
 def _dispatch_events(self, _original) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     _original(self)
     event = xlib.XEvent()
@@ -127,10 +136,33 @@ def _dispatch_events(self, _original) -> None:
                 self._allow_dispatch_event = False
 
 
+def offer_png(window, data: bytes) -> bool:
+    """The clipboard holds the picture `data` (PNG bytes) from now on; False when the window
+    could not take the clipboard (or is no X window)."""
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (an X window's: X only)
+
+    if not hasattr(window, "_clipboard_atom"):
+        return False
+    xlib.XSetSelectionOwner(window._x_display, window._clipboard_atom, window._window,
+                            xlib.CurrentTime)
+    if xlib.XGetSelectionOwner(window._x_display, window._clipboard_atom) != window._window:
+        return False
+    window._argitasuna_png = bytes(data)
+    window._clipboard_str = ""  # ours: pyglet's own paste must not ask the X server
+    xlib.XFlush(window._x_display)
+    return True
+
+
+def offer_text(window, text: str) -> None:
+    """Text on the clipboard (pyglet's own), and no picture any more."""
+    window._argitasuna_png = None
+    window.set_clipboard_text(text)
+
+
 def mend() -> None:
     """Patch pyglet's X11 window class (no-op elsewhere, or when already done)."""
     try:
-        from pyglet.window.xlib import XlibWindow  # noqa: PLC0415
+        from pyglet.window.xlib import XlibWindow  # noqa: PLC0415  (X only, no headless)
     except ImportError:  # another platform, or headless
         return
     if getattr(XlibWindow, "_argitasuna_selections", False):

@@ -142,7 +142,7 @@ def imgui_textures(app) -> int:
     grew (new glyphs baked) is replaced by a larger one, and the old one stays listed, marked
     for destruction, until the backend has let it go: not kept, so not counted."""
     imgui = app.imgui
-    imgui.set_current_context(app.imgui_ctx)
+    imgui.set_current_context(app.gui.imgui_ctx)
     going = (imgui.ImTextureStatus.want_destroy, imgui.ImTextureStatus.destroyed)
     return sum(1 for t in imgui.get_platform_io().textures if t.status not in going)
 

@@ -103,7 +103,7 @@ def test_the_exercise_says_it_in_english_too(app):
 
 
 def test_the_stats_panel_shows_the_live_error_and_plots_the_frame_times(app):
-    assert app.implot_ctx is not None
+    assert app.gui.implot_ctx is not None
     assert implot.get_current_context() is not None
     show(app, sphere_scene(), {"stats", "shading"})
     assert wait_cpu(app)

@@ -71,7 +71,7 @@ def test_every_label_the_panels_write_has_its_glyphs_in_the_ui_font(app):
     label and the inspector's rows showed a missing-glyph box)."""
     from app.ui.formulas import ASCII_FALLBACK  # noqa: PLC0415
 
-    font = app.font
+    font = app.gui.font
     labels = [v.label for le in LESSONS for v in le.variants] + \
              [v.label_en for le in LESSONS for v in le.variants] + list(ASCII_FALLBACK)
     missing = {ch for text in labels for ch in text if not font.is_glyph_in_font(ord(ch))}

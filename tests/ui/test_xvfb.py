@@ -272,7 +272,7 @@ CLASSROOM = textwrap.dedent(r"""
     # what the viewer copies, pasted by another program (xclip) through the X server
     if shutil.which("xclip"):
         text = "I = 0.392 ÷ x"
-        app.copy_to_clipboard(text)
+        app.do("copy", text)
         paste = subprocess.Popen(["xclip", "-o", "-selection", "clipboard"],
                                  stdout=subprocess.PIPE)
         wait(lambda: paste.poll() is not None, 10)

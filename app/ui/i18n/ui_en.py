@@ -314,4 +314,6 @@ STRINGS: dict[str, str] = {
     "dialog_choose": "Choose this folder",
     "dialog_empty": "(no lesson, OBJ or PNG here)",
     "dialog_no_folder": "{path}: no such folder",
+    "session_broken": "The last session could not be read ({error}); it is kept as {path}",
+    "session_unreadable": "{path}: cannot read the last session ({error})",
 }

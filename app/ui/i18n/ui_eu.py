@@ -318,4 +318,6 @@ STRINGS: dict[str, str] = {
     "dialog_choose": "Karpeta hau aukeratu",
     "dialog_empty": "(ez dago ikasgairik, OBJrik edo PNGrik hemen)",
     "dialog_no_folder": "{path}: ez dago karpeta hori",
+    "session_broken": "Azken saioa ezin izan da irakurri ({error}); hemen gordeta dago: {path}",
+    "session_unreadable": "{path}: ezin da azken saioa irakurri ({error})",
 }
