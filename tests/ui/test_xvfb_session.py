@@ -22,7 +22,6 @@ import pytest
 from app.core.frame import read_png
 from app.core.lesson import load_lesson
 from app.core.scene_io import canonical_scene, read_scene_png
-from tests.ui.test_xvfb import xvfb_display  # noqa: F401, F811  (the fixture: its own Xvfb)
 
 ROOT = Path(__file__).resolve().parents[2]
 XDOTOOL = shutil.which("xdotool")
