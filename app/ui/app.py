@@ -242,8 +242,9 @@ class ViewerApp:
         self.glcode = GlCode()
         self.picture = LessonPicture(self.ctx, self.views.retired)
         self._follow_lesson()
-        for key, fmt in restored:
-            self.say(self.ui.tr(key, **fmt))
+        self._status_until = 0.0
+        for key, fmt in restored:  # the first frames are slow (llvmpipe compiles): longer
+            self.say(self.ui.tr(key, **fmt), 4 * self.STATUS_SECONDS)
         # The lesson list shows titles: read the other lessons off the UI thread.
         self._preload = threading.Thread(target=_preload, args=(s.deck, self),
                                          daemon=True, name="argitasuna-lessons")
@@ -251,7 +252,6 @@ class ViewerApp:
 
         self.pacer = FramePacer()  # which frames are drawn
         self.heap = HeapTrimmer()
-        self._status_at = 0.0
         dirty = self.pacer.event
         self.window.push_handlers(
             on_mouse_motion=dirty, on_mouse_press=dirty, on_mouse_release=dirty,
@@ -390,10 +390,10 @@ class ViewerApp:
                           recent=list(self.session.recent),
                           output=self._output)
 
-    def say(self, text: str) -> None:
+    def say(self, text: str, seconds: float = STATUS_SECONDS) -> None:
         """A message in the menu bar, for a few seconds."""
         self.ui.status = text
-        self._status_at = time.perf_counter()
+        self._status_until = time.perf_counter() + seconds
 
     def screenshot(self, target: str | None = None, size: tuple[int, int] | None = None
                    ) -> concurrent.futures.Future:
@@ -535,7 +535,7 @@ class ViewerApp:
     def _gui(self) -> None:
         ui, s = self.ui, self.session
         self.font_size = imgui.get_font_size()
-        if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
+        if ui.status and time.perf_counter() > self._status_until:
             ui.status = ""
         pc = PanelContext(self.widgets, ui, s.lesson)
         if self._close_popups:

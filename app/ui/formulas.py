@@ -34,7 +34,9 @@ import re
 from dataclasses import dataclass, field
 from string import Formatter
 
+import imgui_bundle
 import numpy as np
+from imgui_bundle import imgui_md
 
 from ..core import lighting as lt
 from ..core.features import Features
@@ -1104,7 +1106,6 @@ def plain_ascii(text: str, keep=lambda ch: False) -> str:
 
 def assets_folder() -> str:
     """imgui_bundle's assets (fonts/Roboto, fonts/latex): what imgui_md loads its fonts from."""
-    import imgui_bundle  # noqa: PLC0415
 
     return os.path.join(os.path.dirname(imgui_bundle.__file__), "assets")
 
@@ -1115,7 +1116,6 @@ def create_markdown_context():
     markdown.py: the text is drawn by rich_text, the formulas typeset by tex_images). LaTeX
     is off: imgui_md would keep a texture of every formula for good. Destroy it with
     imgui_md.destroy_context(ctx) before the renderer shuts down."""
-    from imgui_bundle import imgui_md  # noqa: PLC0415
 
     imgui_md.set_assets_folder(assets_folder())
     options = imgui_md.MarkdownOptions()

@@ -16,8 +16,15 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.lesson import LessonError
 from ..core.model import Scene
-from ..core.scene_io import SCENE_KEY, read_scene_png, write_scene_png
+from ..core.scene_io import (
+    SCENE_KEY,
+    read_scene_png,
+    scene_from_toml,
+    scene_to_toml,
+    write_scene_png,
+)
 
 VIEW_KEY = "argitasuna-view"
 LESSON_KEY = "argitasuna-lesson"
@@ -40,8 +47,6 @@ def numbered_path(folder: Path, stem: str, start: int = 1) -> Path:
 
 
 def metadata(scene: Scene, view: str, lesson_path: Path | str | None = None) -> dict[str, str]:
-    from ..core.scene_io import scene_to_toml  # noqa: PLC0415
-
     text = {SCENE_KEY: scene_to_toml(scene), VIEW_KEY: view, "Software": "Argitasuna"}
     if lesson_path is not None:
         text[LESSON_KEY] = Path(lesson_path).name
@@ -51,8 +56,6 @@ def metadata(scene: Scene, view: str, lesson_path: Path | str | None = None) -> 
 def reload_problem(text: dict[str, str]) -> str | None:
     """Why the embedded scene would not open again (the lesson validator refuses some
     states the sliders can reach, e.g. every attenuation 0), or None."""
-    from ..core.lesson import LessonError  # noqa: PLC0415
-    from ..core.scene_io import scene_from_toml  # noqa: PLC0415
 
     try:
         scene_from_toml(text[SCENE_KEY])

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..core.features import Features
+from ..core.lesson import LessonError, load_lesson
 from ..core.model import Scene
 from ..resources import lessons_dir
 from .i18n import strings
@@ -126,7 +127,6 @@ class LessonDeck:
 
     def load(self, index: int):
         """The Lesson at `index` (cached), or None with `errors[path]` set."""
-        from ..core.lesson import LessonError, load_lesson  # noqa: PLC0415
 
         path = self.paths[index]
         if path not in self.lessons:

@@ -22,6 +22,10 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+from imgui_bundle import imgui_microtex as mt
+
+from .formulas import assets_folder
+from .locale_setup import ensure_microtex_locale
 
 POOL_W, POOL_H = 32, 16  # texture sizes are rounded up to these steps, to be reused
 
@@ -128,7 +132,6 @@ class TexImages:
     def _typeset(self, latex: str, size: float, color: int, display: bool) -> TexImage | None:
         if not self.available:
             return None
-        from imgui_bundle import imgui_microtex as mt  # noqa: PLC0415
 
         style = mt.TexStyle.display if display else mt.TexStyle.text
         try:
@@ -180,11 +183,6 @@ def _init_microtex() -> bool:
     """MicroTeX ready in this process (imgui_md may have started it already); False when
     it cannot run here (no en_US.UTF-8 locale, no fonts): formulas then show as text."""
     try:
-        from imgui_bundle import imgui_microtex as mt  # noqa: PLC0415
-
-        from .formulas import assets_folder  # noqa: PLC0415
-        from .locale_setup import ensure_microtex_locale  # noqa: PLC0415
-
         if not ensure_microtex_locale():
             return False
         if not mt.is_initialized():

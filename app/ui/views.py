@@ -19,10 +19,15 @@ import time
 import traceback
 from dataclasses import dataclass, replace
 
+import moderngl
 import numpy as np
 
 from ..core.frame import Frame
 from ..core.model import Camera, Scene
+from ..cpu.pipeline import CpuRenderer
+from ..cpu.worker import ProcessCpuRenderer
+from ..fixed.glcode import build_calls
+from ..gpu.renderer import GpuRenderer
 
 # --- The camera: orbit and zoom about the target -------------------------------------------
 
@@ -223,7 +228,6 @@ class RenderWorker:
 def make_cpu_renderer():
     """The cpu reference: its geometry pass is kept, so light, material and fog edits
     only re-shade."""
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
 
     return CpuRenderer()
 
@@ -231,13 +235,13 @@ def make_cpu_renderer():
 def make_coarse_cpu_renderer():
     """The cpu reference for the coarse frames while the camera orbits, in a process of its
     own (app/cpu/worker.py says why)."""
-    from ..cpu.worker import ProcessCpuRenderer  # noqa: PLC0415
 
     return ProcessCpuRenderer()
 
 
 def make_fixed_renderer():
-    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
+    # PyOpenGL binds EGL or GLX when first imported: after the viewer chose its window
+    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415  (GL binding: see above)
 
     return FixedRenderer()
 
@@ -249,8 +253,6 @@ def fixed_notes(scene: Scene) -> list[str]:
     """Why Mesa's fixed function cannot draw `scene` as the others do (string keys for
     i18n, the lecture-form ones as "fixed_lecture:E1,E2"); empty when it can."""
     try:
-        from ..fixed.glcode import build_calls  # noqa: PLC0415
-
         info = build_calls(scene).info
     except Exception as e:  # noqa: BLE001
         return [f"error:{type(e).__name__}: {e}"]
@@ -372,8 +374,6 @@ class ImageTexture:
         self.has_image = False
 
     def _make(self, size):
-        import moderngl  # noqa: PLC0415
-
         texture = self.ctx.texture(size, 4)
         texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
         # Shown opaque, as a window shows its framebuffer: after blending the stored alpha
@@ -408,8 +408,6 @@ class GpuView:
         self.renderer = None
         self.error: str | None = None
         try:
-            from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
-
             self.renderer = GpuRenderer(ctx)
         except Exception as e:  # noqa: BLE001  (the view says so; the others go on)
             self.error = f"{type(e).__name__}: {e}"
@@ -427,7 +425,6 @@ class GpuView:
             return
         self.release(self.retired)
         self.size = size
-        import moderngl  # noqa: PLC0415
 
         self.texture = self.ctx.texture(size, 4)
         self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
+from ..formulas import formula_markdown
 from ..state import PanelContext
+from .inspector import draw_diagram
 from .markdown import Markdown
 
 
@@ -23,8 +25,6 @@ class FormulaText:
         self.error: str | None = None
         self.entry = None  # the pixel's FragmentRecord the text was made with, or None
         try:
-            from ..formulas import formula_markdown  # noqa: PLC0415
-
             self._fn = formula_markdown
         except ImportError as e:
             self._fn = None
@@ -65,7 +65,5 @@ def draw(pc: PanelContext, formula: FormulaText, text: str, md: Markdown) -> Non
     md.render_formula(text)
     scan = getattr(formula.entry, "scanline", None)
     if scan is not None:
-        from .inspector import draw_diagram  # noqa: PLC0415
-
         imgui.separator()
         draw_diagram(scan, max(min(imgui.get_content_region_avail().x, 360.0), 120.0))

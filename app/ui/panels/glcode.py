@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from imgui_bundle import imgui
 
+from ...fixed.glcode import gl_calls
 from ..state import PanelContext
 
 
@@ -15,8 +16,6 @@ class GlCode:
         self._key: tuple | None = None
         self.text = ""
         try:
-            from ...fixed.glcode import gl_calls  # noqa: PLC0415
-
             self._fn = gl_calls
         except ImportError as e:
             self._fn = None

@@ -15,7 +15,11 @@ instead of red raw LaTeX.
 
 from __future__ import annotations
 
-from imgui_bundle import imgui
+from imgui_bundle import imgui, imgui_md
+
+from ..formulas import create_markdown_context, latex_to_plain, plain_ascii
+from ..tex_images import TexImages
+from .rich_text import RichText
 
 
 class Markdown:
@@ -32,18 +36,11 @@ class Markdown:
         """imgui_md's context for its fonts, and with `gl_ctx` (moderngl) the typesetter,
         when MicroTeX runs here; else everything is shown as plain text."""
         try:
-            from imgui_bundle import imgui_md  # noqa: PLC0415
-
-            from ..formulas import create_markdown_context  # noqa: PLC0415
-
             self._ctx = create_markdown_context()
             self._md = imgui_md
         except Exception:  # noqa: BLE001  (no imgui_md: imgui's own font, plain text)
             self._ctx = self._md = None
         if gl_ctx is not None:
-            from ..tex_images import TexImages  # noqa: PLC0415
-            from .rich_text import RichText  # noqa: PLC0415
-
             images = TexImages(gl_ctx)
             self.rich = RichText(images) if images.available else None
 
@@ -80,7 +77,6 @@ class Markdown:
         if self.rich is not None:
             self.rich.draw(str(text))
             return
-        from ..formulas import plain_ascii  # noqa: PLC0415
 
         font = imgui.get_font()
         body = getattr(text, "plain", None) or plain(str(text))
@@ -101,9 +97,5 @@ class Markdown:
 def plain(text: str) -> str:
     """`text` with its LaTeX made readable (the formula module's own reading)."""
     if "$" not in text:
-        return text
-    try:
-        from ..formulas import latex_to_plain  # noqa: PLC0415
-    except ImportError:
         return text
     return latex_to_plain(text)

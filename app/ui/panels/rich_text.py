@@ -16,7 +16,7 @@ import re
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
-from imgui_bundle import imgui
+from imgui_bundle import imgui, imgui_md
 
 from ..md_parse import Block, Run, blocks, runs
 from ..tex_images import TexImages
@@ -111,8 +111,6 @@ class RichText:
     def _find_font(bold: bool, italic: bool, heading: int, code: bool):
         size = imgui.get_font_size()
         try:
-            from imgui_bundle import imgui_md  # noqa: PLC0415
-
             if code:
                 sf = imgui_md.get_code_font()
             else:

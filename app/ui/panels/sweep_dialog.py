@@ -3,7 +3,6 @@
 screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_cmd).
 
 Hooks (the viewer's, two lines):
-
     Widgets.slider / Widgets.drag, after the imgui call:
         if self.on_context is not None: self.on_context(wid, value, lo, hi)
     ViewerApp, once:      self.widgets.on_context = self.sweep_dialog.context_menu
@@ -22,7 +21,11 @@ import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from imgui_bundle import imgui
+
 from ...core.model import Scene
+from ...sweep import SweepSet, make_sweep, parse_key_path
+from ..state import tr
 
 FORMATS = ("gif", "png", "webp", "sheet")  # .png: animated PNG; sheet: one PNG contact sheet
 _LIGHT = re.compile(r"light(\d+)\.(spot_exponent|spot_cutoff|constant_attenuation|"
@@ -90,8 +93,9 @@ def write_request(req: SweepRequest, scene: Scene, folder: Path, stem: str,
                   ) -> Path:
     """Validate, render and write `req` for `scene` under a new numbered name in `folder`
     (never replacing a file). LessonError / SweepError for a value the loader refuses."""
-    from ...sweep import SweepSet, make_sweep, parse_key_path  # noqa: PLC0415
-    from ...sweep_cmd import export_sweep  # noqa: PLC0415
+    # a command module, imported when a sweep is written: at the top, ui.app -> sweep_cmd
+    # -> cli closes a circle (issue 23: the export is to leave the command module)
+    from ...sweep_cmd import export_sweep  # noqa: PLC0415  (the circle above)
 
     s = SweepSet(req.key, parse_key_path(req.key), req.start, req.end, req.spacing)
     sweep = make_sweep(scene, [s], req.frames, lesson_name or "<viewer>")
@@ -127,9 +131,7 @@ class SweepDialog:
 
     def context_menu(self, wid: str, value: float, lo: float, hi: float) -> None:
         """Call right after a slider: its right-click menu, with "Sweep this value..."."""
-        from imgui_bundle import imgui  # noqa: PLC0415
 
-        from ..state import tr  # noqa: PLC0415
 
         if wid.startswith("sweep."):  # the dialog's own fields
             return
@@ -154,8 +156,6 @@ class SweepDialog:
         try:
             self.written = self.future.result()
             if say is not None:
-                from ..state import tr  # noqa: PLC0415
-
                 say(tr("sweep_written", self.lang, path=str(self.written)))
             self._close = True
         except Exception as e:  # noqa: BLE001  (the loader's one line, shown in the dialog)
@@ -163,10 +163,6 @@ class SweepDialog:
         self.future = None
 
     def draw(self, w, scene: Scene, ui, lesson=None, say=None) -> None:
-        from imgui_bundle import imgui  # noqa: PLC0415
-
-        from ..state import tr  # noqa: PLC0415
-
         self.lang = ui.lang
         if self._pending is not None:
             wid, value, lo, hi = self._pending
