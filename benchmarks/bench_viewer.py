@@ -53,7 +53,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from app.ui.app import wait_cpu
+from app.ui.app import wait_cpu, wait_for_work
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -72,7 +72,7 @@ def frame(app, force: bool = False) -> float:
     app.views.ready.clear()
     app.step(force=force)
     seconds = time.perf_counter() - t0
-    app.wait_for_work(1.0 / 60.0 - seconds)
+    wait_for_work(app, 1.0 / 60.0 - seconds)
     return seconds
 
 

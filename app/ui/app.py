@@ -65,7 +65,7 @@ from .state import (
 from .views import layout
 from .viewset import ViewSet
 
-__all__ = ["TargetError", "ViewerApp", "run_viewer", "wait_cpu", "wait_fixed"]
+__all__ = ["TargetError", "ViewerApp", "run_viewer", "wait_cpu", "wait_fixed", "wait_for_work"]
 
 DEFAULT_WINDOW = (1280, 720)
 PRESENTATION_FONT_SCALE = 1.5
@@ -422,9 +422,7 @@ class ViewerApp:
             t0 = time.perf_counter()
             self.views.ready.clear()  # before the step: a result posted during it wakes us
             self.step()
-            seconds = self.views.wait_seconds(1.0 / 60.0 - (time.perf_counter() - t0))
-            if seconds > 0:
-                self.views.ready.wait(seconds)
+            wait_for_work(self, 1.0 / 60.0 - (time.perf_counter() - t0))
 
     def step(self, force: bool = False) -> bool:
         """One frame: events, finished renders, the GUI, the gpu view, drawing. A frame in
@@ -611,6 +609,15 @@ def _views_picture(app: ViewerApp, fb: tuple[int, int]) -> str:
     if not clipboard.copy_picture(app.window, rgba):
         return app.ui.tr("no_clipboard_image")
     return app.ui.tr("picture_copied", size=f"{x1 - x0}x{y1 - y0}")
+
+
+def wait_for_work(app: ViewerApp, seconds: float) -> None:
+    """Sleep `seconds` between frames, or less when a worker has a result to show (it is
+    drawn in the frame after it arrives), or more while the orbit's coarse frame is being
+    rendered (ViewSet.wait_seconds). `run`'s wait; benchmarks wait the same."""
+    seconds = app.views.wait_seconds(seconds)
+    if seconds > 0:
+        app.views.ready.wait(seconds)
 
 
 def wait_cpu(app: ViewerApp, timeout: float = 10.0) -> bool:

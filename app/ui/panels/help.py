@@ -28,15 +28,24 @@ def rows(tr) -> list[tuple[str, str]]:
     return actions.help_rows(tr) + [(tr(g), tr(d)) for g, d in MOUSE]
 
 
-def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]]) -> None:
+def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]],
+           wrap_first: bool = False) -> None:
+    """Two columns; `wrap_first`: the first one wraps too, in 40 % of the width (a long
+    gesture would push what it does to a narrow strip at the right)."""
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if imgui.begin_table(wid, 2, flags):
-        imgui.table_setup_column("a", imgui.TableColumnFlags_.width_fixed)
-        imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch)
+        if wrap_first:
+            imgui.table_setup_column("a", imgui.TableColumnFlags_.width_stretch, 0.4)
+            imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch, 0.6)
+        else:
+            imgui.table_setup_column("a", imgui.TableColumnFlags_.width_fixed)
+            imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch)
         for a, b in lines:
             imgui.table_next_row()
             imgui.table_next_column()
-            imgui.text_colored(imgui.ImVec4(1.0, 0.85, 0.4, 1.0), a)
+            imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.85, 0.4, 1.0))
+            (imgui.text_wrapped if wrap_first else imgui.text)(a)  # a fixed column: no wrap
+            imgui.pop_style_color()
             imgui.table_next_column()
             imgui.text_wrapped(b)
         imgui.end_table()
@@ -69,7 +78,7 @@ def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
         imgui.separator_text(tr("help_keys"))
         _table(pc, "help.keys", lines[:len(KEYS)])
         imgui.separator_text(tr("help_mouse"))
-        _table(pc, "help.mouse", lines[len(KEYS):])
+        _table(pc, "help.mouse", lines[len(KEYS):], wrap_first=True)
     imgui.end()
     if not still_open:
         ui.show_help = False
