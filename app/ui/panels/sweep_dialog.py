@@ -1,6 +1,6 @@
 """The viewer's "Sweep this value...": a slider's right-click menu opens a small dialog
 (from, to, frames, lin/log, format, label) that writes the animation next to the
-screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_cmd).
+screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_write).
 
 Hooks (the viewer's, two lines):
     Widgets.slider / Widgets.drag, after the imgui call:
@@ -25,6 +25,7 @@ from imgui_bundle import imgui
 
 from ...core.model import Scene
 from ...sweep import SweepSet, make_sweep, parse_key_path
+from ...sweep_write import export_sweep
 from ..state import tr
 
 FORMATS = ("gif", "png", "webp", "sheet")  # .png: animated PNG; sheet: one PNG contact sheet
@@ -93,10 +94,6 @@ def write_request(req: SweepRequest, scene: Scene, folder: Path, stem: str,
                   ) -> Path:
     """Validate, render and write `req` for `scene` under a new numbered name in `folder`
     (never replacing a file). LessonError / SweepError for a value the loader refuses."""
-    # a command module, imported when a sweep is written: at the top, ui.app -> sweep_cmd
-    # -> cli closes a circle (issue 23: the export is to leave the command module)
-    from ...sweep_cmd import export_sweep  # noqa: PLC0415  (the circle above)
-
     s = SweepSet(req.key, parse_key_path(req.key), req.start, req.end, req.spacing)
     sweep = make_sweep(scene, [s], req.frames, lesson_name or "<viewer>")
     ext = ".png" if req.fmt == "sheet" else f".{req.fmt}"
