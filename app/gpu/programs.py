@@ -155,6 +155,9 @@ class ProgramCache:
         self._programs: OrderedDict[tuple, moderngl.Program] = OrderedDict()
         self._on_release = on_release
         self.compiles = 0
+        # The last Features asked for and its key: a renderer asks again with the very same
+        # value every frame, and hashing a Features (17 fields) costs more than the draw call.
+        self._last: tuple[Features | None, tuple] = (None, ())
 
     def __len__(self) -> int:
         return len(self._programs)
@@ -163,7 +166,10 @@ class ProgramCache:
         return program_key(features) in self._programs
 
     def get(self, features: Features) -> moderngl.Program:
-        key = program_key(features)
+        last, key = self._last
+        if features is not last:
+            key = program_key(features)
+            self._last = (features, key)
         program = self._programs.get(key)
         if program is None:
             program = compile_program(self.ctx, features)

@@ -4,10 +4,14 @@
     frame = renderer.render(scene, (512, 512))
     renderer.draw(scene, framebuffer)        # into a window's framebuffer (the viewer)
 
-Per frame the lights are transformed to eye space once on the CPU (app/core/lighting.py's
-`eye_lights`, the same the cpu reference uses) and uploaded in uniform blocks whose layout
-comes from app/gpu/layout.py. Meshes are uploaded once and cached, programs compiled once
-per Features: moving a slider uploads a few hundred bytes of uniforms and nothing else.
+The lights are transformed to eye space on the CPU (app/core/lighting.py's `eye_lights`, the
+same the cpu reference uses) and uploaded in uniform blocks whose layout comes from
+app/gpu/layout.py. Meshes are uploaded once and cached, programs compiled once per Features.
+A frame makes again only what its scene changed (each part compared with the last frame's,
+by identity first: `_Memo`) and writes only the blocks and uniforms whose bytes changed: a
+frame of the same scene sets GL state, binds and draws; an orbit makes the matrices and the
+eye-space lights; a colour slider repacks one object's MaterialBlock (docs/DESIGN.md, "The
+gpu program").
 """
 
 from __future__ import annotations
@@ -221,6 +225,22 @@ def pack_fog(fog: Fog | None) -> np.ndarray:
     return block
 
 
+def _object_uniforms(view: np.ndarray, clip_view: np.ndarray, obj: Object,
+                     faces: bool) -> tuple[tuple[str, bytes | float], ...]:
+    """The vertex shader's uniforms for one object: its matrices (and, for the lecture's
+    flat shading, whether the view mirrors it)."""
+    view_obj = view @ world_from_object(obj)
+    values: list[tuple[str, bytes | float]] = [
+        ("u_clip_from_object", _mat4(clip_view @ view_obj)),
+        ("u_view_from_object", _mat4(view_obj)),
+        ("u_normal_from_object", np.asarray(normal_matrix(view_obj), dtype="f4").T.tobytes()),
+    ]
+    if faces:
+        values.append(("u_face_normal_sign",
+                       -1.0 if np.linalg.det(view_obj[:3, :3]) < 0 else 1.0))
+    return tuple(values)
+
+
 # --- The renderer ----------------------------------------------------------------------------
 
 
@@ -252,6 +272,53 @@ class _Mesh:
             self.ibo.release()
 
 
+def _same(a: tuple, b: tuple) -> bool:
+    """Each of `a` the same as `b`'s: the same object, or equal. A value that cannot say
+    (numpy arrays in a scene built by hand compare element-wise) counts as changed."""
+    if len(a) != len(b):
+        return False
+    for x, y in zip(a, b, strict=True):
+        if x is y:
+            continue
+        try:
+            if not x == y:
+                return False
+        except (TypeError, ValueError):
+            return False
+    return True
+
+
+class _Memo:
+    """The value last made from some inputs, made again only when one of them is another
+    value: each compared by identity first (the parts of a scene that an edit leaves alone
+    are the same objects after dataclasses.replace), then by ==. The inputs are frozen
+    scene values, so an equal input makes an equal value."""
+
+    __slots__ = ("inputs", "value")
+
+    def __init__(self) -> None:
+        self.inputs: tuple | None = None
+        self.value = None
+
+    def get(self, inputs: tuple, make):
+        if self.inputs is None or not _same(self.inputs, inputs):
+            self.value = make()
+            self.inputs = inputs  # after make(): one that raised is made again next time
+        return self.value
+
+
+class _ObjectSlot:
+    """What the renderer keeps for the k-th object of the scenes it draws: its uniforms and
+    its MaterialBlock record as last made. Each slot's record has a buffer of its own
+    (`_ubos["MaterialBlock", k]`), so that a frame writes only the records that changed."""
+
+    __slots__ = ("uniforms", "material")
+
+    def __init__(self) -> None:
+        self.uniforms = _Memo()  # ((name, bytes or float), ...)
+        self.material = _Memo()  # the MaterialBlock bytes
+
+
 class GpuRenderer:
     """Draws Scenes with programs specialized by Features.
 
@@ -266,8 +333,15 @@ class GpuRenderer:
         # or light types holds no more GPU memory at its end than at its start.
         self._meshes: OrderedDict[tuple, _Mesh] = OrderedDict()
         self._vaos: dict[tuple, moderngl.VertexArray] = {}  # (mesh key, program glo)
-        self._ubos: dict[str, moderngl.Buffer] = {}
+        # uniform buffers by (block, object slot), each with the bytes last written to it
+        self._ubos: dict[tuple[str, int], tuple[moderngl.Buffer, bytes]] = {}
         self._records: OrderedDict[tuple, bytes] = OrderedDict()  # _packed
+        # The last frame's inputs and what was made from them (_draw), and the uniform
+        # values each program holds (by program glo; dropped with the program).
+        self._features, self._view, self._clip = _Memo(), _Memo(), _Memo()
+        self._lights, self._fog = _Memo(), _Memo()
+        self._slots: list[_ObjectSlot] = []
+        self._uniforms: dict[int, dict[str, bytes | float]] = {}
         self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
 
@@ -329,6 +403,7 @@ class GpuRenderer:
         """The program cache is about to release `program`: its vertex arrays go first."""
         for vao_key in [k for k in self._vaos if k[1] == program.glo]:
             self._vaos.pop(vao_key).release()
+        self._uniforms.pop(program.glo, None)  # a new program may get the same name
 
     def _packed(self, key: tuple, make) -> bytes:
         """The bytes of a uniform block record, `make()`d once per key: a frame that changes
@@ -347,15 +422,40 @@ class GpuRenderer:
             self._records.move_to_end(key)
         return data
 
-    def _upload(self, block: str, data: bytes) -> None:
-        buf = self._ubos.get(block)
-        if buf is None or buf.size < len(data):
-            if buf is not None:
-                buf.release()
-            buf = self.ctx.buffer(reserve=max(len(data), 256))
-            self._ubos[block] = buf
-        buf.write(data)
+    def _upload(self, block: str, data: bytes, slot: int = 0) -> None:
+        """Bind the buffer of (`block`, `slot`) to the block's binding point, writing `data`
+        into it only if it holds other bytes. (The binding is set every time: it is the
+        context's, and the viewer's context is shared with imgui.)"""
+        entry = self._ubos.get((block, slot))
+        if entry is None or entry[0].size < len(data):
+            if entry is not None:
+                entry[0].release()
+            entry = (self.ctx.buffer(reserve=max(len(data), 256)), b"")
+        buf = entry[0]
+        if entry[1] != data:
+            buf.write(data)
+            entry = (buf, data)
+        self._ubos[block, slot] = entry
         buf.bind_to_uniform_block(layout.BINDINGS[block], size=len(data))
+
+    def _trim_slots(self, n_objects: int) -> None:
+        """Forget the object slots (and release their buffers) beyond this scene's objects."""
+        while len(self._slots) > n_objects:
+            self._slots.pop()
+            entry = self._ubos.pop(("MaterialBlock", len(self._slots)), None)
+            if entry is not None:
+                entry[0].release()
+
+    def _set_uniforms(self, program: moderngl.Program, values) -> None:
+        """Set the uniforms `values` ((name, bytes or float), ...) that `program` uses and
+        does not hold already (a program keeps its uniforms from one frame to the next)."""
+        held = self._uniforms.setdefault(program.glo, {})
+        for name, data in values:
+            last = held.get(name)
+            if last is data or (last is not None and last == data):
+                continue
+            _set(program, name, data)
+            held[name] = data
 
     def _framebuffer(self, size: tuple[int, int], dtype: str) -> moderngl.Framebuffer:
         key = (tuple(size), dtype)
@@ -411,7 +511,8 @@ class GpuRenderer:
     def _draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
               features: Features | None) -> Features:
         ctx = self.ctx
-        features = features if features is not None else Features.from_scene(scene)
+        if features is None:
+            features = self._features.get((scene,), lambda: Features.from_scene(scene))
         program = self.programs.get(features)
         width, height = framebuffer.size
         framebuffer.use()
@@ -423,31 +524,36 @@ class GpuRenderer:
         ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
         ctx.depth_func = "<"
 
-        # Per frame: lights in eye space, fog; per object the material's products with them.
+        # Each block and uniform made again only when what it is made from changed, and
+        # written only when its bytes changed (_Memo, _upload, _set_uniforms).
         slots = functools.cache(lambda: light_slots(scene, features) if features.lighting else [])
         if features.lighting and "LightsBlock" in program:
-            self._upload("LightsBlock", self._packed(
-                ("lights", scene.lights, scene.camera, features),
-                lambda: pack_lights(scene, features, slots())))
+            self._upload("LightsBlock", self._lights.get(
+                (scene.lighting, scene.lights, scene.camera, features),
+                lambda: self._packed(("lights", scene.lighting, scene.lights, scene.camera,
+                                      features),
+                                     lambda: pack_lights(scene, features, slots()))))
         if features.fog is not None:
-            self._upload("FogBlock", pack_fog(scene.fog).tobytes())
+            self._upload("FogBlock", self._fog.get((scene.fog,),
+                                                   lambda: pack_fog(scene.fog).tobytes()))
 
-        view = view_from_world(scene.camera)
-        clip_view = clip_from_view(scene.camera, width / height)
+        camera, aspect = scene.camera, width / height
+        view = self._view.get((camera,), lambda: view_from_world(camera))
+        clip_view = self._clip.get((camera, aspect), lambda: clip_from_view(camera, aspect))
         faces = uses_face_attributes(features)
+        while len(self._slots) < len(scene.objects):
+            self._slots.append(_ObjectSlot())
         in_use = set()
-        for obj in scene.objects:
-            view_obj = view @ world_from_object(obj)
-            _set(program, "u_clip_from_object", _mat4(clip_view @ view_obj))
-            _set(program, "u_view_from_object", _mat4(view_obj))
-            _set(program, "u_normal_from_object",
-                 np.asarray(normal_matrix(view_obj), dtype="f4").T.tobytes())
-            if faces:
-                _set(program, "u_face_normal_sign",
-                     -1.0 if np.linalg.det(view_obj[:3, :3]) < 0 else 1.0)
-            self._upload("MaterialBlock", self._packed(
-                ("material", obj, scene.lights, scene.light_model, features),
-                lambda o=obj: pack_material(o, scene, features, slots())))
+        for k, obj in enumerate(scene.objects):
+            slot = self._slots[k]
+            self._set_uniforms(program, slot.uniforms.get(
+                (camera, aspect, obj, faces),
+                lambda o=obj: _object_uniforms(view, clip_view, o, faces)))
+            self._upload("MaterialBlock", slot.material.get(
+                (obj, scene.lighting, scene.lights, scene.light_model, features),
+                lambda o=obj: self._packed(
+                    ("material", o, scene.lighting, scene.lights, scene.light_model, features),
+                    lambda: pack_material(o, scene, features, slots()))), k)
             if obj.depth_test:
                 ctx.enable(moderngl.DEPTH_TEST)
             else:  # and, as in GL, nothing is written to the depth buffer
@@ -459,11 +565,12 @@ class GpuRenderer:
                 ctx.blend_func = (BLEND_FACTORS[obj.blend.src], BLEND_FACTORS[obj.blend.dst])
             else:
                 ctx.disable(moderngl.BLEND)
-            mesh_key = _mesh_key(obj, faces)
+            mesh_key = _mesh_key(obj, faces)  # stats an OBJ file: it may change on disk
             in_use.add(mesh_key)
             self._vao(program, mesh_key, obj, faces).render(moderngl.TRIANGLES)
 
         self._trim_meshes(in_use)
+        self._trim_slots(len(scene.objects))
         framebuffer.depth_mask = True
         ctx.disable(moderngl.BLEND)
         ctx.disable(moderngl.DEPTH_TEST)
@@ -522,11 +629,13 @@ class GpuRenderer:
                 vao.release()
             for mesh in self._meshes.values():
                 mesh.release()
-            for buf in self._ubos.values():
+            for buf, _ in self._ubos.values():
                 buf.release()
             self._vaos.clear()
             self._meshes.clear()
             self._ubos.clear()
+            self._slots.clear()
+            self._uniforms.clear()
             self._release_framebuffer(unbind=True)
             self.programs.release()
             if self._own_ctx:
