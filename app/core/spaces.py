@@ -17,12 +17,21 @@ def normalize(v: np.ndarray, floor: float = 1e-30) -> np.ndarray:
     return v / np.maximum(length, floor)
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors: the products and differences np.cross makes, in the same
+    order (so the same float64 bits), without its ~20 us of array handling per call (an
+    orbit makes a view matrix every frame)."""
+    a0, a1, a2 = (float(x) for x in a)
+    b0, b1, b2 = (float(x) for x in b)
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def view_from_world(camera: Camera) -> np.ndarray:
     """gluLookAt(eye, target, up)."""
     eye = np.asarray(camera.eye, dtype=np.float64)
     f = normalize(np.asarray(camera.target, dtype=np.float64) - eye)
-    s = normalize(np.cross(f, np.asarray(camera.up, dtype=np.float64)))
-    u = np.cross(s, f)
+    s = normalize(cross(f, np.asarray(camera.up, dtype=np.float64)))
+    u = cross(s, f)
     m = np.identity(4)
     m[0, :3], m[1, :3], m[2, :3] = s, u, -f
     m[:3, 3] = -m[:3, :3] @ eye
