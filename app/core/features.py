@@ -14,6 +14,9 @@ from dataclasses import dataclass, fields
 
 from .model import Scene
 
+# The coefficients of d = 1 / (s_c + s_l r + s_q r^2), in Light.attenuation's order.
+ATTENUATION_TERMS = ("constant", "linear", "quadratic")
+
 
 @dataclass(frozen=True)
 class Features:
@@ -25,6 +28,11 @@ class Features:
     n_point: int = 0
     n_spot: int = 0
     attenuation: bool = False
+    # Which coefficients of d some positional light has off GL's default (s_c = 1, s_l = 0,
+    # s_q = 0): "constant", "linear", "quadratic". The gpu program reads only those (on
+    # llvmpipe each uniform a fragment reads costs a gather); the others are the default
+    # for every light, so d is the same number.
+    attenuation_terms: frozenset[str] = frozenset()
     fog: str | None = None  # linear | exp | exp2 | None
     fog_radial: bool = False
     blending: bool = False
@@ -52,6 +60,11 @@ class Features:
             n_point=sum(light.type == "point" for light in lights),
             n_spot=sum(light.type == "spot" for light in lights),
             attenuation=any(light.has_attenuation for light in lights),
+            attenuation_terms=frozenset(
+                term for light in lights if light.has_attenuation
+                for term, value, default in zip(ATTENUATION_TERMS, light.attenuation,
+                                                (1.0, 0.0, 0.0), strict=True)
+                if value != default),
             fog=scene.fog.mode if scene.fog is not None else None,
             fog_radial=scene.fog is not None and scene.fog.distance == "radial",
             blending=any(o.blend is not None for o in objects),
@@ -74,6 +87,7 @@ class Features:
             n_point=8,
             n_spot=8,
             attenuation=True,
+            attenuation_terms=frozenset(ATTENUATION_TERMS),
             fog="exp2",
             blending=True,
             two_side=True,

@@ -11,6 +11,7 @@ std140 (GL 4.5 core, 7.6.2.2), for the types used here:
     float, int     size 4, aligned to 4
     vec3           size 12, aligned to 16 (a float may follow in the same 16 bytes)
     vec4           size 16, aligned to 16
+    mat3, mat4     3 or 4 columns, each a vec4 (size 48 or 64), aligned to 16
     struct         aligned to 16, size rounded up to a multiple of 16
     array          elements aligned to 16, stride rounded up to a multiple of 16
 """
@@ -28,6 +29,8 @@ _BASIC: dict[str, tuple[str, int, int]] = {
     "vec2": ("2<f4", 8, 8),
     "vec3": ("3<f4", 12, 16),
     "vec4": ("4<f4", 16, 16),
+    "mat3": ("(3,4)<f4", 48, 16),  # column-major: three columns, each padded to a vec4
+    "mat4": ("(4,4)<f4", 64, 16),  # column-major: four columns
 }
 
 Member = tuple[str, "str | np.dtype"] | tuple[str, "str | np.dtype", int]
@@ -105,6 +108,18 @@ def material_block(n_lights: int, lighting: bool = True) -> np.dtype:
     return std140([("face", face_products(n_lights), 2), ("color", "vec4")])  # front, back
 
 
+# One object's transforms for the vertex shader, in a buffer of its own per object: a frame
+# that moves nothing writes none (plain uniforms would be set again for each object that
+# shares a program).
+OBJECT_BLOCK = std140(
+    [
+        ("clip_from_object", "mat4"),
+        ("view_from_object", "mat4"),
+        ("normal_from_object", "mat3"),  # inverse transpose of view_from_object's 3x3
+        ("face_normal_sign", "float"),  # -1 where view_from_object mirrors (lecture E8)
+    ]
+)
+
 FOG_BLOCK = std140(
     [("color", "vec4"), ("density", "float"), ("start", "float"), ("end", "float")]
 )
@@ -130,6 +145,7 @@ def lights_block(n_directional: int, n_point: int, n_spot: int) -> np.dtype:
 BINDINGS: dict[str, int] = {
     "LightsBlock": 0,
     "MaterialBlock": 1,
+    "ObjectBlock": 2,
     "FogBlock": 3,
 }
 

@@ -58,14 +58,15 @@ def load(name: str, _seen: tuple[str, ...] = ()) -> str:
 
 
 # A frozenset field's elements become PREFIX_ELEMENT symbols.
-_SET_PREFIX = {"lecture_form": "LECTURE"}
+_SET_PREFIX = {"lecture_form": "LECTURE", "attenuation_terms": "ATTENUATION"}
 
 
 def all_defines(features: Features) -> dict[str, int]:
     """Every preprocessor symbol a Features value stands for, made from its fields alone
     (so a new field needs no line here): a true bool `two_side` -> TWO_SIDE; an int
     `n_point` -> N_POINT with its value; a str `shading` -> SHADING_PHONG; an optional str
-    `fog` -> FOG and FOG_EXP2; a set `lecture_form` -> LECTURE_E1, ... ."""
+    `fog` -> FOG and FOG_EXP2; a set `lecture_form` -> LECTURE_E1, ...,
+    `attenuation_terms` -> ATTENUATION_LINEAR, ... ."""
     d: dict[str, int] = {}
     for f in fields(features):
         value, name = getattr(features, f.name), f.name.upper()

@@ -22,7 +22,8 @@ import functools
 import os
 import statistics
 import time
-from collections import OrderedDict
+from collections import Counter, OrderedDict
+from dataclasses import fields
 
 import moderngl
 import numpy as np
@@ -54,19 +55,6 @@ BLEND_FACTORS: dict[str, int] = {
 # Vertex layouts: (attribute names, each a vec3), for the mesh cache.
 _SMOOTH = ("in_position", "in_normal")
 _FACES = ("in_position", "in_normal", "in_centroid", "in_face_normal")  # flat, lecture E8
-
-
-def _mat4(m: np.ndarray) -> bytes:
-    return np.asarray(m, dtype="f4").T.tobytes()  # GLSL matrices are column-major
-
-
-def _set(program: moderngl.Program, name: str, data: bytes | float) -> None:
-    """Set a uniform the program uses (the compiler drops the ones a Features leaves out)."""
-    if name in program:
-        if isinstance(data, bytes):
-            program[name].write(data)
-        else:
-            program[name].value = data
 
 
 class _Egl:
@@ -225,20 +213,17 @@ def pack_fog(fog: Fog | None) -> np.ndarray:
     return block
 
 
-def _object_uniforms(view: np.ndarray, clip_view: np.ndarray, obj: Object,
-                     faces: bool) -> tuple[tuple[str, bytes | float], ...]:
-    """The vertex shader's uniforms for one object: its matrices (and, for the lecture's
-    flat shading, whether the view mirrors it)."""
+def pack_object(view: np.ndarray, clip_view: np.ndarray, obj: Object,
+                faces: bool) -> np.ndarray:
+    """The ObjectBlock record of one object: its transforms, column-major as GLSL's, and
+    for the lecture's flat shading whether the view mirrors it (`faces`)."""
+    block = np.zeros(1, layout.OBJECT_BLOCK)[0]
     view_obj = view @ world_from_object(obj)
-    values: list[tuple[str, bytes | float]] = [
-        ("u_clip_from_object", _mat4(clip_view @ view_obj)),
-        ("u_view_from_object", _mat4(view_obj)),
-        ("u_normal_from_object", np.asarray(normal_matrix(view_obj), dtype="f4").T.tobytes()),
-    ]
-    if faces:
-        values.append(("u_face_normal_sign",
-                       -1.0 if np.linalg.det(view_obj[:3, :3]) < 0 else 1.0))
-    return tuple(values)
+    block["clip_from_object"] = (clip_view @ view_obj).T
+    block["view_from_object"] = view_obj.T
+    block["normal_from_object"][:, :3] = normal_matrix(view_obj).T
+    block["face_normal_sign"] = -1.0 if faces and np.linalg.det(view_obj[:3, :3]) < 0 else 1.0
+    return block
 
 
 # --- The renderer ----------------------------------------------------------------------------
@@ -307,15 +292,25 @@ class _Memo:
         return self.value
 
 
-class _ObjectSlot:
-    """What the renderer keeps for the k-th object of the scenes it draws: its uniforms and
-    its MaterialBlock record as last made. Each slot's record has a buffer of its own
-    (`_ubos["MaterialBlock", k]`), so that a frame writes only the records that changed."""
+_NOT_CAPABILITIES = frozenset({"camera", "background"})
 
-    __slots__ = ("uniforms", "material")
+
+def _capability_fields(scene: Scene) -> tuple:
+    """The scene's fields that Features.from_scene may read: all but the camera and the
+    background colour (tests/gpu/test_frame.py checks that these change no Features)."""
+    return tuple(getattr(scene, f.name) for f in fields(scene)
+                 if f.name not in _NOT_CAPABILITIES)
+
+
+class _ObjectSlot:
+    """What the renderer keeps for the k-th object of the scenes it draws: its ObjectBlock
+    and MaterialBlock records as last made. Each has a buffer of the slot's own
+    (`_ubos[block, k]`), so that a frame writes only the records that changed."""
+
+    __slots__ = ("transforms", "material")
 
     def __init__(self) -> None:
-        self.uniforms = _Memo()  # ((name, bytes or float), ...)
+        self.transforms = _Memo()  # the ObjectBlock bytes
         self.material = _Memo()  # the MaterialBlock bytes
 
 
@@ -336,14 +331,15 @@ class GpuRenderer:
         # uniform buffers by (block, object slot), each with the bytes last written to it
         self._ubos: dict[tuple[str, int], tuple[moderngl.Buffer, bytes]] = {}
         self._records: OrderedDict[tuple, bytes] = OrderedDict()  # _packed
-        # The last frame's inputs and what was made from them (_draw), and the uniform
-        # values each program holds (by program glo; dropped with the program).
+        # The last frame's inputs and what was made from them (_draw).
         self._features, self._view, self._clip = _Memo(), _Memo(), _Memo()
         self._lights, self._fog = _Memo(), _Memo()
         self._slots: list[_ObjectSlot] = []
-        self._uniforms: dict[int, dict[str, bytes | float]] = {}
         self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
+        # What frames wrote: buffer writes by block name (tests check that a frame of the
+        # same scene writes nothing and an edit only what it changed).
+        self.writes: Counter[str] = Counter()
 
     # -- resources --
 
@@ -403,7 +399,6 @@ class GpuRenderer:
         """The program cache is about to release `program`: its vertex arrays go first."""
         for vao_key in [k for k in self._vaos if k[1] == program.glo]:
             self._vaos.pop(vao_key).release()
-        self._uniforms.pop(program.glo, None)  # a new program may get the same name
 
     def _packed(self, key: tuple, make) -> bytes:
         """The bytes of a uniform block record, `make()`d once per key: a frame that changes
@@ -435,6 +430,7 @@ class GpuRenderer:
         if entry[1] != data:
             buf.write(data)
             entry = (buf, data)
+            self.writes[block] += 1
         self._ubos[block, slot] = entry
         buf.bind_to_uniform_block(layout.BINDINGS[block], size=len(data))
 
@@ -442,20 +438,10 @@ class GpuRenderer:
         """Forget the object slots (and release their buffers) beyond this scene's objects."""
         while len(self._slots) > n_objects:
             self._slots.pop()
-            entry = self._ubos.pop(("MaterialBlock", len(self._slots)), None)
-            if entry is not None:
-                entry[0].release()
-
-    def _set_uniforms(self, program: moderngl.Program, values) -> None:
-        """Set the uniforms `values` ((name, bytes or float), ...) that `program` uses and
-        does not hold already (a program keeps its uniforms from one frame to the next)."""
-        held = self._uniforms.setdefault(program.glo, {})
-        for name, data in values:
-            last = held.get(name)
-            if last is data or (last is not None and last == data):
-                continue
-            _set(program, name, data)
-            held[name] = data
+            for block in ("ObjectBlock", "MaterialBlock"):
+                entry = self._ubos.pop((block, len(self._slots)), None)
+                if entry is not None:
+                    entry[0].release()
 
     def _framebuffer(self, size: tuple[int, int], dtype: str) -> moderngl.Framebuffer:
         key = (tuple(size), dtype)
@@ -511,8 +497,10 @@ class GpuRenderer:
     def _draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
               features: Features | None) -> Features:
         ctx = self.ctx
-        if features is None:
-            features = self._features.get((scene,), lambda: Features.from_scene(scene))
+        if features is None:  # the camera and the background are no capability: an orbit
+            # keeps its Features (and ProgramCache.get its program key) from frame to frame
+            features = self._features.get(_capability_fields(scene),
+                                          lambda: Features.from_scene(scene))
         program = self.programs.get(features)
         width, height = framebuffer.size
         framebuffer.use()
@@ -524,8 +512,8 @@ class GpuRenderer:
         ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
         ctx.depth_func = "<"
 
-        # Each block and uniform made again only when what it is made from changed, and
-        # written only when its bytes changed (_Memo, _upload, _set_uniforms).
+        # Each block made again only when what it is made from changed, and written only
+        # when its bytes changed (_Memo, _upload).
         slots = functools.cache(lambda: light_slots(scene, features) if features.lighting else [])
         if features.lighting and "LightsBlock" in program:
             self._upload("LightsBlock", self._lights.get(
@@ -546,9 +534,9 @@ class GpuRenderer:
         in_use = set()
         for k, obj in enumerate(scene.objects):
             slot = self._slots[k]
-            self._set_uniforms(program, slot.uniforms.get(
+            self._upload("ObjectBlock", slot.transforms.get(
                 (camera, aspect, obj, faces),
-                lambda o=obj: _object_uniforms(view, clip_view, o, faces)))
+                lambda o=obj: pack_object(view, clip_view, o, faces).tobytes()), k)
             self._upload("MaterialBlock", slot.material.get(
                 (obj, scene.lighting, scene.lights, scene.light_model, features),
                 lambda o=obj: self._packed(
@@ -635,7 +623,6 @@ class GpuRenderer:
             self._meshes.clear()
             self._ubos.clear()
             self._slots.clear()
-            self._uniforms.clear()
             self._release_framebuffer(unbind=True)
             self.programs.release()
             if self._own_ctx:

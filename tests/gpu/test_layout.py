@@ -44,7 +44,8 @@ def _gl_offsets(program, names: list[str]) -> list[int | None]:
 
 
 def _blocks(features: Features) -> dict[str, np.dtype]:
-    blocks = {"MaterialBlock": layout.material_block(features.n_lights, features.lighting)}
+    blocks = {"MaterialBlock": layout.material_block(features.n_lights, features.lighting),
+              "ObjectBlock": layout.OBJECT_BLOCK}
     if features.lighting:
         if features.n_lights:
             blocks["LightsBlock"] = layout.lights_block(features.n_directional,
@@ -89,6 +90,9 @@ def test_std140_rules():
     s = layout.std140([("x", "float")])
     arr = layout.std140([("f", "float"), ("s", s, 3)])
     assert arr.fields["s"][1] == 16 and arr.itemsize == 16 + 3 * 16
+    mats = layout.std140([("f", "float"), ("m3", "mat3"), ("m4", "mat4"), ("g", "float")])
+    assert [mats.fields[k][1] for k in ("f", "m3", "m4", "g")] == [0, 16, 64, 128]
+    assert mats.itemsize == 144 and layout.OBJECT_BLOCK.itemsize == 192
     with pytest.raises(ValueError):
         layout.std140([("bad", "float", 4)])  # float arrays pad every element: not used here
     with pytest.raises(ValueError):

@@ -210,6 +210,51 @@ def test_one_directional_light_compiles_no_spot_attenuation_or_fog(gpu):
     assert program["LightsBlock"].size == lights_block(1, 0, 0).itemsize == 16
 
 
+def test_one_attenuated_point_light_compiles_only_what_it_uses():
+    """Issue 26's scene (one point light, linear attenuation 0.1, infinite viewer, Blinn,
+    Phong shading): no spot, two-sided, separate specular or local viewer code, and of d
+    only the linear term (each uniform a fragment reads is a gather on llvmpipe)."""
+    scene = make_scene(shading="phong", lights=(0, 1, 0), attenuation=True)
+    features = Features.from_scene(scene)
+    assert features.attenuation_terms == frozenset({"linear"})
+    code = preprocessed_source(features, "FRAGMENT_SHADER")
+    for name in ("c_spot", "SpotLight", "gl_FrontFacing", "BACK", "v_back", "normalize_floor(-p",
+                 "s_att.x", "s_att.z", "fog"):
+        assert name not in code, f"{name} in the program of {features.describe()}"
+    assert "k += s_att.y * dist;" in code and "float k = 1.0;" in code
+    # the terms each light has off (1, 0, 0), gathered over the scene's lights
+    lights = (Light(type="point", constant_attenuation=0.5),
+              Light(type="spot", quadratic_attenuation=0.2), Light(type="point"),
+              Light(linear_attenuation=3.0))  # a directional light has no d
+    f = Features.from_scene(replace(scene, lights=lights))
+    assert f.attenuation_terms == frozenset({"constant", "quadratic"})
+    code = preprocessed_source(f, "FRAGMENT_SHADER")
+    assert "float k = s_att.x;" in code and "s_att.y" not in code and "s_att.z" in code
+    # a Features made by hand with attenuation and no terms reads all three
+    code = preprocessed_source(Features(n_point=1, attenuation=True), "FRAGMENT_SHADER")
+    assert all(f"s_att.{c}" in code for c in "xyz")
+
+
+@pytest.mark.parametrize("shading", SHADING_MODELS)
+def test_attenuation_terms_left_out_give_the_same_picture(gpu, shading):
+    """Reading only the coefficients some light has off GL's default makes the same d: the
+    float image equals the one of the program that reads all three."""
+    lights = (Light(type="point", position=(1.0, 2.0, 3.0), linear_attenuation=0.3),
+              Light(type="spot", position=(0.0, 0.5, 3.0), spot_cutoff=40.0,
+                    quadratic_attenuation=0.05, ambient=(0.2, 0.1, 0.0, 1.0)),
+              Light(type="point", position=(-2.0, 0.0, 2.0), diffuse=(0.2, 0.3, 0.9, 1.0)))
+    scene = replace(make_scene(shading=shading, lights=(0, 1, 0), attenuation=True),
+                    lights=lights)
+    features = Features.from_scene(scene)
+    assert features.attenuation_terms == frozenset({"linear", "quadratic"})
+    every_term = replace(features, attenuation_terms=frozenset({"constant", "linear",
+                                                                "quadratic"}))
+    assert program_key(every_term) != program_key(features)
+    a = gpu.render_float(scene, (48, 48))
+    b = gpu.render_float(scene, (48, 48), features=every_term)
+    assert a[..., :3].any() and (a == b).all()
+
+
 def test_the_everything_program_contains_what_the_specialized_one_leaves_out():
     code = preprocessed_source(Features.everything(), "FRAGMENT_SHADER")
     found = {m.group(1) or m.group(2) for m in _SPOT_ATT_FOG.finditer(code)}
@@ -305,13 +350,16 @@ def test_every_features_field_makes_a_define():
     base = Features()
     changed = {"shading": "phong", "specular": "phong", "interpolation": "screen",
                "lighting": False, "n_directional": 1, "n_point": 2, "n_spot": 3,
-               "fog": "exp", "lecture_form": frozenset({"E1"})}
+               "fog": "exp", "lecture_form": frozenset({"E1"}),
+               "attenuation_terms": frozenset({"linear"})}
     for f in fields(Features):
         value = changed.get(f.name, True)
         other = replace(base, **{f.name: value})
         assert all_defines(other) != all_defines(base), f"{f.name} makes no define"
     assert all_defines(replace(base, fog="exp2"))["FOG_EXP2"] == 1
     assert all_defines(replace(base, n_point=2))["N_POINT"] == 2
+    assert all_defines(replace(base, attenuation_terms=frozenset({"linear"}))) == {
+        **all_defines(base), "ATTENUATION_LINEAR": 1}
 
 
 def test_the_key_holds_only_what_some_glsl_reads():

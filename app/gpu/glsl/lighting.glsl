@@ -129,6 +129,16 @@ layout(std140) uniform LightsBlock {
 
 #endif // LIGHTING
 
+#if defined VERTEX_SHADER
+// One object's transforms, in a buffer of the object's own (app/gpu/layout.py OBJECT_BLOCK).
+layout(std140) uniform ObjectBlock {
+    mat4 clip_from_object;
+    mat4 view_from_object;
+    mat3 normal_from_object;   // inverse transpose of view_from_object's 3x3
+    float face_normal_sign;    // -1 when view_from_object mirrors (det < 0): lecture E8
+} u_object;
+#endif
+
 #if defined FOG
 layout(std140) uniform FogBlock {
     vec4 color;        // c_fog
@@ -224,10 +234,30 @@ vec3 i_spec_phong(vec3 n, vec3 l, vec3 v, float m, vec3 ms_ss) {
 #endif
 
 #if defined ATTENUATION && (N_POINT + N_SPOT) > 0
+#if !defined ATTENUATION_CONSTANT && !defined ATTENUATION_LINEAR && !defined ATTENUATION_QUADRATIC
+// A Features made by hand, with attenuation but no terms named: all three.
+#define ATTENUATION_CONSTANT 1
+#define ATTENUATION_LINEAR 1
+#define ATTENUATION_QUADRATIC 1
+#endif
 // d = 1 / (s_c + s_l |s_pos - p| + s_q |s_pos - p|^2), the denominator floored at
 // ATTENUATION_FLOOR so all-zero coefficients, or distance 0 with s_c = 0, stay finite.
+// Only the coefficients some light has off GL's default (1, 0, 0) are read (Features'
+// attenuation_terms): on llvmpipe each uniform a fragment reads is a gather, and the default
+// ones give the same sum (1 + s_l r + 0 r^2 = 1 + s_l r).
 float d(vec3 s_att, float dist) {
-    return 1.0 / max(s_att.x + s_att.y * dist + s_att.z * dist * dist, ATTENUATION_FLOOR);
+#if defined ATTENUATION_CONSTANT
+    float k = s_att.x;
+#else
+    float k = 1.0;
+#endif
+#if defined ATTENUATION_LINEAR
+    k += s_att.y * dist;
+#endif
+#if defined ATTENUATION_QUADRATIC
+    k += s_att.z * dist * dist;
+#endif
+    return 1.0 / max(k, ATTENUATION_FLOOR);
 }
 #endif
 

@@ -27,9 +27,7 @@ COLOR_QUALIFIER VARYING vec3 v_back_secondary;
 
 #if defined VERTEX_SHADER
 
-uniform mat4 u_clip_from_object;
-uniform mat4 u_view_from_object;
-uniform mat3 u_normal_from_object;   // inverse transpose of view_from_object's 3x3
+// u_object (lighting.glsl): the object's transforms.
 
 in vec3 in_position;
 in vec3 in_normal;
@@ -37,23 +35,22 @@ in vec3 in_normal;
 // The lecture's flat shading (E8): light the face normal at the triangle's centroid.
 in vec3 in_centroid;
 in vec3 in_face_normal;
-uniform float u_face_normal_sign;   // -1 when view_from_object mirrors (det < 0)
 #endif
 
 void main() {
-    vec4 p_eye = u_view_from_object * vec4(in_position, 1.0);
-    gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+    vec4 p_eye = u_object.view_from_object * vec4(in_position, 1.0);
+    gl_Position = u_object.clip_from_object * vec4(in_position, 1.0);
     v_position_eye = SMOOTH_OUT(p_eye.xyz);
 #if defined SHADING_PHONG
-    v_normal_eye = SMOOTH_OUT(u_normal_from_object * in_normal);
+    v_normal_eye = SMOOTH_OUT(u_object.normal_from_object * in_normal);
 #else
 #if defined SHADING_FLAT && defined LECTURE_E8
-    vec3 p = (u_view_from_object * vec4(in_centroid, 1.0)).xyz;
-    vec3 n = u_face_normal_sign * normalize_floor(u_normal_from_object * in_face_normal,
-                                                   DIRECTION_FLOOR);
+    vec3 p = (u_object.view_from_object * vec4(in_centroid, 1.0)).xyz;
+    vec3 n = u_object.face_normal_sign
+           * normalize_floor(u_object.normal_from_object * in_face_normal, DIRECTION_FLOOR);
 #else
     vec3 p = p_eye.xyz;
-    vec3 n = normalize_floor(u_normal_from_object * in_normal, DIRECTION_FLOOR);
+    vec3 n = normalize_floor(u_object.normal_from_object * in_normal, DIRECTION_FLOOR);
 #endif
     vec4 primary;
     vec3 secondary;

@@ -10,15 +10,14 @@ smooth VARYING vec3 v_position_eye;   // SMOOTH_OUT / SMOOTH_IN: lighting.glsl
 
 #if defined VERTEX_SHADER
 
-uniform mat4 u_clip_from_object;
-uniform mat4 u_view_from_object;
+// u_object (lighting.glsl): the object's transforms.
 
 in vec3 in_position;
 
 void main() {
-    gl_Position = u_clip_from_object * vec4(in_position, 1.0);
+    gl_Position = u_object.clip_from_object * vec4(in_position, 1.0);
 #if defined FOG
-    v_position_eye = SMOOTH_OUT((u_view_from_object * vec4(in_position, 1.0)).xyz);
+    v_position_eye = SMOOTH_OUT((u_object.view_from_object * vec4(in_position, 1.0)).xyz);
 #endif
 }
 
