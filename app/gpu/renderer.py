@@ -19,6 +19,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import functools
+import operator
 import os
 import statistics
 import time
@@ -263,13 +264,12 @@ def _same(a: tuple, b: tuple) -> bool:
     if len(a) != len(b):
         return False
     for x, y in zip(a, b, strict=True):
-        if x is y:
-            continue
-        try:
-            if not x == y:
+        if x is not y:
+            try:
+                if not x == y:
+                    return False
+            except (TypeError, ValueError):
                 return False
-        except (TypeError, ValueError):
-            return False
     return True
 
 
@@ -292,14 +292,10 @@ class _Memo:
         return self.value
 
 
-_NOT_CAPABILITIES = frozenset({"camera", "background"})
-
-
-def _capability_fields(scene: Scene) -> tuple:
-    """The scene's fields that Features.from_scene may read: all but the camera and the
-    background colour (tests/gpu/test_frame.py checks that these change no Features)."""
-    return tuple(getattr(scene, f.name) for f in fields(scene)
-                 if f.name not in _NOT_CAPABILITIES)
+# The scene's fields that Features.from_scene may read: all but the camera and the
+# background colour (tests/gpu/test_frame.py checks that these change no Features).
+_capability_fields = operator.attrgetter(
+    *(f.name for f in fields(Scene) if f.name not in ("camera", "background")))
 
 
 class _ObjectSlot:
@@ -514,7 +510,13 @@ class GpuRenderer:
 
         # Each block made again only when what it is made from changed, and written only
         # when its bytes changed (_Memo, _upload).
-        slots = functools.cache(lambda: light_slots(scene, features) if features.lighting else [])
+        made: list = []  # light_slots, made once if a record is made at all
+
+        def slots() -> list[tuple[int, EyeLight]]:
+            if not made:
+                made.append(light_slots(scene, features) if features.lighting else [])
+            return made[0]
+
         if features.lighting and "LightsBlock" in program:
             self._upload("LightsBlock", self._lights.get(
                 (scene.lighting, scene.lights, scene.camera, features),
