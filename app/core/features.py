@@ -10,7 +10,7 @@ program.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 from .model import Scene
 
@@ -32,7 +32,7 @@ class Features:
     # s_q = 0): "constant", "linear", "quadratic". The gpu program reads only those (on
     # llvmpipe each uniform a fragment reads costs a gather); the others are the default
     # for every light, so d is the same number.
-    attenuation_terms: frozenset[str] = frozenset()
+    attenuation_terms: frozenset[str] = field(default=frozenset(), metadata={"detail": True})
     fog: str | None = None  # linear | exp | exp2 | None
     fog_radial: bool = False
     blending: bool = False
@@ -98,11 +98,12 @@ class Features:
         )
 
     def describe(self) -> str:
-        """One line for logs and the viewer: only what is on."""
+        """One line for logs and the viewer: only what is on, and not the details of how
+        the gpu program computes a capability already named (attenuation_terms)."""
         parts = []
         for f in fields(self):
             v = getattr(self, f.name)
-            if v in (False, 0, None, frozenset()):
+            if v in (False, 0, None, frozenset()) or f.metadata.get("detail"):
                 continue
             if isinstance(v, frozenset):
                 v = ",".join(sorted(v))
