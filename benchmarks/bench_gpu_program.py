@@ -14,7 +14,8 @@ a_glob; its uniforms set once. At 16x16 the difference is the cost per frame bef
 pixel (target: within 0.5 ms); at 512 and 1024 the ratio is the cost per fragment (target:
 <= 1.1). Also shown: the minimal program with the attenuation as uniforms (what a program a
 slider can move needs), and at 16x16 the project's frame when the camera moves every frame
-(an orbit: the matrices and the eye-space lights made again). Interleaved frame by frame.
+(an orbit: the matrices and the eye-space lights made again). Interleaved frame by frame;
+the targets are judged on the process's CPU time (see below).
 
 The program (issue 13), at --size (512x512): one point light, Blinn, no attenuation.
 
@@ -459,7 +460,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--part", choices=("program", "frame", "both"), default="both")
     ap.add_argument("--frames", type=int, default=200,
-                    help="frames per program (the frame part: 4x at 16x16, 1/2 at 512+)")
+                    help="frames per program (the frame part: half as many at 512 and 1024, "
+                         "twice as many at 16x16)")
     ap.add_argument("--size", default="512x512", help="the program part's size")
     ap.add_argument("--no-fixed", dest="fixed", action="store_false",
                     help="leave out Mesa's fixed function (app/fixed)")
