@@ -295,7 +295,7 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
 # The lecture's symbol and a short name for the keys a lecturer sweeps; others show the path.
 _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
     "shininess": ("m", "distira", "shininess"),
-    "spot_exponent": ("s_exp", "fokuaren berretzailea", "spot exponent"),
+    "spot_exponent": ("s_exp", "ahuldura-faktorea", "spot exponent"),
     "spot_cutoff": ("cutoff", "ebaketa-angelua", "cutoff angle"),
     "density": ("λ", "lanbroaren dentsitatea", "fog density"),
     "start": ("z_0", "lanbroaren hasiera", "fog start"),
@@ -346,7 +346,7 @@ def sweep_to_toml(sweep: Sweep, **about: Any) -> str:
          "values": [vals[i] for vals in sweep.values]}
         for i, s in enumerate(sweep.sets)
     ]
-    return "# Argitasuna sweep\n" + dumps_toml(d)
+    return "# Argitasuna sweep\n" + dumps_toml(d, exact=True)  # every frame rebuilt exactly
 
 
 def sweep_from_toml(text: str, source: str = "<sweep>") -> tuple[dict, Sweep]:
