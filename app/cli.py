@@ -7,6 +7,7 @@
     argitasuna sweep LESSON --set KEY=A:B --frames N -o OUT.gif
                                             a value moving: GIF/WebP/APNG or --sheet CxR
     argitasuna report [-o DIR]              error against run time
+    argitasuna accuracy LESSON [-o DIR]     the same for one lesson's scene (--json)
     argitasuna stability [-o DIR]           the stiff and extreme cases
     argitasuna lessons                      the lessons, in order
 
@@ -24,7 +25,7 @@ import sys
 from importlib import metadata
 
 from . import inspect_cmd, lessons_cmd, render_cmd, sweep_cmd, view_cmd
-from .analysis import compare_cmd, report_cmd, stability_cmd
+from .analysis import accuracy_cmd, compare_cmd, report_cmd, stability_cmd
 from .cli_common import (  # noqa: F401  (app.cli's names, which tests and scripts use)
     LESSONS_DIR,
     RENDERERS,
@@ -39,8 +40,8 @@ from .core.output import OutputError, readable
 
 # In the order `argitasuna --help` lists them; "view" runs when the first word is no command.
 COMMANDS = {"view": view_cmd, "render": render_cmd, "compare": compare_cmd,
-            "report": report_cmd, "stability": stability_cmd, "lessons": lessons_cmd,
-            "sweep": sweep_cmd, "inspect": inspect_cmd}
+            "report": report_cmd, "accuracy": accuracy_cmd, "stability": stability_cmd,
+            "lessons": lessons_cmd, "sweep": sweep_cmd, "inspect": inspect_cmd}
 
 
 def _version() -> str:

@@ -37,10 +37,11 @@ from pathlib import Path
 import numpy as np
 
 from ..core import lighting as lt
-from ..core.frame import to_unorm8
 from ..core.model import Camera, Light, LightModel, Material, Object, Scene, Shading
 from ..core.output import atomic_write, atomic_write_text
-from . import exact
+from . import accuracy, exact
+from .accuracy import gpu_timed, pareto_front, timed  # noqa: F401  (report's names, kept)
+from .exact_scene import SceneReference, scene_reference, single_object
 
 # --- What is measured --------------------------------------------------------------------------
 
@@ -98,78 +99,32 @@ def study_scene(kind: str, tessellation: int, shading: str, shininess: float) ->
 
 
 def triangle_count(scene: Scene) -> int:
-    from ..core.mesh import build_mesh  # noqa: PLC0415
-
-    obj = scene.objects[0]
-    return len(build_mesh(obj.mesh, obj.mesh_params).triangles)
+    return accuracy.triangle_count(scene)
 
 
-# --- Errors against the reference -----------------------------------------------------------------
+# --- Errors against the reference: accuracy.errors --------------------------------------------
 
 
-def comparison_mask(ref: exact.Reference, covered: np.ndarray) -> np.ndarray:
-    """Pixels compared: the exact point is known there, the method covers them, and they are
-    at least a pixel away from either silhouette or a depth jump of the true surface."""
-    from .metrics import silhouette_band  # noqa: PLC0415
-
-    band = silhouette_band(np.where(ref.covered, 0, -1), ref.depth)
-    band |= silhouette_band(np.where(covered, 0, -1))
-    return ref.valid & covered & ~band
-
-
-def error_against(ref: exact.Reference, image: np.ndarray,
+def error_against(ref, image: np.ndarray,
                   covered: np.ndarray | None = None) -> tuple[float, float, int]:
-    """(max abs, RMSE, pixels) of an image's RGB against the reference, in 1/255 units.
-    `image`: (H, W, 4) uint8, or float in [0, 1] (then `covered` says where it is drawn;
-    for uint8 images its alpha does: the study's background has alpha 0)."""
-    if image.dtype == np.uint8:
-        rgb = image[..., :3].astype(np.float64) / 255.0
-        covered = image[..., 3] > 0 if covered is None else covered
-    else:
-        rgb = image[..., :3].astype(np.float64)
-    mask = comparison_mask(ref, covered)
-    if not mask.any():
-        return math.nan, math.nan, 0
-    diff = np.abs(rgb[mask] - ref.rgba[mask][:, :3]) * 255.0
-    if not np.isfinite(diff).all():
-        return math.inf, math.inf, int(mask.sum())
-    return float(diff.max()), float(np.sqrt(np.mean(diff * diff))), int(mask.sum())
+    """(max abs, RMSE, pixels) of an image's RGB against the reference (an exact.Reference
+    or an exact_scene.SceneReference), in 1/255 units, by accuracy.errors. `image`: (H, W, 4)
+    uint8, or float in [0, 1] (then `covered` says where it is drawn; for uint8 images its
+    alpha does: the study's background has alpha 0)."""
+    if covered is None:
+        covered = image[..., 3] > 0
+    if not isinstance(ref, SceneReference):
+        ref = single_object(ref)
+    e_max, _, e_rms, px = accuracy.errors(ref, image, np.where(covered, 0, -1))
+    return e_max, e_rms, px
 
 
-# --- Timing -----------------------------------------------------------------------------------
+# --- Timing: accuracy's -----------------------------------------------------------------------
 
 
 def median_seconds(fn: Callable[[], object], repeats: int, warmup: int = 1) -> float:
     """Median wall time of fn() after `warmup` untimed calls."""
     return timed(fn, repeats, warmup)[0]
-
-
-def timed(fn: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[float, float]:
-    """(median, spread) of fn()'s wall time after `warmup` untimed calls; spread is the
-    interquartile range over the median (0 for fewer than 4 samples)."""
-    for _ in range(warmup):
-        fn()
-    times = []
-    for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), _spread(times)
-
-
-def _spread(times: list[float]) -> float:
-    if len(times) < 4:
-        return 0.0
-    q = statistics.quantiles(times, n=4)
-    return (q[2] - q[0]) / statistics.median(times)
-
-
-def gpu_timed(gpu, scene: Scene, size, repeats: int, rounds: int = 3) -> tuple[float, float]:
-    """GpuRenderer.time_frame `rounds` times (each a median of `repeats` after warm-up):
-    (median of the medians, their (max - min) / median), a measure of the machine's noise."""
-    medians = [gpu.time_frame(scene, size, repeats=repeats) for _ in range(rounds)]
-    mid = statistics.median(medians)
-    return mid, (max(medians) - min(medians)) / mid if rounds > 1 else 0.0
 
 
 class Progress:
@@ -191,8 +146,8 @@ class Progress:
 # --- Rows ----------------------------------------------------------------------------------------
 
 FIELDS = ("study", "object", "renderer", "shading", "tessellation", "triangles", "shininess",
-          "dtype", "mode", "span", "pixels", "unit", "error_max", "error_rms", "time_s",
-          "geometry_s", "shade_s", "time_spread", "output", "pareto")
+          "dtype", "mode", "span", "pixels", "unit", "error_max", "error_rms", "error_p99",
+          "time_s", "geometry_s", "shade_s", "time_spread", "output", "pareto")
 
 
 def _row(**kw) -> dict:
@@ -202,11 +157,6 @@ def _row(**kw) -> dict:
 
 
 # --- Study 1 and 2: shading over tessellations, and the cpu path in each float type ----------
-
-
-def _as_rgba8(buffer: np.ndarray) -> np.ndarray:
-    """cpu `shade`'s buffer as RGBA8 (it has returned floats k / 255, and uint8)."""
-    return buffer if buffer.dtype == np.uint8 else to_unorm8(buffer)
 
 
 def _cpu_phong_in(scene: Scene, geo, dtype) -> tuple[np.ndarray, np.ndarray]:
@@ -234,35 +184,26 @@ def _cpu_phong_in(scene: Scene, geo, dtype) -> tuple[np.ndarray, np.ndarray]:
 def _make_gpu(config: Config, notes: list[str]):
     if "gpu" not in config.renderers:
         return None
-    try:
-        from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
-
-        return GpuRenderer()
-    except Exception as exc:  # no EGL / no Mesa here: the cpu rows still stand
-        notes.append(f"gpu renderer unavailable ({exc}); gpu rows left out")
-        return None
+    return accuracy.make_gpu(notes)
 
 
 def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[dict]:
-    from ..cpu.pipeline import build_geometry, shade  # noqa: PLC0415
-
+    """The study's points, each measured as the viewer's accuracy panel measures its own
+    (accuracy.Measurer): the same reference, errors and timing."""
     rows: list[dict] = []
     size = config.size
     gpu = _make_gpu(config, notes)
+    measurer = accuracy.Measurer(gpu, accuracy.Timing(config.gpu_repeats, config.gpu_rounds,
+                                                      config.cpu_repeats),
+                                 cpu="cpu" in config.renderers)
     try:
         for kind, tessellations in (("sphere", config.sphere_segments),
                                     ("teapot", config.teapot_tessellations)):
-            refs = {m: exact.reference(study_scene(kind, tessellations[0], "phong", m), size)
+            refs = {m: scene_reference(study_scene(kind, tessellations[0], "phong", m), size)
                     for m in config.shininess}
             for tess in tessellations:
                 base = study_scene(kind, tess, "phong", config.shininess[0])
                 tris = triangle_count(base)
-                # Exact coverage (no Mesa-like snapping): the study measures shading against
-                # the true surface, not one rasterizer's rounding of its silhouette.
-                geo = build_geometry(base, size, snap=False)
-                geo_s, geo_spread = (timed(lambda b=base: build_geometry(b, size, snap=False),
-                                           config.cpu_repeats, warmup=0)
-                                     if "cpu" in config.renderers else (math.nan, math.nan))
                 for m in config.shininess:
                     ref = refs[m]
                     for shading in config.shadings:
@@ -270,51 +211,46 @@ def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[d
                         common = dict(study="shading", object=kind, shading=shading,
                                       tessellation=tess, triangles=tris, shininess=m,
                                       unit="1/255", output="8-bit")
-                        if gpu is not None:
-                            image = gpu.render(scene, size).rgba8
-                            seconds, spread = gpu_timed(gpu, scene, size, config.gpu_repeats,
-                                                        config.gpu_rounds)
-                            e_max, e_rms, px = error_against(ref, image)
-                            rows.append(_row(renderer="gpu", dtype="float32", pixels=px,
-                                             error_max=e_max, error_rms=e_rms, time_s=seconds,
-                                             time_spread=spread, **common))
+                        g = measurer.measure_gpu(scene, size, ref)
+                        if g is not None:
+                            rows.append(_row(renderer="gpu", dtype="float32", pixels=g.pixels,
+                                             error_max=g.error_max, error_rms=g.error_rms,
+                                             error_p99=g.error_p99, time_s=g.seconds,
+                                             time_spread=g.spread, **common))
                             progress.step(f"{kind} t={tess} m={m:g} {shading} gpu: rms "
-                                          f"{e_rms:.2f} max {e_max:.1f} /255, "
-                                          f"{1e3 * seconds:.2f} ms")
-                        if "cpu" in config.renderers:
-                            with np.errstate(all="ignore"):
-                                image = _as_rgba8(shade(scene, geo))
-                                shade_s, spread = timed(lambda s=scene, g=geo: shade(s, g),
-                                                        config.cpu_repeats)
-                            e_max, e_rms, px = error_against(ref, image)
-                            rows.append(_row(renderer="cpu", dtype="float64", pixels=px,
-                                             error_max=e_max, error_rms=e_rms,
-                                             time_s=geo_s + shade_s, geometry_s=geo_s,
-                                             shade_s=shade_s, time_spread=max(spread, geo_spread),
-                                             **common))
+                                          f"{g.error_rms:.2f} max {g.error_max:.1f} /255, "
+                                          f"{1e3 * g.seconds:.2f} ms")
+                        c = measurer.measure_cpu(scene, size, ref)
+                        if c is not None:
+                            rows.append(_row(renderer="cpu", dtype="float64", pixels=c.pixels,
+                                             error_max=c.error_max, error_rms=c.error_rms,
+                                             error_p99=c.error_p99, time_s=c.seconds,
+                                             geometry_s=c.geometry_s, shade_s=c.shade_s,
+                                             time_spread=c.spread, **common))
                             progress.step(f"{kind} t={tess} m={m:g} {shading} cpu: rms "
-                                          f"{e_rms:.2f} max {e_max:.1f} /255, "
-                                          f"{1e3 * (geo_s + shade_s):.1f} ms")
+                                          f"{c.error_rms:.2f} max {c.error_max:.1f} /255, "
+                                          f"{1e3 * c.seconds:.1f} ms")
                     if kind == "sphere" and tess in config.precision_segments:
+                        geo, geo_s, _ = measurer.geometry(base, size, snap=False, time_it=True)
                         for dtype in config.dtypes:
                             scene = study_scene(kind, tess, "phong", m)
                             image, covered = _cpu_phong_in(scene, geo, dtype)
                             shade_s = median_seconds(
                                 lambda s=scene, d=dtype, g=geo: _cpu_phong_in(s, g, d),
                                 config.cpu_repeats)
-                            e_max, e_rms, px = error_against(ref, image, covered)
+                            e_max, e_p99, e_rms, px = accuracy.errors(
+                                ref, image, np.where(covered, 0, -1))
                             rows.append(_row(study="precision", object=kind,
                                              renderer=f"cpu-{dtype}", shading="phong",
                                              tessellation=tess, triangles=tris, shininess=m,
                                              dtype=dtype, pixels=px, unit="1/255",
-                                             error_max=e_max, error_rms=e_rms,
+                                             error_max=e_max, error_rms=e_rms, error_p99=e_p99,
                                              time_s=geo_s + shade_s, geometry_s=geo_s,
                                              shade_s=shade_s, output="float"))
                             progress.step(f"{kind} t={tess} m={m:g} phong cpu {dtype}: rms "
                                           f"{e_rms:.3f} max {e_max:.2f} /255")
     finally:
-        if gpu is not None:
-            gpu.release()
+        measurer.close()
     return rows
 
 
@@ -498,37 +434,6 @@ def panels(rows: Iterable[dict]) -> dict[tuple[str, float], list[dict]]:
     return out
 
 
-PARETO_TOLERANCE = 0.03  # errors within 3% count as equal
-PARETO_TIME_TOLERANCE = 0.10  # and times within 10%: below this machine's timing noise
-
-
-def pareto_front(points: list[tuple[float, float]], tolerance: float = PARETO_TOLERANCE,
-                 time_tolerance: float = PARETO_TIME_TOLERANCE) -> list[int]:
-    """Indices of the points (time, error) no other point dominates, fastest first. q
-    dominates p when it is clearly more accurate and not clearly slower, or clearly faster
-    and not clearly less accurate ("clearly": beyond the tolerances, relative); of points
-    equal within both tolerances only the faster is kept."""
-    def dominates(q, p) -> bool:
-        (tq, eq), (tp, ep) = q, p
-        better_e = eq * (1.0 + tolerance) < ep
-        better_t = tq * (1.0 + time_tolerance) < tp
-        no_worse_e = eq <= ep * (1.0 + tolerance)
-        no_worse_t = tq <= tp * (1.0 + time_tolerance)
-        return (better_e and no_worse_t) or (better_t and no_worse_e)
-
-    finite = [i for i, (t, e) in enumerate(points) if math.isfinite(t) and math.isfinite(e)]
-    front = [i for i in finite
-             if not any(dominates(points[j], points[i]) for j in finite if j != i)]
-    front.sort(key=lambda i: (points[i][0], points[i][1]))
-    kept: list[int] = []
-    for i in front:
-        t, e = points[i]
-        if not any(abs(points[k][1] - e) <= tolerance * max(e, points[k][1])
-                   and t <= points[k][0] * (1.0 + time_tolerance) for k in kept):
-            kept.append(i)
-    return kept
-
-
 def mark_pareto(rows: list[dict]) -> None:
     """Pareto fronts of the shading study's 8-bit rows, per scene. The precision rows are
     float images with no 8-bit rounding floor: plotted, but not on the fronts."""
@@ -624,8 +529,8 @@ def read_csv(path: Path) -> list[dict]:
     for r in rows:
         for k in ("tessellation", "triangles", "span", "pixels"):
             r[k] = int(r[k]) if r[k] != "" else ""
-        for k in ("shininess", "error_max", "error_rms", "time_s", "geometry_s", "shade_s",
-                  "time_spread"):
+        for k in ("shininess", "error_max", "error_rms", "error_p99", "time_s", "geometry_s",
+                  "shade_s", "time_spread"):
             r[k] = float(r[k]) if r[k] != "" else ""
     return rows
 

@@ -12,7 +12,8 @@ meshes are wound CCW seen from outside. `MESHES` lists them with their parameter
     torus      major_radius, minor_radius,      2 s r triangles
                segments, rings
     plane      size, divisions                  2 d^2 triangles, y = 0, facing +y
-    cube       size                             12 triangles, 24 vertices (face normals)
+    cube       size, divisions                  12 d^2 triangles, 6 (d + 1)^2 vertices (face
+                                                normals; d = 1: 12 and 24)
     triangle   size                             1 triangle, z = 0, facing +z
     teapot     tessellation                     64 t^2 - 8 t triangles (t >= 2; 52 at t = 1),
                                                 t = 13 gives 10 712 (see teapot.py)
@@ -222,10 +223,16 @@ _CUBE_FACES = (
 )
 
 
-def cube(size: float = 1.0) -> Mesh:
-    """Axis-aligned cube of edge `size` centred on the origin. Each face has its own four
-    vertices with the face's normal, so even Gouraud shading shows sharp edges."""
+def cube(size: float = 1.0, divisions: int = 1) -> Mesh:
+    """Axis-aligned cube of edge `size` centred on the origin. Each face has its own
+    vertices with the face's normal, so even Gouraud shading shows sharp edges; each face
+    is cut into divisions x divisions cells of two triangles (as the plane's: Gouraud
+    shading sees a point light or a spotlight only at vertices)."""
     half = _length("cube", "size", size) / 2.0
+    divisions = _count("cube", "divisions", divisions, 1)
+    _budget("cube", 12 * divisions**2)
+    if divisions > 1:
+        return _divided_cube(half, divisions)
     positions, normals, tris = [], [], []
     for k, (normal, u, v) in enumerate(_CUBE_FACES):
         n, u, v = np.array(normal, float), np.array(u, float), np.array(v, float)
@@ -234,6 +241,24 @@ def cube(size: float = 1.0) -> Mesh:
             normals.append(n)
         tris += [(4 * k, 4 * k + 1, 4 * k + 2), (4 * k, 4 * k + 2, 4 * k + 3)]
     return Mesh(np.array(positions), np.array(normals), np.array(tris, dtype=np.int32))
+
+
+def _divided_cube(half: float, divisions: int) -> Mesh:
+    """The cube's faces as (divisions + 1)^2-vertex grids, CCW seen from outside."""
+    s = np.linspace(-1.0, 1.0, divisions + 1)
+    # rows along v, columns along u: the grid's row x column direction is v x u = -n, so
+    # each cell's triangles are taken with the columns as rows (u x v = n, CCW outside)
+    su, sv = np.meshgrid(s, s, indexing="ij")  # row: u, column: v
+    grid = _grid_triangles(divisions, divisions)
+    positions, normals, tris = [], [], []
+    for k, (normal, u, v) in enumerate(_CUBE_FACES):
+        n, u, v = np.array(normal, float), np.array(u, float), np.array(v, float)
+        p = half * (n + su[..., None] * u + sv[..., None] * v)
+        positions.append(p.reshape(-1, 3))
+        normals.append(np.tile(n, (p.shape[0] * p.shape[1], 1)))
+        tris.append(grid + k * (divisions + 1) ** 2)
+    return Mesh(np.concatenate(positions), np.concatenate(normals),
+                np.concatenate(tris).astype(np.int32))
 
 
 def utah_teapot(tessellation: int = 8) -> Mesh:
@@ -272,7 +297,7 @@ MESHES: dict[str, tuple] = {
         {"major_radius": float, "minor_radius": float, "segments": int, "rings": int},
     ),
     "plane": (plane, {"size": float, "divisions": int}),
-    "cube": (cube, {"size": float}),
+    "cube": (cube, {"size": float, "divisions": int}),
     "triangle": (single_triangle, {"size": float}),
     "teapot": (utah_teapot, {"tessellation": int}),
 }

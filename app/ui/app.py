@@ -35,8 +35,10 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
+from ..analysis.accuracy import label, with_point
 from . import actions, clipboard
 from . import config as cfg
+from .accuracy_worker import AccuracyRunner
 from .files import Files
 from .heap import HeapTrimmer
 from .hot_exit import SessionFile, session_path
@@ -44,6 +46,7 @@ from .imgui_window import ImguiWindow
 from .pacing import FramePacer
 from .panels import edit_column, info, menu, views_window
 from .panels import help as help_panel
+from .panels.accuracy import AccuracyPanel
 from .panels.file_dialog import FileDialog, open_folder
 from .panels.formula import FormulaText
 from .panels.glcode import GlCode
@@ -237,6 +240,10 @@ class ViewerApp:
         self.widgets.on_context = self.sweep_dialog.context_menu
         self.file_dialog = FileDialog()  # File > Open..., the output folder
         self.views = ViewSet(self.ctx, fixed)  # renderers, workers, textures, difference
+        # the accuracy panel's run, in a process of its own (app/ui/accuracy_worker.py)
+        self.accuracy = AccuracyRunner(ready=self.views.ready)
+        self.accuracy_panel = AccuracyPanel()
+        self.accuracy_status = None
         self.files = Files()  # screenshots
         self.formula = FormulaText()
         self.glcode = GlCode()
@@ -282,6 +289,10 @@ class ViewerApp:
             notes = getattr(s, name)()
         elif name == "variant":
             notes = s.variant(args[0])
+        elif name == "accuracy_pick":  # a point of the accuracy panel: an edit, undoable
+            s.scene = with_point(s.scene, args[0])
+            self.say(ui.tr("acc_picked", shading=ui.tr(args[0][0]),
+                           tess=label(s.scene, args[0][1])))
         elif name == "open":
             notes = s.open_file(args[0])
             self._follow_lesson()
@@ -444,7 +455,7 @@ class ViewerApp:
                 self._windowed_size = _toggle_fullscreen(self.window)
                 self.pacer.event()
         s, ui = self.session, self.ui
-        if self.views.poll(s.scene, self.render_size, s.lesson):
+        if self.views.poll(s.scene, self.render_size, s.lesson) or self.accuracy.poll():
             self.pacer.wake()
         for queue in (self.views.messages, self.files.messages):
             while queue:
@@ -461,6 +472,9 @@ class ViewerApp:
         self.widgets.begin_frame()
         self.md.begin_frame()  # the last frame is drawn: formula textures may go now
         before = s.scene
+        self.accuracy_status = self.accuracy.update(
+            s.scene, s.lesson.size if s.lesson is not None else self.render_size,
+            "accuracy" in ui.open_panels)
         self._gui()
         if s.scene is not before and s.scene != before:
             self.scene_changed_at = time.perf_counter()
@@ -512,6 +526,7 @@ class ViewerApp:
         self._finished = True
         self.closed = True
         self.views.close_workers()
+        self.accuracy.close()
         self.files.close()
         self.sweep_dialog.close()
         self.md.shutdown()
@@ -569,7 +584,8 @@ class ViewerApp:
         asked += [(a,) for a in shown]
         sources = info.InfoFrame(pc, self.views, s.scene, self.render_size, s.deck,
                                  s.lesson, s.lesson_error, self.md, self.formula,
-                                 self.glcode, self.gui.mono, self.picture)
+                                 self.glcode, self.gui.mono, self.picture,
+                                 (self.accuracy_panel, self.accuracy_status))
         if self._layout.side is not None:  # presentation: the formula over the lesson
             asked += info.draw(sources, self._layout.side, fixed_window,
                                ["formula", "lesson"], vertical=True)

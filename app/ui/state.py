@@ -19,7 +19,8 @@ LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel ca
 
 # Panels that edit the scene (the left column) and those that explain it (below the views).
 EDIT_PANELS: tuple[str, ...] = ("shading", "lights", "light_model", "material", "blend", "fog")
-INFO_PANELS: tuple[str, ...] = ("lesson", "formula", "inspector", "glcode", "stats")
+INFO_PANELS: tuple[str, ...] = ("lesson", "formula", "inspector", "glcode", "stats",
+                                "accuracy")
 VIEWS: tuple[str, ...] = ("gpu", "cpu", "diff", "fixed")
 
 

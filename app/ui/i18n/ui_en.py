@@ -199,6 +199,37 @@ STRINGS: dict[str, str] = {
     "live_pixels": "Pixels compared",
     "frame_plot": "Recent frame times (ms)",
     "plot_frame": "frame",
+    # the accuracy panel (issue 25): error against time for the scene on screen
+    "panel_accuracy": "Accuracy",
+    "acc_reference_pending": "Reference: not computed yet",
+    "acc_reference_exact": "Reference: the exact surfaces, a ray cast through every pixel, "
+                           "lit in float64 (not rounded to 8 bits).",
+    "acc_reference_finest": "No exact surface ({why}): the reference is the finest Phong image "
+                            "({finest}), so that Phong point has no error.",
+    "acc_why_obj": "{name} is an OBJ file",
+    "acc_why_mesh": "{name}: that mesh's exact surface is not known",
+    "acc_why_blend": "{name} is drawn with blending",
+    "acc_why_depth": "{name} is drawn without depth test or depth writes",
+    "acc_off": "The accuracy panel is closed",
+    "acc_waiting": "The scene changed: measuring starts in a moment ({done}/{total} points "
+                   "kept)",
+    "acc_starting": "Starting the measuring process...",
+    "acc_reference": "Computing the reference...",
+    "acc_measuring": "Measuring: {done}/{total} points · {current}",
+    "acc_done": "{total} points measured (in the background, at idle priority)",
+    "acc_failed": "Could not measure: {error}",
+    "acc_reference_exact_short": "Reference: the exact surfaces (ray cast, float64)",
+    "acc_error_axis": "Error (1/255)",
+    "acc_time_axis": "Time (ms)",
+    "acc_p99": "99th percentile",
+    "acc_max": "Largest",
+    "acc_front": "Pareto front",
+    "acc_this_scene": "this scene",
+    "acc_triangles": "{n} triangles",
+    "acc_tooltip_line": "{renderer}: error max {max}/255, 99th percentile {p99}/255 · {time}",
+    "acc_click": "Click a point to put its shading and tessellation in the views "
+                 "(Ctrl+Z undoes it).",
+    "acc_picked": "{shading}, {tess}: in the views (Ctrl+Z undoes it)",
     "no_display": (
         "There is no display (DISPLAY is not set): the viewer cannot open.\n"
         "An image without a window: argitasuna render LESSON -o out.png"

@@ -202,6 +202,36 @@ STRINGS: dict[str, str] = {
     "live_pixels": "Alderatutako pixelak",
     "frame_plot": "Azken irudien denbora (ms)",
     "plot_frame": "irudia",
+    # the accuracy panel (issue 25): error against time for the scene on screen
+    "panel_accuracy": "Zehaztasuna",
+    "acc_reference_pending": "Erreferentzia: oraindik kalkulatu gabe",
+    "acc_reference_exact": "Erreferentzia: gainazal zehatzak, pixel bakoitzetik izpi bat "
+                           "jaurtita, float64-n argiztatuta (8 bitetan biribildu gabe).",
+    "acc_reference_finest": "Ez dago gainazal zehatzik ({why}): erreferentzia Phong irudirik "
+                            "finena da ({finest}); Phong puntu horrek, beraz, ez du errorerik.",
+    "acc_why_obj": "{name} OBJ fitxategi bat da",
+    "acc_why_mesh": "{name}: sare horren gainazal zehatza ez da ezagutzen",
+    "acc_why_blend": "{name} nahasketarekin marrazten da",
+    "acc_why_depth": "{name} sakonera-probarik edo -idazketarik gabe marrazten da",
+    "acc_off": "Zehaztasun-panela itxita dago",
+    "acc_waiting": "Eszena aldatu da: neurketa laster hasiko da ({done}/{total} puntu gordeta)",
+    "acc_starting": "Neurtzeko prozesua abiarazten...",
+    "acc_reference": "Erreferentzia kalkulatzen...",
+    "acc_measuring": "Neurtzen: {done}/{total} puntu · {current}",
+    "acc_done": "{total} puntu neurtuta (atzeko planoan, lehentasun txikienarekin)",
+    "acc_failed": "Ezin izan da neurtu: {error}",
+    "acc_reference_exact_short": "Erreferentzia: gainazal zehatzak (izpiak, float64)",
+    "acc_error_axis": "Errorea (1/255)",
+    "acc_time_axis": "Denbora (ms)",
+    "acc_p99": "99. pertzentila",
+    "acc_max": "Handiena",
+    "acc_front": "Pareto-frontea",
+    "acc_this_scene": "eszena hau",
+    "acc_triangles": "{n} triangelu",
+    "acc_tooltip_line": "{renderer}: errorea max {max}/255, 99. pertzentila {p99}/255 · {time}",
+    "acc_click": "Sakatu puntu bat haren itzaldura eta teselazioa bistetan jartzeko "
+                 "(Ctrl+Z-k desegiten du).",
+    "acc_picked": "{shading}, {tess}: bistetan (Ctrl+Z-k desegiten du)",
     "no_display": (
         "Ez dago pantailarik (DISPLAY ez dago ezarrita): ikustailea ezin da ireki.\n"
         "Irudi bat leihorik gabe: argitasuna render IKASGAIA -o irudia.png"

@@ -16,7 +16,8 @@ from ...core.model import Scene
 from ..state import INFO_PANELS, PanelContext
 from . import formula, glcode, inspector, lesson, stats
 
-WEIGHTS = {"lesson": 1.0, "formula": 1.25, "inspector": 0.9, "glcode": 1.0, "stats": 0.8}
+WEIGHTS = {"lesson": 1.0, "formula": 1.25, "inspector": 0.9, "glcode": 1.0, "stats": 0.8,
+           "accuracy": 1.3}
 
 
 @dataclass
@@ -33,6 +34,7 @@ class InfoFrame:
     glcode: glcode.GlCode
     mono: object | None = None  # the monospace font
     picture: lesson.LessonPicture | None = None  # the lesson's reference picture
+    accuracy: tuple | None = None  # (AccuracyPanel, its run's Status): the accuracy panel
     actions: list[tuple] = field(default_factory=list)
 
     def inspector_data(self):
@@ -143,3 +145,7 @@ def panel(f: InfoFrame, name: str) -> None:
             f.actions.append(("copy", text))
     elif name == "stats":
         stats.draw(pc, stats.numbers(f.vs, f.scene, f.size, ui.views, ui.tr), f.vs.times)
+    elif name == "accuracy" and f.accuracy is not None:
+        action = f.accuracy[0].draw(pc, f.accuracy[1])
+        if action is not None:
+            f.actions.append(action)
