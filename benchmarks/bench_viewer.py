@@ -40,13 +40,26 @@ warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
 `stats,-inspector` shows the statistics panel (its live error and frame-time plot) in a
 column of its own, not as a hidden tab, to measure what it costs each frame.
 
+`--accuracy` measures the accuracy panel (issue 25) instead: the panel open in a column of
+its own, rounds each of which moves the camera (a new scene: a new run) and then draws
+frames that switch the shading model each frame (the gpu view and the cpu view redraw, the
+run goes on: the model is not part of what a run depends on), interleaved:
+
+  run in flight     frames while the panel's run measures in its worker process
+  run done          the same frames once it has finished (the panel shows its points)
+  panel closed      the same frames with the panel closed (no run at all)
+  first plot        from the camera move to the panel's first point (the DEBOUNCE rest
+                    included; the first round also starts the worker process)
+
 Targets on the 2-core machine: <= 16 ms per frame for the UI and gpu view; the cpu view
-current within 100 ms of a slider change; its coarse image within 50 ms of a camera move.
+current within 100 ms of a slider change; its coarse image within 50 ms of a camera move;
+with --accuracy, the frames in flight as fast as the others (the worker runs at SCHED_IDLE).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -115,6 +128,63 @@ def orbit_latencies(app, trials: int, settle) -> tuple[list[float], list[float]]
     return latencies, renders
 
 
+def accuracy_rounds(app, rounds: int, frames: int) -> dict[str, list[float]]:
+    """The --accuracy measurement: per round a new camera, `frames` frames while the run is
+    in flight (every other one switches the shading model, the others are forced redraws of
+    the same scene), then as many once the run is done, and as many with the panel closed."""
+    from app.ui.views import orbit  # noqa: PLC0415  (after pyglet's headless choice)
+
+    models = ("flat", "gouraud", "phong")
+    out: dict[str, list[float]] = {f"{kind} {when}": [] for kind in ("switch", "redraw")
+                                   for when in ("in flight", "done", "closed")}
+    out.update({"first plot": [], "run": [], "points in flight": []})
+
+    def one(k: int, when: str) -> None:
+        if k % 2 == 0:
+            s = app.session.scene
+            app.session.scene = replace(s, shading=replace(s.shading, model=models[k // 2 % 3]))
+            out[f"switch {when}"].append(frame(app))
+        else:
+            out[f"redraw {when}"].append(frame(app, force=True))
+
+    def status():
+        return app.accuracy_status
+
+    app.ui.open_panels.discard("inspector")  # lesson, formula, accuracy: a column each
+    for r in range(rounds):
+        app.ui.open_panels.add("accuracy")
+        s = app.session.scene
+        app.session.scene = replace(s, camera=orbit(s.camera, 9.0, 0.0))
+        t0 = time.perf_counter()
+        frame(app)
+        while status() is None or status().done < 3:  # its own column: no new work below
+            frame(app)
+            if time.perf_counter() - t0 > 120:
+                raise RuntimeError("no accuracy point within 120 s")
+        wait_cpu(app, 30)  # the cpu view has caught up with the camera in both phases
+        start_done = status().done
+        k = 0
+        while k < frames and status().state in ("measuring", "reference"):
+            one(k, "in flight")
+            k += 1
+        out["points in flight"].append(status().done - start_done)
+        while status().state != "done":
+            frame(app)
+            if time.perf_counter() - t0 > 600:
+                raise RuntimeError("the accuracy run did not end within 600 s")
+        out["first plot"].append(status().first_plot_s)
+        out["run"].append(time.perf_counter() - t0)
+        for j in range(k):
+            one(j, "done")
+        app.ui.open_panels.discard("accuracy")
+        for j in range(k):
+            one(j, "closed")
+        print(f"round {r + 1}: {k} frames in flight ({out['points in flight'][-1]} points "
+              f"came meanwhile), first plot {ms(out['first plot'][-1])}, run "
+              f"{out['run'][-1]:.1f} s", flush=True)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=120)
@@ -130,6 +200,11 @@ def main(argv: list[str] | None = None) -> int:
                              "not a headless one: its swap copies the frame to the screen")
     parser.add_argument("--fullscreen", action="store_true",
                         help="with --x11: F11, the window fills the screen")
+    parser.add_argument("--accuracy", type=int, metavar="ROUNDS", default=0,
+                        help="measure the accuracy panel instead (see above): ROUNDS rounds")
+    parser.add_argument("--accuracy-priority", choices=("idle", "normal"), default="idle",
+                        help="with --accuracy: the worker at its idle priority (the viewer's) "
+                             "or at normal priority, to see what the idle one spares")
     parser.add_argument("--both", action="store_true",
                         help="this run, then 1920x1080 in presentation mode in a process of "
                              "its own (one headless viewer per process)")
@@ -143,6 +218,8 @@ def main(argv: list[str] | None = None) -> int:
         return code or subprocess.call([sys.executable, __file__, *rest, "--size",
                                         "1920x1080", "--presentation"])
     size = tuple(int(v) for v in args.size.lower().split("x"))
+    if args.accuracy_priority == "normal":  # read by the worker process when it starts
+        os.environ["ARGITASUNA_ACCURACY_PRIORITY"] = "normal"
 
     from app.cli import resolve_lesson  # noqa: PLC0415
     from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
@@ -186,6 +263,34 @@ def main(argv: list[str] | None = None) -> int:
         print("panels: " + ", ".join(sorted(app.ui.open_panels))
               + ("" if "stats" not in app.ui.open_panels else
                  f" (statistics panel {'drawn' if drawn else 'a hidden tab'})"))
+
+        if args.accuracy:
+            acc = accuracy_rounds(app, args.accuracy, args.frames)
+            print(f"\naccuracy worker priority: {args.accuracy_priority}")
+            print(f"{'':30s}{'median':>10s}{'p90':>10s}{'max':>10s}{'frames':>8s}")
+            for kind in ("switch", "redraw"):
+                for when in ("in flight", "done", "closed"):
+                    xs = acc[f"{kind} {when}"]
+                    name = (f"{kind}, run {when}" if when != "closed" else
+                            f"{kind}, panel closed")
+                    print(f"{name:30s}{ms(statistics.median(xs)):>10s}"
+                          f"{ms(pct(xs, 0.9)):>10s}{ms(max(xs)):>10s}{len(xs):8d}")
+            first = acc["first plot"]
+            print(f"{'first plot (round 1)':30s}{ms(first[0]):>10s}")
+            if len(first) > 1:
+                print(f"{'first plot (later rounds)':30s}"
+                      f"{ms(statistics.median(first[1:])):>10s}"
+                      f"{ms(pct(first[1:], 0.9)):>10s}{ms(max(first[1:])):>10s}")
+            print(f"{'whole run (median)':30s}{statistics.median(acc['run']) * 1000:7.0f} ms")
+            print(f"points measured during the in-flight frames: {sum(acc['points in flight'])}")
+            for kind in ("switch", "redraw"):
+                ratio = (statistics.median(acc[f"{kind} in flight"])
+                         / statistics.median(acc[f"{kind} done"]))
+                print(f"{kind}: frame in flight / frame done (medians) {ratio:.2f}")
+            inflight = statistics.median(acc["switch in flight"])
+            print(f"target frame <= 16 ms while a run is in flight: "
+                  f"{'met' if inflight <= 0.016 else 'NOT met'} ({ms(inflight).strip()})")
+            return 0
 
         # Idle: nothing changes; the viewer skips such frames, so also force full redraws
         idle = [frame(app) for _ in range(args.frames)]

@@ -32,6 +32,7 @@ which is llvmpipe's pixel for pixel (tests/cpu/test_mesa_coverage.py).
 from __future__ import annotations
 
 import csv
+import functools
 import inspect
 import io
 import json
@@ -75,9 +76,15 @@ Key = tuple[str, Resolution]  # (shading, resolution): one point
 # --- Tessellations ----------------------------------------------------------------------------
 
 
-def _defaults(mesh: str) -> dict[str, int]:
+@functools.cache
+def _builder_defaults(mesh: str) -> tuple:
     builder, _ = MESHES[mesh]
-    return {k: p.default for k, p in inspect.signature(builder).parameters.items()}
+    return tuple((k, p.default) for k, p in inspect.signature(builder).parameters.items())
+
+
+def _defaults(mesh: str) -> dict[str, int]:
+    """The mesh builder's parameters and their defaults (inspect is slow: cached)."""
+    return dict(_builder_defaults(mesh))
 
 
 def parametric(mesh: str) -> bool:
@@ -148,25 +155,34 @@ def _mesh_triangles(mesh: str, p: dict) -> int:
     return 0
 
 
-def triangle_count(scene: Scene) -> int:
-    """Triangles the scene draws (procedural meshes counted, OBJ files read)."""
+def _triangles(scene: Scene, res: Resolution | None = None) -> int:
+    """Triangles the scene draws with `res` (None: its own tessellation)."""
     total = 0
-    for obj in scene.objects:
+    for k, obj in enumerate(scene.objects):
         if parametric(obj.mesh):
             p = _defaults(obj.mesh)
             p.update(obj.params)
+            if res is not None:
+                p.update(res[k])
             total += _mesh_triangles(obj.mesh, p)
+        elif obj.mesh in MESHES:
+            total += 1  # the one triangle
         else:
-            total += len(build_mesh(obj.mesh, obj.mesh_params).triangles)
+            total += len(build_mesh(obj.mesh, obj.mesh_params).triangles)  # (cached)
     return total
+
+
+def triangle_count(scene: Scene) -> int:
+    """Triangles the scene draws (procedural meshes counted, OBJ files read)."""
+    return _triangles(scene)
 
 
 def scene_levels(scene: Scene) -> list[int]:
     """The ladder's levels for this scene (none without a parametric mesh)."""
     if not any(parametric(o.mesh) for o in scene.objects):
         return []
-    return [L for L in range(MAX_LEVEL + 1) if triangle_count(
-        with_resolution(scene, level_resolution(scene, L))) <= LEVEL_TRIANGLES]
+    return [L for L in range(MAX_LEVEL + 1)
+            if _triangles(scene, level_resolution(scene, L)) <= LEVEL_TRIANGLES]
 
 
 def plan(scene: Scene) -> list[Key]:
@@ -183,9 +199,10 @@ def plan(scene: Scene) -> list[Key]:
 
 
 def finest_resolution(scene: Scene) -> Resolution:
-    """The tessellation of the plan with the most triangles."""
-    return max(dict.fromkeys(res for _, res in plan(scene)),
-               key=lambda r: triangle_count(with_resolution(scene, r)))
+    """The ladder's finest level (the scene's own tessellation where it has no ladder): one
+    for every scene of a family, as the reference it gives must be."""
+    levels = scene_levels(scene)
+    return level_resolution(scene, levels[-1]) if levels else resolution(scene)
 
 
 def finest_phong(scene: Scene) -> Scene:

@@ -199,6 +199,8 @@ def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[d
     try:
         for kind, tessellations in (("sphere", config.sphere_segments),
                                     ("teapot", config.teapot_tessellations)):
+            if not tessellations:
+                continue
             refs = {m: scene_reference(study_scene(kind, tessellations[0], "phong", m), size)
                     for m in config.shininess}
             for tess in tessellations:

@@ -11,7 +11,10 @@ Why a process: the measurements are numpy and llvmpipe work of seconds; on a thr
 viewer they would hold the GIL against the UI thread (the coarse cpu frame's lesson,
 DESIGN.md), and their timings would count the UI's work. The child runs at idle priority
 (SCHED_IDLE, else nice 19): it has the cores only while the viewer leaves them free, so a
-frame is never slowed by it, and its timings are taken while the viewer is idle.
+frame is never slowed by it. And the thread asks for the next point only once no frame has
+been drawn for QUIET seconds: while the viewer draws frame after frame (a drag, an
+animation, the mouse over a panel) the run waits, so that neither the frames nor the
+timings share the cores with the other (llvmpipe's threads use both).
 
 Cancelling: the thread asks for one point at a time, so a scene change takes effect after
 the point in flight (its result is kept: it belongs to the old scene's cache). A change
@@ -35,6 +38,7 @@ from ..core.model import Scene
 from ..process_worker import Worker, WorkerError, serve
 
 DEBOUNCE = 0.4  # seconds of rest after the last scene change before a run starts
+QUIET = 0.05  # a point is asked for only when no frame was drawn for this long
 CACHED_FAMILIES = 16
 
 
@@ -74,6 +78,7 @@ class Status:
     current: tuple | None = None  # the point being measured
     error: str | None = None
     first_plot_s: float | None = None  # from the scene on screen to its first point
+    labels: dict = field(default_factory=dict)  # resolution -> its label ("48×24")
 
     @property
     def done(self) -> int:
@@ -89,8 +94,10 @@ OFF = Status("off")
 
 class AccuracyRunner:
     def __init__(self, ready: threading.Event | None = None, debounce: float = DEBOUNCE,
-                 worker_module: str = "app.ui.accuracy_worker"):
+                 quiet: float = QUIET, worker_module: str = "app.ui.accuracy_worker"):
         self.debounce = debounce
+        self.quiet = quiet  # (0: whatever the frames do, for tests that drive it alone)
+        self._frame_at = 0.0  # perf_counter of the last update(): a frame being drawn
         self.ready = ready  # set when something new arrives: the frame loop draws it
         self._module = worker_module
         self._cond = threading.Condition()
@@ -106,6 +113,7 @@ class AccuracyRunner:
         self._status_version = -1
         self._entry: Entry | None = None  # the scene on screen's
         self._keys: list = []  # its plan
+        self._labels: dict = {}  # its tessellations' labels
 
     # --- the UI thread ---
 
@@ -113,6 +121,7 @@ class AccuracyRunner:
         """Once a frame: the scene on screen (and whether the panel is open). A new scene
         replaces the job; nothing here waits for the worker."""
         size = (int(size[0]), int(size[1]))
+        self._frame_at = time.perf_counter() if now is None else now
         shown = (scene, size, active)
         if self._shown is None or not (self._shown[0] is scene and self._shown[1:] == shown[1:]):
             self._shown = shown
@@ -140,6 +149,8 @@ class AccuracyRunner:
                     self._cache.popitem(last=False)
             self._cache.move_to_end(key)
             self._entry, self._keys = entry, keys
+            self._labels = {res: accuracy.label(scene, res) for res in dict.fromkeys(
+                r for _, r in keys)}
             missing = [k for k in keys if k not in entry.points]
             job = self._job
             if job is not None and job.entry is entry:
@@ -174,7 +185,8 @@ class AccuracyRunner:
                 state = "measuring"
             current = job.current if job is not None and job.entry is entry else None
             return Status(state, tuple(keys), keys[0] if keys else None, points,
-                          entry.reference, current, entry.error, entry.first_plot_s)
+                          entry.reference, current, entry.error, entry.first_plot_s,
+                          self._labels)
 
     def poll(self) -> bool:
         """True once after the thread brought something new (a redraw is due)."""
@@ -182,6 +194,15 @@ class AccuracyRunner:
             self._polled = self._version
             return True
         return False
+
+    def wait(self, scene: Scene, size, timeout: float = 60.0) -> Status:
+        """update() until the run for `scene` is done or failed (tests, scripts)."""
+        end = time.perf_counter() + timeout
+        while True:
+            status = self.update(scene, size, True)
+            if status.state in ("done", "failed") or time.perf_counter() > end:
+                return status
+            time.sleep(0.02)
 
     @property
     def busy(self) -> bool:
@@ -222,7 +243,9 @@ class AccuracyRunner:
             while not self._closed:
                 job = self._job
                 if job is not None:
-                    wait = job.start_at - time.perf_counter()
+                    now = time.perf_counter()
+                    # the scene at rest, and the viewer drawing no frame: the cores are free
+                    wait = max(job.start_at - now, self._frame_at + self.quiet - now)
                     if wait <= 0:
                         if job.entry.reference is None:
                             return job, "reference"
@@ -290,7 +313,10 @@ class AccuracyRunner:
 
 def idle_priority() -> str:
     """This process (and the threads it makes from now on: llvmpipe's) at idle priority:
-    SCHED_IDLE where Linux has it, else nice 19. Returns which."""
+    SCHED_IDLE where Linux has it, else nice 19. Returns which. ARGITASUNA_ACCURACY_PRIORITY
+    =normal leaves it as it is (benchmarks/bench_viewer.py, to measure what idle spares)."""
+    if os.environ.get("ARGITASUNA_ACCURACY_PRIORITY") == "normal":
+        return "normal"
     try:
         os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
         return "SCHED_IDLE"

@@ -54,10 +54,12 @@ def reference_line(pc: PanelContext, ref: accuracy.ReferenceInfo | None,
 
 def progress_line(pc: PanelContext, status) -> str:
     state = status.state
-    if state == "measuring" and status.current is not None:
-        shading, res = status.current
-        return pc.tr("acc_measuring", done=status.done, total=status.total,
-                     current=f"{pc.tr(shading)} {_label(status, res)}")
+    if state == "measuring":
+        current = "…"
+        if status.current is not None:
+            shading, res = status.current
+            current = f"{pc.tr(shading)} {_label(status, res)}"
+        return pc.tr("acc_measuring", done=status.done, total=status.total, current=current)
     if state == "done":
         return pc.tr("acc_done", total=status.total)
     if state == "failed":
@@ -66,10 +68,7 @@ def progress_line(pc: PanelContext, status) -> str:
 
 
 def _label(status, res) -> str:
-    for p in status.points:
-        if p.resolution == res:
-            return p.label
-    return "…"
+    return status.labels.get(res, "…")
 
 
 class AccuracyPanel:
@@ -92,6 +91,7 @@ class AccuracyPanel:
         renderers = [r for r in accuracy.RENDERERS if any(p.on(r) for p in points)]
         if renderers and self.renderer not in renderers:
             self.renderer = renderers[0]
+        right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x
         self.error = self._radios(pc, "accuracy.error", pc.tr("acc_error_axis"), self.error,
                                   accuracy.ERRORS, [pc.tr("acc_p99"), pc.tr("acc_max")])
         shown = renderers or list(accuracy.RENDERERS)
@@ -99,7 +99,6 @@ class AccuracyPanel:
         need = imgui.calc_text_size(pc.tr("acc_time_axis")).x + sum(
             imgui.calc_text_size(r.upper()).x + imgui.get_frame_height()
             + style.item_inner_spacing.x + 2 * style.item_spacing.x for r in shown)
-        right = imgui.get_window_pos().x + imgui.get_window_content_region_max().x
         if imgui.get_item_rect_max().x + 2 * imgui.get_font_size() + need <= right:
             imgui.same_line(0, 2 * imgui.get_font_size())  # beside the error's, if it fits
         self.renderer = self._radios(pc, "accuracy.renderer", pc.tr("acc_time_axis"),
