@@ -135,17 +135,19 @@ def accuracy_rounds(app, rounds: int, frames: int) -> dict[str, list[float]]:
     from app.ui.views import orbit  # noqa: PLC0415  (after pyglet's headless choice)
 
     models = ("flat", "gouraud", "phong")
-    out: dict[str, list[float]] = {f"{kind} {when}": [] for kind in ("switch", "redraw")
+    out: dict[str, list[float]] = {f"{kind} {when}": [] for kind in ("switch", "redraw", "cpu")
                                    for when in ("in flight", "done", "closed")}
     out.update({"first plot": [], "run": [], "points in flight": []})
 
     def one(k: int, when: str) -> None:
+        c0 = time.thread_time()  # the UI thread's own CPU time: what load does not inflate
         if k % 2 == 0:
             s = app.session.scene
             app.session.scene = replace(s, shading=replace(s.shading, model=models[k // 2 % 3]))
             out[f"switch {when}"].append(frame(app))
         else:
             out[f"redraw {when}"].append(frame(app, force=True))
+        out[f"cpu {when}"].append(time.thread_time() - c0)
 
     def status():
         return app.accuracy_status
@@ -203,8 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--accuracy", type=int, metavar="ROUNDS", default=0,
                         help="measure the accuracy panel instead (see above): ROUNDS rounds")
     parser.add_argument("--accuracy-priority", choices=("idle", "normal"), default="idle",
-                        help="with --accuracy: the worker at its idle priority (the viewer's) "
-                             "or at normal priority, to see what the idle one spares")
+                        help="with --accuracy: the viewer's worker (idle priority, a point "
+                             "asked for only between frames) or a naive one (normal priority, "
+                             "measuring whatever the frames do), to see what the first spares")
     parser.add_argument("--both", action="store_true",
                         help="this run, then 1920x1080 in presentation mode in a process of "
                              "its own (one headless viewer per process)")
@@ -227,6 +230,8 @@ def main(argv: list[str] | None = None) -> int:
 
     app = ViewerApp(str(resolve_lesson(args.lesson)), headless=not args.x11, size=size,
                     fixed=False, presentation=args.presentation)
+    if args.accuracy_priority == "normal":
+        app.accuracy.quiet = 0.0  # the naive worker: no wait for a pause between frames
     if args.x11 and args.fullscreen:
         app.do("fullscreen")
         for _ in range(20):
@@ -268,11 +273,12 @@ def main(argv: list[str] | None = None) -> int:
             acc = accuracy_rounds(app, args.accuracy, args.frames)
             print(f"\naccuracy worker priority: {args.accuracy_priority}")
             print(f"{'':30s}{'median':>10s}{'p90':>10s}{'max':>10s}{'frames':>8s}")
-            for kind in ("switch", "redraw"):
+            for kind in ("switch", "redraw", "cpu"):
                 for when in ("in flight", "done", "closed"):
                     xs = acc[f"{kind} {when}"]
-                    name = (f"{kind}, run {when}" if when != "closed" else
-                            f"{kind}, panel closed")
+                    what = "UI thread CPU" if kind == "cpu" else kind
+                    name = (f"{what}, run {when}" if when != "closed" else
+                            f"{what}, panel closed")
                     print(f"{name:30s}{ms(statistics.median(xs)):>10s}"
                           f"{ms(pct(xs, 0.9)):>10s}{ms(max(xs)):>10s}{len(xs):8d}")
             first = acc["first plot"]
@@ -283,7 +289,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"{ms(pct(first[1:], 0.9)):>10s}{ms(max(first[1:])):>10s}")
             print(f"{'whole run (median)':30s}{statistics.median(acc['run']) * 1000:7.0f} ms")
             print(f"points measured during the in-flight frames: {sum(acc['points in flight'])}")
-            for kind in ("switch", "redraw"):
+            for kind in ("switch", "redraw", "cpu"):
                 ratio = (statistics.median(acc[f"{kind} in flight"])
                          / statistics.median(acc[f"{kind} done"]))
                 print(f"{kind}: frame in flight / frame done (medians) {ratio:.2f}")
