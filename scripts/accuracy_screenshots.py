@@ -8,8 +8,9 @@ docs/screenshots/accuracy-<lesson>[-m<shininess>].png.
 A case is LESSON or LESSON:M (the first object's shininess set to M, as a student would with
 the material panel's slider). The viewer runs on a headless window with the lesson's edit
 panels, the lesson panel and the accuracy panel open; the script waits until the panel's run
-is done and the cpu view current, rests the mouse on the scene's own point (its tooltip is in
-the picture) and saves the window with the Scene embedded, like F12.
+is done and the cpu view current, rests the mouse on the scene's own point (its tooltip in
+the picture, for the cases --tooltip names) and saves the window with the Scene embedded,
+like F12.
 """
 
 from __future__ import annotations
@@ -36,6 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lang", default="eu", choices=("eu", "en"))
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "screenshots"))
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
+    parser.add_argument("--tooltip", nargs="*", default=["07:128"], metavar="CASE",
+                        help="cases whose picture shows the own point's tooltip (07:128)")
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
 
@@ -57,8 +60,8 @@ def main(argv: list[str] | None = None) -> int:
                     o = s.scene.objects[0]
                     s.scene = replace(s.scene, objects=(replace(o, material=replace(
                         o.material, shininess=float(m))), *s.scene.objects[1:]))
-                app.ui.open_panels = (app.ui.open_panels - {"formula", "inspector"}) | {
-                    "lesson", "accuracy"}
+                app.ui.open_panels = (app.ui.open_panels - {"formula", "inspector", "glcode"}
+                                      ) | {"lesson", "accuracy"}
                 suffix = (f"-m{m}" if m else "") + ("" if (w, h) == (1920, 1080) else
                                                      f"-{w}x{h}") + (
                     "" if args.lang == "eu" else f"-{args.lang}")
@@ -76,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
                     app.step(force=True)
                 own = app.widgets.values.get("accuracy.points", {}).get(
                     app.accuracy_status.own)
-                if own is not None:  # the tooltip of the scene's own point
+                if own is not None and case in args.tooltip:  # the own point's tooltip
                     app.window.dispatch_event("on_mouse_motion", own[0],
                                               app.window.height - own[1], 0, 0)
                     for _ in range(3):

@@ -266,9 +266,11 @@ def frame_ids(geo) -> np.ndarray:
 # --- Timing -----------------------------------------------------------------------------------
 
 
-def timed(fn: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[float, float]:
+def timed(fn: Callable[[], object], repeats: int, warmup: int = 1,
+          best: bool = False) -> tuple[float, float]:
     """(median, spread) of fn()'s wall time after `warmup` untimed calls; spread is the
-    interquartile range over the median (0 for fewer than 4 samples)."""
+    interquartile range over the median (0 for fewer than 4 samples). `best`: the fastest
+    sample instead of the median."""
     for _ in range(warmup):
         fn()
     times = []
@@ -276,7 +278,7 @@ def timed(fn: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[floa
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), _spread(times)
+    return (min(times) if best else statistics.median(times)), _spread(times)
 
 
 def _spread(times: list[float]) -> float:
@@ -286,19 +288,31 @@ def _spread(times: list[float]) -> float:
     return (q[2] - q[0]) / statistics.median(times)
 
 
-def gpu_timed(gpu, scene: Scene, size, repeats: int, rounds: int = 3) -> tuple[float, float]:
+def gpu_timed(gpu, scene: Scene, size, repeats: int, rounds: int = 3,
+              best: bool = False) -> tuple[float, float]:
     """GpuRenderer.time_frame `rounds` times (each a median of `repeats` after warm-up):
-    (median of the medians, their (max - min) / median), a measure of the machine's noise."""
+    (median of the medians, their (max - min) / median), a measure of the machine's noise.
+    `best`: the fastest of the medians instead."""
     medians = [gpu.time_frame(scene, size, repeats=repeats) for _ in range(rounds)]
     mid = statistics.median(medians)
-    return mid, (max(medians) - min(medians)) / mid if rounds > 1 else 0.0
+    spread = (max(medians) - min(medians)) / mid if rounds > 1 else 0.0
+    return (min(medians) if best else mid), spread
 
 
 @dataclass(frozen=True)
 class Timing:
+    """How many samples a time is made of. `best`: the fastest (round of the gpu, sample
+    of the cpu) rather than the median: the viewer's worker runs at idle priority, so any
+    other work on the machine pre-empts it and inflates some samples, never shortens one;
+    report, which has the machine to itself, takes medians."""
+
     gpu_repeats: int = 5
     gpu_rounds: int = 1
     cpu_repeats: int = 3
+    best: bool = False
+
+
+PANEL_TIMING = Timing(gpu_repeats=3, gpu_rounds=3, cpu_repeats=3, best=True)
 
 
 # --- Points -----------------------------------------------------------------------------------
@@ -399,7 +413,7 @@ class Measurer:
         if got is None or (time_it and math.isnan(got[1])):
             geo = got[0] if got is not None else build_geometry(scene, size, snap=snap)
             seconds, spread = (timed(lambda: build_geometry(scene, size, snap=snap),
-                                     self.timing.cpu_repeats, warmup=0)
+                                     self.timing.cpu_repeats, warmup=0, best=self.timing.best)
                                if time_it else (math.nan, math.nan))
             got = (geo, seconds, spread)
             self._geometries.pop(key, None)
@@ -414,7 +428,7 @@ class Measurer:
         image = self.gpu.render(scene, size).rgba8
         ids = frame_ids(self.geometry(scene, size, snap=True)[0])
         seconds, spread = gpu_timed(self.gpu, scene, size, self.timing.gpu_repeats,
-                                    self.timing.gpu_rounds)
+                                    self.timing.gpu_rounds, self.timing.best)
         e_max, e_p99, e_rms, px = errors(ref, image, ids)
         return Measure(e_max, e_p99, e_rms, px, seconds, spread)
 
@@ -424,7 +438,8 @@ class Measurer:
         geo, geo_s, geo_spread = self.geometry(scene, size, snap=False, time_it=True)
         with np.errstate(all="ignore"):
             image = shade(scene, geo)
-            shade_s, spread = timed(lambda: shade(scene, geo), self.timing.cpu_repeats)
+            shade_s, spread = timed(lambda: shade(scene, geo), self.timing.cpu_repeats,
+                                    best=self.timing.best)
         e_max, e_p99, e_rms, px = errors(ref, image, frame_ids(geo))
         return Measure(e_max, e_p99, e_rms, px, geo_s + shade_s, max(spread, geo_spread),
                        geo_s, shade_s)

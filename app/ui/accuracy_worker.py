@@ -333,7 +333,7 @@ class Child:
 
     def __init__(self) -> None:
         self.priority = idle_priority()  # before llvmpipe starts its threads
-        self.measurer = accuracy.Measurer()
+        self.measurer = accuracy.Measurer(timing=accuracy.PANEL_TIMING)
 
     def reference(self, scene: Scene, size) -> accuracy.ReferenceInfo:
         return self.measurer.reference_info(scene, tuple(size))

@@ -26,7 +26,7 @@ from .widgets import wrapped_text
 COLORS = {"flat": (0.62, 0.62, 0.62, 1.0), "gouraud": (0.30, 0.60, 1.0, 1.0),
           "phong": (1.0, 0.35, 0.30, 1.0)}
 OWN_COLOR = (0.25, 0.95, 0.35, 1.0)
-FRONT_COLOR = (0.95, 0.95, 0.95, 0.8)
+FRONT_COLOR = (1.0, 0.85, 0.35, 0.9)
 PICK_RADIUS = 9.0  # pixels (at font size 16): how near the mouse a point is taken
 MIN_PLOT_HEIGHT = 140.0
 
@@ -146,24 +146,28 @@ class AccuracyPanel:
     def _plot(self, pc: PanelContext, points: list, own, size) -> accuracy.Point | None:
         """The plot; the point under the mouse (None)."""
         w, renderer, error = pc.w, self.renderer, self.error
-        flags = implot.Flags_.no_menus | implot.Flags_.no_box_select | implot.Flags_.no_title
+        flags = (implot.Flags_.no_menus | implot.Flags_.no_box_select | implot.Flags_.no_title
+                 | implot.Flags_.no_mouse_text)
         hovered = None
         positions = {}
         if not implot.begin_plot("##accuracy.plot", size, flags):
             return None
-        auto = implot.AxisFlags_.auto_fit
-        # no axis labels: the units are in the choices above, the height goes to the points
-        implot.setup_axes("", "", auto, auto)
-        implot.setup_axis_scale(implot.ImAxis_.x1, implot.Scale_.log10)
-        implot.setup_axis_scale(implot.ImAxis_.y1, implot.Scale_.log10)
-        # fast and accurate at once is where no point can be: the legend goes there
-        implot.setup_legend(implot.Location_.south_west)
         have = [p for p in points if p.on(renderer) is not None]
 
         def xy(p):
             m = p.on(renderer)
             return 1e3 * m.seconds, accuracy.display_error(m.error(error))
 
+        # no axis labels: the units are in the choices above, the height goes to the points
+        implot.setup_axes("", "")
+        implot.setup_axis_scale(implot.ImAxis_.x1, implot.Scale_.log10)
+        implot.setup_axis_scale(implot.ImAxis_.y1, implot.Scale_.log10)
+        if have:  # the points with a margin (a factor, on log axes): no marker cut at an edge
+            xs, ys = zip(*map(xy, have), strict=True)
+            implot.setup_axes_limits(min(xs) / 1.4, max(xs) * 1.4, min(ys) / 1.6,
+                                     max(ys) * 1.6, implot.Cond_.always)
+        # fast and accurate at once is where no point can be: the legend goes there
+        implot.setup_legend(implot.Location_.south_west)
         fr = accuracy.front(have, renderer, error)
         if len(fr) > 1:
             spec = implot.Spec()
