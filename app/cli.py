@@ -9,6 +9,8 @@
     argitasuna report [-o DIR]              error against run time
     argitasuna stability [-o DIR]           the stiff and extreme cases
     argitasuna lessons                      the lessons, in order
+    argitasuna exercises / exercise LESSON [N] [--set K=V | --answer A] [--reveal]
+                                            the exercises: the task, the verdict (exit 0/1)
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from .resources import lessons_dir
 LESSONS_DIR = lessons_dir()  # the repository's lessons/, or the copy a wheel carries
 RENDERERS = ("cpu", "gpu", "fixed")
 FOLDER_OUTPUTS = ("compare", "report", "stability")  # -o is a folder; elsewhere a file name
-COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep", "inspect")
+COMMANDS = ("render", "compare", "report", "stability", "lessons", "view", "sweep", "inspect",
+            "exercises", "exercise")
 
 
 class UsageError(Exception):
@@ -197,6 +200,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .inspect_cmd import register as register_inspect  # noqa: PLC0415
 
     register_inspect(sub)
+    from .exercise_cmd import register as register_exercises  # noqa: PLC0415
+
+    register_exercises(sub)
     return parser
 
 

@@ -1,32 +1,25 @@
-"""A lesson's reference picture and the error of an exercise attempt.
+"""A lesson's reference picture, and the renderers kept for it and for the exercises.
 
     reference_image(lesson)             the lesson's scene, or its variants side by side,
                                         each at lesson.size, as (H, W, 4) uint8 RGBA
-    exercise_error(lesson, scene)       max abs error (1/255) of the cpu render of `scene`
-                                        against the exercise's target, away from silhouettes
-    exercise_attempt(lesson, scene)     that error and the attempt's picture it judged
-    exercise_solved(lesson, scene)      exercise_error <= the exercise's tolerance
+    kept_renderer(kind, slot)           one renderer per kind and slot, kept
 
 The reference PNGs in lessons/ (scripts/make_references.py) are `reference_image(lesson)`
-with the cpu renderer; tests/lessons renders them again and compares.
+with the cpu renderer; tests/lessons renders them again and compares. The exercises are
+judged in app/analysis/exercises.py.
 """
 
 from __future__ import annotations
-
-from collections import OrderedDict
-from pathlib import Path
 
 import numpy as np
 
 GAP = 4  # pixels between two variants
 GAP_COLOR = (255, 255, 255, 255)  # opaque white: visible on every lesson's background
-_TARGET_CACHE_SIZE = 8
 
 _renderers: dict[str, object] = {}
-_targets: OrderedDict = OrderedDict()
 
 
-def _renderer(kind: str, slot: str = ""):
+def kept_renderer(kind: str, slot: str = ""):
     """One renderer per kind and slot, kept: gpu and fixed contexts are costly, and a kept
     cpu renderer reuses its geometry pass, so judging attempt after attempt at the same
     geometry (a slider moving a material, a light, the fog) only re-shades. Attempts and
@@ -74,83 +67,16 @@ def reference_image(lesson, renderer: str = "cpu", size: tuple[int, int] | None 
     out; `opaque=True` sets it to 255, which is what the reference PNGs store: the picture
     as it appears on screen."""
     size = tuple(size or lesson.size)
-    images = [_renderer(renderer).render(scene, size).rgba8 for _, _, scene in panels(lesson)]
+    images = [kept_renderer(renderer).render(scene, size).rgba8 for _, _, scene in panels(lesson)]
     out = side_by_side(images)
     if opaque:
         out[..., 3] = 255
     return out
 
 
-# --- exercises -----------------------------------------------------------------------------
-
-
-def _target_frame(scene, size):
-    """The cpu frame of a target scene, cached (the viewer asks again at every change)."""
-    key = (scene, size)
-    try:
-        frame = _targets[key]
-        _targets.move_to_end(key)
-        return frame
-    except (KeyError, TypeError):
-        pass
-    frame = _renderer("cpu", "target").render(scene, size)
-    try:
-        _targets[key] = frame
-        while len(_targets) > _TARGET_CACHE_SIZE:
-            _targets.popitem(last=False)
-    except TypeError:  # an unhashable scene (should not happen: Scene is frozen)
-        pass
-    return frame
-
-
-def exercise_target(lesson) -> tuple[np.ndarray, np.ndarray | None]:
-    """The exercise's target picture (H, W, 4 uint8) and, for a target scene, its
-    silhouette band (None for a target image)."""
-    from ..core.frame import read_png  # noqa: PLC0415
-    from .metrics import silhouette_band  # noqa: PLC0415
-
-    ex = lesson.exercise
-    if ex is None:
-        raise ValueError(f"{lesson.slug}: this lesson has no exercise")
-    if ex.target is not None:
-        frame = _target_frame(ex.target, tuple(lesson.size))
-        return frame.rgba8, silhouette_band(frame.info["object_ids"], frame.depth)
-    rgba, _ = read_png(Path(ex.target_image))
-    return rgba, None
-
-
-def exercise_attempt(lesson, scene) -> tuple[float, np.ndarray]:
-    """`exercise_error(lesson, scene)` and the attempt's cpu picture it judged (H, W, 4
-    uint8, at the target's size): the viewer shows the two side by side."""
-    from .metrics import compare, silhouette_band  # noqa: PLC0415
-
-    target, target_band = exercise_target(lesson)
-    h, w = target.shape[:2]
-    frame = _renderer("cpu", "attempt").render(scene, (w, h))
-    band = silhouette_band(frame.info["object_ids"], frame.depth)
-    if target_band is not None:
-        band = band | target_band
-    return compare(target, frame.rgba8, band).max_abs, frame.rgba8
-
-
-def exercise_error(lesson, scene) -> float:
-    """Max abs error, in 1/255 per channel, between the cpu render of `scene` and the
-    lesson's exercise target, away from silhouettes (a 1-pixel band around the edges of
-    both the attempt and the target scene is masked)."""
-    return exercise_attempt(lesson, scene)[0]
-
-
-def exercise_solved(lesson, scene) -> bool:
-    """Whether `scene` matches the exercise's target within its tolerance."""
-    return exercise_error(lesson, scene) <= lesson.exercise.tolerance
-
-
 __all__ = [
     "GAP",
-    "exercise_attempt",
-    "exercise_error",
-    "exercise_solved",
-    "exercise_target",
+    "kept_renderer",
     "panels",
     "reference_image",
     "side_by_side",

@@ -2,7 +2,8 @@
 
     lesson = load_lesson("lessons/10-ahuldura.toml")
     lesson.scene            # the Scene every renderer reads
-    lesson.title, lesson.text, lesson.formula, lesson.panels, lesson.size, lesson.exercise
+    lesson.title, lesson.text, lesson.formula, lesson.panels, lesson.size
+    lesson.exercises        # (MatchExercise | PredictExercise | ChooseExercise, ...)
     lesson.variants         # (Variant(label, label_en, scene), ...) shown side by side
 
 Every mistake in a lesson file is a `LessonError` whose str is one line naming the file, the
@@ -50,19 +51,32 @@ default, i.e. the default of the `model` dataclass):
                     depth_mask, depth_test, name
     [fog]           absent: no fog. mode = linear|exp|exp2, color, density >= 0, start,
                     end, distance = eye_z|radial
-    [exercise]      target_image = "file.png" (relative to the lesson) or [exercise.target]
-                    (a partial scene, see below); tolerance (in 1/255, default 3),
-                    hint, hint_en, answer, answer_en
+    [[exercises]]   what the student is asked (app/core/exercise.py): kind = "match" |
+                    "predict" | "choose"; title, task (required), title_en, task_en,
+                    hints = [...], hints_en = [...] (staged, one at a time), explanation,
+                    explanation_en; variant = k and/or scene = {partial scene}: the scene it
+                    is about (default: the lesson's). Per kind:
+                    match: target = {partial scene} or target_image = "file.png", tolerance
+                      (1/255, default 3), solution = [{key, value, step} or {key, value,
+                      wrong = [...]}]: the edits of the scene that reach the target, and the
+                      nearest wrong answers (required with a target scene)
+                    predict: pixel = [x, y] (row 0 at the top, inside lesson.size), quantity
+                      (a name of the pixel record, exercise.QUANTITIES), tolerance (> 0, per
+                      component), fragment (default -1: the one shown), given = [quantity or
+                      {quantity, symbol}], given_keys = [key path or {key, symbol}]
+                    choose: options = [{label, label_en, correct, explanation,
+                      explanation_en}], at least two, at least one correct
     [[variants]]    optional: the scenes a lesson compares side by side (flat / Gouraud /
                     Phong, three shininess values, ...). Each is label (required), label_en
-                    and a partial scene (the same sections and globals as [exercise.target],
-                    merged into the lesson's scene by the same rules below).
+                    and a partial scene (the same sections and globals as an exercise's
+                    scene, merged into the lesson's scene by the same rules below).
 
 Colours are 3 or 4 numbers (alpha 1 added); material, fog, object and background colours
 lie in [0, 1]. Numbers are TOML integers or floats (a boolean is not a number), finite.
 
-[exercise.target] and each [[variants]] entry override the lesson's scene: tables merge key
-by key (recursively); `lights` and `objects` merge index by index (entries past the
+An exercise's scene and target and each [[variants]] entry override the lesson's scene
+(an exercise's scene the variant it names, if any; a target always the lesson's own scene):
+tables merge key by key (recursively); `lights` and `objects` merge index by index (entries past the
 lesson's are added; a light whose `type` changes, and an object's mesh_params when its
 `mesh` changes, start afresh); `false` for fog, blend, back_material or color_material
 removes it; any other value replaces the lesson's.
@@ -81,6 +95,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NoReturn
 
+from . import exercise as exm
+from .exercise import Exercise
 from .mesh import MESHES, MeshError, build_mesh
 from .model import (
     BLEND_FACTORS,
@@ -137,7 +153,7 @@ FORMULAS: tuple[str, ...] = (
 )
 DEFAULT_SIZE: tuple[int, int] = (512, 512)
 MAX_SIZE = 8192
-DEFAULT_TOLERANCE = 3.0  # 1/255 units; piglit's 3 LSB
+DEFAULT_TOLERANCE = exm.DEFAULT_MATCH_TOLERANCE  # 1/255 units; piglit's 3 LSB
 FLOAT32_MAX = 3.4028234663852886e38  # the largest GLfloat; larger numbers become inf
 
 
@@ -198,21 +214,6 @@ def _rebuild_error(path, key_path, value, reason, line, column) -> LessonError:
 
 
 @dataclass(frozen=True)
-class Exercise:
-    """What the student should reach: a target picture (`target_image`, absolute) or a
-    target scene (`target`, the lesson's scene with [exercise.target] applied), compared
-    within `tolerance` (in 1/255 per channel)."""
-
-    target_image: Path | None = None
-    target: Scene | None = None
-    tolerance: float = DEFAULT_TOLERANCE
-    hint: str = ""
-    hint_en: str = ""
-    answer: str = ""
-    answer_en: str = ""
-
-
-@dataclass(frozen=True)
 class Variant:
     """One of the scenes a lesson compares: its label (Basque, and English where given)
     and the lesson's scene with the variant's overrides applied."""
@@ -225,7 +226,7 @@ class Variant:
 @dataclass(frozen=True)
 class Lesson:
     """One lesson file: its texts (Markdown; Basque, and English where given), the formula
-    overlays and panels it shows, its default render size, its scene, its exercise and the
+    overlays and panels it shows, its default render size, its scene, its exercises and the
     variants it compares (empty: the lesson shows its one scene)."""
 
     path: Path
@@ -238,7 +239,7 @@ class Lesson:
     panels: tuple[str, ...] = ()
     size: tuple[int, int] = DEFAULT_SIZE  # (width, height)
     scene: Scene = field(default_factory=Scene)
-    exercise: Exercise | None = None
+    exercises: tuple[Exercise, ...] = ()
     variants: tuple[Variant, ...] = ()
 
 
@@ -470,17 +471,16 @@ def load_lesson(path: str | Path) -> Lesson:
 GLOBAL_KEYS = ("background", "lighting", "lecture_form")
 SCENE_SECTIONS = ("camera", "shading", "light_model", "lights", "objects", "fog")
 SCENE_KEYS = (*SCENE_SECTIONS, "scene", *GLOBAL_KEYS)
-FILE_KEYS = ("lesson", "exercise", "variants", *SCENE_KEYS)
+FILE_KEYS = ("lesson", "exercises", "exercise", "variants", *SCENE_KEYS)
 LESSON_KEYS = ("title", "title_en", "text", "text_en", "formula", "panels", "size", *GLOBAL_KEYS)
-EXERCISE_KEYS = (
-    "target_image",
-    "target",
-    "tolerance",
-    "hint",
-    "hint_en",
-    "answer",
-    "answer_en",
-)
+EXERCISE_TEXT_KEYS = ("title", "title_en", "task", "task_en", "hints", "hints_en",
+                      "explanation", "explanation_en")
+EXERCISE_KEYS = {
+    "match": ("target", "target_image", "tolerance", "solution"),
+    "predict": ("pixel", "quantity", "tolerance", "fragment", "given", "given_keys"),
+    "choose": ("options",),
+}
+OPTION_KEYS = ("label", "label_en", "correct", "explanation", "explanation_en")
 VARIANT_KEYS = ("label", "label_en", *SCENE_KEYS)
 CAMERA_KEYS = ("eye", "target", "up", "fov_y", "near", "far")
 SHADING_KEYS = ("model", "specular", "interpolation")
@@ -1240,39 +1240,232 @@ def _override_scene(
     ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str]
 ) -> Scene:
     """The lesson's scene data `base` with the partial scene in table `t` (at key path
-    `kp`) merged in, validated: [exercise.target] and each [[variants]] entry."""
+    `kp`) merged in, validated: an exercise's target and each [[variants]] entry."""
     over, over_where = _scene_data(ctx, t, kp)
     merged = _merge_scene(base, over)
     where = {**base_where, **over_where}
     return _scene(ctx, merged, kp, where)
 
 
-def _exercise(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> Exercise:
-    kp = "exercise"
-    t = ctx.table(kp, v)
-    ctx.keys(kp, t, EXERCISE_KEYS)
-    if "target_image" in t and "target" in t:
-        ctx.fail(_k(kp, "target"), MISSING, "give target_image or [exercise.target], not both")
-    if "target_image" not in t and "target" not in t:
-        ctx.fail(kp, MISSING, 'needs target_image = "file.png" or an [exercise.target] table')
-    changes: dict[str, Any] = {}
-    if "target_image" in t:
-        ikp = _k(kp, "target_image")
-        s = ctx.string(ikp, t["target_image"])
-        changes["target_image"] = ctx.existing_file(ikp, s, "image file")
-    else:
-        tkp = _k(kp, "target")
-        tt = ctx.table(tkp, t["target"], "a table of scene sections")
-        ctx.keys(tkp, tt, SCENE_KEYS)
-        changes["target"] = _override_scene(ctx, tkp, tt, base, base_where)
-    if "tolerance" in t:
-        changes["tolerance"] = ctx.ranged(
-            _k(kp, "tolerance"), t["tolerance"], 0, 255, gl="in 1/255 per channel"
-        )
-    for key in ("hint", "hint_en", "answer", "answer_en"):
+def _texts(ctx: _Ctx, kp: str, t: dict) -> dict[str, Any]:
+    """An exercise's title, task, hints and explanation (title and task required)."""
+    out: dict[str, Any] = {}
+    for key in ("title", "task"):
+        if key not in t:
+            ctx.fail(_k(kp, key), MISSING, f"missing: every exercise needs a {key}")
+    for key in ("title", "title_en", "task", "task_en", "explanation", "explanation_en"):
         if key in t:
-            changes[key] = ctx.string(_k(kp, key), t[key])
-    return Exercise(**changes)
+            out[key] = ctx.string(_k(kp, key), t[key])
+    for key in ("title", "task"):
+        if not out[key].strip():
+            ctx.fail(_k(kp, key), out[key], "must not be empty")
+    for key in ("hints", "hints_en"):
+        if key in t:
+            items = ctx.array(_k(kp, key), t[key], "an array of strings (one hint each, "
+                              "shown one at a time)")
+            out[key] = tuple(ctx.string(_i(_k(kp, key), j), x) for j, x in enumerate(items))
+    if "hints_en" in out and len(out["hints_en"]) != len(out.get("hints", ())):
+        ctx.fail(_k(kp, "hints_en"), MISSING, f"{len(out['hints_en'])} English hints for "
+                 f"{len(out.get('hints', ()))} Basque ones: give each hint in both")
+    return out
+
+
+def _exercise_base(ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str],
+                   variants: list) -> tuple[dict, dict[str, str], Scene]:
+    """The scene data an exercise is about: the lesson's, or variant k's (`variant = k`),
+    with its `scene = {...}` merged in; and that scene."""
+    data, where = base, base_where
+    if "variant" in t:
+        vk = _k(kp, "variant")
+        k = ctx.integer(vk, t["variant"])
+        if not 0 <= k < len(variants):
+            ctx.fail(vk, t["variant"], f"no such variant: the lesson has {len(variants)} "
+                     f"(0..{len(variants) - 1})" if variants else "the lesson has no [[variants]]")
+        over, over_where = _scene_data(ctx, variants[k], _i("variants", k))
+        data, where = _merge_scene(base, over), {**base_where, **over_where}
+    skp = _k(kp, "scene")
+    if "scene" in t:
+        st = ctx.table(skp, t["scene"], "a table of scene sections (a partial scene)")
+        ctx.keys(skp, st, SCENE_KEYS)
+        over, over_where = _scene_data(ctx, st, skp)
+        data, where = _merge_scene(data, over), {**where, **over_where}
+    return data, where, _scene(ctx, data, skp if "scene" in t else kp, where)
+
+
+def _solution(ctx: _Ctx, kp: str, v: Any) -> tuple[exm.Step, ...]:
+    items = ctx.array(kp, v, "an array of tables {key, value, step} or {key, value, wrong}")
+    if not items:
+        ctx.fail(kp, v, "needs at least one {key, value, ...} edit")
+    out = []
+    for j, item in enumerate(items):
+        ikp = _i(kp, j)
+        t = ctx.table(ikp, item, "a table {key, value, step} or {key, value, wrong}")
+        ctx.keys(ikp, t, ("key", "value", "step", "wrong", "close"))
+        for key in ("key", "value"):
+            if key not in t:
+                ctx.fail(_k(ikp, key), MISSING, "missing: each edit needs a key and a value")
+        key = ctx.string(_k(ikp, "key"), t["key"])
+        if not exm.KEY_PATH.fullmatch(key):
+            ctx.fail(_k(ikp, "key"), key, "not a key path; write it as `argitasuna sweep "
+                     "--set` does, e.g. objects[0].material.shininess")
+        value = t["value"]
+        numeric = (isinstance(value, int | float) and not isinstance(value, bool)) or (
+            isinstance(value, list) and value and all(
+                isinstance(x, int | float) and not isinstance(x, bool) for x in value))
+        step, wrong = None, ()
+        if "step" in t:
+            if not numeric:
+                ctx.fail(_k(ikp, "step"), t["step"], "only a number (or an array of numbers) "
+                         "has a step; give wrong = [...] for another value")
+            step = ctx.ranged(_k(ikp, "step"), t["step"], 0, lo_open=True)
+        if "wrong" in t:
+            wrong = tuple(ctx.array(_k(ikp, "wrong"), t["wrong"], "an array of values"))
+        if step is None and not wrong:
+            ctx.fail(ikp, MISSING, "needs step = (the nearest wrong answer is value +- step) "
+                     "or wrong = [...] (values that must not pass)")
+        close = None
+        if "close" in t:
+            if step is None:
+                ctx.fail(_k(ikp, "close"), t["close"], "close goes with step")
+            close = ctx.ranged(_k(ikp, "close"), t["close"], 0, step, hi_open=True)
+        out.append(exm.Step(key, value, step, wrong, close))
+    return tuple(out)
+
+
+def _pixel(ctx: _Ctx, kp: str, v: Any, size: tuple[int, int]) -> tuple[int, int]:
+    items = ctx.array(kp, v, "[x, y] (column, row from the top)")
+    if len(items) != 2:
+        ctx.fail(kp, v, f"must be [x, y] (column, row from the top), not {len(items)} numbers")
+    x, y = (ctx.integer(_i(kp, j), c) for j, c in enumerate(items))
+    if not (0 <= x < size[0] and 0 <= y < size[1]):
+        ctx.fail(kp, v, f"outside the lesson's {size[0]}x{size[1]} image (x in 0..{size[0] - 1}"
+                 f", y in 0..{size[1] - 1}, row 0 at the top)")
+    return x, y
+
+
+def _givens(ctx: _Ctx, kp: str, v: Any, source: str) -> list[exm.Given]:
+    name_key = "quantity" if source == "record" else "key"
+    items = ctx.array(kp, v, f"an array of {name_key}s or {{{name_key}, symbol}} tables")
+    out = []
+    for j, item in enumerate(items):
+        ikp = _i(kp, j)
+        symbol = None
+        if isinstance(item, dict):
+            t = ctx.table(ikp, item)
+            ctx.keys(ikp, t, (name_key, "symbol"))
+            if name_key not in t:
+                ctx.fail(_k(ikp, name_key), MISSING, f"missing: a given needs its {name_key}")
+            name = ctx.string(_k(ikp, name_key), t[name_key])
+            if "symbol" in t:
+                symbol = ctx.string(_k(ikp, "symbol"), t["symbol"])
+            nkp = _k(ikp, name_key)
+        else:
+            name, nkp = ctx.string(ikp, item), ikp
+        if source == "record":
+            try:
+                q = exm.parse_quantity(name)
+            except exm.QuantityError as e:
+                ctx.fail(nkp, name, str(e).split(": ", 1)[1])
+            symbol = symbol or q.symbol
+        elif not exm.KEY_PATH.fullmatch(name):
+            ctx.fail(nkp, name, "not a key path of the scene, e.g. fog.density or "
+                     "objects[1].material.ambient")
+        out.append(exm.Given(name, source, symbol or exm.key_symbol(name)))
+    return out
+
+
+def _options(ctx: _Ctx, kp: str, v: Any) -> tuple[exm.Option, ...]:
+    items = ctx.array(kp, v, "an array of tables {label, label_en, correct, explanation, ...}")
+    if len(items) < 2:
+        ctx.fail(kp, MISSING, f"{len(items)} option(s): a choice needs at least two")
+    out = []
+    for j, item in enumerate(items):
+        okp = _i(kp, j)
+        t = ctx.table(okp, item, "a table {label, label_en, correct, explanation, ...}")
+        ctx.keys(okp, t, OPTION_KEYS)
+        for key in ("label", "explanation"):
+            if key not in t:
+                ctx.fail(_k(okp, key), MISSING, f"missing: every option needs a {key} (a wrong "
+                         "option says why it is wrong)")
+        texts = {key: ctx.string(_k(okp, key), t[key]) for key in OPTION_KEYS
+                 if key in t and key != "correct"}
+        correct = ctx.boolean(_k(okp, "correct"), t["correct"]) if "correct" in t else False
+        out.append(exm.Option(correct=correct, **texts))
+    if not any(o.correct for o in out):
+        ctx.fail(kp, MISSING, "no option has correct = true")
+    return tuple(out)
+
+
+def _exercise(ctx: _Ctx, kp: str, v: Any, number: int, base: dict, base_where: dict[str, str],
+              variants: list, size: tuple[int, int]) -> Exercise:
+    t = ctx.table(kp, v, 'a table {kind, title, task, ...} ([[exercises]])')
+    if "kind" not in t:
+        ctx.fail(_k(kp, "kind"), MISSING, f"missing: {_quoted(exm.KINDS)}")
+    kind = ctx.choice(_k(kp, "kind"), t["kind"], exm.KINDS)
+    for other, keys in EXERCISE_KEYS.items():
+        for key in keys:
+            if key in t and key not in EXERCISE_KEYS[kind]:
+                ctx.fail(_k(kp, key), t[key], f"{key} belongs to a {other} exercise, not to a "
+                         f"{kind} one (keys of a {kind}: {', '.join(EXERCISE_KEYS[kind])})")
+    ctx.keys(kp, t, ("kind", *EXERCISE_TEXT_KEYS, "variant", "scene", *EXERCISE_KEYS[kind]))
+    common = _texts(ctx, kp, t)
+    _, _, scene = _exercise_base(ctx, kp, t, base, base_where, variants)
+    common.update(kind=kind, number=number, scene=scene, size=size)
+    if kind == "match":
+        if "target_image" in t and "target" in t:
+            ctx.fail(_k(kp, "target"), MISSING, "give target_image or target, not both")
+        if "target_image" not in t and "target" not in t:
+            ctx.fail(kp, MISSING, 'a match needs target = {partial scene} or target_image = '
+                     '"file.png"')
+        changes: dict[str, Any] = {}
+        if "tolerance" in t:
+            changes["tolerance"] = ctx.ranged(_k(kp, "tolerance"), t["tolerance"], 0, 255,
+                                              gl="in 1/255 per channel")
+        if "target_image" in t:
+            ikp = _k(kp, "target_image")
+            changes["target_image"] = ctx.existing_file(ikp, ctx.string(ikp, t["target_image"]),
+                                                        "image file")
+        else:
+            tkp = _k(kp, "target")
+            tt = ctx.table(tkp, t["target"], "a table of scene sections (a partial scene)")
+            ctx.keys(tkp, tt, SCENE_KEYS)
+            changes["target"] = _override_scene(ctx, tkp, tt, base, base_where)
+            if "solution" not in t:
+                ctx.fail(_k(kp, "solution"), MISSING, "missing: a target scene needs the edits "
+                         "that reach it, solution = [{key, value, step}, ...]")
+        if "solution" in t:
+            changes["solution"] = _solution(ctx, _k(kp, "solution"), t["solution"])
+        return exm.MatchExercise(**common, **changes)
+    if kind == "predict":
+        for key in ("pixel", "quantity", "tolerance"):
+            if key not in t:
+                ctx.fail(_k(kp, key), MISSING, f"missing: a predict exercise needs {key}")
+        qkp = _k(kp, "quantity")
+        try:
+            quantity = exm.parse_quantity(ctx.string(qkp, t["quantity"]))
+        except exm.QuantityError as e:
+            ctx.fail(qkp, t["quantity"], str(e).split(": ", 1)[1])
+        given = []
+        if "given" in t:
+            given += _givens(ctx, _k(kp, "given"), t["given"], "record")
+        if "given_keys" in t:
+            given += _givens(ctx, _k(kp, "given_keys"), t["given_keys"], "scene")
+        fragment = ctx.integer(_k(kp, "fragment"), t["fragment"]) if "fragment" in t else -1
+        return exm.PredictExercise(
+            **common, pixel=_pixel(ctx, _k(kp, "pixel"), t["pixel"], size), quantity=quantity,
+            fragment=fragment, given=tuple(given),
+            tolerance=ctx.ranged(_k(kp, "tolerance"), t["tolerance"], 0, lo_open=True))
+    if "options" not in t:
+        ctx.fail(_k(kp, "options"), MISSING, "missing: a choice needs options = [...]")
+    return exm.ChooseExercise(**common, options=_options(ctx, _k(kp, "options"), t["options"]))
+
+
+def _exercises(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str], variants: list,
+               size: tuple[int, int]) -> tuple[Exercise, ...]:
+    kp = "exercises"
+    items = ctx.array(kp, v, "an array of tables ([[exercises]])")
+    return tuple(_exercise(ctx, _i(kp, i), item, i + 1, base, base_where, variants, size)
+                 for i, item in enumerate(items))
 
 
 def _variants(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> tuple[Variant, ...]:
@@ -1337,8 +1530,15 @@ def parse_lesson(
         size = (int(v[0]), int(v[1]))
     sd, where = _scene_data(ctx, d, "", (("lesson", meta),))
     scene = _scene(ctx, sd, "", where)
-    exercise = _exercise(ctx, d["exercise"], sd, where) if "exercise" in d else None
+    if "exercise" in d:  # the single table of before: one line saying what it became
+        ctx.fail("exercise", MISSING, "the single [exercise] table is now [[exercises]], an "
+                 'array: kind = "match", title, task, hints = [...], target = {...}, '
+                 "solution = [...] (docs/DESIGN.md, \"Exercises\")")
     variants = _variants(ctx, d["variants"], sd, where) if "variants" in d else ()
+    variant_parts = [{key: x for key, x in t.items() if key in SCENE_KEYS}
+                     for t in d["variants"]] if variants else []
+    exercises = (_exercises(ctx, d["exercises"], sd, where, variant_parts, size)
+                 if "exercises" in d else ())
     p = Path(path) if path is not None else Path(source)
     return Lesson(
         path=p,
@@ -1348,7 +1548,7 @@ def parse_lesson(
         formula=formula,
         panels=panels,
         size=size,
-        exercise=exercise,
+        exercises=exercises,
         variants=variants,
         **texts,
     )
@@ -1359,7 +1559,6 @@ __all__ = [
     "FORMULAS",
     "MISSING",
     "PANELS",
-    "Exercise",
     "Lesson",
     "LessonError",
     "Variant",

@@ -241,7 +241,7 @@ class ViewSet:
             if self._inspect_requested != key:
                 self.cpu_worker.request_inspect(scene, size, inspected.x, inspected.y)
                 self._inspect_requested = key
-        if judge and lesson is not None and lesson.exercise is not None:
+        if judge and lesson is not None and getattr(lesson, "exercise", None) is not None:
             # judged once the cpu view has caught up (or failed, or is off): the view comes
             # first on two cores, and a drag is judged where it stops, not all the way
             self.exercise.prepare(lesson)
@@ -261,7 +261,7 @@ class ViewSet:
     def _show_exercise(self, lesson) -> None:
         """The exercise's pictures into their textures once they are rendered: the target
         once per lesson, the attempt after each judgement."""
-        if lesson is None or lesson.exercise is None:
+        if lesson is None or getattr(lesson, "exercise", None) is None:
             return
         if self.target_shown is not lesson:
             got = self.exercise.target(lesson)

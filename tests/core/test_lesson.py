@@ -12,10 +12,10 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from app.core.exercise import MatchExercise
 from app.core.lesson import (
     DEFAULT_SIZE,
     MISSING,
-    Exercise,
     Lesson,
     LessonError,
     load_lesson,
@@ -173,11 +173,11 @@ def test_good_lesson_values():
 
 def test_good_lesson_exercise_target_overrides_the_scene():
     lesson = load("good.toml")
-    ex = lesson.exercise
-    assert isinstance(ex, Exercise)
+    (ex,) = lesson.exercises
+    assert isinstance(ex, MatchExercise)
     assert ex.target_image is None
-    assert ex.tolerance == 4 and ex.hint == "Begiratu distirari."
-    assert ex.answer == "shininess = 51.2"
+    assert ex.tolerance == 4 and ex.hints == ("Begiratu distirari.",)
+    assert ex.explanation == "shininess = 12.8" and ex.scene == lesson.scene
     target = ex.target
     base = lesson.scene
     assert target.shading == replace_shading(base.shading, specular="blinn")
@@ -200,7 +200,7 @@ def test_minimal_lesson_is_all_gl_defaults():
     assert lesson.scene == Scene()  # the model's defaults are GL's
     assert lesson.size == DEFAULT_SIZE == (512, 512)
     assert (lesson.title_en, lesson.text, lesson.text_en) == ("", "", "")
-    assert lesson.formula == () and lesson.panels == () and lesson.exercise is None
+    assert lesson.formula == () and lesson.panels == () and lesson.exercises == ()
     assert lesson.scene.fog is None
     m = lesson.scene.objects[0].material
     assert (m.ambient, m.diffuse, m.specular, m.emission, m.shininess) == (
@@ -299,14 +299,22 @@ def test_obj_mesh_is_resolved_relative_to_the_lesson(tmp_path):
     assert_names(err, "proba.toml", "objects[0].mesh_params.segments", "3")
 
 
+def match(**kw) -> dict:
+    """One match exercise of a lesson dict: [[exercises]] = [match(...)]."""
+    return {"kind": "match", "title": "t", "task": "x", **kw}
+
+
 def test_exercise_target_image(tmp_path):
     (tmp_path / "helburua.png").write_bytes(b"\x89PNG\r\n\x1a\n")
-    d = {**MINIMAL, "exercise": {"target_image": "helburua.png", "hint": "h", "answer_en": "a"}}
-    ex = parse(d, base_dir=tmp_path).exercise
+    d = {**MINIMAL, "exercises": [match(target_image="helburua.png", hints=["h"],
+                                        explanation_en="a")]}
+    (ex,) = parse(d, base_dir=tmp_path).exercises
     assert ex.target_image == (tmp_path / "helburua.png").resolve()
-    assert ex.target is None and ex.tolerance == 3.0 and ex.hint == "h" and ex.answer_en == "a"
-    err = parse_error({**MINIMAL, "exercise": {"target_image": "ez.png"}}, base_dir=tmp_path)
-    assert_names(err, "proba.toml", "exercise.target_image", '"ez.png"')
+    assert ex.target is None and ex.tolerance == 3.0 and ex.hints == ("h",)
+    assert ex.explanation_en == "a"
+    err = parse_error({**MINIMAL, "exercises": [match(target_image="ez.png")]},
+                      base_dir=tmp_path)
+    assert_names(err, "proba.toml", "exercises[0].target_image", '"ez.png"')
 
 
 def test_exercise_target_merging_rules():
@@ -323,8 +331,9 @@ def test_exercise_target_merging_rules():
         "fog": False,
         "background": [0, 0, 1],
     }
-    lesson = parse({**base, "exercise": {"target": target}})
-    t = lesson.exercise.target
+    sol = [{"key": "background", "value": [0, 0, 1], "wrong": [[0, 0, 0]]}]
+    lesson = parse({**base, "exercises": [match(target=target, solution=sol)]})
+    t = lesson.exercises[0].target
     assert t.lights[0] == Light(type="directional", direction=(0, 1, 0))  # type changed: afresh
     assert t.lights[1].diffuse == (1, 0, 0, 1) and t.lights[1].type == "directional"
     assert t.objects[0].mesh == "triangle" and t.objects[0].mesh_params == ()
@@ -375,8 +384,8 @@ def test_unknown_key_nested():
         ("objects[0].color_material", {"fase": "front"}, "objects[0].color_material.fase"),
         ("fog", {"mode": "exp", "densty": 1}, "fog.densty"),
         ("scene", {"backgrond": [0, 0, 0]}, "scene.backgrond"),
-        ("exercise", {"target": {}, "tolerence": 2}, "exercise.tolerence"),
-        ("exercise", {"target": {"ligths": []}}, "exercise.target.ligths"),
+        ("exercises", [match(target={}, tolerence=2)], "exercises[0].tolerence"),
+        ("exercises", [match(target={"ligths": []})], "exercises[0].target.ligths"),
     ],
 )
 def test_unknown_keys_everywhere(path, value, key_path):
@@ -423,7 +432,7 @@ def test_wrong_type_bool_is_not_a_number():
         ("lesson.title", 5, "lesson.title", "5"),
         ("lesson.size", [512.0, 512], "lesson.size[0]", "512.0"),
         ("lesson.formula", "specular", "lesson.formula", '"specular"'),
-        ("exercise", {"target": {}, "tolerance": False}, "exercise.tolerance", "false"),
+        ("exercises", [match(target={}, tolerance=False)], "exercises[0].tolerance", "false"),
     ],
 )
 def test_wrong_types(path, value, key_path, shown):
@@ -499,7 +508,8 @@ POINT = {"type": "point", "position": [0, 2, 0]}
         ("lights", [{"direction": [0, 0, 0]}], "lights[0].direction", "[0, 0, 0]", "zero"),
         ("lesson.size", [0, 10], "lesson.size[0]", "0", "[1, 8192]"),
         ("lesson.size", [10, 10000], "lesson.size[1]", "10000", "[1, 8192]"),
-        ("exercise", {"target": {}, "tolerance": -1}, "exercise.tolerance", "-1", "[0, 255]"),
+        ("exercises", [match(target={}, tolerance=-1)], "exercises[0].tolerance", "-1",
+         "[0, 255]"),
         ("objects", [], "objects", "[]", "at least one object"),
     ],
 )
@@ -700,16 +710,16 @@ def test_missing_lesson_table_and_title():
 
 
 def test_exercise_needs_exactly_one_target():
-    assert_names(parse_error({**MINIMAL, "exercise": {"hint": "x"}}), "proba.toml", "exercise",
-                 None)
-    err = parse_error({**MINIMAL, "exercise": {"target": {}, "target_image": "a.png"}})
-    assert_names(err, "proba.toml", "exercise.target", None)
+    assert_names(parse_error({**MINIMAL, "exercises": [match()]}), "proba.toml",
+                 "exercises[0]", None)
+    err = parse_error({**MINIMAL, "exercises": [match(target={}, target_image="a.png")]})
+    assert_names(err, "proba.toml", "exercises[0].target", None)
 
 
 def test_exercise_target_errors_name_the_target_path():
-    d = {**MINIMAL, "exercise": {"target": {"objects": [{"material": {"shininess": 300}}]}}}
+    d = {**MINIMAL, "exercises": [match(target={"objects": [{"material": {"shininess": 300}}]})]}
     err = parse_error(d)
-    assert_names(err, "proba.toml", "exercise.target.objects[0].material.shininess", "300")
+    assert_names(err, "proba.toml", "exercises[0].target.objects[0].material.shininess", "300")
 
 
 def test_lesson_error_is_one_line_picklable_and_a_value_error():
@@ -860,7 +870,7 @@ def _fixed_scenes() -> list[Scene]:
     return [
         Scene(),
         good.scene,
-        good.exercise.target,
+        good.exercises[0].target,
         load("minimal.toml").scene,
         Scene(lights=(), lighting=False, fog=Fog(), lecture_form=frozenset(ERRATA)),
         Scene(

@@ -39,8 +39,9 @@ def lesson_texts() -> dict[str, str]:
     for path in sorted(LESSONS_DIR.glob("*.toml")):
         le = load_lesson(path)
         parts = [le.title, le.text, *(v.label for v in le.variants)]
-        if le.exercise is not None:
-            parts += [le.exercise.hint, le.exercise.answer]
+        for ex in le.exercises:  # the Basque the student reads in the exercise box
+            parts += [ex.title, ex.task, *ex.hints, ex.explanation,
+                      *(o.label + "\n" + o.explanation for o in getattr(ex, "options", ()))]
         out[path.stem] = "\n".join(parts)
     return out
 

@@ -1,6 +1,6 @@
 """The lessons in lessons/: they load, their reference PNGs render again, every renderer agrees
-with the cpu reference on every scene they show, each uses only the features it needs, and
-their exercises can be solved.
+with the cpu reference on every scene they show, and each uses only the features it needs
+(their exercises: tests/exercises).
 
 Parity runs at a small size (the lesson's, scaled so its longer side is at most 128 px) to
 keep the suite quick; the reference PNGs are compared at the lesson's own size.
@@ -16,19 +16,12 @@ import pytest
 
 from app.analysis.compare_cmd import fixed_applies, run_compare
 from app.analysis.metrics import compare, silhouette_band
-from app.analysis.reference import (
-    GAP,
-    exercise_error,
-    exercise_solved,
-    panels,
-    reference_image,
-)
+from app.analysis.reference import GAP, panels, reference_image
 from app.cli import LESSONS_DIR
 from app.core.features import Features
 from app.core.frame import read_png
 from app.core.lesson import load_lesson
 from app.core.materials import classic_materials
-from app.core.model import Blend
 
 PARITY_MAX = 3  # 1/255, piglit's tolerance (SEMANTICS.md, "Tolerances")
 PARITY_SIDE = 128  # the longer side of a parity render
@@ -344,133 +337,7 @@ def test_each_lesson_uses_only_the_features_it_needs(slug):
     assert [Features.from_scene(v.scene).describe() for v in le.variants] == variants
 
 
-# --- exercises ------------------------------------------------------------------------------
-
-
-def _with_object(scene, index, **changes):
-    objects = list(scene.objects)
-    objects[index] = replace(objects[index], **changes)
-    return replace(scene, objects=tuple(objects))
-
-
-def _answer_06(scene):
-    m = scene.objects[0].material
-    return _with_object(scene, 0, material=replace(m, diffuse=(0.2, 0.5, 0.8, 1.0)))
-
-
-def _answer_10(scene):
-    light = replace(scene.lights[0], constant_attenuation=0.25, linear_attenuation=0.5,
-                    quadratic_attenuation=0.25)
-    return replace(scene, lights=(light, *scene.lights[1:]))
-
-
-def _answer_14(scene):
-    return _with_object(scene, 0, material=classic_materials()["copper"])
-
-
-def _answer_15(scene):
-    return _with_object(scene, 1, blend=Blend("ONE_MINUS_DST_COLOR", "ONE"))
-
-
-def _answer_15_too(scene):  # the same sum, written the other way round (the answer says so)
-    return _with_object(scene, 1, blend=Blend("ONE", "ONE_MINUS_SRC_COLOR"))
-
-
-# The answers as the answer texts give them, built from the lesson's starting scene.
-ANSWERS = {
-    "06-isla-barreiatua": [_answer_06],
-    "10-ahuldura": [_answer_10],
-    "14-materialak": [_answer_14],
-    "15-nahasketa": [_answer_15, _answer_15_too],
-}
-EXERCISES = tuple(ANSWERS)
-
-
-def test_at_least_three_lessons_hold_an_exercise():
-    have = tuple(s for s in SLUGS if lesson(s).exercise is not None)
-    assert have == EXERCISES and len(have) >= 3
-
-
-def test_the_blending_exercise_is_the_lectures():
-    ex = lesson("15-nahasketa").exercise
-    assert ex.target.objects[1].blend == Blend("ONE_MINUS_DST_COLOR", "ONE")
-    assert "Zein da ??" in lesson("15-nahasketa").text
-    assert "GL_ONE_MINUS_DST_COLOR, GL_ONE" in ex.answer and ex.hint and ex.answer_en
-
-
-@pytest.mark.parametrize("slug", EXERCISES)
-def test_exercise_start_is_off_target_and_the_answer_meets_it(slug):
-    le = lesson(slug)
-    ex = le.exercise
-    assert ex.target is not None and ex.hint and ex.answer and ex.hint_en and ex.answer_en
-    start = exercise_error(le, le.scene)
-    assert start > ex.tolerance, f"{slug}: the starting scene already meets the target"
-    assert not exercise_solved(le, le.scene)
-    assert exercise_error(le, ex.target) == 0.0
-    for answer in ANSWERS[slug]:
-        scene = answer(le.scene)
-        err = exercise_error(le, scene)
-        assert err <= ex.tolerance, f"{slug}: {answer.__name__} is {err}/255 off the target"
-        assert exercise_solved(le, scene)
-
-
-def test_exercise_error_sees_a_material_change_after_the_same_geometry():
-    """Two attempts with the same geometry and different materials, one after the other:
-    the second must not be judged with the first one's colours."""
-    le = lesson("06-isla-barreiatua")
-    assert exercise_error(le, le.scene) > le.exercise.tolerance
-    assert exercise_error(le, _answer_06(le.scene)) <= le.exercise.tolerance
-    assert exercise_error(le, le.scene) > le.exercise.tolerance
-
-
-def test_exercise_error_needs_an_exercise():
-    with pytest.raises(ValueError, match="no exercise"):
-        exercise_error(lesson("01-argiztatzea"), lesson("01-argiztatzea").scene)
-
-
-# --- exercises that teach (issue 11) -----------------------------------------------------------
-
-
-def _attenuation(le, s_c, s_l, s_q):
-    light = replace(le.scene.lights[0], constant_attenuation=s_c, linear_attenuation=s_l,
-                    quadratic_attenuation=s_q)
-    return replace(le.scene, lights=(light, *le.scene.lights[1:]))
-
-
-def test_attenuation_exercise_is_well_posed():
-    """s_c and s_l are given; on a 0.05 grid only the stated s_q passes. With all three
-    unknown several triples pass, and the text says so (and names three that do)."""
-    le = lesson("10-ahuldura")
-    ex = le.exercise
-    s_c, s_l, s_q = ex.target.lights[0].attenuation
-    assert f"$s_c = {s_c}$ eta $s_l = {s_l}$" in le.text and f"$s_q = {s_q}$" in ex.answer
-    passing = [q / 20 for q in range(21)
-               if exercise_error(le, _attenuation(le, s_c, s_l, q / 20)) <= ex.tolerance]
-    assert passing == [s_q]
-    for triple in ((0.2, 0.55, 0.25), (0.3, 0.45, 0.25), (0.35, 0.35, 0.3)):
-        assert "(" + ", ".join(map(str, triple)) + ")" in le.text
-        assert exercise_error(le, _attenuation(le, *triple)) <= ex.tolerance, triple
-
-
-def test_coloured_light_exercise_needs_more_than_a_pixel_read_off():
-    """06: the light is not white, so the brightest pixel minus the ambient is m_diff ⊗ s_diff,
-    not m_diff; the answer's arithmetic matches the target's brightest pixel."""
-    le = lesson("06-isla-barreiatua")
-    s_diff = np.array(le.scene.lights[0].diffuse[:3])
-    assert not np.allclose(s_diff, 1.0)
-    frame = make_cpu().render(le.exercise.target, le.size).rgba8[..., :3].astype(float) / 255
-    brightest = frame.reshape(-1, 3)[frame.sum(axis=2).argmax()]
-    m_diff = np.array(le.exercise.target.objects[0].material.diffuse[:3])
-    assert np.allclose((brightest - 0.2) / s_diff, m_diff, atol=0.03)
-    assert np.abs(brightest - 0.2 - m_diff).max() > 0.1, "a plain read-off would still work"
-    assert "(0.4, 0.6, 0.6)" in le.exercise.answer
-
-
-def test_materials_exercise_starts_from_gold_and_the_hint_names_no_metal():
-    le = lesson("14-materialak")
-    assert le.scene.objects[0].material.name == "gold"
-    for word in ("kobre", "copper", "gorrixk", "letoia", "brontzea"):
-        assert word not in le.exercise.hint.lower()
+# --- exercises: tests/exercises (generated from the lessons' [[exercises]]) ------------------
 
 
 # --- every erratum as a picture (issue 11) ---------------------------------------------------

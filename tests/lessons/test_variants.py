@@ -1,4 +1,4 @@
-"""[[variants]] in lesson files: partial scenes merged like [exercise.target], validated the
+"""[[variants]] in lesson files: partial scenes merged like an exercise's target, validated the
 same way, and reference_image putting them side by side."""
 
 from __future__ import annotations
@@ -75,8 +75,10 @@ def test_a_material_table_over_a_material_name_starts_from_gl_defaults():
 
 def test_variant_and_exercise_target_merge_alike():
     over = {"objects": [{"material": {"diffuse": [0.2, 0.5, 0.8]}}], "fog": {"mode": "exp"}}
-    le = load(variants=[{"label": "a", **over}], exercise={"target": over})
-    assert le.variants[0].scene == le.exercise.target
+    match = {"kind": "match", "title": "t", "task": "x", "target": over,
+             "solution": [{"key": "fog.mode", "value": "exp", "wrong": ["linear"]}]}
+    le = load(variants=[{"label": "a", **over}], exercises=[match])
+    assert le.variants[0].scene == le.exercises[0].target
 
 
 @pytest.mark.parametrize(

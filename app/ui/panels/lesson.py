@@ -283,7 +283,7 @@ def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | N
             action = ("variant", k)
         imgui.separator()
     md.render(lesson_text(lesson, ui.lang))
-    ex = lesson.exercise
+    ex = getattr(lesson, "exercise", None)
     if ex is not None:
         imgui.separator_text(tr("exercise"))
         hint = (ex.hint_en or ex.hint) if ui.lang == "en" else ex.hint
