@@ -5,17 +5,14 @@
     python scripts/viewer_screenshots.py --size 1920x1080 --presentation 11
     python scripts/viewer_screenshots.py --size 1280x720 --presentation --unfolded 11
     python scripts/viewer_screenshots.py --force          replace existing files
-    python scripts/viewer_screenshots.py --exercise 06 15 (default 15) those lessons' exercise
 
 The viewer runs on a headless window (EGL, no X); for each lesson it waits until the cpu
 reference (and Mesa's fixed function, where it applies) is current, points the inspector at
 the middle of the gpu view so the formula carries a pixel's numbers, and saves the window
 with the Scene embedded, like F12 does. An existing file is left alone unless --force.
 
-A lesson named by --exercise (lesson 15 unless told otherwise) gets a second picture,
-<lesson>-ariketa.png: the lesson panel with the exercise's error against the target and the
-target shown beside the student's picture, and the statistics panel open beside it (the
-live error of the gpu view against the cpu reference, the frame-time plot).
+The exercise box's own screenshots (each kind before and after it is solved):
+scripts/exercise_screenshots.py.
 """
 
 from __future__ import annotations
@@ -43,8 +40,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--lang", default="eu", choices=("eu", "en"))
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "screenshots"))
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
-    parser.add_argument("--exercise", nargs="*", default=["15"], metavar="LESSON",
-                        help="lessons that also get an exercise picture (default: 15)")
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
 
@@ -52,7 +47,6 @@ def main(argv: list[str] | None = None) -> int:
     from app.ui.app import ViewerApp  # noqa: PLC0415
 
     paths = [resolve_lesson(name) for name in args.lessons] if args.lessons else None
-    exercise = {resolve_lesson(name).resolve() for name in args.exercise}
     out_dir = Path(args.output)
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -80,14 +74,6 @@ def main(argv: list[str] | None = None) -> int:
                 shot = take(app)
                 os.replace(shot, dest) if args.force else os.link(shot, dest)
                 print(f"{dest}: {app.lesson.title}")
-                if path.resolve() in exercise and app.lesson.exercise is not None:
-                    dest = out_dir / f"{app.lesson.slug}-ariketa{suffix}.png"
-                    if dest.exists() and not args.force:
-                        print(f"{dest}: exists, left alone (--force replaces it)")
-                        continue
-                    shot = take_exercise(app)
-                    os.replace(shot, dest) if args.force else os.link(shot, dest)
-                    print(f"{dest}: {app.lesson.title}, {app.exercise_status()}")
         finally:
             app.close()
     return 0
@@ -118,39 +104,14 @@ def take(app) -> Path:
     return Path(future.result(timeout=60))
 
 
-def wait_exercise(app, pictures: bool = False, timeout: float = 60.0) -> None:
-    """Step until the lesson panel's exercise error is for the scene shown (and, with
-    `pictures`, the target and the attempt are in their textures)."""
+def wait_exercise(app, timeout: float = 60.0) -> None:
+    """Step until the exercise box has nothing left to render or judge."""
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
         app.step()
-        st = app.exercise_status()
-        if st is None or (not st.computing and (not pictures or (
-                app.target_tex.has_image and app.attempt_tex.has_image))):
+        if app.views.exercise.idle:
             return
         time.sleep(0.01)
-
-
-def take_exercise(app) -> Path:
-    """The lesson as it opens, its panel showing the exercise with the target beside the
-    student's picture, the statistics panel beside it; saved once every number is current."""
-    from app.ui.state import EDIT_PANELS  # noqa: PLC0415
-
-    app.goto(app.deck.index)  # the lesson's own scene and panels, no pixel pinned
-    app.ui.open_panels = {p for p in app.ui.open_panels if p in EDIT_PANELS} | {"lesson",
-                                                                                 "stats"}
-    app.ui.show_target = True
-    app.ui.hover = app.ui.pinned = None
-    app.window.dispatch_event("on_mouse_motion", 1, 1, 0, 0)  # the pointer off the views
-    wait_exercise(app, pictures=True)
-    app.wait_cpu(30)
-    for _ in range(30):  # a few frames in the plot
-        app.step(force=True)
-    app.ui.status = ""
-    app.step(force=True)
-    future = app.screenshot("window")
-    app.step()
-    return Path(future.result(timeout=60))
 
 
 if __name__ == "__main__":

@@ -203,12 +203,17 @@ def tol_text(t: float) -> str:
 # --- match -------------------------------------------------------------------------------------
 
 
-PARTS = {"eu": [["goian ezkerrean", "goian erdian", "goian eskuinean"],
-                ["erdian ezkerrean", "erdian", "erdian eskuinean"],
-                ["behean ezkerrean", "behean erdian", "behean eskuinean"]],
-         "en": [["top left", "top centre", "top right"],
-                ["left", "centre", "right"],
-                ["bottom left", "bottom centre", "bottom right"]]}
+PARTS = {"eu": [["irudiaren goiko ezkerraldean", "irudiaren goialdean",
+                 "irudiaren goiko eskuinaldean"],
+                ["irudiaren ezkerraldean", "irudiaren erdian", "irudiaren eskuinaldean"],
+                ["irudiaren beheko ezkerraldean", "irudiaren behealdean",
+                 "irudiaren beheko eskuinaldean"]],
+         "en": [["in the top left of the picture", "at the top of the picture",
+                 "in the top right of the picture"],
+                ["on the left of the picture", "in the middle of the picture",
+                 "on the right of the picture"],
+                ["in the bottom left of the picture", "at the bottom of the picture",
+                 "in the bottom right of the picture"]]}
 
 
 def _part(mask: np.ndarray) -> dict[str, str]:
@@ -278,7 +283,6 @@ def judge_match(ex: exm.MatchExercise, scene: Scene) -> Verdict:
     if ex.target is not None:
         for line in _term_difference(ex, scene, v.worst):
             _add(fb, line)
-    _add(fb, _both("match_more", tol=tol_text(ex.tolerance)))
     v.feedback = fb
     return v
 
@@ -624,7 +628,7 @@ T: dict[str, dict[str, str]] = {
                         "(tolerantzia {tol}/255).",
         "match_not_yet": "Oraindik ez: errore handiena {error}/255 da (tolerantzia {tol}/255), "
                          "{n} pixeletan tolerantziaz gainetik.",
-        "match_where": "Non: {objects}; irudian {part}.",
+        "match_where": "Non: {objects}; {part}.",
         "match_object": "Pixel okerrenean ({x}, {y}) zure irudiak {yours} erakusten du, eta "
                         "helburuak {target}: marrazteko ordena edo sakonera ez dator bat.",
         "match_term": "Pixel okerrenean ({x}, {y}), {term}: zurea {yours}, helburuarena "
@@ -632,8 +636,6 @@ T: dict[str, dict[str, str]] = {
         "match_layers": "Pixel okerrenean ({x}, {y}) zure irudiak hauek marrazten ditu, ordena "
                         "honetan: {yours}; helburuak: {target}.",
         "match_factor": "Bertan {symbol}: zurea {yours}, helburuarena {target}.",
-        "match_more": "Pasatu sagua helburuaren gainetik: pixel bakoitzaren balioak eta "
-                      "kalkulua ikusiko dituzu.",
         "predict_right": "Ondo! Erregistroan {symbol} = {value} da (tolerantzia ±{tol}).",
         "predict_high": "Oraindik ez: zure {symbol} handiegia da (tolerantzia ±{tol}).",
         "predict_low": "Oraindik ez: zure {symbol} txikiegia da (tolerantzia ±{tol}).",
@@ -654,7 +656,7 @@ T: dict[str, dict[str, str]] = {
                         "{error}/255 (tolerance {tol}/255).",
         "match_not_yet": "Not yet: the largest error is {error}/255 (tolerance {tol}/255), "
                          "{n} pixels over the tolerance.",
-        "match_where": "Where: {objects}; {part} in the picture.",
+        "match_where": "Where: {objects}; {part}.",
         "match_object": "At the worst pixel ({x}, {y}) your picture shows {yours} and the "
                         "target {target}: the drawing order or the depth differs.",
         "match_term": "At the worst pixel ({x}, {y}), {term}: yours {yours}, the target's "
@@ -662,8 +664,6 @@ T: dict[str, dict[str, str]] = {
         "match_layers": "At the worst pixel ({x}, {y}) your picture draws, in this order: "
                         "{yours}; the target: {target}.",
         "match_factor": "There {symbol}: yours {yours}, the target's {target}.",
-        "match_more": "Move the mouse over the target: each pixel's values and its "
-                      "computation are shown.",
         "predict_right": "Right! The record has {symbol} = {value} (tolerance ±{tol}).",
         "predict_high": "Not yet: your {symbol} is too high (tolerance ±{tol}).",
         "predict_low": "Not yet: your {symbol} is too low (tolerance ±{tol}).",

@@ -106,6 +106,9 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
         return 2
     if problem:
         app.say(problem)
+    problem = app.views.exercise.use_progress_file()  # the student's exercises.toml
+    if problem:
+        app.say(problem)
     try:
         frames = os.environ.get("ARGITASUNA_FRAMES")
         app.run(int(frames) if frames else None)
@@ -457,8 +460,6 @@ class ViewerApp:
     fixed_shown = property(lambda self: self.views.fixed_shown)
     diff = property(lambda self: self.views.diff)
     inspect_result = property(lambda self: self.views.inspect_result)
-    target_tex = property(lambda self: self.views.target_tex)
-    attempt_tex = property(lambda self: self.views.attempt_tex)
     retired = property(lambda self: self.views.retired)
     last_shot = property(lambda self: self.files.last_shot)
 
@@ -728,9 +729,9 @@ class ViewerApp:
             while queue:
                 self.say(queue.popleft())
 
-    def exercise_status(self):
-        """The exercise's ExerciseStatus for the scene on screen (None without one)."""
-        return self.views.exercise.status(self.lesson, self.scene)
+    def exercise_verdict(self):
+        """A match exercise's Verdict for the scene on screen (None: not judged yet)."""
+        return self.views.exercise.match_verdict(self.lesson, self.scene)
 
     def live_error(self):
         return self.views.live_error(self.scene, self.render_size)
@@ -787,7 +788,8 @@ class ViewerApp:
         if ui.status and time.perf_counter() - self._status_at > self.STATUS_SECONDS:
             ui.status = ""
         pc = self._panel_context()
-        top, actions = menu.draw(pc, self.deck, self._fullscreen(), self.recent)
+        top, actions = menu.draw(pc, self.deck, self._fullscreen(), self.recent,
+                                 self.views.exercise)
         w, h = self.window.get_size()
         visible = self.visible_views()
         aspect, lesson_size = 1.0, None
@@ -839,6 +841,8 @@ class ViewerApp:
             self.reset()
         elif kind == "variant" and self.lesson is not None:
             self.scene = self.lesson.variants[args[0]].scene  # an edit: kept, undoable
+        elif kind == "scene":  # the exercise box: a starting scene, a solution; undoable
+            self.scene = args[0]
         elif kind == "quit":
             self.closed = True
         elif kind == "reset_camera" and self.lesson is not None:

@@ -1,7 +1,8 @@
 """The views and what feeds them, for one viewer window: the gpu view drawn on the UI
 thread, the cpu reference and Mesa's fixed function on their worker threads, their
-textures, the difference heat map, the live error, the inspected pixel, and the exercise's
-pictures. Everything is asked for a Scene and a render size; nothing here draws imgui.
+textures, the difference heat map, the live error, the inspected pixel, and the exercise
+box (app/ui/exercise.py). Everything is asked for a Scene and a render size; nothing here
+draws imgui.
 
     vs = ViewSet(ctx, fixed=True)
     vs.poll(lesson)               finished frames into their textures; True: redraw
@@ -51,7 +52,7 @@ def coarse_size(size) -> tuple[int, int]:
 class ViewSet:
     def __init__(self, ctx, fixed: bool = True):
         from ..analysis.report import FrameTimes  # noqa: PLC0415
-        from .exercise import ExerciseChecker  # noqa: PLC0415
+        from .exercise import ExerciseBox  # noqa: PLC0415
 
         self.ctx = ctx
         self.retired = Retired()  # textures replaced this frame: released after drawing
@@ -72,14 +73,10 @@ class ViewSet:
         self._coarse_requested: tuple | None = None
         self.fixed_worker = RenderWorker(make_fixed_renderer, "argitasuna-fixed",
                                          self.ready) if fixed else None
-        # exercise mode: the attempt judged on a thread of its own, the two pictures shown
-        self.exercise = ExerciseChecker()
-        self.target_tex = ImageTexture(ctx, retired=self.retired)
-        self.attempt_tex = ImageTexture(ctx, retired=self.retired)
-        self.target_shown = None  # the lesson whose target is in target_tex
+        # the exercise box: its pictures, judgements and records on a thread of its own
+        self.exercise = ExerciseBox(ctx, self.retired, progress=None)
         self.picture_tex = ImageTexture(ctx, retired=self.retired)
         self._picture_of = None  # the lesson whose reference picture is in picture_tex
-        self.attempt_shown = None  # the Check whose picture is in attempt_tex
         self.times = FrameTimes(PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
         self.cpu_shown = None  # the Result in cpu_tex
         self.fixed_shown = None
@@ -188,7 +185,7 @@ class ViewSet:
         if got is not None:
             self.inspect_result = got
             dirty = True
-        if self.exercise.poll():
+        if self.exercise.poll(lesson):
             dirty = True
         job = self._live_job
         if job is not None and job[1].done():
@@ -199,7 +196,6 @@ class ViewSet:
                 self._live, self._live_key = None, None
                 self.messages.append(f"live_error: {type(e).__name__}: {e}")
             dirty = True
-        self._show_exercise(lesson)
         return dirty
 
     def poll_coarse(self) -> bool:
@@ -241,13 +237,12 @@ class ViewSet:
             if self._inspect_requested != key:
                 self.cpu_worker.request_inspect(scene, size, inspected.x, inspected.y)
                 self._inspect_requested = key
-        if judge and lesson is not None and getattr(lesson, "exercise", None) is not None:
+        if judge and lesson is not None and lesson.exercises:
             # judged once the cpu view has caught up (or failed, or is off): the view comes
             # first on two cores, and a drag is judged where it stops, not all the way
-            self.exercise.prepare(lesson)
             r = self.cpu_shown
             if not cpu_wanted or (r is not None and r.matches(scene, size)):
-                self.exercise.request(lesson, scene)
+                self.exercise.on_scene(lesson, scene)
 
     def _update_diff(self, scene: Scene, size) -> None:
         key = self._diff_key_now(scene, size)
@@ -257,24 +252,6 @@ class ViewSet:
         self.diff = diff_heatmap(self._diff_gpu, self.cpu_shown.frame.rgba8)
         self.diff_tex.upload(self.diff.rgba8)
         self._diff_key = key
-
-    def _show_exercise(self, lesson) -> None:
-        """The exercise's pictures into their textures once they are rendered: the target
-        once per lesson, the attempt after each judgement."""
-        if lesson is None or getattr(lesson, "exercise", None) is None:
-            return
-        if self.target_shown is not lesson:
-            got = self.exercise.target(lesson)
-            if got is not None:
-                self.target_tex.has_image = False
-                if got[0] is not None:
-                    self.target_tex.upload(got[0])
-                self.target_shown = lesson
-        c = self.exercise.latest
-        if c is not None and c is not self.attempt_shown and c.lesson is lesson:
-            if c.attempt is not None:
-                self.attempt_tex.upload(c.attempt)
-            self.attempt_shown = c
 
     # --- what the panels show ---
 
@@ -300,21 +277,12 @@ class ViewSet:
         return self.picture_tex if self.picture_tex.has_image else None
 
     def exercise_view(self, lesson, scene: Scene):
-        """The lesson panel's ExerciseView (None without an exercise)."""
-        from .panels.lesson import ExerciseView  # noqa: PLC0415
+        """What the lesson panel's exercise box shows (None without exercises)."""
+        from .panels.exercise_box import ExerciseFrame  # noqa: PLC0415
 
-        status = self.exercise.status(lesson, scene)
-        if status is None:
+        if lesson is None or not lesson.exercises:
             return None
-        target = self.target_tex if self.target_shown is lesson and \
-            self.target_tex.has_image else None
-        attempt = self.attempt_tex if self.attempt_shown is not None and \
-            self.attempt_shown.lesson is lesson and self.attempt_tex.has_image else None
-        failure = None
-        got = self.exercise.target(lesson)
-        if got is not None:
-            failure = got[1]
-        return ExerciseView(status, target, attempt, failure)
+        return ExerciseFrame(self.exercise, lesson, scene)
 
     def live_error(self, scene: Scene, size):
         """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
@@ -417,9 +385,9 @@ class ViewSet:
         """The GL objects, while the context is still current."""
         self.retired.flush()
         self.gpu.release()
-        for t in (self.cpu_tex, self.coarse_tex, self.diff_tex, self.fixed_tex, self.target_tex,
-                  self.attempt_tex, self.picture_tex):
+        for t in (self.cpu_tex, self.coarse_tex, self.diff_tex, self.fixed_tex, self.picture_tex):
             t.release()
+        self.exercise.release()
 
 
 def _same(a: tuple | None, b: tuple) -> bool:

@@ -213,3 +213,10 @@ def test_choose_right_passes_every_other_fails(slug, ex):
         by_label = judge.judge_choose(ex, o.label_en)
         assert by_label.option == k
     assert judge.picture(ex).shape == (ex.size[1], ex.size[0], 4)
+
+
+def test_docs_list_every_exercise():
+    text = (LESSONS_DIR.parent / "docs" / "EXERCISES.md").read_text(encoding="utf-8")
+    missing = [f"{slug} {ex.number}" for slug, ex in ALL
+               if f"| {slug} | {ex.number} | {ex.kind} | {ex.title_en}" not in text]
+    assert not missing, f"docs/EXERCISES.md lacks {missing}"

@@ -1,101 +1,16 @@
-"""Exercise mode in the lesson panel, the statistics panel's live error and frame-time plot,
-and the views toolbar fitting its fixed-function note, driven headless with real events."""
+"""The statistics panel's live error and frame-time plot, and the views toolbar fitting its
+fixed-function note, driven headless with real events (the exercise box:
+tests/ui/test_exercise_box.py)."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import replace
 
 import pytest
 from imgui_bundle import implot
 
-from app.core.model import Blend
 from app.ui.state import tr
-from tests.ui.conftest import click, show, sphere_scene, wait_until
-
-EXERCISE_LESSON = "15-nahasketa.toml"
-ANSWER = Blend("ONE_MINUS_DST_COLOR", "ONE")
-
-
-def goto_lesson(app, name: str) -> None:
-    index = next((i for i, p in enumerate(app.deck.paths) if p.name == name), None)
-    if index is None:
-        pytest.skip(f"{name} is not in lessons/")
-    assert app.goto(index)
-    app.step()
-
-
-def state(app) -> str | None:
-    return app.widgets.values.get("exercise.state")
-
-
-def settle(app, timeout: float = 30.0) -> int:
-    """Step until the exercise worker has judged the scene on screen; then the frames it
-    takes the panel to say so (bounded). Returns that number of frames."""
-    end = time.perf_counter() + timeout
-    while time.perf_counter() < end:
-        app.step()
-        latest = app.exercise.latest
-        if app.exercise.idle and latest is not None and latest.matches(app.lesson, app.scene):
-            break
-        time.sleep(0.005)
-    else:
-        raise AssertionError("the exercise worker never answered")
-    for frames in range(1, 6):
-        app.step()
-        if state(app) != "computing":
-            return frames
-    raise AssertionError("the panel still says it is computing")
-
-
-def test_the_blending_exercise_is_solved_by_the_answer_and_stays_honest(app):
-    goto_lesson(app, EXERCISE_LESSON)
-    assert app.lesson.exercise is not None and "lesson" in app.ui.open_panels
-    assert settle(app) <= 3
-    st = app.exercise_status()
-    assert st.error > st.tolerance == 3
-    assert state(app) == "above"
-    assert app.widgets.values["exercise.error"] == st.error
-
-    # the answer, through the blending panel's widgets, on the square (the second object)
-    app.ui.selected_object = 1
-    app.step()
-    app.widgets.inject["blend.src"] = ANSWER.src
-    app.step()
-    app.widgets.inject["blend.dst"] = ANSWER.dst
-    app.step()
-    assert app.scene.objects[1].blend == ANSWER
-    assert state(app) == "computing"  # no verdict carried over from the scene before
-    assert settle(app) <= 3
-    assert state(app) == "solved"
-    assert app.exercise_status().solved and app.exercise_status().error <= 3
-
-    # an edit away from the answer: never "Ondo!" for a scene that was not judged
-    app.widgets.inject["blend.dst"] = "ZERO"
-    app.step()
-    assert state(app) == "computing"
-    settle(app)
-    assert state(app) == "above"
-
-    # the target picture beside the student's, with a real click on the button
-    app.widgets.inject["blend.dst"] = ANSWER.dst
-    app.step()
-    click(app, "exercise.target")
-    assert app.ui.show_target
-    assert wait_until(app, lambda: app.target_tex.has_image and app.attempt_tex.has_image)
-    app.step()
-    assert {"exercise.picture.target", "exercise.picture.yours"} <= set(app.widgets.rects)
-    h, w = app.target_tex.size[1], app.target_tex.size[0]
-    assert (w, h) == tuple(app.lesson.size)
-
-
-def test_the_exercise_says_it_in_english_too(app):
-    goto_lesson(app, EXERCISE_LESSON)
-    app.ui.lang = "en"
-    settle(app)
-    assert state(app) == "above"
-    assert tr("exercise_solved", "en").startswith("Well done")
-    assert tr("exercise_solved", "eu").startswith("Ondo!")
+from tests.ui.conftest import show, sphere_scene, wait_until
 
 
 def test_the_stats_panel_shows_the_live_error_and_plots_the_frame_times(app):

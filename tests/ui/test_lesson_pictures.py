@@ -24,6 +24,10 @@ def _open(app, lesson) -> None:
     app.ui.open_panels.add("lesson")
     for _ in range(3):
         app.step(force=True)
+    if lesson.exercises and not app.views.exercise.folded:
+        click(app, "exercise.header")  # the exercise box folded: the pictures in sight
+        for _ in range(2):
+            app.step(force=True)
 
 
 @pytest.mark.parametrize("lesson", [le for le in LESSONS if le.variants],

@@ -1,47 +1,31 @@
-"""The lesson: title, text (Markdown with LaTeX), the exercise, moving between lessons
+"""The lesson: title, text (Markdown with LaTeX), the exercises, moving between lessons
 (also PageUp / PageDown and the arrow keys) and reset to the lesson's state.
 
-The exercise, at the top where it stays in sight: the student's error against the target
-(max abs, in 1/255, judged on a thread: "kalkulatzen..." until the answer is for the scene
-on screen), the tolerance, "Ondo!" once within it, and a button that shows the target
-picture beside the student's. Its hint and answer follow the lesson's text.
+The exercises, at the top where they stay in sight (presentation too): the box of
+panels/exercise_box.py, with the task, what the student answers with, the feedback and the
+staged hints; the lecture's text below.
 
 The lesson's pictures, when it compares variants: its reference picture (the variants side
 by side, lessons/NN-slug.png), which is what the text's "left" and "right" speak of, each
 part numbered, and a button per variant; a click on a part or its button puts that variant
 in the views (an edit like any other: kept, undone with Ctrl+Z).
 
-Returns what the user asked for: None, ("goto", index), ("reset", None) or
-("variant", index)."""
+Returns what the user asked for: None, ("goto", index), ("reset", None), ("variant", index)
+or ("scene", Scene) (the exercise box: a starting scene, a solution)."""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 from imgui_bundle import imgui
 
 from ..state import PanelContext
+from . import exercise_box
 from .markdown import Markdown
 
-GREEN = (0.45, 0.9, 0.45, 1.0)
-AMBER = (1.0, 0.7, 0.35, 1.0)
-GREY = (0.65, 0.65, 0.65, 1.0)
-BADGE = (0.13, 0.5, 0.22, 1.0)  # behind "Ondo!"
 ACTIVE = (0.26, 0.59, 0.98, 1.0)  # the button of the variant in the views
 PICTURE_MAX_H = 200.0  # the two pictures side by side, at most this tall
 PICTURE_MIN_H = 64.0  # and at least this, the panel scrolling when it is short
 BUTTONS_BESIDE_W = 260.0  # room right of the lesson's picture for its variants' buttons
-
-
-@dataclass
-class ExerciseView:
-    """What the panel shows of the exercise: the status (app/ui/exercise.py) and the two
-    pictures' textures (ImageTexture, None until rendered)."""
-
-    status: object  # ExerciseStatus
-    target: object | None = None
-    attempt: object | None = None
-    target_failure: str | None = None
+_SHOWN: dict[int, object] = {}  # the lesson each panel window last showed (its scroll)
 
 
 def lesson_title(lesson, lang: str) -> str:
@@ -52,8 +36,9 @@ def lesson_text(lesson, lang: str) -> str:
     return (lesson.text_en or lesson.text) if lang == "en" else lesson.text
 
 
-def navigation(pc: PanelContext, titles: list[str], index: int):
-    """Previous / n of N / next / reset, and the list as a combo: the action asked for."""
+def navigation(pc: PanelContext, titles: list[str], index: int, compact: bool = False):
+    """Previous / n of N / next / reset, and the list as a combo (not when `compact`: one
+    line): the action asked for."""
     w, tr = pc.w, pc.tr
     action = None
     total = len(titles)
@@ -74,6 +59,13 @@ def navigation(pc: PanelContext, titles: list[str], index: int):
     if w.button("lesson.next", next_) and index < total - 1:
         action = ("goto", index + 1)
     reset = tr("reset_lesson")
+    if compact:  # reset beside the others when it fits
+        need = imgui.calc_text_size(reset).x + 2 * style.frame_padding.x + style.item_spacing.x
+        if one_line and imgui.get_content_region_avail().x >= need:
+            imgui.same_line()
+        if w.button("lesson.reset", reset):
+            action = ("reset", None)
+        return action
     if total:
         style = imgui.get_style()
         button_w = imgui.calc_text_size(reset).x + 2 * style.frame_padding.x
@@ -85,91 +77,6 @@ def navigation(pc: PanelContext, titles: list[str], index: int):
     if w.button("lesson.reset", reset):
         action = ("reset", None)
     return action
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.0f}" if abs(x - round(x)) < 1e-9 else f"{x:.1f}"
-
-
-def exercise_block(pc: PanelContext, view: ExerciseView) -> None:
-    """The exercise's state in two lines and the target button; the pictures when asked."""
-    w, tr, ui = pc.w, pc.tr, pc.ui
-    st = view.status
-    tol = _fmt(st.tolerance)
-    if st.failure:
-        state, line, colour = "failed", tr("exercise_failed", error=st.failure), AMBER
-    elif st.computing:
-        state, line, colour = "computing", tr("exercise_judging"), GREY
-    elif st.solved:
-        state, line, colour = "solved", tr("exercise_solved"), GREEN
-    else:
-        state, line, colour = "above", tr("exercise_above"), AMBER
-    error = tr("computing") if st.error is None else f"{_fmt(st.error)}/255"
-    imgui.text(tr("exercise_error", error=error, tolerance=tol))
-    w.values["exercise.error"] = st.error
-    # the state, coloured (wrapped in a narrow panel), and the button beside it if it fits
-    label = tr("hide_target") if ui.show_target else tr("show_target")
-    style = imgui.get_style()
-    need = imgui.calc_text_size(label).x + 2 * style.frame_padding.x + style.item_spacing.x
-    beside = imgui.calc_text_size(line).x + need <= imgui.get_content_region_avail().x
-    if state == "solved":  # a badge: the one state that must stand out
-        pad = 3.0
-        pos = imgui.get_cursor_screen_pos()
-        size = imgui.calc_text_size(line, False, -1.0 if beside
-                                    else imgui.get_content_region_avail().x)
-        imgui.get_window_draw_list().add_rect_filled(
-            imgui.ImVec2(pos.x - pad, pos.y - 1), imgui.ImVec2(pos.x + size.x + pad,
-                                                               pos.y + size.y + 1),
-            imgui.get_color_u32(imgui.ImVec4(*BADGE)), 3.0)
-        colour = (1.0, 1.0, 1.0, 1.0)
-    imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(*colour))
-    if beside:
-        imgui.text(line)
-        imgui.same_line()
-    else:
-        imgui.text_wrapped(line)
-    imgui.pop_style_color()
-    w.values["exercise.state"] = state
-    if w.button("exercise.target", label):
-        ui.show_target = not ui.show_target
-    if ui.show_target:
-        _pictures(pc, view)
-
-
-def _pictures(pc: PanelContext, view: ExerciseView) -> None:
-    tr = pc.tr
-    pics = [(tr("exercise_target"), view.target), (tr("exercise_yours"), view.attempt)]
-    ref = view.target or view.attempt
-    aspect = ref.size[0] / ref.size[1] if ref is not None else 1.0
-    spacing = imgui.get_style().item_spacing.x
-    pw = max((imgui.get_content_region_avail().x - spacing) / 2, 16.0)
-    ph = pw / aspect
-    # in sight below the buttons: no taller than what the panel has left (and a cap)
-    room = imgui.get_content_region_avail().y - imgui.get_text_line_height_with_spacing() \
-        - imgui.get_style().item_spacing.y
-    top = min(PICTURE_MAX_H, max(room, PICTURE_MIN_H))
-    if ph > top:
-        ph, pw = top, top * aspect
-    for k, (label, tex) in enumerate(pics):
-        if k:
-            imgui.same_line()
-        imgui.begin_group()
-        imgui.text_disabled(label)
-        if tex is not None:
-            imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(pw, ph))
-        else:
-            imgui.dummy(imgui.ImVec2(pw, ph))
-            mn = imgui.get_item_rect_min()
-            dl = imgui.get_window_draw_list()
-            dl.add_rect(mn, imgui.get_item_rect_max(), imgui.get_color_u32(
-                imgui.ImVec4(*GREY)))
-            text = view.target_failure if k == 0 and view.target_failure else tr("computing")
-            dl.add_text(imgui.ImVec2(mn.x + 4, mn.y + 4), imgui.get_color_u32(
-                imgui.ImVec4(*GREY)), text)
-        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-        pc.w.rects[f"exercise.picture.{'target' if k == 0 else 'yours'}"] = (mn.x, mn.y,
-                                                                            mx.x, mx.y)
-        imgui.end_group()
 
 
 def variants_block(pc: PanelContext, lesson, picture, scene) -> int | None:
@@ -261,10 +168,14 @@ def _flow_rows(labels: list[str], width: float) -> int:
 
 
 def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | None,
-         md: Markdown, exercise: ExerciseView | None = None, picture=None,
-         scene=None):
+         md: Markdown, exercise=None, picture=None, scene=None):
     tr, ui = pc.tr, pc.ui
-    action = navigation(pc, titles, index)
+    if lesson is not _SHOWN.get(imgui.get_id("lesson")):  # a new lesson: from its top
+        imgui.set_scroll_y(0.0)
+        _SHOWN[imgui.get_id("lesson")] = lesson
+    # presentation's lesson strip is short: the navigation on one line (the lessons' list
+    # is in the Lesson menu), so that the exercise box below it is in sight
+    action = navigation(pc, titles, index, compact=ui.presentation)
     if error:
         imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.35, 1.0), tr("lesson_error"))
         imgui.text_wrapped(error)
@@ -272,9 +183,8 @@ def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | N
         if not titles:
             imgui.text_wrapped(tr("no_lessons"))
         return action
-    if exercise is not None:
-        imgui.separator_text(tr("exercise"))
-        exercise_block(pc, exercise)
+    if exercise is not None:  # at the top, in sight: the task, the answer, the hints
+        action = exercise_box.draw(pc, exercise, md) or action
     imgui.separator()
     md.render(f"## {lesson_title(lesson, ui.lang)}")
     if lesson.variants:  # before the text, which speaks of them
@@ -283,17 +193,4 @@ def draw(pc: PanelContext, lesson, titles: list[str], index: int, error: str | N
             action = ("variant", k)
         imgui.separator()
     md.render(lesson_text(lesson, ui.lang))
-    ex = getattr(lesson, "exercise", None)
-    if ex is not None:
-        imgui.separator_text(tr("exercise"))
-        hint = (ex.hint_en or ex.hint) if ui.lang == "en" else ex.hint
-        answer = (ex.answer_en or ex.answer) if ui.lang == "en" else ex.answer
-        if hint:
-            _, ui.show_hint = pc.w.checkbox("lesson.hint", tr("hint"), ui.show_hint)
-            if ui.show_hint:
-                md.render(hint)
-        if answer:
-            _, ui.show_answer = pc.w.checkbox("lesson.answer", tr("answer"), ui.show_answer)
-            if ui.show_answer:
-                md.render(answer)
     return action

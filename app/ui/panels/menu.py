@@ -18,8 +18,8 @@ from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
 from .lesson import lesson_title
 
 
-def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None
-         ) -> tuple[float, list[tuple]]:
+def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None,
+         exercises=None) -> tuple[float, list[tuple]]:
     ui = pc.ui
     actions: list[tuple] = []
     if not imgui.begin_main_menu_bar():
@@ -31,6 +31,10 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
             number = path.stem.split("-", 1)[0]  # the file's own number: 04b sits after 04
             if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
                 actions.append(("goto", i))
+        if exercises is not None:
+            from .exercise_box import overview_menu  # noqa: PLC0415
+
+            actions += overview_menu(pc, deck, exercises)
         imgui.separator()
         if imgui.menu_item(ui.tr("prev_lesson"), "PgUp", False)[0]:
             actions.append(("prev",))
