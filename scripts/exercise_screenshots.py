@@ -28,10 +28,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-CASES = (  # (kind, lesson stem, exercise number, the widget to scroll to before, after)
-    ("match", "07-ispilu-isla-phong", 1, "exercise.picture.target", "exercise.picture.target"),
-    ("predict", "03-gouraud-eskaneatzea", 2, "exercise.answer", "exercise.computation.rows"),
-    ("choose", "02-itzaldura-ereduak", 1, "exercise.option.4", "exercise.option.4"),
+CASES = (  # (kind, lesson stem, exercise number, the widget to scroll to before, after;
+    #         a widget to bring to the bottom of the panel, or "^" one to its top)
+    ("match", "07-ispilu-isla-phong", 1, "exercise.picture.target", "^exercise.verdict"),
+    ("predict", "03-gouraud-eskaneatzea", 2, "exercise.answer", "^exercise.verdict"),
+    ("choose", "02-itzaldura-ereduak", 1, "exercise.option.4", "^exercise.verdict"),
 )
 
 
@@ -49,15 +50,20 @@ def settle(app, timeout: float = 60.0) -> None:
 
 
 def scroll_to(app, wid: str) -> None:
-    """Wheel steps over the lesson panel until `wid` is in its lower half or at its bottom
-    (what is above it, the task, stays in sight as far as it can)."""
+    """Wheel steps over the lesson panel until `wid` is at its bottom (what is above it, the
+    task and the feedback, in sight as far as it goes) or, for "^wid", at its top."""
+    top = wid.startswith("^")
+    wid = wid.lstrip("^")
     for _ in range(80):
         app.step(force=True)
         x0, y0, x1, y1 = app.widgets.rects["panel.lesson"]
         r = app.widgets.rects.get(wid)
-        if r is not None and r[3] <= y1 - 4 and (r[1] >= (y0 + y1) / 2 or r[3] >= y1 - 60):
+        # a band wider than a wheel step (about 80 px), or it would step to and fro
+        if top and r is not None and y0 + 24 <= r[1] <= y0 + 124:
             return
-        down = r is None or r[3] > y1 - 4
+        if not top and r is not None and y1 - 110 <= r[3] <= y1 - 4:
+            return
+        down = r is None or (r[1] > y0 + 124 if top else r[3] > y1 - 4)
         cx, cy = (x0 + x1) / 2, app.window.height - (y0 + y1) / 2
         app.window.dispatch_event("on_mouse_motion", cx, cy, 0, 0)
         app.window.dispatch_event("on_mouse_scroll", cx, cy, 0, -1 if down else 1)
@@ -93,7 +99,17 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", default=str(ROOT / "docs" / "screenshots"))
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
+    parser.add_argument("--mode", choices=("normal", "presentation"),
+                        help="one mode only (each runs in a process of its own: a process has "
+                             "one headless GL window)")
     args = parser.parse_args(argv)
+    if args.mode is None:
+        import subprocess  # noqa: PLC0415
+
+        for mode in ("normal", "presentation"):
+            subprocess.run([sys.executable, __file__, "--mode", mode, "-o", args.output,
+                            *(["--force"] if args.force else [])], check=True)
+        return 0
 
     from app.ui.app import ViewerApp  # noqa: PLC0415
     from app.ui.exercise import Progress  # noqa: PLC0415
@@ -101,7 +117,8 @@ def main(argv: list[str] | None = None) -> int:
 
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
-    for presentation, size in ((False, (1280, 720)), (True, (1920, 1080))):
+    modes = {"normal": (False, (1280, 720)), "presentation": (True, (1920, 1080))}
+    for presentation, size in (modes[args.mode],):
         with tempfile.TemporaryDirectory() as tmp:
             app = ViewerApp(None, headless=True, size=size, presentation=presentation,
                             shot_dir=Path(tmp), fixed=False)
@@ -119,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
                         app.ui.open_panels = {p for p in app.ui.open_panels
                                               if p in EDIT_PANELS} | {"lesson"}
                         app.ui.show_target = kind == "match"
-                        app.views.exercise.folded = False
+                        app.views.exercise.folded_in.update({False: False, True: False})
                         app.views.exercise.select(app.lesson, n)
                         ex = app.lesson.exercises[n - 1]
                         settle(app)

@@ -37,6 +37,7 @@ BADGE = (0.13, 0.5, 0.22, 1.0)
 ACTIVE = (0.26, 0.59, 0.98, 1.0)
 WRONG = (0.6, 0.3, 0.1, 1.0)
 PICTURE_MAX_H = 220.0
+PICTURE_MIN_H = 96.0
 
 
 @dataclass
@@ -140,13 +141,15 @@ def _selector(pc, box, lesson, ex) -> None:
 
 
 def _fit(size, count: int) -> tuple[float, float]:
-    """A picture's size on screen, `count` of them side by side in the panel's width, no
-    taller than PICTURE_MAX_H."""
+    """A picture's size on screen, `count` of them side by side in the panel's width."""
     spacing = imgui.get_style().item_spacing.x
     pw = max((imgui.get_content_region_avail().x - spacing * (count - 1)) / count, 16.0)
     ph = pw * size[1] / size[0]
-    if ph > PICTURE_MAX_H:  # the panel scrolls; a picture stays a picture, not a strip
-        ph, pw = PICTURE_MAX_H, PICTURE_MAX_H * size[0] / size[1]
+    # at most PICTURE_MAX_H, and half of the panel's height: the feedback above the pictures
+    # stays in sight with them in a short panel (the panel scrolls for the rest)
+    top = min(PICTURE_MAX_H, max(imgui.get_window_height() * 0.5, PICTURE_MIN_H))
+    if ph > top:
+        ph, pw = top, top * size[0] / size[1]
     return pw, ph
 
 
@@ -211,6 +214,10 @@ def _rows_table(rows, wid: str) -> None:
             table += 1
             if not open_:
                 continue
+            width = max(imgui.calc_text_size(n).x for n, v in rows if v) + 12.0
+            imgui.table_setup_column("name", imgui.TableColumnFlags_.width_fixed,
+                                     min(width, imgui.get_font_size() * 12.0))
+            imgui.table_setup_column("value", imgui.TableColumnFlags_.width_stretch)
         imgui.table_next_row()
         imgui.table_next_column()
         imgui.text(name)
@@ -273,6 +280,7 @@ def _match(pc, f: ExerciseFrame, ex, md) -> tuple | None:
         state = "solved" if v.correct else "above"
         lines = v.lines(ui.lang)  # the first says the error and the tolerance
         (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
+        _record(w, "exercise.verdict")
         for line in lines[1:]:  # where, which term; once solved, the explanation
             md.render(line)
     w.values["exercise.state"] = state
@@ -305,6 +313,11 @@ def _match(pc, f: ExerciseFrame, ex, md) -> tuple | None:
                 imgui.set_tooltip(t(pc, "difference_help"))
         coloured(t(pc, "hover_target"), GREY)
     return action
+
+
+def _record(w, wid: str) -> None:
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    w.rects[wid] = (mn.x, mn.y, mx.x, mx.y)
 
 
 def _tol(x: float) -> str:
@@ -372,6 +385,7 @@ def _predict(pc, f: ExerciseFrame, ex, md) -> None:
         state = "solved" if v.correct else "above"
         lines = v.lines(ui.lang)
         (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
+        _record(w, "exercise.verdict")
         for line in lines[1:]:
             md.render(line)
     w.values["exercise.state"] = state
@@ -423,6 +437,7 @@ def _choose(pc, f: ExerciseFrame, ex, md) -> None:
         state = "solved" if v.correct else "above"
         lines = v.lines(ui.lang)
         (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
+        _record(w, "exercise.verdict")
         for line in lines[1:]:
             md.render(line)
     w.values["exercise.state"] = state
