@@ -1,7 +1,6 @@
-"""`argitasuna exercises` and `argitasuna exercise`: the lessons' exercises without the viewer
-(for tests, graders and a student at a terminal).
+"""`argitasuna exercise`: one of the lessons' exercises without the viewer (for tests,
+graders and a student at a terminal; `argitasuna exercises` lists them, app/exercises_cmd.py).
 
-    argitasuna exercises [--json]                 every exercise: lesson, number, kind, title
     argitasuna exercise LESSON [N]                exercise N (1 for the first) of a lesson: the task
     argitasuna exercise 07 --set objects[0].material.shininess=40     a match: the edits
     argitasuna exercise 03 2 --answer 0.42,0.1,0.33                   a predict: the value
@@ -25,6 +24,12 @@ from __future__ import annotations
 import json
 import re
 import sys
+
+from .analysis import exercises as judge
+from .cli_common import UsageError, resolve_lesson
+from .core import exercise as exm
+from .core.lesson import LessonError, load_lesson
+from .sweep import SweepError
 
 LATEX = [  # the lessons' LaTeX as a terminal shows it
     (r"\\mathbf\{([^}]*)\}", r"\1"), (r"\\text\{([^}]*)\}", r"\1"),
@@ -62,9 +67,6 @@ def plain(text: str) -> str:
 
 
 def _load(name: str):
-    from .cli import UsageError, resolve_lesson  # noqa: PLC0415
-    from .core.lesson import load_lesson  # noqa: PLC0415
-
     path = resolve_lesson(name)
     if path.suffix.lower() != ".toml":
         raise UsageError(f"{name}: exercises live in lesson files (.toml), not in {path.suffix}")
@@ -72,8 +74,6 @@ def _load(name: str):
 
 
 def _pick(path, lesson, n: str | None):
-    from .cli import UsageError  # noqa: PLC0415
-
     exercises = lesson.exercises
     if not exercises:
         raise UsageError(f"{path}: this lesson has no [[exercises]]")
@@ -87,8 +87,6 @@ def _pick(path, lesson, n: str | None):
 
 def task_data(ex, lang: str) -> dict:
     """What the task shows: its text, the givens (predict), the options (choose)."""
-    from .analysis import exercises as judge  # noqa: PLC0415
-    from .core import exercise as exm  # noqa: PLC0415
 
     out = {"title": ex.text("title", lang), "task": ex.text("task", lang),
            "hints": list(ex.hint_list(lang))}
@@ -135,32 +133,7 @@ def computation_rows(record, lang: str) -> list[tuple[str, str]]:
     return term_lines(record, lambda key: tr(key, lang))
 
 
-def cmd_exercises(args) -> int:
-    from .cli import lesson_paths  # noqa: PLC0415
-    from .core.lesson import load_lesson  # noqa: PLC0415
-
-    rows = []
-    for path in lesson_paths():
-        lesson = load_lesson(path)
-        for ex in lesson.exercises:
-            rows.append({"lesson": path.stem, "index": ex.number, "kind": ex.kind,
-                         "title": ex.title, "title_en": ex.title_en})
-    if args.json:
-        json.dump(rows, sys.stdout, indent=1, ensure_ascii=False)
-        sys.stdout.write("\n")
-    else:
-        for r in rows:
-            print(f"{r['lesson']:24s} {r['index']:2d}  {r['kind']:8s} {r['title']}")
-    return 0
-
-
 def cmd_exercise(args) -> int:
-    from .analysis import exercises as judge  # noqa: PLC0415
-    from .cli import UsageError  # noqa: PLC0415
-    from .core import exercise as exm  # noqa: PLC0415
-    from .core.lesson import LessonError  # noqa: PLC0415
-    from .sweep import SweepError  # noqa: PLC0415
-
     lang = args.lang
     path, lesson = _load(args.lesson)
     ex = _pick(path, lesson, args.n)
@@ -225,10 +198,9 @@ def cmd_exercise(args) -> int:
 
 
 def task_lines(path, lesson, ex, task: dict, lang: str) -> list[str]:
-    from .analysis.exercises import tol_text  # noqa: PLC0415
-
     w = WORDS[lang]
     n = len(lesson.exercises)
+    tol_text = judge.tol_text
     out = [f"{path.stem}, {w['exercise']} {ex.number} {w['of']} {n} "
            f"({w['kinds'][ex.kind]}): {plain(task['title'])}", "", plain(task["task"])]
     if ex.kind == "predict":
@@ -251,10 +223,6 @@ def task_lines(path, lesson, ex, task: dict, lang: str) -> list[str]:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("exercises", help="every lesson's exercises: lesson, number, kind, title")
-    p.add_argument("--json", action="store_true", help="as JSON")
-    p.set_defaults(func=cmd_exercises)
-
     p = sub.add_parser("exercise", help="one exercise: its task, or the verdict on an answer")
     p.add_argument("lesson", help="lesson path, name or number")
     p.add_argument("n", nargs="?", metavar="N", help="the exercise's number (1 for the first, "

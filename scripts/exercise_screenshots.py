@@ -37,7 +37,9 @@ CASES = (  # (kind, lesson stem, exercise number, the widget to scroll to before
 
 
 def settle(app, timeout: float = 60.0) -> None:
-    app.wait_cpu(timeout)
+    from app.ui.app import wait_cpu  # noqa: PLC0415  (the window toolkit, after sys.path)
+
+    wait_cpu(app, timeout)
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
         app.step(force=True)
@@ -84,7 +86,7 @@ def solve(app, kind: str, ex) -> None:
     from app.analysis import exercises as judge  # noqa: PLC0415
 
     if kind == "match":
-        app.set_scene(judge.apply_sets(ex.scene, [(s.key, s.value) for s in ex.solution]))
+        app.session.scene = judge.apply_sets(ex.scene, [(s.key, s.value) for s in ex.solution])
     elif kind == "predict":
         app.widgets.inject["exercise.answer"] = ", ".join(f"{v:.4f}" for v in
                                                           judge.expected(ex))
@@ -130,15 +132,15 @@ def main(argv: list[str] | None = None) -> int:
                         app.views.exercise.verdicts.clear()
                         app.views.exercise.pending.clear()
                         app.views.exercise.answers.clear()
-                        app.forget_edits()
-                        app.goto(next(i for i, p in enumerate(app.deck.paths)
+                        app.session.forget()
+                        app.do("goto", next(i for i, p in enumerate(app.session.deck.paths)
                                       if p.stem == stem))
                         app.ui.open_panels = {p for p in app.ui.open_panels
                                               if p in EDIT_PANELS} | {"lesson"}
                         app.ui.show_target = kind == "match"
                         app.views.exercise.folded_in.update({False: False, True: False})
-                        app.views.exercise.select(app.lesson, n)
-                        ex = app.lesson.exercises[n - 1]
+                        app.views.exercise.select(app.session.lesson, n)
+                        ex = app.session.lesson.exercises[n - 1]
                         settle(app)
                         for when, at in (("aurretik", before_at), ("ondoren", after_at)):
                             if when == "ondoren":

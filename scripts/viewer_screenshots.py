@@ -24,6 +24,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from app.ui.app import wait_cpu, wait_fixed
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -44,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     w, h = (int(v) for v in args.size.lower().split("x"))
 
     from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415
+    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     paths = [resolve_lesson(name) for name in args.lessons] if args.lessons else None
     out_dir = Path(args.output)
@@ -56,24 +58,25 @@ def main(argv: list[str] | None = None) -> int:
         app.ui.panels_folded = not args.unfolded
         app.ui.show_help = args.help_panel
         try:
-            targets = paths or list(app.deck.paths)
+            targets = paths or list(app.session.deck.paths)
             for path in targets:
-                index = app.deck.add(path)
-                if not app.goto(index):
-                    print(f"{path.name}: {app.lesson_error}", file=sys.stderr)
+                index = app.session.deck.add(path)
+                app.do("goto", index)
+                if app.session.lesson_error:
+                    print(f"{path.name}: {app.session.lesson_error}", file=sys.stderr)
                     continue
                 suffix = "" if (w, h) == (1280, 720) else f"-{w}x{h}"
                 suffix += "-presentation" if args.presentation else ""
                 suffix += "-panels" if args.presentation and args.unfolded else ""
                 suffix += "-help" if args.help_panel else ""
                 suffix += "" if args.lang == "eu" else f"-{args.lang}"
-                dest = out_dir / f"{app.lesson.slug}{suffix}.png"
+                dest = out_dir / f"{app.session.lesson.slug}{suffix}.png"
                 if dest.exists() and not args.force:
                     print(f"{dest}: exists, left alone (--force replaces it)")
                     continue
                 shot = take(app)
                 os.replace(shot, dest) if args.force else os.link(shot, dest)
-                print(f"{dest}: {app.lesson.title}")
+                print(f"{dest}: {app.session.lesson.title}")
         finally:
             app.close()
     return 0
@@ -83,9 +86,9 @@ def take(app) -> Path:
     """Wait for the views to be current, inspect the middle pixel, save the window."""
     for _ in range(3):
         app.step()
-    app.wait_cpu(30)
+    wait_cpu(app, 30)
     if "fixed" in app.visible_views():
-        app.wait_fixed(60)
+        wait_fixed(app, 60)
     wait_exercise(app)
     x0, y0, x1, y1 = app.widgets.rects["view.gpu"]
     app.window.dispatch_event("on_mouse_motion", (x0 + x1) / 2,
@@ -93,7 +96,8 @@ def take(app) -> Path:
     end = time.perf_counter() + 30
     while time.perf_counter() < end:
         app.step()
-        if app.inspector_data().terms is not None:
+        if app.views.inspector_data(app.session.scene, app.render_size, app.ui.inspected,
+                                      app.ui.pinned is not None).terms is not None:
             break
         time.sleep(0.01)
     app.ui.status = ""  # no "saved" message of the lesson before

@@ -2,6 +2,8 @@
 
     text = scene_to_toml(scene)          # what a PNG screenshot embeds
     scene_from_toml(text) == scene       # exact: floats are written with repr
+    dumps_toml(data)                     # a lesson to read: each float the shortest decimal
+                                         # of its float32 (50.9); exact=True: repr
 
 `scene_to_dict` writes every value explicitly (GL defaults included), so the text says
 what was drawn without knowing the defaults. A light is written with the keys its type
@@ -34,6 +36,7 @@ wrong with the file is a LessonError naming it.
 
 from __future__ import annotations
 
+import math
 import os
 import struct
 import zlib
@@ -41,6 +44,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from .frame import write_png_atomic
 from .lesson import (
     MISSING,
     LessonError,
@@ -51,6 +57,7 @@ from .lesson import (
     toml_value,
 )
 from .model import Light, Material, Object, Scene
+from .output import readable
 
 _LIGHT_DEFAULTS = Light()
 
@@ -193,9 +200,36 @@ def _is_array_of_tables(v: Any) -> bool:
     return isinstance(v, list | tuple) and len(v) > 0 and all(isinstance(x, dict) for x in v)
 
 
-def dumps_toml(data: dict[str, Any]) -> str:
+def float32_text(x: float) -> float:
+    """The float whose repr is the shortest decimal that reads back to the same float32 as
+    `x` (50.900001525878906, a slider's float32 50.9, gives 50.9): what GL is given, written
+    as a person would write it."""
+    if not math.isfinite(x):
+        return x
+    with np.errstate(over="ignore"):
+        short = np.float32(x)
+    return float(str(short)) if math.isfinite(short) else x  # beyond float32: as it is
+
+
+def _shortened(v: Any) -> Any:
+    if isinstance(v, float):
+        return float32_text(v)
+    if isinstance(v, dict):
+        return {k: _shortened(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_shortened(x) for x in v]
+    return v
+
+
+def dumps_toml(data: dict[str, Any], exact: bool = False) -> str:
     """TOML text for `data`: plain values first, then a [table] per top-level dict and
-    [[array]] entries per top-level list of dicts; anything deeper is written inline."""
+    [[array]] entries per top-level list of dicts; anything deeper is written inline.
+
+    Floats are written as the shortest decimal that reads back to the same float32 (a saved
+    lesson says `spot_cutoff = 50.9`, not 50.900001525878906); exact=True writes repr, which
+    reads back to the same float64 (what a PNG embeds, so its scene is the one drawn)."""
+    if not exact:
+        data = _shortened(data)
     head: list[str] = []
     body: list[str] = []
     for key, value in data.items():
@@ -216,7 +250,8 @@ def dumps_toml(data: dict[str, Any]) -> str:
 
 
 def scene_to_toml(scene: Scene) -> str:
-    return "# Argitasuna scene\n" + dumps_toml(scene_to_dict(scene))
+    """The scene as TOML, exactly (scene_from_toml gives it back equal)."""
+    return "# Argitasuna scene\n" + dumps_toml(scene_to_dict(scene), exact=True)
 
 
 def scene_from_toml(
@@ -230,6 +265,7 @@ def scene_from_toml(
 
 SCENE_KEY = "argitasuna-scene"
 MESHES_KEY = "argitasuna-meshes"  # TOML: paths = [absolute path of each object's OBJ, or ""]
+# and, where a path is not UTF-8, mesh_bytes / path_bytes = [its bytes in hex, or ""]
 MAX_TEXT_BYTES = 4 << 20  # one text chunk, inflated; a scene's TOML is a few KB
 MAX_TEXT_TOTAL = 16 << 20  # all text chunks of one file together
 MAX_CHUNKS = 1_000_000  # an 8192x8192 screenshot has a few thousand (64 KB pixel chunks)
@@ -241,14 +277,23 @@ def _is_obj(mesh: Any) -> bool:
     return isinstance(mesh, str) and mesh.lower().endswith(".obj")
 
 
+def _utf8(path: str) -> bool:
+    """Whether `path` can go into a text chunk as it is (a Latin-1 byte in a file name is
+    kept by Python as a lone surrogate, which UTF-8 cannot write)."""
+    return readable(path) == path
+
+
 def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, str]:
     """`text` as written into the PNG at `png_path`: the scene's OBJ paths relative to the
-    PNG's folder, and MESHES_KEY with their absolute paths (the fallback)."""
+    PNG's folder, and MESHES_KEY with their absolute paths (the fallback). A path that is
+    not UTF-8 is written readable (U+FFFD) and, in MESHES_KEY, as its bytes in hex
+    (`mesh_bytes` relative, `path_bytes` absolute), which the reader tries; every other
+    text is made readable, so the file can always be written."""
     if SCENE_KEY not in text:
-        return dict(text)
+        return {k: readable(v) for k, v in text.items()}
     data = parse_toml_text(text[SCENE_KEY], f"<{SCENE_KEY}>")
     folder = os.path.abspath(Path(png_path).parent)
-    absolute = []
+    absolute, mesh_bytes, path_bytes = [], [], []
     for o in data.get("objects", []):
         mesh = o.get("mesh") if isinstance(o, dict) else None
         absolute.append(mesh if _is_obj(mesh) and os.path.isabs(mesh) else "")
@@ -257,18 +302,25 @@ def embed_scene_text(text: dict[str, str], png_path: str | Path) -> dict[str, st
                 o["mesh"] = Path(os.path.relpath(mesh, folder)).as_posix()
             except ValueError:  # another drive (Windows): only the absolute path works
                 pass
-    if not any(absolute):
-        return dict(text)
-    return {**text, SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data),
-            MESHES_KEY: dumps_toml({"paths": absolute})}
+        rel = o.get("mesh") if isinstance(o, dict) and _is_obj(o.get("mesh")) else ""
+        mesh_bytes.append("" if _utf8(rel) else os.fsencode(rel).hex())
+        path_bytes.append("" if _utf8(absolute[-1]) else os.fsencode(absolute[-1]).hex())
+        if rel:
+            o["mesh"] = readable(rel)
+    if not any(absolute) and not any(mesh_bytes):
+        return {k: readable(v) for k, v in text.items()}
+    meshes: dict[str, Any] = {"paths": [readable(a) for a in absolute]}
+    if any(mesh_bytes) or any(path_bytes):
+        meshes.update(mesh_bytes=mesh_bytes, path_bytes=path_bytes)
+    return {**{k: readable(v) for k, v in text.items()},
+            SCENE_KEY: "# Argitasuna scene\n" + dumps_toml(data, exact=True),
+            MESHES_KEY: dumps_toml(meshes)}
 
 
 def write_scene_png(path: str | Path, rgba8, scene: Scene | None = None,
                     text: dict[str, str] | None = None, overwrite: bool = True) -> Path:
     """Write `rgba8` with `scene` (or the SCENE_KEY already in `text`) embedded, atomically
     (`write_png_atomic`; overwrite=False: an existing file is a FileExistsError)."""
-    from .frame import write_png_atomic  # noqa: PLC0415
-
     chunks = dict(text or {})
     if scene is not None:
         chunks[SCENE_KEY] = scene_to_toml(scene)
@@ -369,24 +421,42 @@ def read_scene_png(path: str | Path) -> tuple[Scene, dict[str, str]]:
     scene_source = f"{source} [{SCENE_KEY}]"
     data = parse_toml_text(text[SCENE_KEY], scene_source)
     folder = Path(os.path.abspath(Path(path).parent))
-    fallback: list = []
+    meshes = {}
     if MESHES_KEY in text:
-        fallback = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]").get("paths", [])
-        fallback = fallback if isinstance(fallback, list) else []
+        meshes = parse_toml_text(text[MESHES_KEY], f"{source} [{MESHES_KEY}]")
     objects = data.get("objects") if isinstance(data, dict) else None
     for i, o in enumerate(objects if isinstance(objects, list) else []):
         mesh = o.get("mesh") if isinstance(o, dict) else None
-        if not _is_obj(mesh) or (folder / mesh).is_file():
+        if not _is_obj(mesh):
             continue
-        old = fallback[i] if i < len(fallback) and isinstance(fallback[i], str) else ""
-        if old and os.path.isabs(old) and Path(old).is_file():
-            o["mesh"] = old
+        relative = [mesh, _from_hex(meshes, "mesh_bytes", i)]
+        absolute = [_entry(meshes, "paths", i), _from_hex(meshes, "path_bytes", i)]
+        found = next((p for p in relative if p and (folder / p).is_file()), None) or next(
+            (p for p in absolute if p and os.path.isabs(p) and Path(p).is_file()), None)
+        if found is not None:
+            o["mesh"] = found
             continue
         tried = os.path.normpath(folder / mesh)
-        if old:
-            tried += f" (from the PNG's folder) nor {old} (where it was when the PNG was written)"
+        if absolute[0]:
+            tried += (f" (from the PNG's folder) nor {absolute[0]} (where it was when the PNG "
+                      "was written)")
         raise LessonError(scene_source, f"objects[{i}].mesh", mesh, f"no such OBJ file: {tried}")
     return scene_from_dict(data, scene_source, folder), text
+
+
+def _entry(table: Any, key: str, i: int) -> str:
+    """Entry i of the list `key` in MESHES_KEY's table, or "" (missing or not a string)."""
+    items = table.get(key) if isinstance(table, dict) else None
+    v = items[i] if isinstance(items, list) and i < len(items) else ""
+    return v if isinstance(v, str) else ""
+
+
+def _from_hex(table: Any, key: str, i: int) -> str:
+    """A path kept as its bytes in hex (not UTF-8), as the OS names it; "" if none."""
+    try:
+        return os.fsdecode(bytes.fromhex(_entry(table, key, i)))
+    except ValueError:
+        return ""
 
 
 __all__ = [

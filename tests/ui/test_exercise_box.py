@@ -14,17 +14,18 @@ import pytest
 from app.analysis import exercises as judge
 from app.core.model import Blend
 from app.ui.exercise import ExerciseBox, Progress
-from tests.ui.conftest import click, wait_until
+from tests.ui.conftest import click, wait_cpu, wait_until
 
 ANSWER_15 = Blend("ONE_MINUS_DST_COLOR", "ONE")
 
 
 def goto(app, stem: str, n: int = 1) -> None:
-    index = next((i for i, p in enumerate(app.deck.paths) if p.stem == stem), None)
+    index = next((i for i, p in enumerate(app.session.deck.paths) if p.stem == stem), None)
     if index is None:
         pytest.skip(f"{stem} is not in lessons/")
-    assert app.goto(index)
-    app.views.exercise.select(app.lesson, n)
+    app.do("goto", index)
+    assert app.session.lesson_error is None
+    app.views.exercise.select(app.session.lesson, n)
     app.ui.open_panels.add("lesson")
     app.step()
 
@@ -56,6 +57,10 @@ def press_widget(app, wid: str) -> None:
     app.step()  # the frame after the click shows what it did
 
 
+def match_verdict(app):
+    return app.views.exercise.match_verdict(app.session.lesson, app.session.scene)
+
+
 def state(app):
     return app.widgets.values.get("exercise.state")
 
@@ -63,13 +68,13 @@ def state(app):
 def settle(app, timeout: float = 30.0) -> None:
     """Step until the cpu view is current (a match is judged then), the box's worker is
     idle and a frame has shown what it made."""
-    app.wait_cpu(timeout)
+    wait_cpu(app, timeout)
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
         app.step(force=True)
-        if app.exercise.idle:
+        if app.views.exercise.idle:
             app.step(force=True)
-            if app.exercise.idle:
+            if app.views.exercise.idle:
                 app.step(force=True)
                 return
         time.sleep(0.005)
@@ -90,7 +95,7 @@ def box_app(app):
 def test_a_match_is_judged_as_the_student_edits_and_stays_honest(box_app):
     app = box_app
     goto(app, "15-nahasketa")
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
     assert state(app) == "above" and app.widgets.values["exercise.error"] > 3
     app.ui.selected_object = 1  # the square, in the blending panel
@@ -99,25 +104,26 @@ def test_a_match_is_judged_as_the_student_edits_and_stays_honest(box_app):
     app.step()
     app.widgets.inject["blend.dst"] = ANSWER_15.dst
     app.step()
-    assert app.scene.objects[1].blend == ANSWER_15
+    assert app.session.scene.objects[1].blend == ANSWER_15
     assert state(app) == "computing"  # no verdict carried over from the scene before
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
-    assert state(app) == "solved" and app.exercise_verdict().correct
-    assert app.views.exercise.solved(app.lesson, app.lesson.exercises[0])  # progress
+    assert state(app) == "solved" and match_verdict(app).correct
+    box, lesson = app.views.exercise, app.session.lesson
+    assert box.solved(lesson, lesson.exercises[0])  # progress
     app.widgets.inject["blend.dst"] = "ZERO"  # away from it: judged again, not yet
     app.step()
     assert state(app) == "computing"
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
     assert state(app) == "above"
-    assert app.views.exercise.solved(app.lesson, app.lesson.exercises[0])  # solved once
+    assert box.solved(lesson, lesson.exercises[0])  # solved once
 
 
 def test_the_target_is_shown_beside_yours_with_where_the_error_is(box_app):
     app = box_app
     goto(app, "07-ispilu-isla-phong")
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
     press_widget(app, "exercise.target")
     assert app.ui.show_target
@@ -125,13 +131,13 @@ def test_the_target_is_shown_beside_yours_with_where_the_error_is(box_app):
     assert {"exercise.picture.target", "exercise.picture.yours",
             "exercise.picture.diff"} <= set(app.widgets.rects)
     box = app.views.exercise
-    ex = app.lesson.exercises[0]
+    ex = app.session.lesson.exercises[0]
     assert box.target_texture(ex) is not None and box.target_texture(ex).size == ex.size
-    attempt, diff = box.attempt_textures(app.lesson, app.scene)
+    attempt, diff = box.attempt_textures(app.session.lesson, app.session.scene)
     assert attempt is not None and diff is not None
-    v = app.exercise_verdict()
+    v = match_verdict(app)
     # the difference picture: the pixels over the tolerance coloured, the others dimmed
-    check = box.match_check(app.lesson, app.scene)
+    check = box.match_check(app.session.lesson, app.session.scene)
     over = check.diff[v.mask][:, :3].astype(int).max(axis=1)
     under = check.diff[~v.mask][:, :3].astype(int).max(axis=1)
     assert v.mask.sum() > 100 and np.median(over) >= 150  # the heat map's colours
@@ -144,9 +150,9 @@ def test_hovering_the_target_reads_the_target_scenes_own_record(box_app):
     app = box_app
     goto(app, "11-argi-fokua")
     app.ui.show_target = True
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
-    ex = app.lesson.exercises[0]
+    ex = app.session.lesson.exercises[0]
     reach(app, "exercise.picture.target")
     x0, y0, x1, y1 = app.widgets.rects["exercise.picture.target"]
     # the pointer over (150, 170) of the target, on the floor inside its cone; the window
@@ -172,8 +178,8 @@ def test_a_predict_is_typed_checked_and_its_computation_shown(box_app):
     app = box_app
     goto(app, "03-gouraud-eskaneatzea", 2)
     settle(app)
-    ex = app.lesson.exercises[1]
-    assert app.widgets.values["exercise.shown"] == (app.lesson.slug, 2, "predict")
+    ex = app.session.lesson.exercises[1]
+    assert app.widgets.values["exercise.shown"] == (app.session.lesson.slug, 2, "predict")
     assert [s for s, _ in app.widgets.values["exercise.given"]] == ["I_a", "I_b", "x_a",
                                                                     "x_b", "x_p"]
     app.widgets.inject["exercise.answer"] = "0.1, 0.2"  # two numbers for a triple
@@ -199,13 +205,14 @@ def test_a_choose_is_clicked_and_every_wrong_option_says_why(box_app):
     app = box_app
     goto(app, "02-itzaldura-ereduak")
     settle(app)
-    ex = app.lesson.exercises[0]
+    ex = app.session.lesson.exercises[0]
     press_widget(app, "exercise.option.3")  # Phong: wrong
     assert state(app) == "above"
-    assert app.views.exercise.verdict(app.lesson, ex).lines("eu")[1] == ex.options[2].why("eu")
+    lines = app.views.exercise.verdict(app.session.lesson, ex).lines("eu")
+    assert lines[1] == ex.options[2].why("eu")
     press_widget(app, "exercise.option.2")
     assert state(app) == "solved"
-    assert app.views.exercise.solved(app.lesson, ex)
+    assert app.views.exercise.solved(app.session.lesson, ex)
 
 
 def test_hints_come_one_at_a_time_and_are_remembered(box_app, tmp_path):
@@ -225,14 +232,14 @@ def test_hints_come_one_at_a_time_and_are_remembered(box_app, tmp_path):
 def test_the_lecturer_shows_the_solution_and_puts_it_in_the_views(box_app):
     app = box_app
     goto(app, "17-lanbroa")
-    assert app.wait_cpu()
+    assert wait_cpu(app)
     settle(app)
     press_widget(app, "exercise.reveal")
     assert app.widgets.values["exercise.solution"][1:] == ["  --set fog.mode=exp2",
                                                            "  --set fog.density=0.1"]
     press_widget(app, "exercise.apply_solution")
-    assert app.scene.fog.mode == "exp2" and app.scene.fog.density == 0.1
-    assert app.wait_cpu()
+    assert app.session.scene.fog.mode == "exp2" and app.session.scene.fog.density == 0.1
+    assert wait_cpu(app)
     settle(app)
     assert state(app) == "solved"
 
@@ -240,14 +247,14 @@ def test_the_lecturer_shows_the_solution_and_puts_it_in_the_views(box_app):
 def test_a_match_that_starts_elsewhere_puts_its_scene_in_the_views(box_app):
     app = box_app
     goto(app, "16-objektu-gardenak")
-    ex = app.lesson.exercises[0]
+    ex = app.session.lesson.exercises[0]
     press_widget(app, "exercise.start")
-    assert app.scene == ex.scene != app.lesson.scene
-    assert app.wait_cpu()
+    assert app.session.scene == ex.scene != app.session.lesson.scene
+    assert wait_cpu(app)
     settle(app)
     assert state(app) == "above"
-    app.undo()
-    assert app.scene == app.lesson.scene
+    app.do("undo")
+    assert app.session.scene == app.session.lesson.scene
 
 
 def test_in_presentation_the_box_starts_folded_at_the_top_and_opens_in_one_click(box_app):
@@ -286,20 +293,21 @@ def test_one_click_on_its_header_folds_the_box_away_and_back(box_app):
 def test_the_overview_in_the_lesson_menu_goes_to_an_exercise(box_app):
     app = box_app
     app.views.exercise.progress.update("05-ingurune-argia", 1, solved=True, hints=1)
-    assert wait_until(app, lambda: len(app.deck.lessons) == len(app.deck.paths), 60)
+    assert wait_until(app, lambda: len(app.session.deck.lessons) == len(app.session.deck.paths), 60)
     goto(app, "01-argiztatzea")
-    point(app, 30, 10)  # the menu bar's first menu: Ikasgaia
+    point(app, *mid(app.widgets.rects["menu.lesson"]))  # the menu bar's Lesson menu
     press(app)
     assert wait_until(app, lambda: "menu.exercises" in app.widgets.rects, 5)
     point(app, *mid(app.widgets.rects["menu.exercises"]))  # its overview opens on hover
     assert wait_until(app, lambda: "exercise.overview" in app.widgets.values, 5)
     solved, total = app.widgets.values["exercise.overview"]
-    assert solved == 1 and total == sum(len(le.exercises) for le in app.deck.lessons.values())
+    lessons = app.session.deck.lessons.values()
+    assert solved == 1 and total == sum(len(le.exercises) for le in lessons)
     wid = "exercise.menu.03-gouraud-eskaneatzea.2"
     assert wait_until(app, lambda: wid in app.widgets.rects, 5)
     point(app, *mid(app.widgets.rects[wid]))
     press(app)
-    assert app.lesson.slug == "03-gouraud-eskaneatzea"
+    assert app.session.lesson.slug == "03-gouraud-eskaneatzea"
     assert app.widgets.values["exercise.shown"] == ("03-gouraud-eskaneatzea", 2, "predict")
 
 

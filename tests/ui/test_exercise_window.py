@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = textwrap.dedent(r"""
     import json, subprocess, sys, time
     from pathlib import Path
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu
     from app.ui.exercise import Progress
     from tests.ui import window_steps as steps
 
@@ -43,7 +43,7 @@ SCRIPT = textwrap.dedent(r"""
         return steps.wait(app, cond, timeout)
 
     def settle():
-        app.wait_cpu(30)
+        wait_cpu(app, 30)
         wait(lambda: app.views.exercise.idle, 60)
         pump(4)
 
@@ -75,8 +75,8 @@ SCRIPT = textwrap.dedent(r"""
         pump(4)
 
     def goto(stem, n=1):
-        app.goto(next(i for i, p in enumerate(app.deck.paths) if p.stem == stem))
-        app.views.exercise.select(app.lesson, n)
+        app.do("goto", next(i for i, p in enumerate(app.session.deck.paths) if p.stem == stem))
+        app.views.exercise.select(app.session.lesson, n)
         app.ui.open_panels.add("lesson")
         pump(3)
         settle()
@@ -91,7 +91,8 @@ SCRIPT = textwrap.dedent(r"""
     log["choose_wrong"] = state()
     click("exercise.option.2")
     log["choose_right"] = state()
-    log["choose_feedback"] = app.views.exercise.verdict(app.lesson, app.lesson.exercises[0]
+    lesson = app.session.lesson
+    log["choose_feedback"] = app.views.exercise.verdict(lesson, lesson.exercises[0]
                                                        ).lines("eu")[0]
 
     # a predict: the ambient light's colour (05), typed into the field, Return
@@ -112,7 +113,7 @@ SCRIPT = textwrap.dedent(r"""
     log["match_start"] = state()
     for attempt in range(4):
         x0, y0, x1, y1 = reach("material.shininess", "window.edit")
-        m = app.scene.objects[0].material.shininess
+        m = app.session.scene.objects[0].material.shininess
         want = 40.0 if attempt == 0 else 40.0 + (40.0 - m) * 0.9  # nudge towards it
         gx = x0 + (x1 - x0) * m / 128.0  # the grab: where the value is
         tx = x0 + (x1 - x0) * min(max(want, 0), 128) / 128.0
@@ -124,9 +125,9 @@ SCRIPT = textwrap.dedent(r"""
             move(gx + (tx - gx) * k / 6, y)
         subprocess.run([X, "mouseup", "1"], check=True)
         pump(3)
-        if abs(app.scene.objects[0].material.shininess - 40.0) <= 3:
+        if abs(app.session.scene.objects[0].material.shininess - 40.0) <= 3:
             break
-    log["shininess"] = app.scene.objects[0].material.shininess
+    log["shininess"] = app.session.scene.objects[0].material.shininess
     settle()
     log["match"] = state()
 
@@ -140,7 +141,7 @@ SCRIPT = textwrap.dedent(r"""
     shown = app.widgets.values.get("exercise.hover.target", {})
     log["hover"] = {"pixel": list(shown.get("pixel", ())), "rgba8": list(shown.get("rgba8") or ()),
                     "rows": [list(r) for r in shown.get("rows", [])]}
-    ex = app.lesson.exercises[0]
+    ex = app.session.lesson.exercises[0]
     from app.core.scene_io import scene_to_toml
     target = Path(sys.argv[1]) / "target.toml"
     target.write_text('[lesson]\ntitle = "target"\n' + scene_to_toml(ex.target), encoding="utf-8")

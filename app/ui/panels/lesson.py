@@ -3,7 +3,9 @@
 
 The exercises, at the top where they stay in sight (presentation too): the box of
 panels/exercise_box.py, with the task, what the student answers with, the feedback and the
-staged hints; the lecture's text below.
+staged hints; the lecture's text below. In presentation the navigation is on one line (the
+lessons' list is in the Lesson menu) and the box starts folded to its header, so that the
+lesson's pictures and their buttons are in the short strip; one click opens it.
 
 The lesson's pictures, when it compares variants: its reference picture (the variants side
 by side, lessons/NN-slug.png), which is what the text's "left" and "right" speak of, each
@@ -15,9 +17,14 @@ or ("scene", Scene) (the exercise box: a starting scene, a solution)."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from imgui_bundle import imgui
 
+from ...analysis.reference import GAP
+from ...core.frame import read_png
 from ..state import PanelContext
+from ..views import ImageTexture
 from . import exercise_box
 from .markdown import Markdown
 
@@ -26,6 +33,43 @@ PICTURE_MAX_H = 200.0  # the two pictures side by side, at most this tall
 PICTURE_MIN_H = 64.0  # and at least this, the panel scrolling when it is short
 BUTTONS_BESIDE_W = 260.0  # room right of the lesson's picture for its variants' buttons
 _SHOWN: dict[int, object] = {}  # the lesson each panel window last showed (its scroll)
+
+
+def exercise_view(vs, lesson, scene):
+    """What the lesson panel's exercise box shows of the view set's box (app/ui/exercise.py)
+    for `scene`; None without exercises."""
+    if lesson is None or not lesson.exercises:
+        return None
+    return exercise_box.ExerciseFrame(vs.exercise, lesson, scene)
+
+
+class LessonPicture:
+    """The lesson's reference picture (lessons/NN-slug.png: its variants side by side,
+    scripts/make_references.py) in a texture, read once per lesson."""
+
+    def __init__(self, ctx, retired=None):
+        self.tex = ImageTexture(ctx, retired=retired)
+        self._of = None  # the lesson whose picture is in tex
+
+    def get(self, lesson) -> ImageTexture | None:
+        """The texture, or None when the lesson has no variants or no such picture beside
+        it (a PNG of another size there is not taken for one)."""
+        if lesson is None or not lesson.variants or lesson.path is None:
+            return None
+        if self._of is not lesson:
+            self._of = lesson
+            self.tex.has_image = False
+            n, (w, h) = len(lesson.variants), lesson.size
+            try:
+                rgba, _ = read_png(Path(lesson.path).with_suffix(".png"))
+            except (OSError, ValueError):
+                return None
+            if rgba.shape[:2] == (h, n * w + (n - 1) * GAP):
+                self.tex.upload(rgba)
+        return self.tex if self.tex.has_image else None
+
+    def release(self) -> None:
+        self.tex.release()
 
 
 def lesson_title(lesson, lang: str) -> str:
