@@ -155,13 +155,13 @@ def test_hovering_the_target_reads_the_target_scenes_own_record(box_app):
     ex = app.session.lesson.exercises[0]
     reach(app, "exercise.picture.target")
     x0, y0, x1, y1 = app.widgets.rects["exercise.picture.target"]
-    # the pointer over (150, 170) of the target, on the floor inside its cone; the window
+    # the pointer over (160, 150) of the target, on the floor inside its cone; the window
     # takes whole pixels, so the pixel looked at is the one under that whole pixel
-    mx = round(x0 + 150.5 / ex.size[0] * (x1 - x0))
-    my = round(y0 + 170.5 / ex.size[1] * (y1 - y0))
+    mx = round(x0 + 160.5 / ex.size[0] * (x1 - x0))
+    my = round(y0 + 150.5 / ex.size[1] * (y1 - y0))
     px = int((mx - x0) / (x1 - x0) * ex.size[0])
     py = int((my - y0) / (y1 - y0) * ex.size[1])
-    assert abs(px - 150) <= 2 and abs(py - 170) <= 2
+    assert abs(px - 160) <= 2 and abs(py - 150) <= 2
     app.window.dispatch_event("on_mouse_motion", mx, app.window.height - my, 0, 0)
     assert wait_until(app, lambda: "rows" in app.widgets.values.get("exercise.hover.target",
                                                                      {}))
@@ -172,6 +172,7 @@ def test_hovering_the_target_reads_the_target_scenes_own_record(box_app):
     rows = dict((name.strip(), value) for name, value in shown["rows"])
     t = rec.top.lighting.lights[0]
     assert rows["c_spot0"] == f"{t.c_spot:.4g}" and rows["-l·s_dir0"] == f"{t.spot_cos:.4g}"
+    assert t.c_spot > 0.3  # inside the target's narrower cone
 
 
 def test_a_predict_is_typed_checked_and_its_computation_shown(box_app):

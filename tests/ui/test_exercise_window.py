@@ -136,7 +136,7 @@ SCRIPT = textwrap.dedent(r"""
     click("exercise.target")
     settle()
     x0, y0, x1, y1 = reach("exercise.picture.target")
-    move(x0 + (x1 - x0) * 0.47, y0 + (y1 - y0) * 0.66)  # on the floor, in the cone
+    move(x0 + (x1 - x0) * 0.502, y0 + (y1 - y0) * 0.588)  # the floor, in the target's cone
     wait(lambda: "rows" in app.widgets.values.get("exercise.hover.target", {}), 30)
     shown = app.widgets.values.get("exercise.hover.target", {})
     log["hover"] = {"pixel": list(shown.get("pixel", ())), "rgba8": list(shown.get("rgba8") or ()),
@@ -190,4 +190,4 @@ def test_each_kind_is_solved_through_a_real_window_and_the_target_reads_as_inspe
     light = inspected["fragments"][-1]["lighting"]["lights"][0]
     for key, name in (("c_spot", "c_spot0"), ("spot_cos", "-l·s_dir0"), ("n_dot_l", "n·l0")):
         assert rows[name] == f"{light[key]:.4g}", (name, rows[name], light[key])
-    assert inspected["fragments"][-1]["object"] == "lurzorua"
+    assert inspected["fragments"][-1]["object"] == "lurzorua" and light["c_spot"] > 0.3
