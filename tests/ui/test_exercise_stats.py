@@ -14,7 +14,7 @@ from tests.ui.conftest import show, sphere_scene, stats_of, wait_cpu, wait_until
 
 
 def test_the_stats_panel_shows_the_live_error_and_plots_the_frame_times(app):
-    assert app.implot_ctx is not None
+    assert app.gui.implot_ctx is not None
     assert implot.get_current_context() is not None
     show(app, sphere_scene(), {"stats", "shading"})
     assert wait_cpu(app)
