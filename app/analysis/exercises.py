@@ -32,7 +32,11 @@ from typing import Any
 import numpy as np
 
 from ..core import exercise as exm
+from ..core.frame import read_png
 from ..core.model import Scene
+from ..core.scene_io import scene_from_dict, scene_to_dict
+from ..sweep import SweepError, SweepSet, _walk, parse_key_path  # its key-path walk, reused
+from .metrics import silhouette_band
 from .reference import kept_renderer
 
 _lock = threading.RLock()
@@ -89,8 +93,6 @@ def picture(ex: exm.Exercise) -> np.ndarray:
 def target_picture(ex: exm.MatchExercise) -> tuple[np.ndarray, np.ndarray | None]:
     """A match exercise's target (H, W, 4 uint8) and, for a target scene, its silhouette
     band (None for a target image)."""
-    from ..core.frame import read_png  # noqa: PLC0415  (PNG reading only for target images)
-    from .metrics import silhouette_band  # noqa: PLC0415
 
     if ex.target is not None:
         f = frame(ex.target, ex.size)
@@ -106,8 +108,6 @@ def apply_sets(scene: Scene, sets, source: str = "--set") -> Scene:
     """`scene` with each (key, value) put at its key path, left to right, read back by the
     lesson loader (LessonError on a bad value, SweepError on a path that leads nowhere).
     `objects = [2, 0, 1]` (a list of indices) draws the objects in that order."""
-    from ..core.scene_io import scene_from_dict, scene_to_dict  # noqa: PLC0415
-    from ..sweep import SweepError, SweepSet, _walk, parse_key_path  # noqa: PLC0415
 
     data = scene_to_dict(scene)
     for key, value in sets:
@@ -131,8 +131,6 @@ def apply_sets(scene: Scene, sets, source: str = "--set") -> Scene:
 
 def scene_value(scene: Scene, key: str) -> Any:
     """The value at a key path of `scene` (as scene_to_dict writes it)."""
-    from ..core.scene_io import scene_to_dict  # noqa: PLC0415
-    from ..sweep import SweepSet, _walk, parse_key_path  # noqa: PLC0415
 
     data = scene_to_dict(scene)
     steps = parse_key_path(key)
@@ -233,7 +231,6 @@ def _name(scene: Scene, i: int, lang: str) -> str:
 
 def judge_match(ex: exm.MatchExercise, scene: Scene) -> Verdict:
     """The cpu render of `scene` against the target, RGB, away from silhouettes."""
-    from .metrics import silhouette_band  # noqa: PLC0415
 
     target, target_band = target_picture(ex)
     h, w = target.shape[:2]

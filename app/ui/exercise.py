@@ -34,7 +34,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis import exercises as judge
+from ..analysis.metrics import colormap
+from ..core.exercise import AnswerError, parse_numbers
+from ..core.lesson import toml_key
 from ..core.model import Scene
+from ..core.output import atomic_write_text
+from .config import config_path
+from .views import ImageTexture
 
 PRIORITY = ("record", "picture", "predict", "match")
 KEEP = {"record": 24, "picture": 12, "predict": 8, "match": 1}
@@ -44,7 +51,6 @@ KEEP = {"record": 24, "picture": 12, "predict": 8, "match": 1}
 
 
 def progress_path() -> Path:
-    from .config import config_path  # noqa: PLC0415
 
     return config_path().with_name("exercises.toml")
 
@@ -96,7 +102,6 @@ class Progress:
         self.save()
 
     def dumps(self) -> str:
-        from ..core.lesson import toml_key  # noqa: PLC0415
 
         out = ["# Argitasuna: the exercises you solved and the hints you used (the viewer "
                "writes it)"]
@@ -110,7 +115,6 @@ class Progress:
     def save(self) -> None:
         if self.path is None:
             return
-        from ..core.output import atomic_write_text  # noqa: PLC0415
 
         try:
             atomic_write_text(self.path, self.dumps())
@@ -201,7 +205,6 @@ def difference_picture(target: np.ndarray, attempt: np.ndarray, mask: np.ndarray
                        worst) -> np.ndarray:
     """Where a match is off: the target dimmed to a third, the pixels over the tolerance in
     the heat map's colours (red to yellow as the error grows), the worst one in cyan."""
-    from ..analysis.metrics import colormap  # noqa: PLC0415
 
     base = (target[..., :3].astype(np.float32) * 0.33).astype(np.uint8)
     diff = np.abs(target[..., :3].astype(np.int32) - attempt[..., :3].astype(np.int32)).max(2)
@@ -242,7 +245,6 @@ class MatchCheck:
 
 class ExerciseBox:
     def __init__(self, ctx=None, retired=None, progress: Path | None | bool = True):
-        from .views import ImageTexture  # noqa: PLC0415
 
         self.work = Work()
         self.ctx = ctx
@@ -307,10 +309,9 @@ class ExerciseBox:
         self.work.ask("match", (id(ex), scene), lambda: self._judge(ex, scene))
 
     def _judge(self, ex, scene) -> MatchCheck:
-        from ..analysis.exercises import judge_match, target_picture  # noqa: PLC0415
 
-        v = judge_match(ex, scene)
-        target = target_picture(ex)[0]
+        v = judge.judge_match(ex, scene)
+        target = judge.target_picture(ex)[0]
         return MatchCheck(ex, scene, v, difference_picture(target, v.attempt, v.mask, v.worst))
 
     def match_check(self, lesson, scene: Scene) -> MatchCheck | None:
@@ -334,18 +335,16 @@ class ExerciseBox:
 
     @staticmethod
     def _target(ex):
-        from ..analysis.exercises import target_picture  # noqa: PLC0415
 
-        return _opaque(target_picture(ex)[0])
+        return _opaque(judge.target_picture(ex)[0])
 
     def want_picture(self, ex) -> None:
         self.work.ask("picture", ("scene", id(ex)), lambda: self._picture(ex))
 
     @staticmethod
     def _picture(ex):
-        from ..analysis.exercises import picture  # noqa: PLC0415
 
-        return picture(ex)
+        return judge.picture(ex)
 
     def picture_failure(self, ex, which: str) -> str | None:
         got = self.work.get("picture", (which, id(ex)))
@@ -373,9 +372,8 @@ class ExerciseBox:
         key = (which, id(ex), int(x), int(y))
         got = self.work.get("record", key)
         if got is None:
-            from ..analysis.exercises import record  # noqa: PLC0415
 
-            self.work.ask("record", key, lambda: record(scene, ex.size, x, y,
+            self.work.ask("record", key, lambda: judge.record(scene, ex.size, x, y,
                                                         "target" if which == "target"
                                                         else "attempt"))
             return None
@@ -386,8 +384,6 @@ class ExerciseBox:
     def answer(self, lesson, ex, text: str):
         """A predict's text (judged on the thread: its verdict comes with poll) or a
         choose's option (judged now). Returns an error line for text that cannot be read."""
-        from ..analysis import exercises as judge  # noqa: PLC0415
-        from ..core.exercise import AnswerError, parse_numbers  # noqa: PLC0415
 
         k = self.key(lesson, ex)
         try:

@@ -127,18 +127,18 @@ MODIFIED_NOTE = {"eu": "*Ikasgai honen bertsio aldatua, ikustailean gordea.*",
 LEFT_OUT = {"eu": "*Kopia honek ez ditu {name} ikasgaiaren {what}: ireki hura haientzat.*",
             "en": "*This copy leaves out the {what} of the lesson {name}: open that lesson "
                   "for them.*"}
-PARTS = {"eu": ("irudiak ({n} aldaera)", "ariketa", " eta "),
-         "en": ("pictures ({n} variants)", "exercise", " and ")}
+PARTS = {"eu": ("irudiak ({n} aldaera)", "ariketak", " eta "),
+         "en": ("pictures ({n} variants)", "exercises", " and ")}
 
 
 def left_out(lesson, lang: str) -> str:
     """The sentence that says which parts of `lesson` a saved copy does not carry (its
-    variants, the pictures its text speaks of, and its exercise): "" when none."""
+    variants, the pictures its text speaks of, and its exercises): "" when none."""
     pictures, exercise, joint = PARTS[lang]
     parts = []
     if lesson.variants:
         parts.append(pictures.format(n=len(lesson.variants)))
-    if lesson.exercise is not None:
+    if lesson.exercises:
         parts.append(exercise)
     if not parts:
         return ""

@@ -17,8 +17,6 @@ from pathlib import Path
 
 import pytest
 
-from tests.ui.test_xvfb import xvfb_display  # noqa: F401  (the fixture: an Xvfb of our own)
-
 ROOT = Path(__file__).resolve().parents[2]
 
 SCRIPT = textwrap.dedent(r"""
@@ -158,7 +156,7 @@ SCRIPT = textwrap.dedent(r"""
 
 
 def test_each_kind_is_solved_through_a_real_window_and_the_target_reads_as_inspect(
-        xvfb_display, tmp_path):  # noqa: F811
+        xvfb_display, tmp_path):  # xvfb_display: tests/ui/conftest.py, an Xvfb of our own
     if shutil.which("xdotool") is None:
         pytest.skip("xdotool is not installed (setup.sh --test installs it)")
     env = dict(os.environ, DISPLAY=xvfb_display)

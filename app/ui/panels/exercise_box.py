@@ -27,8 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 from imgui_bundle import imgui
 
+from ...analysis import exercises as judge
 from ..i18n import strings
 from ..state import PanelContext
+from .inspector import rgba8, term_lines
 
 GREEN = (0.45, 0.9, 0.45, 1.0)
 AMBER = (1.0, 0.7, 0.35, 1.0)
@@ -231,7 +233,6 @@ def _pixel_tooltip(pc, which: str, f, ex, pixel, picture: np.ndarray | None,
                    rows: bool) -> None:
     """The hovered pixel's value and (rows) the record's rows, in a tooltip; recorded in
     w.values["exercise.hover.<which>"] for the tests."""
-    from .inspector import rgba8, term_lines  # noqa: PLC0415
 
     x, y = pixel
     value = picture[y, x] if picture is not None else None
@@ -328,8 +329,6 @@ def _tol(x: float) -> str:
 
 
 def _predict(pc, f: ExerciseFrame, ex, md) -> None:
-    from ...analysis.exercises import given_values  # noqa: PLC0415
-    from .inspector import term_lines  # noqa: PLC0415
 
     w, ui, box, lesson = pc.w, pc.ui, f.box, f.lesson
     box.want_picture(ex)
@@ -348,7 +347,7 @@ def _predict(pc, f: ExerciseFrame, ex, md) -> None:
             imgui.text_disabled(t(pc, "computing"))
         else:
             try:
-                given = given_values(ex)
+                given = judge.given_values(ex)
             except ValueError as e:
                 given = [("?", str(e))]
             _rows_table([(f"  {s}", v) for s, v in given], "exercise.given")
@@ -463,7 +462,6 @@ def _hints(pc, f: ExerciseFrame, ex, md) -> None:
 
 
 def _solution(pc, f: ExerciseFrame, ex, md) -> tuple | None:
-    from ...analysis import exercises as judge  # noqa: PLC0415
 
     box, lesson, ui, w = f.box, f.lesson, pc.ui, pc.w
     done = box.progress.get(lesson.slug, ex.number)

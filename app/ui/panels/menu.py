@@ -15,6 +15,7 @@ from imgui_bundle import imgui
 
 from .. import actions as table
 from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
+from .exercise_box import overview_menu
 from .lesson import lesson_title
 
 
@@ -65,8 +66,6 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
             if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
                 actions.append(("goto", i))
         if exercises is not None:  # every exercise: solved, hints used (the exercise box)
-            from .exercise_box import overview_menu  # noqa: PLC0415
-
             actions += overview_menu(pc, deck, exercises)
         imgui.separator()
         for name in ("prev", "next", "reset", "undo", "redo"):
