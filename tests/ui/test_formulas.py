@@ -543,7 +543,7 @@ def test_the_inspector_shows_a_gouraud_pixel_as_vertex_colours_and_the_scanline(
         return tr(key, "en", **f)
 
     gouraud = {name.strip(): v for name, v in term_lines(_lesson03_record("gouraud"), en)}
-    assert {"i_tot,1", "I_1", "I_a", "I_b", "I_p", "x_a (12)", "x_b (13)", "ΔI"} <= set(gouraud)
+    assert {"i_tot,1", "I_1", "I_a", "I_b", "I_p", "x_a (1-2)", "x_b (1-3)", "ΔI"} <= set(gouraud)
     assert not any("i_diff" in name or name == "n" for name in gouraud)
     record = _lesson03_record("gouraud")
     s = record.top.scanline

@@ -92,8 +92,8 @@ def _scanline_rows(f, tr) -> list[tuple[str, str]]:
         rows.append((f"  (x_{k + 1}, y_{k + 1})", vec((s.x[k], s.y[k]))))
     a0, a1 = s.edge_a
     rows += [("y_s", num(s.y_s)),
-             (f"x_a ({a0}{a1})", num(s.x_a)), (f"{q}_a", vec(s.i_a)),
-             ("x_b (13)", num(s.x_b)), (f"{q}_b", vec(s.i_b)),
+             (f"x_a ({a0}-{a1})", num(s.x_a)), (f"{q}_a", vec(s.i_a)),
+             ("x_b (1-3)", num(s.x_b)), (f"{q}_b", vec(s.i_b)),
              ("x_p", num(s.x_p)), (f"{q}_p", vec(s.i_p)),
              (f"Δ{q}", vec(s.d_i)),
              (tr("insp_steps").format(n=s.steps, x=num(s.x_start)), vec(s.i_stepped))]
