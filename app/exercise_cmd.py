@@ -47,12 +47,19 @@ LATEX = [  # the lessons' LaTeX as a terminal shows it
 ]
 
 
+def _frac(m: re.Match) -> str:
+    """\\frac{a}{b} as a/b, with parentheses only around a sum or product: 1/(y_1 - y_2)."""
+    def group(x: str) -> str:
+        return x if re.fullmatch(r"[\w.]+", x.strip()) else f"({x})"
+    return f"{group(m[1])}/{group(m[2])}"
+
+
 def plain(text: str) -> str:
     """A lesson's Markdown and LaTeX as plain text for a terminal (inline maths kept in the
     lecture's symbols: $\\mathbf{m}_{diff}$ -> m_diff)."""
     out = text.strip()
     for pattern, repl in LATEX:
-        out = re.sub(pattern, repl, out)
+        out = re.sub(pattern, _frac if pattern.startswith(r"\\frac") else repl, out)
     # Markdown's paragraphs: lines joined, a blank line between; items and code kept apart
     paragraphs = []
     for para in re.split(r"\n\s*\n", out):
