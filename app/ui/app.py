@@ -8,7 +8,7 @@ One frame (`step`):
   1. pyglet's events: imgui's input; a key in the action table (app/ui/actions.py) runs its
      action (`do`)
   2. finished cpu / fixed frames from their worker threads go into their textures, and
-     the exercise's judgement (app/ui/exercise.py) with its target and attempt pictures
+     the exercise box's pictures, records and judgements (app/ui/exercise.py)
   3. imgui builds the panels; a panel returns a new Scene when the user edits it
   4. a changed Scene goes to the workers at once (and to the exercise's judge when the
      lesson has an exercise), and the gpu view redraws it now, so the edit is in the gpu
@@ -133,6 +133,9 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
         print(f"argitasuna: {e}", file=sys.stderr)
         store.close()
         return 2
+    if problem:
+        app.say(problem)
+    problem = app.views.exercise.use_progress_file()  # the student's exercises.toml
     if problem:
         app.say(problem)
     for sig in (signal.SIGTERM, signal.SIGHUP):  # a logout: as Ctrl+Q, nothing lost
@@ -293,6 +296,8 @@ class ViewerApp:
             s.scene = with_point(s.scene, args[0])
             self.say(ui.tr("acc_picked", shading=ui.tr(args[0][0]),
                            tess=label(s.scene, args[0][1])))
+        elif name == "scene":  # the exercise box: a starting scene, a solution; undoable
+            s.scene = args[0]
         elif name == "open":
             notes = s.open_file(args[0])
             self._follow_lesson()
@@ -555,7 +560,7 @@ class ViewerApp:
             self._close_popups = False
             imgui.internal.close_popup_to_level(0, True)
         top, asked = menu.draw(pc, s.deck, bool(getattr(self.window, "fullscreen", False)),
-                               s.recent)
+                               s.recent, self.views.exercise)
         w, h = self.window.get_size()
         visible = self.visible_views()
         aspect, lesson_size = 1.0, None
