@@ -509,14 +509,15 @@ def test_the_formula_falls_back_to_plain_text_without_the_typesetter():
 def test_the_lesson_loader_names_the_viewers_panels_and_formulas():
     """A lesson's `panels` and `formula` lists are validated against app.core.lesson's
     PANELS and FORMULAS; the viewer draws EDIT_PANELS, INFO_PANELS and formulas.PARTS.
-    They must name the same things (the statistics panel is the viewer's own: no lesson
-    opens it)."""
+    They must name the same things (the statistics and accuracy panels are the viewer's
+    own: no lesson opens them)."""
     from app.core import lesson  # noqa: PLC0415
     from app.ui import state  # noqa: PLC0415
 
     assert set(lesson.FORMULAS) == set(fm.PARTS)
     assert len(lesson.FORMULAS) == len(fm.PARTS)
-    assert set(lesson.PANELS) == set(state.EDIT_PANELS + state.INFO_PANELS) - {"stats"}
+    assert set(lesson.PANELS) == set(state.EDIT_PANELS + state.INFO_PANELS) - {"stats",
+                                                                                "accuracy"}
     assert set(fm.DEFAULT_PARTS) <= set(fm.PARTS)
 
 
