@@ -108,6 +108,14 @@ class AccuracyPanel:
         mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         w.rects["accuracy.plot"] = (mn.x, mn.y, mx.x, mx.y)
         if hovered is not None:
+            # above the point, towards the plot's middle: the points that matter, the front's
+            # low errors, are below and to the side of any point
+            mouse = imgui.get_mouse_pos()
+            right = mouse.x > (mn.x + mx.x) / 2
+            pad = 0.6 * imgui.get_font_size()
+            imgui.set_next_window_pos(imgui.ImVec2(mouse.x + (-pad if right else pad),
+                                                   mouse.y - pad), imgui.Cond_.always,
+                                      imgui.ImVec2(1.0 if right else 0.0, 1.0))
             imgui.set_tooltip(self._tooltip(pc, hovered, status.own))
             if imgui.is_mouse_clicked(imgui.MouseButton_.left):
                 picked = hovered.key
