@@ -691,9 +691,10 @@ def describe(p: Point, renderer: str) -> str:
 def front_lines(result: Result, error: str = "p99") -> list[str]:
     """What the command prints: the scene's own point and each renderer's front."""
     ref = result.reference
+    finest = "its own resolution" if ref.finest == "—" else ref.finest
     out = [("reference: the exact surfaces, ray cast" if ref.exact else
             f"reference: no exact surface ({ref.why}: {ref.detail}); the finest Phong "
-            f"image ({ref.finest}) is used instead, so it has no error by construction")]
+            f"image ({finest}) is used instead, so it has no error by construction")]
     mine = result.own
     for renderer in RENDERERS:
         fr = front(result.points, renderer, error)

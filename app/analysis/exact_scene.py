@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -69,7 +70,7 @@ def exact_support(scene: Scene) -> tuple[str, str]:
     for obj in scene.objects:
         name = obj.name or obj.mesh
         if obj.mesh not in MESHES:
-            return "obj", name
+            return "obj", Path(obj.mesh).name  # the file (the object may keep another name)
         if obj.mesh not in EXACT_MESHES:
             return "mesh", name
         if obj.blend is not None:

@@ -127,3 +127,20 @@ def test_a_click_on_a_point_puts_it_in_the_views_and_ctrl_z_takes_it_back(app):
     assert app.session.scene == before
     app.step()
     assert app.accuracy_status.own == keys[0]
+
+
+def test_the_panel_says_when_there_is_no_exact_surface_and_what_it_uses_instead():
+    from app.ui.panels.accuracy import reference_line  # noqa: PLC0415
+    from app.ui.panels.widgets import Widgets  # noqa: PLC0415
+    from app.ui.state import PanelContext, UiState  # noqa: PLC0415
+
+    obj = ac.ReferenceInfo(False, "obj", "kuboa.obj", "—")
+    blend = ac.ReferenceInfo(False, "blend", "kristala", "esfera 256×128")
+    eu, en = (PanelContext(Widgets(), UiState(lang=lang)) for lang in ("eu", "en"))
+    assert reference_line(eu, obj) == (
+        "Ez dago gainazal zehatzik (kuboa.obj OBJ fitxategi bat da): erreferentzia Phong "
+        "irudirik finena da (bere bereizmenean); Phong puntu horrek, beraz, ez du errorerik.")
+    assert "no exact surface (kristala is drawn with blending)" in reference_line(en, blend)
+    assert "the finest Phong image (esfera 256×128)" in reference_line(en, blend)
+    assert reference_line(en, ac.ReferenceInfo(True), short=True).startswith(
+        "Reference: the exact surfaces")

@@ -206,6 +206,7 @@ STRINGS: dict[str, str] = {
                            "lit in float64 (not rounded to 8 bits).",
     "acc_reference_finest": "No exact surface ({why}): the reference is the finest Phong image "
                             "({finest}), so that Phong point has no error.",
+    "acc_own_resolution": "at its own resolution",
     "acc_why_obj": "{name} is an OBJ file",
     "acc_why_mesh": "{name}: that mesh's exact surface is not known",
     "acc_why_blend": "{name} is drawn with blending",

@@ -209,6 +209,7 @@ STRINGS: dict[str, str] = {
                            "jaurtita, float64-n argiztatuta (8 bitetan biribildu gabe).",
     "acc_reference_finest": "Ez dago gainazal zehatzik ({why}): erreferentzia Phong irudirik "
                             "finena da ({finest}); Phong puntu horrek, beraz, ez du errorerik.",
+    "acc_own_resolution": "bere bereizmenean",
     "acc_why_obj": "{name} OBJ fitxategi bat da",
     "acc_why_mesh": "{name}: sare horren gainazal zehatza ez da ezagutzen",
     "acc_why_blend": "{name} nahasketarekin marrazten da",

@@ -49,7 +49,8 @@ def reference_line(pc: PanelContext, ref: accuracy.ReferenceInfo | None,
     if ref.exact:
         return pc.tr("acc_reference_exact_short" if short else "acc_reference_exact")
     why = pc.tr(f"acc_why_{ref.why}", name=ref.detail)
-    return pc.tr("acc_reference_finest", why=why, finest=ref.finest)
+    finest = pc.tr("acc_own_resolution") if ref.finest == "—" else ref.finest
+    return pc.tr("acc_reference_finest", why=why, finest=finest)
 
 
 def progress_line(pc: PanelContext, status) -> str:
