@@ -34,7 +34,13 @@ from pathlib import Path
 
 
 class WorkerError(RuntimeError):
-    """The worker process failed, or an exception was raised in it (its class name first)."""
+    """The worker process failed, or an exception was raised in it (its class name first).
+    `name` and `detail`: the child's exception's class name and message ("" if it died)."""
+
+    def __init__(self, message: str, name: str = "", detail: str = ""):
+        super().__init__(message)
+        self.name = name
+        self.detail = detail
 
 
 def _package_root() -> str:
@@ -59,10 +65,15 @@ class Worker:
     """One child process (`python -m module`) with one renderer for its lifetime. Calls
     come from one thread at a time."""
 
-    def __init__(self, module: str, what: str, env: dict[str, str] | None = None) -> None:
+    def __init__(self, module: str, what: str, env: dict[str, str | None] | None = None
+                 ) -> None:
         self.what = what  # for messages: "the fixed-function worker"
         child_env = dict(os.environ)
-        child_env.update(env or {})
+        for key, value in (env or {}).items():  # None: not passed on (the child chooses)
+            if value is None:
+                child_env.pop(key, None)
+            else:
+                child_env[key] = value
         child_env["PYTHONPATH"] = os.pathsep.join(
             p for p in (_package_root(), child_env.get("PYTHONPATH")) if p
         )
@@ -89,7 +100,7 @@ class Worker:
             raise WorkerError(f"{self.what} died: {error}") from error
         if reply[0] == "ok":
             return reply[1]
-        raise WorkerError(f"{reply[1]}: {reply[2]}")
+        raise WorkerError(f"{reply[1]}: {reply[2]}", reply[1], reply[2])
 
     def close(self) -> None:
         self._finalizer()

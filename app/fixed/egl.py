@@ -1,4 +1,6 @@
-"""A headless OpenGL compatibility-profile context on Mesa, through PyOpenGL and EGL.
+"""A headless OpenGL compatibility-profile context on Mesa, through PyOpenGL and EGL: the
+fixed renderer's first way to a context (`context.py`; the next is `window.py`). Imported
+only where libEGL loads (`binding.egl_loads`): PyOpenGL's EGL module fails without it.
 
 The fixed renderer needs the legacy API (glLight, glMaterial, glFog, ...), which only a
 compatibility-profile context has. moderngl gives core profiles, so this module makes its own:
@@ -7,7 +9,8 @@ compatibility-profile context has. moderngl gives core profiles, so this module 
     eglBindAPI(EGL_OPENGL_API); a 1x1 pbuffer; a context with no profile attributes
     -> "4.5 (Compatibility Profile) Mesa"
 
-and draws into a framebuffer object (RGBA8 colour, 24-bit depth) of any size.
+and draws into a framebuffer object (RGBA8 colour, 24-bit depth) of any size
+(`offscreen.py`).
 
 PyOpenGL picks its platform once, when `OpenGL` is first imported, from PYOPENGL_PLATFORM.
 Importing this module sets it to "egl" if it is unset, and refuses (PlatformError) when
@@ -29,17 +32,15 @@ import os
 import sys
 from collections.abc import Iterator
 
-from .binding import platform_name, platform_reaches_egl, pyopengl_major
+from .binding import (
+    ContextError,
+    PlatformError,
+    platform_name,
+    platform_reaches_egl,
+    pyopengl_major,
+)
 
 EGL_PLATFORM_SURFACELESS_MESA = 0x31DD
-
-
-class PlatformError(RuntimeError):
-    """PyOpenGL is (or will be) bound to a platform other than EGL in this process."""
-
-
-class ContextError(RuntimeError):
-    """No compatibility-profile EGL context could be made, or made current."""
 
 
 def _check_platform() -> None:
@@ -68,8 +69,10 @@ def _check_platform() -> None:
 _check_platform()
 
 import OpenGL.platform  # noqa: E402  (PYOPENGL_PLATFORM must be set first)
-from OpenGL import EGL, GL  # noqa: E402
+from OpenGL import EGL  # noqa: E402
 from OpenGL.EGL.EXT.platform_base import eglGetPlatformDisplayEXT  # noqa: E402
+
+from .offscreen import Offscreen  # noqa: E402  (loads OpenGL.GL: after the platform, too)
 
 
 def _egl_error(what: str) -> ContextError:
@@ -81,8 +84,10 @@ def _attribs(*pairs: int):
     return (EGL.EGLint * len(values))(*values)
 
 
-class FixedContext:
+class FixedContext(Offscreen):
     """One compatibility-profile context and an offscreen framebuffer sized on demand."""
+
+    label = "EGL"
 
     def __init__(self) -> None:
         self.context = self.surface = None
@@ -136,11 +141,7 @@ class FixedContext:
         self._depth_level = 0
         with self.current():
             self._check_platform_sees_it()
-            self.version = GL.glGetString(GL.GL_VERSION).decode()
-            self.renderer = GL.glGetString(GL.GL_RENDERER).decode()
-            self.extensions = set(GL.glGetString(GL.GL_EXTENSIONS).decode().split())
-        if "Compatibility" not in self.version and not self.version.startswith(("2.", "3.0")):
-            raise ContextError(f"not a compatibility profile: {self.version}")
+            self._read_info()
 
     def _check_platform_sees_it(self) -> None:
         """PyOpenGL routes GL calls by the context its platform reports as current: it must
@@ -190,40 +191,6 @@ class FixedContext:
                 pass  # e.g. a context its owner destroyed while it was current
         EGL.eglMakeCurrent(self.display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
 
-    def framebuffer(self, size: tuple[int, int]) -> None:
-        """Bind an RGBA8 + DEPTH_COMPONENT24 framebuffer of `size` (call while current)."""
-        if self.size != size:
-            self._delete_framebuffer()
-            w, h = size
-            self._color, self._depth = (int(r) for r in GL.glGenRenderbuffers(2))
-            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self._color)
-            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_RGBA8, w, h)
-            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self._depth)
-            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH_COMPONENT24, w, h)
-            self._fbo = int(GL.glGenFramebuffers(1))
-            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._fbo)
-            GL.glFramebufferRenderbuffer(
-                GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, self._color
-            )
-            GL.glFramebufferRenderbuffer(
-                GL.GL_FRAMEBUFFER, GL.GL_DEPTH_ATTACHMENT, GL.GL_RENDERBUFFER, self._depth
-            )
-            status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
-            if status != GL.GL_FRAMEBUFFER_COMPLETE:
-                raise ContextError(f"framebuffer {w}x{h} incomplete: 0x{int(status):04x}")
-            self.size = size
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._fbo)
-        GL.glReadBuffer(GL.GL_COLOR_ATTACHMENT0)
-        GL.glDrawBuffer(GL.GL_COLOR_ATTACHMENT0)
-
-    def _delete_framebuffer(self) -> None:
-        if self._fbo is not None:
-            GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
-            GL.glDeleteFramebuffers(1, [self._fbo])
-            GL.glDeleteRenderbuffers(2, [self._color, self._depth])
-        self._fbo = self._color = self._depth = None
-        self.size = None
-
     def close(self) -> None:
         """Destroy the context and its surface. The display is not terminated: other
         contexts in this process (moderngl's) may share it."""
@@ -235,21 +202,9 @@ class FixedContext:
             self.context = self.surface = None
 
 
-_shared: FixedContext | None = None
-
-
-def shared_context() -> FixedContext:
-    """The process's one fixed-function context, made on first use."""
-    global _shared
-    if _shared is None:
-        _shared = FixedContext()
-    return _shared
-
-
 __all__ = [
     "ContextError",
     "EGL_PLATFORM_SURFACELESS_MESA",
     "FixedContext",
     "PlatformError",
-    "shared_context",
 ]

@@ -4,19 +4,25 @@
     FixedRenderer().time_frame(scene, size, repeats) -> median seconds of draw + glFinish
 
 The calls come from `glcode.build_calls`, the list the GL code panel prints: this module
-executes it with PyOpenGL on a compatibility-profile EGL context (`egl.py`), drawing each
-mesh with vertex arrays and glDrawElements, and reads back colour and depth.
+executes it with PyOpenGL on a compatibility-profile context (`context.py`: EGL's, else a
+hidden window's), drawing each mesh with vertex arrays and glDrawElements, and reads back
+colour and depth.
 
 Where the GL work runs (`isolate`):
-- False: in this process. `egl.FixedContext.current()` makes our context current around each
-  render and puts the previous one back, so a moderngl (or headless pyglet) EGL context in
-  the same process keeps working.
+- False: in this process. The context's `current()` makes it current around each render
+  and puts the previous one back, so a moderngl (or pyglet) context in the same process
+  keeps working.
 - True: in a process of its own (`worker.py`) that keeps one context for its lifetime (a
   Scene and a Frame pickle: frozen dataclasses and numpy arrays). It is started on first
   use, reused for every frame, and ends with `close()`, with the renderer, or with us.
 - None (default): in this process when it can be, else in the worker: when PyOpenGL
-  cannot reach EGL here (`binding.py`: PyOpenGL 3.1 bound to GLX), or our context cannot
-  be made current (glvnd refuses EGL while a GLX context is current on the thread).
+  cannot reach our context here (`binding.py`: PyOpenGL 3.1 bound to GLX while EGL is the
+  way), our context cannot be made current (glvnd refuses EGL while a GLX context is current
+  on the thread), or only a hidden window would do and this is not the main thread (the
+  viewer's fixed view).
+
+Where no context can be had at all, NoContextError (app/contexts.py) says so in one line,
+and the renderer keeps saying it without trying again.
 
 Importing this module loads no OpenGL; the viewer can import it freely.
 """
@@ -29,12 +35,13 @@ import time
 
 import numpy as np
 
+from ..contexts import NoContextError
 from ..core.frame import Frame
 from ..core.mesh import build_mesh
 from ..core.model import Scene
-from .binding import in_process_possible
+from .binding import ContextError, PlatformError, in_process_possible
 from .glcode import E, MeshRef, build_calls
-from .worker import Worker
+from .worker import Worker, WorkerError
 
 Size = tuple[int, int]
 
@@ -51,10 +58,12 @@ class _Local:
     """The GL work itself, in whichever process runs it."""
 
     def __init__(self) -> None:
-        from . import egl  # noqa: PLC0415  (sets PYOPENGL_PLATFORM before OpenGL loads)
+        from .context import shared_context  # noqa: PLC0415  (chooses PyOpenGL's platform)
 
-        self.GL = egl.GL
-        self.ctx = egl.shared_context()
+        self.ctx = shared_context()
+        from OpenGL import GL  # noqa: PLC0415  (after the context chose the platform)
+
+        self.GL = GL
         self.radial_fog = "GL_NV_fog_distance" in self.ctx.extensions
         self._arrays: dict[MeshRef, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
@@ -138,9 +147,13 @@ class _Local:
             renderer="fixed",
             gl_version=self.ctx.version,
             gl_renderer=self.ctx.renderer,
+            gl_context=self.ctx.describe(),
             pid=os.getpid(),
         )
         return Frame(rgba8=rgba8, depth=depth, seconds=seconds, info=info)
+
+    def describe(self) -> str:
+        return self.ctx.describe()
 
     def time_frame(self, scene: Scene, size: Size, repeats: int) -> float:
         call_list = build_calls(scene, size, radial_fog=self.radial_fog)
@@ -158,13 +171,23 @@ class FixedRenderer:
         self.isolate = isolate
         self._local: _Local | None = None
         self._worker: Worker | None = None
+        self._refused: NoContextError | None = None  # no context anywhere: said once, kept
 
     @property
     def mode(self) -> str:
         """ "process" or "worker": where the GL work ran last (or will run)."""
         return "worker" if self._worker is not None or self.isolate else "process"
 
+    @property
+    def gl_context(self) -> str:
+        """Which context draws, in words, and where (--verbose, the viewer's About); made
+        now if it was not yet."""
+        where = "a worker process" if self.mode == "worker" else "this process"
+        return f"{self._run('describe')}, in {where}"
+
     def _run(self, method: str, *args):
+        if self._refused is not None:
+            raise self._refused
         if (
             self._worker is None
             and self.isolate is not True
@@ -174,15 +197,20 @@ class FixedRenderer:
                 if self._local is None:
                     self._local = _Local()
                 return getattr(self._local, method)(*args)
-            except Exception as error:
-                from .egl import ContextError, PlatformError  # noqa: PLC0415
-
-                if self.isolate is False or not isinstance(error, ContextError | PlatformError):
+            except (ContextError, PlatformError, NoContextError):
+                if self.isolate is False:
                     raise
                 self._local = None  # fall back to a process of its own
         if self._worker is None or not self._worker.alive:
             self._worker = Worker()
-        return self._worker.call(method, *args)
+        try:
+            return self._worker.call(method, *args)
+        except WorkerError as error:
+            if error.name != "NoContextError":
+                raise
+            # the worker, a process with nothing else in it, had no context either
+            self._refused = NoContextError(error.detail, "fixed")
+            raise self._refused from None
 
     def render(self, scene: Scene, size: Size = (64, 64)) -> Frame:
         w, h = (int(v) for v in size)

@@ -1,5 +1,6 @@
-"""A process of its own for the fixed-function oracle, for hosts that cannot make our EGL
-context current (a PyOpenGL bound to GLX only, a GLX context current on the thread).
+"""A process of its own for the fixed-function oracle, for hosts that cannot make our
+context current (a PyOpenGL bound to GLX only, a GLX context current on the thread, a
+thread other than the main one where only a hidden window would do).
 
     worker = Worker()                  # starts `python -m app.fixed.worker`
     worker.call("render", scene, size) # -> what _Local.render returns there
@@ -20,12 +21,14 @@ class Worker(_Process):
     """One child process with one fixed-function context for its lifetime."""
 
     def __init__(self) -> None:
+        # PyOpenGL's platform is the child's to choose (binding.choose_platform): EGL where
+        # libEGL loads, else the window system's, whatever this process was bound to
         super().__init__("app.fixed.worker", "the fixed-function worker",
-                         {"PYOPENGL_PLATFORM": "egl"})
+                         {"PYOPENGL_PLATFORM": None})
 
 
 def _make():
-    from .renderer import _Local  # noqa: PLC0415  (binds PyOpenGL to EGL in this process)
+    from .renderer import _Local  # noqa: PLC0415  (binds PyOpenGL in this process)
 
     return _Local()
 

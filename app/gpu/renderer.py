@@ -1,6 +1,6 @@
 """The gpu renderer: a Scene through our own GLSL on moderngl, specialized per scene.
 
-    renderer = GpuRenderer()                 # standalone EGL context (headless)
+    renderer = GpuRenderer()                 # a context of its own (app/gpu/context.py)
     frame = renderer.render(scene, (512, 512))
     renderer.draw(scene, framebuffer)        # into a window's framebuffer (the viewer)
 
@@ -13,7 +13,6 @@ per Features: moving a slider uploads a few hundred bytes of uniforms and nothin
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import functools
 import os
 import statistics
@@ -30,6 +29,7 @@ from ..core.mesh import build_mesh
 from ..core.model import Fog, Material, Object, Scene
 from ..core.spaces import clip_from_view, normal_matrix, view_from_world, world_from_object
 from . import layout
+from .context import standalone_context
 from .programs import ProgramCache
 
 # glBlendFunc constants (GL 2.1 table 4.2); moderngl has no name for SRC_ALPHA_SATURATE.
@@ -63,59 +63,6 @@ def _set(program: moderngl.Program, name: str, data: bytes | float) -> None:
             program[name].write(data)
         else:
             program[name].value = data
-
-
-class _Egl:
-    """Which EGL context is current on this thread, and putting one back (libEGL through
-    ctypes): a renderer with a context of its own leaves the caller's context current."""
-
-    EGL_DRAW, EGL_READ = 0x3059, 0x305A
-
-    def __init__(self) -> None:
-        lib = ctypes.CDLL("libEGL.so.1")
-        for name in ("eglGetCurrentDisplay", "eglGetCurrentContext"):
-            getattr(lib, name).restype = ctypes.c_void_p
-        lib.eglGetCurrentSurface.restype = ctypes.c_void_p
-        lib.eglGetCurrentSurface.argtypes = [ctypes.c_int]
-        lib.eglMakeCurrent.restype = ctypes.c_uint
-        lib.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
-        self.lib = lib
-
-    def current(self) -> tuple:
-        lib = self.lib
-        return (lib.eglGetCurrentDisplay(), lib.eglGetCurrentSurface(self.EGL_DRAW),
-                lib.eglGetCurrentSurface(self.EGL_READ), lib.eglGetCurrentContext())
-
-    def restore(self, previous: tuple, ours: int | None) -> None:
-        """Make `previous` current again if it was a context other than `ours`; with none
-        before, ours stays current (moderngl's own habit)."""
-        if previous[0] and previous[3] and previous[3] != ours:
-            self.lib.eglMakeCurrent(*previous)
-
-
-@functools.cache
-def _egl() -> _Egl | None:
-    try:
-        return _Egl()
-    except (OSError, AttributeError):
-        return None
-
-
-def _standalone_context() -> moderngl.Context:
-    """A headless EGL context of our own. moderngl records the first context a process
-    creates as its default, and a later plain `moderngl.create_context()` (the viewer's,
-    detecting pyglet's context) then takes another path that fails under EGL; so ours is
-    not left as the default, nor left current in place of the caller's."""
-    store = getattr(moderngl, "_store", None)
-    previous_default = getattr(store, "default_context", None)
-    egl = _egl()
-    previous = egl.current() if egl else None
-    ctx = moderngl.create_context(standalone=True, backend="egl")
-    if store is not None and hasattr(store, "default_context"):
-        store.default_context = previous_default
-    if egl and previous:
-        egl.restore(previous, egl.lib.eglGetCurrentContext())
-    return ctx
 
 
 def uses_face_attributes(features: Features) -> bool:
@@ -255,12 +202,16 @@ class _Mesh:
 class GpuRenderer:
     """Draws Scenes with programs specialized by Features.
 
-    `ctx`: a moderngl context to draw with (the viewer's window), or None for a standalone
-    headless EGL context of our own."""
+    `ctx`: a moderngl context to draw with (the viewer's window), or None for a context of
+    our own: EGL, else the platform's standalone backend, else a hidden window
+    (`context.standalone_context`; NoContextError where none can be had)."""
 
     def __init__(self, ctx: moderngl.Context | None = None):
-        self._own_ctx = ctx is None
-        self.ctx = ctx if ctx is not None else _standalone_context()
+        self._standalone = standalone_context() if ctx is None else None
+        self.ctx = ctx if ctx is not None else self._standalone.ctx
+        # which context it draws with, in words (--verbose, the viewer's About)
+        self.gl_context = (self._standalone.describe() if self._standalone is not None
+                           else "the caller's context")
         self.programs = ProgramCache(self.ctx, on_release=self._forget_program)
         # Both bounded (least recently drawn first out), so a session of edits to mesh_params
         # or light types holds no more GPU memory at its end than at its start.
@@ -384,18 +335,11 @@ class GpuRenderer:
         """Our own standalone context current for the block, and the one that was current
         before (pyglet's, another renderer's) put back after it. A context given to us is
         the caller's to manage: nothing happens then."""
-        if not self._own_ctx:
+        if self._standalone is None:
             yield
             return
-        egl = _egl()
-        previous = egl.current() if egl else None
-        self.ctx.__enter__()  # eglMakeCurrent (its __exit__ would unbind every context)
-        ours = egl.lib.eglGetCurrentContext() if egl else None
-        try:
+        with self._standalone.current():
             yield
-        finally:
-            if egl and previous:
-                egl.restore(previous, ours)
 
     # -- drawing --
 
@@ -529,8 +473,9 @@ class GpuRenderer:
             self._ubos.clear()
             self._release_framebuffer(unbind=True)
             self.programs.release()
-            if self._own_ctx:
-                self.ctx.release()
+        if self._standalone is not None:
+            self._standalone.release()  # the context, and the hidden window it may live in
+            self._standalone = None
 
     def close(self) -> None:
         """What every renderer has (app/renderers.py): here moderngl's `release`."""

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from app.core.model import Light, Material, Object, Scene
-from app.fixed.binding import pyopengl_major
+from app.fixed.binding import egl_loads, pyopengl_major
 from app.fixed.renderer import FixedRenderer
 from app.fixed.worker import WorkerError
 from tests.processes import alive
@@ -57,11 +57,16 @@ def test_renders_are_independent_of_the_one_before(renderer):
 
 
 def test_a_moderngl_context_in_the_same_process_keeps_working(renderer):
+    """moderngl's context (EGL, or GLX where this machine has no EGL) is current again
+    after each fixed-function frame, whichever context the fixed renderer has."""
     moderngl = pytest.importorskip("moderngl")
     try:
         ctx = moderngl.create_context(standalone=True, backend="egl")
-    except Exception as error:  # no EGL for moderngl here: nothing to share
-        pytest.skip(f"no moderngl EGL context: {error}")
+    except Exception:  # no EGL here (.ci/run's no-EGL pass): the platform's own
+        try:
+            ctx = moderngl.create_context(standalone=True)
+        except Exception as error:
+            pytest.skip(f"no moderngl standalone context: {error}")
     try:
         fbo = ctx.simple_framebuffer((4, 4))
         fbo.use()
@@ -96,7 +101,7 @@ def test_the_spawn_worker_gives_the_same_frame(renderer):
 GLX_HOST = """
 import OpenGL.GL  # the host's own PyOpenGL, bound to GLX as under a real window
 from app.core.model import Camera, Light, Material, Object, Scene
-from app.fixed.binding import pyopengl_major
+from app.fixed.binding import egl_loads, pyopengl_major
 from app.fixed.renderer import FixedRenderer
 from app.fixed.worker import WorkerError
 
@@ -129,12 +134,14 @@ def _run_host(tmp_path, isolate) -> subprocess.CompletedProcess:
 @pytest.mark.slow
 def test_a_process_whose_pyopengl_is_bound_to_glx_renders(tmp_path):
     """PyOpenGL 3.1 bound to GLX cannot reach EGL: the frame comes from the worker. PyOpenGL
-    4's one Linux platform asks EGL and GLX at run time: the frame is drawn in process."""
+    4's one Linux platform asks EGL and GLX at run time: the frame is drawn in process. So
+    is it where there is no EGL: the hidden window's GLX context is 3.1's to reach."""
     result = _run_host(tmp_path, None)
     if "GLXPlatform" in result.stderr and result.returncode:
         pytest.skip("PyOpenGL cannot load GLX here")
     assert result.returncode == 0, result.stderr
-    expected = "process" if pyopengl_major() >= 4 else "worker"
+    # without EGL (.ci/run's no-EGL pass) the context is a hidden GLX window's: reachable
+    expected = "process" if pyopengl_major() >= 4 or not egl_loads() else "worker"
     assert result.stdout.split("\n")[-2] == f"{expected} [209, 155, 39, 255]", result.stdout
 
 

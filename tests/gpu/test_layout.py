@@ -17,19 +17,31 @@ GL_UNIFORM_OFFSET = 0x8A3B
 GL_INVALID_INDEX = 0xFFFFFFFF
 
 
+def _proc_address():
+    try:
+        lib, name = ctypes.CDLL("libEGL.so.1"), "eglGetProcAddress"
+    except OSError:  # the no-EGL run (.ci/run): the context is GLX's
+        try:
+            lib, name = ctypes.CDLL("libGL.so.1"), "glXGetProcAddressARB"
+        except OSError:
+            pytest.skip("neither libEGL nor libGL: the driver's offsets cannot be read")
+    proc = getattr(lib, name)
+    proc.restype = ctypes.c_void_p
+    proc.argtypes = [ctypes.c_char_p]
+    return proc
+
+
 def _gl_offsets(program, names: list[str]) -> list[int | None]:
     """glGetUniformIndices + glGetActiveUniformsiv(GL_UNIFORM_OFFSET), which moderngl does
-    not expose; through EGL's loader, on moderngl's current context."""
-    egl = ctypes.CDLL("libEGL.so.1")
-    egl.eglGetProcAddress.restype = ctypes.c_void_p
-    egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
+    not expose; through EGL's loader (GLX's where this machine has no EGL), on moderngl's
+    current context."""
+    proc = _proc_address()
     get_indices = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int,
                                    ctypes.POINTER(ctypes.c_char_p),
-                                   ctypes.POINTER(ctypes.c_uint))(
-        egl.eglGetProcAddress(b"glGetUniformIndices"))
+                                   ctypes.POINTER(ctypes.c_uint))(proc(b"glGetUniformIndices"))
     get_iv = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int, ctypes.POINTER(ctypes.c_uint),
                               ctypes.c_uint, ctypes.POINTER(ctypes.c_int))(
-        egl.eglGetProcAddress(b"glGetActiveUniformsiv"))
+        proc(b"glGetActiveUniformsiv"))
     n = len(names)
     c_names = (ctypes.c_char_p * n)(*(s.encode() for s in names))
     indices = (ctypes.c_uint * n)()

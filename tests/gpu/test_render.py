@@ -342,19 +342,23 @@ def test_a_standalone_renderer_is_not_the_process_default_context():
 
 def test_a_renderer_with_its_own_context_leaves_the_callers_current(gpu):
     """Another renderer's own context is current only while it works: the caller's (here
-    the session's) is current again after its creation, each render and its release."""
-    from app.gpu.renderer import GpuRenderer, _egl  # noqa: PLC0415
+    the session's) is current again after its creation, each render and its release. EGL
+    or GLX, whichever the machine gave (app/gl_current.py reads both)."""
+    from app.gl_current import helper  # noqa: PLC0415
+    from app.gpu.renderer import GpuRenderer  # noqa: PLC0415
 
-    egl = _egl()
-    if egl is None:
-        pytest.skip("no libEGL")
+    api = gpu._standalone.api
+    current = helper(api) if api else None
+    if current is None or gpu._standalone.kind == "window":
+        pytest.skip(f"the current context cannot be read here ({gpu.gl_context})")
     gpu.ctx.__enter__()
-    ours = egl.lib.eglGetCurrentContext()
+    ours = current.context()
+    assert ours
     other = GpuRenderer()
-    assert egl.lib.eglGetCurrentContext() == ours
+    assert current.context() == ours
     frame = other.render(triangle_scene(Material(diffuse=GOLD_DIFFUSE)), SIZE)
     assert frame.rgba8[CENTER[1], CENTER[0]].tolist() == [209, 155, 39, 255]
-    assert egl.lib.eglGetCurrentContext() == ours
+    assert current.context() == ours
     other.release()
-    assert egl.lib.eglGetCurrentContext() == ours
+    assert current.context() == ours
     assert gpu.render(triangle_scene(), (8, 8)).rgba8[4, 4, 3] == 255
