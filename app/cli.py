@@ -119,16 +119,21 @@ def cmd_render(args) -> int:
     if out.exists() and not args.force:  # say so before rendering, not after
         raise UsageError(f"{out} exists; not overwriting it (use --force)")
     if args.variants and lesson is not None and lesson.variants:
-        from .analysis.reference import reference_image  # noqa: PLC0415
+        from .analysis.reference import _renderer, reference_image  # noqa: PLC0415
 
         t0 = time.perf_counter()
         rgba8 = reference_image(lesson, args.renderer, size)
         seconds, shown = time.perf_counter() - t0, f"{len(lesson.variants)} variants"
+        renderer = _renderer(args.renderer)  # the one reference_image drew with
     else:
         from .renderers import make_renderer  # noqa: PLC0415
 
-        frame = make_renderer(args.renderer).render(scene, size)
+        renderer = make_renderer(args.renderer)
+        frame = renderer.render(scene, size)
         rgba8, seconds, shown = frame.rgba8, frame.seconds, "the lesson's scene"
+    if args.verbose:  # which OpenGL context drew it (app/gpu/context.py, app/fixed/context.py)
+        used = getattr(renderer, "gl_context", "no OpenGL context (numpy)")
+        print(f"argitasuna: {args.renderer} renderer: {used}", file=sys.stderr)
     write_scene_png(out, rgba8, scene, {"argitasuna-renderer": args.renderer},
                     overwrite=args.force)
     w, h = size
@@ -186,6 +191,9 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--variants", action="store_true",
                         help="all the lesson's variants side by side (its reference picture)")
     add_variant_argument(render)
+    render.add_argument("--verbose", action="store_true",
+                        help="say which OpenGL context drew it (EGL, GLX, WGL, CGL, a hidden "
+                        "window), on stderr")
     render.set_defaults(func=cmd_render)
 
     lessons = sub.add_parser("lessons", help="list the lessons")
@@ -216,6 +224,7 @@ def main(argv: list[str] | None = None) -> int:
         argv = ["view", *argv]
     parser = build_parser()
     args = parser.parse_args(argv)
+    from .contexts import NoContextError  # noqa: PLC0415
     from .core.lesson import LessonError  # noqa: PLC0415
     from .core.mesh import MeshError  # noqa: PLC0415
     from .core.output import OutputError, check_output  # noqa: PLC0415
@@ -225,7 +234,8 @@ def main(argv: list[str] | None = None) -> int:
             folder = args.command in FOLDER_OUTPUTS or not Path(args.output).suffix
             check_output(args.output, folder=folder)
         return int(args.func(args) or 0)
-    except (UsageError, LessonError, MeshError, FileExistsError, OutputError) as e:
+    except (UsageError, LessonError, MeshError, FileExistsError, OutputError,
+            NoContextError) as e:  # NoContextError: no OpenGL context for gpu / fixed here
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
     except BrokenPipeError:

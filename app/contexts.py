@@ -8,7 +8,9 @@ Each attempt either returns its context or raises; the first that returns is use
 reasons of those refused before it are kept (`Chosen.refused`, for --verbose and the tests
 that check the order). When every attempt is refused, NoContextError says in one line which
 renderer, why (each attempt's reason) and what works instead: the command line prints it and
-exits 2, the viewer shows it in the view's place. Nothing here loads OpenGL.
+exits 2, the viewer shows it in the view's place. ARGITASUNA_CONTEXTS (a comma list of
+kinds) leaves the others untried: a way past a driver whose EGL misbehaves, and how the
+tests refuse a way that works here. Nothing here loads OpenGL.
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ class Chosen:
 
 def reason(error: BaseException) -> str:
     """An exception as a short clause: its first line, at most 160 characters."""
-    text = (str(error).strip().splitlines() or [""])[0].strip() or type(error).__name__
+    text = (str(error).strip().splitlines() or [""])[0].strip().rstrip(".") \
+        or type(error).__name__
     return text if len(text) <= 160 else text[:157] + "..."
 
 
@@ -64,11 +67,22 @@ def refusal(renderer: str, need: str, refused: Sequence[tuple[str, str, str]]) -
             f"{INSTEAD}")
 
 
+def allowed() -> set[str] | None:
+    """ARGITASUNA_CONTEXTS=egl,standalone,window: the ways that may be tried (still in the
+    order above), e.g. `window` past a driver whose EGL misbehaves; unset: all."""
+    text = os.environ.get("ARGITASUNA_CONTEXTS")
+    return None if text is None else {k.strip() for k in text.split(",") if k.strip()}
+
+
 def first_working(renderer: str, need: str, attempts: Sequence[Attempt]
                   ) -> tuple[Chosen, object]:
     """The first attempt that makes its context, with the reasons of those before it."""
     refused: list[tuple[str, str, str]] = []
+    ways = allowed()
     for attempt in attempts:
+        if ways is not None and attempt.kind not in ways:
+            refused.append((attempt.kind, attempt.label, "not in ARGITASUNA_CONTEXTS"))
+            continue
         try:
             value = attempt.make()
         except Exception as error:  # noqa: BLE001  (each way refuses in its own words)
@@ -90,3 +104,18 @@ def window_problem() -> str | None:
     if threading.current_thread() is not threading.main_thread():
         return "a window is made on the main thread only"
     return None
+
+
+def describe_window(window, info: dict) -> str:
+    """A pyglet window's context in words: "pyglet window (GLX): 4.5 (Core Profile) ..."."""
+    name = type(window).__name__
+    api = {"XlibWindow": "GLX", "HeadlessWindow": "EGL, headless", "Win32Window": "WGL",
+           "CocoaWindow": "CGL"}.get(name, name)
+    return (f"pyglet window ({api}): {info.get('GL_VERSION', '?')}, "
+            f"{info.get('GL_RENDERER', '?')}")
+
+
+def viewer_refusal(error: BaseException) -> str:
+    """The viewer's one sentence where no OpenGL 3.3 window can be opened."""
+    return (f"the viewer needs an OpenGL 3.3 window and none could be opened here "
+            f"({reason(error)}); `argitasuna render LESSON -o out.png` needs none")

@@ -23,7 +23,7 @@ NEED = "an OpenGL compatibility-profile context (glLight, glMaterial)"
 
 def _egl():
     if not egl_loads():
-        raise ContextError("libEGL.so.1 cannot be loaded")
+        raise ContextError("libEGL.so.1 not loaded")
     choose_platform()
     from . import egl  # noqa: PLC0415  (loads PyOpenGL's EGL: only where libEGL loads)
 

@@ -87,6 +87,7 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
     file (app/ui/config.py; `lang` and `presentation` from the command line win) and go
     back to it on exit. ARGITASUNA_HEADLESS=1 runs it on a headless window (for scripts),
     ARGITASUNA_FRAMES=N stops it after N frames."""
+    from ..contexts import NoContextError  # noqa: PLC0415
     from . import config as cfg  # noqa: PLC0415
 
     headless = os.environ.get("ARGITASUNA_HEADLESS") == "1"
@@ -102,6 +103,9 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
                         size=settings.window, lang=lang or settings.lang,
                         recent=settings.recent)
     except TargetError as e:
+        print(f"argitasuna: {e}", file=sys.stderr)
+        return 2
+    except NoContextError as e:  # no OpenGL window can be opened here
         print(f"argitasuna: {e}", file=sys.stderr)
         return 2
     if problem:
@@ -136,16 +140,21 @@ class ViewerApp:
         self.edits = Edits()  # each lesson's edited Scene and its undo / redo
         self._open_target(target)
 
-        self._pyglet = pyglet = _import_pyglet(headless)
-        # no depth buffer on the window: imgui does not use one and the gpu view draws into
-        # a framebuffer of its own; llvmpipe cleared 1920x1080 of depth every frame (2 ms)
-        config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
-                                  depth_size=0, double_buffer=True, major_version=3,
-                                  minor_version=3, forward_compatible=True)
-        self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
-                                           resizable=True, visible=not headless,
-                                           file_drops=not headless,  # XdndAware: drops come
-                                           caption=self._caption())
+        try:  # no OpenGL 3.3 window here (no EGL for headless, no GLX): one sentence
+            self._pyglet = pyglet = _import_pyglet(headless)
+            # no depth buffer on the window: imgui does not use one and the gpu view draws
+            # into a framebuffer of its own; llvmpipe cleared 1920x1080 of depth every frame
+            config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
+                                      depth_size=0, double_buffer=True, major_version=3,
+                                      minor_version=3, forward_compatible=True)
+            self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
+                                               resizable=True, visible=not headless,
+                                               file_drops=not headless,  # XdndAware
+                                               caption=self._caption())
+        except Exception as e:  # noqa: BLE001  (pyglet's import, display or config refusal)
+            from ..contexts import NoContextError, viewer_refusal  # noqa: PLC0415
+
+            raise NoContextError(viewer_refusal(e), "viewer") from e
         self.caption = self._caption()
         import moderngl  # noqa: PLC0415
 
@@ -823,9 +832,21 @@ class ViewerApp:
             actions += info.draw(sources, self._layout.bottom, self._window,
                                  font_scale=self._font_scale())
         self.sweep_dialog.draw(self.widgets, self.scene, self.ui, self.lesson, self.say)
-        help_panel.draw(pc, (w, h))
+        help_panel.draw(pc, (w, h), self.about() if ui.show_help else None)
         for action in actions:
             self._do(*action)
+
+    def about(self) -> list[tuple[str, str]]:
+        """The help window's About lines: the version and each OpenGL view's context."""
+        from ..cli import _version  # noqa: PLC0415
+        from ..contexts import describe_window  # noqa: PLC0415
+
+        tr = self.ui.tr
+        fixed = self.views.gl_contexts().get("fixed") or tr(
+            "about_not_yet" if self.views.fixed_worker is not None else "about_off")
+        return [("Argitasuna", _version()),
+                (tr("view_gpu"), describe_window(self.window, self.ctx.info)),
+                (tr("view_fixed"), fixed)]
 
     def _do(self, kind: str, *args) -> None:
         """What a menu item, a button or a panel asked for."""

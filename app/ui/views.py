@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..contexts import NoContextError
 from ..core.frame import Frame
 from ..core.model import Camera, Scene
 
@@ -112,6 +113,9 @@ class RenderWorker:
         self._closed = False
         self.renderer = None
         self.error: str | None = None
+        # no OpenGL context for this renderer on this machine: its one sentence (the view
+        # shows it in its place; app/contexts.py), said without a traceback
+        self.unavailable: str | None = None
         self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self.thread.start()
 
@@ -199,6 +203,8 @@ class RenderWorker:
         if self.renderer is not None:
             try:
                 frame = self.renderer.render(scene, size)
+            except NoContextError as e:
+                error = self.unavailable = str(e)
             except Exception as e:  # noqa: BLE001
                 error = f"{type(e).__name__}: {e}"
                 traceback.print_exc()

@@ -156,6 +156,25 @@ class ViewSet:
     def fixed_applies(self, scene: Scene) -> bool:
         return not self.fixed_notes(scene)
 
+    @property
+    def fixed_unavailable(self) -> str | None:
+        """The sentence saying that this machine has no context for the fixed function
+        (app/contexts.py), shown in the view's place; None while it has one (or untried)."""
+        return self.fixed_worker.unavailable if self.fixed_worker is not None else None
+
+    def gl_contexts(self) -> dict[str, str]:
+        """Which context each OpenGL view drew its last frame with, for the About box: the
+        fixed one as its renderer says (EGL, a hidden window; this process or a worker)."""
+        out = {}
+        r = self.fixed_shown
+        if self.fixed_unavailable:
+            out["fixed"] = self.fixed_unavailable
+        elif r is not None and r.frame is not None and "gl_context" in r.frame.info:
+            where = {"worker": "a worker process"}.get(r.frame.info.get("fixed_mode"),
+                                                       "this process")
+            out["fixed"] = f"{r.frame.info['gl_context']}, in {where}"
+        return out
+
     # --- each frame ---
 
     def poll(self, scene: Scene, size, lesson) -> bool:

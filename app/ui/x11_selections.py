@@ -19,8 +19,10 @@ program through X selection events. Each was broken where the viewer meets it:
   counted in characters, written in UTF-8 bytes): "I = 0.392 ÷ x" arrived without its "x".
 
 `mend()` patches the class once, before a window is made: pyglet binds its X event handlers
-to each window when it is created. tests/ui/xdnd.py is the drag source that the real-window
-test drops files with; the same test pastes with xclip where it is installed.
+to each window when it is created. It does nothing unless pyglet's window class is its X11
+one (`pyglet.window.xlib`): not headless, not on Windows or macOS. tests/ui/xdnd.py is the
+drag source that the real-window test drops files with; the same test pastes with xclip
+where it is installed.
 """
 
 from __future__ import annotations
@@ -128,10 +130,13 @@ def _dispatch_events(self, _original) -> None:
 
 
 def mend() -> None:
-    """Patch pyglet's X11 window class (no-op elsewhere, or when already done)."""
-    try:
-        from pyglet.window.xlib import XlibWindow  # noqa: PLC0415
-    except ImportError:  # another platform, or headless
+    """Patch pyglet's X11 window class, once, and only where pyglet chose it: its xlib window
+    (Linux and the BSDs under X). Headless (EGL), Windows (win32) and macOS (cocoa) windows
+    are left alone, and pyglet's X11 module is not even imported there."""
+    import pyglet.window  # noqa: PLC0415  (the window system pyglet chose for this process)
+
+    XlibWindow = pyglet.window.Window  # the class, named as pyglet names it
+    if XlibWindow.__module__ != "pyglet.window.xlib":
         return
     if getattr(XlibWindow, "_argitasuna_selections", False):
         return

@@ -257,6 +257,10 @@ STRINGS: dict[str, str] = {
     "help_screenshot": "screenshot (with the scene inside)",
     "help_quit": "quit",
     "help_escape": "leave presentation mode (never closes the window)",
+    # About: which OpenGL context each view draws with (issue 24)
+    "help_about": "About: OpenGL contexts",
+    "about_not_yet": "not drawn yet",
+    "about_off": "off",
     "help_m_drag": "Drag a view",
     "help_m_drag_d": "orbit the camera",
     "help_m_wheel": "Wheel on a view",

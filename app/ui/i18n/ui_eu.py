@@ -260,6 +260,10 @@ STRINGS: dict[str, str] = {
     "help_screenshot": "pantaila-argazkia (eszena barruan duela)",
     "help_quit": "irten",
     "help_escape": "aurkezpen modutik atera (leihoa ez da ixten)",
+    # Honi buruz: zein OpenGL testuingururekin marrazten duen ikuspegi bakoitzak (issue 24)
+    "help_about": "Honi buruz: OpenGL testuinguruak",
+    "about_not_yet": "oraindik marraztu gabe",
+    "about_off": "itzalita",
     "help_m_drag": "Arrastatu bista bat",
     "help_m_drag_d": "kamera orbitan biratu",
     "help_m_wheel": "Gurpila bista batean",

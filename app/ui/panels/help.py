@@ -1,6 +1,9 @@
 """F1: the shortcuts and mouse gestures, in the UI's language, in a window over the others.
 
-    draw(pc, (width, height))   while ui.show_help; Close, F1 or Escape hides it
+    draw(pc, (width, height), about)   while ui.show_help; Close, F1 or Escape hides it
+
+`about`: (what, which) lines under the shortcuts: the version, and which OpenGL context
+each view draws with (EGL, GLX, WGL, CGL, a hidden window), or why it has none.
 """
 
 from __future__ import annotations
@@ -56,7 +59,8 @@ def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]]) -> None:
         imgui.end_table()
 
 
-def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
+def draw(pc: PanelContext, window_size: tuple[float, float],
+         about: list[tuple[str, str]] | None = None) -> None:
     ui, tr = pc.ui, pc.tr
     if not ui.show_help:
         return
@@ -82,6 +86,10 @@ def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
         _table(pc, "help.keys", lines[:len(KEYS)])
         imgui.separator_text(tr("help_mouse"))
         _table(pc, "help.mouse", lines[len(KEYS):])
+        if about:
+            imgui.separator_text(tr("help_about"))
+            _table(pc, "help.about", about)
+            pc.w.values["help.about"] = list(about)
         if pc.w.button("help.close", tr("help_close")):
             ui.show_help = False
     imgui.end()

@@ -212,10 +212,12 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         elif not vs.diff_current(f.scene, f.size):
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
-        if vs.fixed_tex.has_image:
+        if vs.fixed_tex.has_image and not vs.fixed_unavailable:
             dl.add_image(imgui.ImTextureRef(vs.fixed_tex.glo), p0, p1)
         r = vs.fixed_shown
-        if r is not None and r.frame is None and r.error:
+        if vs.fixed_unavailable:  # no context on this machine: its sentence in the view's place
+            unavailable_text(f, dl, p0, p1, vs.fixed_unavailable)
+        elif r is not None and r.frame is None and r.error:
             overlay, status = ui.tr("unavailable"), r.error
         elif not vs.fixed_current(f.scene, f.size):
             overlay = ui.tr("computing")
@@ -238,6 +240,20 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(status or " ")
         imgui.pop_text_wrap_pos()
+
+
+def unavailable_text(f: ViewsFrame, dl, p0, p1, sentence: str) -> None:
+    """Why a view cannot be drawn on this machine (app/contexts.py's sentence), wrapped
+    inside the view's black rectangle and clipped to it."""
+    pad = 8
+    font, size = imgui.get_font(), imgui.get_font_size()
+    wrap, clip = p1.x - p0.x - 2 * pad, imgui.ImVec4(p0.x, p0.y, p1.x, p1.y)
+    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad),
+                imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)),
+                f.pc.ui.tr("unavailable"), wrap, clip)
+    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad + 1.5 * size),
+                imgui.get_color_u32(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), sentence, wrap, clip)
+    f.pc.w.values["view.fixed.unavailable"] = sentence
 
 
 def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
