@@ -92,15 +92,24 @@ def first_working(renderer: str, need: str, attempts: Sequence[Attempt]
     raise NoContextError(refusal(renderer, need, refused), renderer, refused)
 
 
+def display_problem() -> str | None:
+    """Why X cannot be reached on Linux and the BSDs: DISPLAY unset (glcontext's GLX would
+    then open ":0" if a server runs there; we do not go looking). None elsewhere."""
+    unix = not sys.platform.startswith(("win", "darwin", "cygwin"))
+    if unix and not os.environ.get("DISPLAY"):
+        return "no X display (DISPLAY is not set)"
+    return None
+
+
 def window_problem() -> str | None:
     """Why a hidden pyglet window cannot be made in this process now, or None. pyglet 2.1
     speaks X11 on Linux and the BSDs (under Wayland, XWayland's DISPLAY), so it needs a
     display there; and a window is made on the main thread only (macOS's AppKit asks for it,
     and the viewer's own pyglet loop holds the main thread of its process: the fixed view's
     thread sends its frames to a worker process instead)."""
-    unix = not sys.platform.startswith(("win", "darwin", "cygwin"))
-    if unix and not os.environ.get("DISPLAY"):
-        return "no X display (DISPLAY is not set)"
+    problem = display_problem()
+    if problem:
+        return problem
     if threading.current_thread() is not threading.main_thread():
         return "a window is made on the main thread only"
     return None

@@ -27,7 +27,14 @@ from collections.abc import Iterator
 
 import moderngl
 
-from ..contexts import WINDOW_SYSTEM, Attempt, Chosen, first_working, window_problem
+from ..contexts import (
+    WINDOW_SYSTEM,
+    Attempt,
+    Chosen,
+    display_problem,
+    first_working,
+    window_problem,
+)
 from ..gl_current import kept, native
 
 NEED = "an OpenGL 3.3 context"
@@ -54,6 +61,9 @@ def _egl():
 
 
 def _standalone():
+    problem = display_problem()
+    if problem:
+        raise RuntimeError(problem)
     with kept(NATIVE_API), _not_the_default():
         ctx = moderngl.create_context(standalone=True)
         return ctx, NATIVE_API, None, native(NATIVE_API)
