@@ -105,22 +105,23 @@ def test_every_lessons_pictures_agree_with_the_egl_pass(tmp_path):
 # fixed view drawn (where fixed function applies to it) or its one sentence; the About box.
 VIEWER = textwrap.dedent(r"""
     import json, sys
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu, wait_fixed
     from tests.ui import window_steps as steps
 
     app = ViewerApp(None, headless=False, size=(1280, 720), shot_dir=sys.argv[1])
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=True)
+    deck = app.session.deck
     log = {"window": type(app.window).__name__, "lessons": [], "shot": None}
-    for index in range(len(app.deck)):
+    for index in range(len(deck)):
         if index:
-            app.next_lesson()
+            app.do("next")
         steps.pump(app, 2)
-        applies = app.fixed_applies()
-        drawn = app.wait_fixed(60) if applies else None
-        log["lessons"].append({"index": app.deck.index, "fixed_applies": applies,
-                               "fixed_drawn": drawn, "cpu": app.wait_cpu(60),
+        applies = app.views.fixed_applies(app.session.scene)
+        drawn = wait_fixed(app, 60) if applies else None
+        log["lessons"].append({"index": deck.index, "fixed_applies": applies,
+                               "fixed_drawn": drawn, "cpu": wait_cpu(app, 60),
                                "unavailable": app.views.fixed_unavailable})
-        if app.deck.index == 1:  # lesson 02, the one the issue names: a screenshot
+        if deck.index == 1:  # lesson 02, the one the issue names: a screenshot
             app.ui.show_help = True
             steps.pump(app, 3)
             log["about"] = app.widgets.values.get("help.about")
@@ -129,7 +130,7 @@ VIEWER = textwrap.dedent(r"""
             future = app.screenshot("window")
             app.step(force=True)
             log["shot"] = str(future.result(timeout=30))
-    log["errors"] = {str(k): v for k, v in app.deck.errors.items()}
+    log["errors"] = {str(k): v for k, v in deck.errors.items()}
     log["gl_errors"] = app.gl_errors
     app.close()
     print(json.dumps(log))

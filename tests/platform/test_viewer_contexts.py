@@ -15,14 +15,14 @@ from .helpers import run, xvfb
 
 VIEWER = textwrap.dedent(r"""
     import json, sys
-    from app.ui.app import ViewerApp
+    from app.ui.app import ViewerApp, wait_cpu
     from tests.ui import window_steps as steps
 
     app = ViewerApp(None, headless=False, size=(1280, 720), shot_dir=sys.argv[1])
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=True)
-    app.goto(1)  # lesson 02
+    app.do("goto", 1)  # lesson 02
     steps.wait(app, lambda: app.views.fixed_unavailable is not None, 60)
-    log = {"unavailable": app.views.fixed_unavailable, "cpu": app.wait_cpu(60),
+    log = {"unavailable": app.views.fixed_unavailable, "cpu": wait_cpu(app, 60),
            "visible": app.visible_views()}
     steps.pump(app, 3)
     log["shown"] = app.widgets.values.get("view.fixed.unavailable")

@@ -259,7 +259,8 @@ STRINGS: dict[str, str] = {
     "help_fullscreen": "pantaila osoa",
     "help_screenshot": "pantaila-argazkia (eszena barruan duela)",
     "help_quit": "irten",
-    "help_escape": "aurkezpen modutik atera (leihoa ez da ixten)",
+    "help_escape": ("goian dagoena bakarrik itxi: menu bat, elkarrizketa-koadro bat, "
+        "laguntza, gero aurkezpen modua (leihoa inoiz ez)"),
     # Honi buruz: zein OpenGL testuingururekin marrazten duen ikuspegi bakoitzak (issue 24)
     "help_about": "Honi buruz: OpenGL testuinguruak",
     "about_not_yet": "oraindik marraztu gabe",
@@ -272,8 +273,12 @@ STRINGS: dict[str, str] = {
     "help_m_hover_d": "pixel horren terminoak ikuskatzailean eta formulan",
     "help_m_click": "Klik bista batean",
     "help_m_click_d": "pixela finkatu",
-    "help_m_type": "Klik bikoitza edo Ctrl+klik irristagailuan",
-    "help_m_type_d": "balioa idatzi",
+    "help_m_type": ("Ctrl+klik irristagailu edo zenbaki-eremu batean, edo klik bikoitza "
+        "zenbaki-eremu batean"),
+    "help_m_type_d": ("balio bat idatzi: Enter-ek edo beste nonbait egindako klikak "
+        "gordetzen du (GLren tartera mugatuta), Esc-ek zegoena uzten du. "
+        "Irristagailuan klik bikoitzak klik egindako puntura eramaten du, klik "
+        "bakar batek bezala"),
     "help_m_right": "Eskuineko klik irristagailuan",
     "help_m_right_d": "balio hori animatu",
     "help_m_drop": "Fitxategi bat leihora jaregin",
@@ -290,4 +295,31 @@ STRINGS: dict[str, str] = {
     "redo": "Berregin",
     "cpu_coarse": "zakarra (kamera mugitzen)",
     "diff_coarse": "CPU zakarra: alderatu gabe",
+    # the session (issue 21): files, the output folder, the clipboard, hot exit
+    "menu_file": "Fitxategia",
+    "open_file": "Ireki…",
+    "help_open": "ikasgai bat, OBJ bat edo pantaila-argazki bat ireki (fitxategi-hautatzailea)",
+    "save_all": "Aldatutako ikasgai guztiak gorde",
+    "help_save_all": "aldatutako ikasgai bakoitza ikasgai-fitxategi berri gisa gorde",
+    "nothing_edited": "Ez dago ikasgai aldaturik: ez dago ezer gordetzeko",
+    "lessons_saved": "{n} ikasgai aldatu gordeta hemen: {folder}",
+    "output_folder": "Irteera-karpeta: {path}",
+    "choose_output": "Irteera-karpeta aukeratu…",
+    "open_output": "Irteera-karpeta ireki",
+    "output_chosen": "Argazkiak eta ikasgaiak hemen gordeko dira orain: {path}",
+    "no_file_manager": "Ez dago karpetak irekitzeko programarik (xdg-open): karpeta hau da: {path}",
+    "copy_picture": "Irudia kopiatu",
+    "help_copy_picture": "bistak irudi gisa kopiatu (PNG), aurkezpenetan itsasteko",
+    "picture_copied": "Bistak arbelean daude irudi gisa ({size})",
+    "no_clipboard_image": "Leiho honek ezin du irudirik arbelean jarri",
+    "help_digits": "ikasgaiaren 1. … 9. irudia bistetan jarri (Ctrl+Z-k desegiten du)",
+    "session_back": "Zure aldaketak itzuli dira ({time}); Berrezarri-k baztertzen ditu",
+    "dialog_open": "Fitxategi bat ireki",
+    "dialog_folder": "Irteera-karpeta aukeratu",
+    "dialog_up": "Gora",
+    "dialog_cancel": "Utzi",
+    "dialog_open_button": "Ireki",
+    "dialog_choose": "Karpeta hau aukeratu",
+    "dialog_empty": "(ez dago ikasgairik, OBJrik edo PNGrik hemen)",
+    "dialog_no_folder": "{path}: ez dago karpeta hori",
 }
