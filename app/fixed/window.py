@@ -9,16 +9,19 @@ platform's own, through pyglet:
 - macOS: CGL with the legacy profile (OpenGL 2.1: macOS has no compatibility profile
   beyond it), PyOpenGL's darwin platform.
 
-The window is asked for with no OpenGL version, which gives the driver's legacy context:
-Mesa's "4.5 (Compatibility Profile)", macOS's 2.1. It is never shown, and it is made on
-the main thread only (`contexts.window_problem`): in the viewer, whose pyglet loop holds
-the main thread, the fixed view's frames go to a worker process that makes its own.
+The window is asked for with no OpenGL version (2.1 on macOS), which gives the driver's
+legacy context: Mesa's "4.5 (Compatibility Profile)", macOS's 2.1. Its context shares with
+no other, and pyglet's own shader program and projection block are never made in it
+(`_HiddenWindow`). It is never shown, and it is made on the main thread only
+(`contexts.window_problem`): in the viewer, whose pyglet loop holds the main thread, the
+fixed view's frames go to a worker process that makes its own.
 Drawing goes to a framebuffer object (`offscreen.py`), as on EGL.
 """
 
 from __future__ import annotations
 
 import contextlib
+import sys
 from collections.abc import Iterator
 
 from ..contexts import WINDOW_SYSTEM, window_problem
@@ -54,11 +57,31 @@ if not platform_reaches_window(OpenGL.platform.PLATFORM):
 
 import pyglet.window  # noqa: E402
 
+# No version asked on Linux and Windows: the driver's legacy context, its compatibility
+# profile. macOS gives a core profile unless 2.1 is asked for, and then its legacy one.
+LEGACY = {"major_version": 2, "minor_version": 1} if sys.platform == "darwin" else {}
 
-def _unbind_pyglets_objects() -> None:
-    """pyglet's window leaves its own buffer bound to GL_ARRAY_BUFFER (its projection block):
-    then glVertexPointer reads our client arrays' addresses as offsets into it, and nothing
-    is drawn. The fixed function wants no buffer, program or vertex array object bound."""
+
+class _HiddenWindow(pyglet.window.Window):
+    """pyglet's window without its default shader program and projection block: they are
+    GLSL 1.50, which macOS's legacy 2.1 context cannot compile, and the fixed function uses
+    neither. The handlers that would update them (a resize, a DPI change, should a pyglet
+    loop dispatch this window's events) do nothing either."""
+
+    def _create_projection(self) -> None:
+        self._viewport = (0, 0, 1, 1)
+
+    def _on_internal_resize(self, width: int, height: int) -> None:
+        pass
+
+    def _on_internal_scale(self, scale: float, dpi: int) -> None:
+        pass
+
+
+def _unbind() -> None:
+    """No buffer, program or vertex array object bound: glVertexPointer would read our client
+    arrays' addresses as offsets into a bound buffer, and draw nothing (pyglet's projection
+    block, before _HiddenWindow, was one)."""
     GL.glBindBuffer(GL.GL_ARRAY_BUFFER, 0)
     GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, 0)
     GL.glUseProgram(0)
@@ -77,14 +100,17 @@ class WindowContext(Offscreen):
         self._fbo = self._color = self._depth = None
         self.size = None
         before = pyglet.gl.current_context
-        # no version asked: the legacy context (compatibility profile; 2.1 on macOS)
-        config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
-                                  depth_size=0, double_buffer=False)
+        template = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
+                                    depth_size=0, double_buffer=False, **LEGACY)
         with kept(NATIVE_API):
-            self.window = pyglet.window.Window(1, 1, visible=False, config=config,
-                                               caption="argitasuna fixed")
+            config = pyglet.display.get_display().get_default_screen().get_best_config(template)
+            # sharing nothing: a legacy context cannot share with pyglet's core ones (macOS)
+            context = config.create_context(None)
+            self.window = _HiddenWindow(1, 1, visible=False, context=context,
+                                        caption="argitasuna fixed")
             try:
                 self.window.switch_to()
+                _unbind()
                 self._ours = native(NATIVE_API)
                 if not OpenGL.platform.PLATFORM.GetCurrentContext():
                     name = platform_name(OpenGL.platform.PLATFORM)
@@ -112,7 +138,7 @@ class WindowContext(Offscreen):
         before = pyglet.gl.current_context
         with kept(NATIVE_API, self._ours):
             self.window.switch_to()
-            _unbind_pyglets_objects()  # pyglet's events may have drawn in it meanwhile
+            _unbind()  # whatever was drawn in it meanwhile (nothing of ours binds them)
             self._depth_level = 1
             try:
                 yield self
