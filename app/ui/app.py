@@ -28,13 +28,13 @@ import os
 import sys
 import threading
 import time
+from importlib import metadata
 from pathlib import Path
 
 import imgui_bundle
 import moderngl
 from imgui_bundle import imgui, implot
 
-from ..cli import _version
 from ..contexts import NoContextError, describe_window, viewer_refusal
 from . import actions
 from . import config as cfg
@@ -647,7 +647,11 @@ class ViewerApp:
         tr = self.ui.tr
         fixed = self.views.gl_contexts().get("fixed") or tr(
             "about_not_yet" if self.views.fixed is not None else "about_off")
-        return [("Argitasuna", _version()),
+        try:
+            version = metadata.version("argitasuna")
+        except metadata.PackageNotFoundError:  # a checkout never installed
+            version = "(not installed)"
+        return [("Argitasuna", version),
                 (tr("view_gpu"), describe_window(self.window, self.ctx.info)),
                 (tr("view_fixed"), fixed)]
 
