@@ -135,12 +135,12 @@ class StandaloneContext:
                 return
             import pyglet.gl  # noqa: PLC0415  (loaded already: this context is a window's)
 
-            before = pyglet.gl.current_context
-            self._window.switch_to()
+            before, window = pyglet.gl.current_context, self._window
+            window.switch_to()
             try:
                 yield
             finally:
-                if before is not None and before is not self._window.context:
+                if before is not None and before is not window.context:
                     before.set_current()  # pyglet's window, current again in pyglet's eyes too
 
     def release(self) -> None:
@@ -150,7 +150,7 @@ class StandaloneContext:
             self.ctx.release()
             if self._window is not None:
                 self._window.close()
-                self._window = None
+        self._window = None
 
 
 def standalone_context() -> StandaloneContext:
