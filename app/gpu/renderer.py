@@ -4,20 +4,25 @@
     frame = renderer.render(scene, (512, 512))
     renderer.draw(scene, framebuffer)        # into a window's framebuffer (the viewer)
 
-Per frame the lights are transformed to eye space once on the CPU (app/core/lighting.py's
-`eye_lights`, the same the cpu reference uses) and uploaded in uniform blocks whose layout
-comes from app/gpu/layout.py. Meshes are uploaded once and cached, programs compiled once
-per Features: moving a slider uploads a few hundred bytes of uniforms and nothing else.
+The lights are transformed to eye space on the CPU (app/core/lighting.py's `eye_lights`, the
+same the cpu reference uses) and uploaded in uniform blocks whose layout comes from
+app/gpu/layout.py. Meshes are uploaded once and cached, programs compiled once per Features.
+A frame makes again only what its scene changed (each part compared with the last frame's,
+by identity first: `_Memo`) and writes only the blocks and uniforms whose bytes changed: a
+frame of the same scene sets GL state, binds and draws; an orbit makes the matrices and the
+eye-space lights; a colour slider repacks one object's MaterialBlock (docs/DESIGN.md, "The
+gpu program").
 """
 
 from __future__ import annotations
 
 import contextlib
-import functools
+import operator
 import os
 import statistics
 import time
-from collections import OrderedDict
+from collections import Counter, OrderedDict
+from dataclasses import fields
 
 import moderngl
 import numpy as np
@@ -50,19 +55,6 @@ BLEND_FACTORS: dict[str, int] = {
 # Vertex layouts: (attribute names, each a vec3), for the mesh cache.
 _SMOOTH = ("in_position", "in_normal")
 _FACES = ("in_position", "in_normal", "in_centroid", "in_face_normal")  # flat, lecture E8
-
-
-def _mat4(m: np.ndarray) -> bytes:
-    return np.asarray(m, dtype="f4").T.tobytes()  # GLSL matrices are column-major
-
-
-def _set(program: moderngl.Program, name: str, data: bytes | float) -> None:
-    """Set a uniform the program uses (the compiler drops the ones a Features leaves out)."""
-    if name in program:
-        if isinstance(data, bytes):
-            program[name].write(data)
-        else:
-            program[name].value = data
 
 
 def uses_face_attributes(features: Features) -> bool:
@@ -168,6 +160,19 @@ def pack_fog(fog: Fog | None) -> np.ndarray:
     return block
 
 
+def pack_object(view: np.ndarray, clip_view: np.ndarray, obj: Object,
+                faces: bool) -> np.ndarray:
+    """The ObjectBlock record of one object: its transforms, column-major as GLSL's, and
+    for the lecture's flat shading whether the view mirrors it (`faces`)."""
+    block = np.zeros(1, layout.OBJECT_BLOCK)[0]
+    view_obj = view @ world_from_object(obj)
+    block["clip_from_object"] = (clip_view @ view_obj).T
+    block["view_from_object"] = view_obj.T
+    block["normal_from_object"][:, :3] = normal_matrix(view_obj).T
+    block["face_normal_sign"] = -1.0 if faces and np.linalg.det(view_obj[:3, :3]) < 0 else 1.0
+    return block
+
+
 # --- The renderer ----------------------------------------------------------------------------
 
 
@@ -199,6 +204,58 @@ class _Mesh:
             self.ibo.release()
 
 
+def _same(a: tuple, b: tuple) -> bool:
+    """Each of `a` the same as `b`'s: the same object, or equal. A value that cannot say
+    (numpy arrays in a scene built by hand compare element-wise) counts as changed."""
+    if len(a) != len(b):
+        return False
+    for x, y in zip(a, b, strict=True):
+        if x is not y:
+            try:
+                if not x == y:
+                    return False
+            except (TypeError, ValueError):
+                return False
+    return True
+
+
+class _Memo:
+    """The value last made from some inputs, made again only when one of them is another
+    value: each compared by identity first (the parts of a scene that an edit leaves alone
+    are the same objects after dataclasses.replace), then by ==. The inputs are frozen
+    scene values, so an equal input makes an equal value."""
+
+    __slots__ = ("inputs", "value")
+
+    def __init__(self) -> None:
+        self.inputs: tuple | None = None
+        self.value = None
+
+    def get(self, inputs: tuple, make):
+        if self.inputs is None or not _same(self.inputs, inputs):
+            self.value = make()
+            self.inputs = inputs  # after make(): one that raised is made again next time
+        return self.value
+
+
+# The scene's fields that Features.from_scene may read: all but the camera and the
+# background colour (tests/gpu/test_frame.py checks that these change no Features).
+_capability_fields = operator.attrgetter(
+    *(f.name for f in fields(Scene) if f.name not in ("camera", "background")))
+
+
+class _ObjectSlot:
+    """What the renderer keeps for the k-th object of the scenes it draws: its ObjectBlock
+    and MaterialBlock records as last made. Each has a buffer of the slot's own
+    (`_ubos[block, k]`), so that a frame writes only the records that changed."""
+
+    __slots__ = ("transforms", "material")
+
+    def __init__(self) -> None:
+        self.transforms = _Memo()  # the ObjectBlock bytes
+        self.material = _Memo()  # the MaterialBlock bytes
+
+
 class GpuRenderer:
     """Draws Scenes with programs specialized by Features.
 
@@ -217,10 +274,18 @@ class GpuRenderer:
         # or light types holds no more GPU memory at its end than at its start.
         self._meshes: OrderedDict[tuple, _Mesh] = OrderedDict()
         self._vaos: dict[tuple, moderngl.VertexArray] = {}  # (mesh key, program glo)
-        self._ubos: dict[str, moderngl.Buffer] = {}
+        # uniform buffers by (block, object slot), each with the bytes last written to it
+        self._ubos: dict[tuple[str, int], tuple[moderngl.Buffer, bytes]] = {}
         self._records: OrderedDict[tuple, bytes] = OrderedDict()  # _packed
+        # The last frame's inputs and what was made from them (_draw).
+        self._features, self._view, self._clip = _Memo(), _Memo(), _Memo()
+        self._lights, self._fog = _Memo(), _Memo()
+        self._slots: list[_ObjectSlot] = []
         self._fbo: tuple[tuple, tuple] | None = None  # (size, dtype), (fbo, colour, depth)
         self.mesh_uploads = 0  # how many meshes went to the GPU (tests check it stays put)
+        # What frames wrote: buffer writes by block name (tests check that a frame of the
+        # same scene writes nothing and an edit only what it changed).
+        self.writes: Counter[str] = Counter()
 
     # -- resources --
 
@@ -298,15 +363,31 @@ class GpuRenderer:
             self._records.move_to_end(key)
         return data
 
-    def _upload(self, block: str, data: bytes) -> None:
-        buf = self._ubos.get(block)
-        if buf is None or buf.size < len(data):
-            if buf is not None:
-                buf.release()
-            buf = self.ctx.buffer(reserve=max(len(data), 256))
-            self._ubos[block] = buf
-        buf.write(data)
+    def _upload(self, block: str, data: bytes, slot: int = 0) -> None:
+        """Bind the buffer of (`block`, `slot`) to the block's binding point, writing `data`
+        into it only if it holds other bytes. (The binding is set every time: it is the
+        context's, and the viewer's context is shared with imgui.)"""
+        entry = self._ubos.get((block, slot))
+        if entry is None or entry[0].size < len(data):
+            if entry is not None:
+                entry[0].release()
+            entry = (self.ctx.buffer(reserve=max(len(data), 256)), b"")
+        buf = entry[0]
+        if entry[1] != data:
+            buf.write(data)
+            entry = (buf, data)
+            self.writes[block] += 1
+        self._ubos[block, slot] = entry
         buf.bind_to_uniform_block(layout.BINDINGS[block], size=len(data))
+
+    def _trim_slots(self, n_objects: int) -> None:
+        """Forget the object slots (and release their buffers) beyond this scene's objects."""
+        while len(self._slots) > n_objects:
+            self._slots.pop()
+            for block in ("ObjectBlock", "MaterialBlock"):
+                entry = self._ubos.pop((block, len(self._slots)), None)
+                if entry is not None:
+                    entry[0].release()
 
     def _framebuffer(self, size: tuple[int, int], dtype: str) -> moderngl.Framebuffer:
         key = (tuple(size), dtype)
@@ -355,7 +436,10 @@ class GpuRenderer:
     def _draw(self, scene: Scene, framebuffer: moderngl.Framebuffer,
               features: Features | None) -> Features:
         ctx = self.ctx
-        features = features if features is not None else Features.from_scene(scene)
+        if features is None:  # the camera and the background are no capability: an orbit
+            # keeps its Features (and ProgramCache.get its program key) from frame to frame
+            features = self._features.get(_capability_fields(scene),
+                                          lambda: Features.from_scene(scene))
         program = self.programs.get(features)
         width, height = framebuffer.size
         framebuffer.use()
@@ -367,31 +451,42 @@ class GpuRenderer:
         ctx.provoking_vertex = moderngl.LAST_VERTEX_CONVENTION
         ctx.depth_func = "<"
 
-        # Per frame: lights in eye space, fog; per object the material's products with them.
-        slots = functools.cache(lambda: light_slots(scene, features) if features.lighting else [])
-        if features.lighting and "LightsBlock" in program:
-            self._upload("LightsBlock", self._packed(
-                ("lights", scene.lights, scene.camera, features),
-                lambda: pack_lights(scene, features, slots())))
-        if features.fog is not None:
-            self._upload("FogBlock", pack_fog(scene.fog).tobytes())
+        # Each block made again only when what it is made from changed, and written only
+        # when its bytes changed (_Memo, _upload).
+        made: list = []  # light_slots, made once if a record is made at all
 
-        view = view_from_world(scene.camera)
-        clip_view = clip_from_view(scene.camera, width / height)
+        def slots() -> list[tuple[int, EyeLight]]:
+            if not made:
+                made.append(light_slots(scene, features) if features.lighting else [])
+            return made[0]
+
+        if features.lighting and "LightsBlock" in program:
+            self._upload("LightsBlock", self._lights.get(
+                (scene.lighting, scene.lights, scene.camera, features),
+                lambda: self._packed(("lights", scene.lighting, scene.lights, scene.camera,
+                                      features),
+                                     lambda: pack_lights(scene, features, slots()))))
+        if features.fog is not None:
+            self._upload("FogBlock", self._fog.get((scene.fog,),
+                                                   lambda: pack_fog(scene.fog).tobytes()))
+
+        camera, aspect = scene.camera, width / height
+        view = self._view.get((camera,), lambda: view_from_world(camera))
+        clip_view = self._clip.get((camera, aspect), lambda: clip_from_view(camera, aspect))
         faces = uses_face_attributes(features)
+        while len(self._slots) < len(scene.objects):
+            self._slots.append(_ObjectSlot())
         in_use = set()
-        for obj in scene.objects:
-            view_obj = view @ world_from_object(obj)
-            _set(program, "u_clip_from_object", _mat4(clip_view @ view_obj))
-            _set(program, "u_view_from_object", _mat4(view_obj))
-            _set(program, "u_normal_from_object",
-                 np.asarray(normal_matrix(view_obj), dtype="f4").T.tobytes())
-            if faces:
-                _set(program, "u_face_normal_sign",
-                     -1.0 if np.linalg.det(view_obj[:3, :3]) < 0 else 1.0)
-            self._upload("MaterialBlock", self._packed(
-                ("material", obj, scene.lights, scene.light_model, features),
-                lambda o=obj: pack_material(o, scene, features, slots())))
+        for k, obj in enumerate(scene.objects):
+            slot = self._slots[k]
+            self._upload("ObjectBlock", slot.transforms.get(
+                (camera, aspect, obj, faces),
+                lambda o=obj: pack_object(view, clip_view, o, faces).tobytes()), k)
+            self._upload("MaterialBlock", slot.material.get(
+                (obj, scene.lighting, scene.lights, scene.light_model, features),
+                lambda o=obj: self._packed(
+                    ("material", o, scene.lighting, scene.lights, scene.light_model, features),
+                    lambda: pack_material(o, scene, features, slots()))), k)
             if obj.depth_test:
                 ctx.enable(moderngl.DEPTH_TEST)
             else:  # and, as in GL, nothing is written to the depth buffer
@@ -403,11 +498,12 @@ class GpuRenderer:
                 ctx.blend_func = (BLEND_FACTORS[obj.blend.src], BLEND_FACTORS[obj.blend.dst])
             else:
                 ctx.disable(moderngl.BLEND)
-            mesh_key = _mesh_key(obj, faces)
+            mesh_key = _mesh_key(obj, faces)  # stats an OBJ file: it may change on disk
             in_use.add(mesh_key)
             self._vao(program, mesh_key, obj, faces).render(moderngl.TRIANGLES)
 
         self._trim_meshes(in_use)
+        self._trim_slots(len(scene.objects))
         framebuffer.depth_mask = True
         ctx.disable(moderngl.BLEND)
         ctx.disable(moderngl.DEPTH_TEST)
@@ -466,11 +562,12 @@ class GpuRenderer:
                 vao.release()
             for mesh in self._meshes.values():
                 mesh.release()
-            for buf in self._ubos.values():
+            for buf, _ in self._ubos.values():
                 buf.release()
             self._vaos.clear()
             self._meshes.clear()
             self._ubos.clear()
+            self._slots.clear()
             self._release_framebuffer(unbind=True)
             self.programs.release()
         if self._standalone is not None:

@@ -17,6 +17,8 @@ program through X selection events. Each was broken where the viewer meets it:
   heard that the drop was taken. It goes to the source, naming the target window.
 - A paste got the copied text cut short by one byte per non-ASCII character (its length was
   counted in characters, written in UTF-8 bytes): "I = 0.392 ÷ x" arrived without its "x".
+- pyglet offers text only. `offer_png(window, data)` puts a picture on the clipboard (the
+  views, "Copy picture", for slides): TARGETS then names image/png, and a paste gets the PNG.
 
 `mend()` patches the class once, before a window is made: pyglet binds its X event handlers
 to each window when it is created. It does nothing unless pyglet's window class is its X11
@@ -34,7 +36,7 @@ XDND_VERSION = 5  # the newest version pyglet's target speaks
 
 
 def _drag_enter(self, ev) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     data = ev.xclient.data.l
     self._xdnd_source = data[0]
@@ -56,7 +58,7 @@ def _drag_enter(self, ev) -> None:
 
 
 def _selection_notify(self, ev) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     sel = ev.xselection
     if sel.property == 0 or sel.selection != self._xdnd_atoms["XdndSelection"] \
@@ -86,7 +88,7 @@ def _selection_notify(self, ev) -> None:
 
 def _selection_request(self, ev) -> None:
     """Another program asks for the clipboard we own: its targets, or its UTF-8 text."""
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     req = ev.xselectionrequest
     reply = xlib.XEvent()
@@ -97,14 +99,21 @@ def _selection_request(self, ev) -> None:
     reply.xselection.time = req.time
     reply.xselection.target = reply.xselection.property = 0  # refused, unless below
     text = self._clipboard_str
-    ours = (req.selection == self._clipboard_atom and text is not None and
-            xlib.XGetSelectionOwner(self._x_display, self._clipboard_atom) == self._window)
+    png = getattr(self, "_argitasuna_png", None)
+    png_atom = xlib.XInternAtom(self._x_display, b"image/png", False)
+    ours = (req.selection == self._clipboard_atom and (text is not None or png is not None)
+            and xlib.XGetSelectionOwner(self._x_display, self._clipboard_atom) == self._window)
     if ours and req.target == self._target_atom:
-        atoms = (c_ulong * 2)(self._target_atom, self._utf8_atom)
+        atoms = (c_ulong * 2)(self._target_atom, png_atom if png else self._utf8_atom)
         xlib.XChangeProperty(self._x_display, req.requestor, req.property, XA_ATOM, 32,
                              xlib.PropModeReplace, cast(atoms, POINTER(c_ubyte)), 2)
         reply.xselection.target, reply.xselection.property = req.target, req.property
-    elif ours and req.target == self._utf8_atom:
+    elif ours and png is not None and req.target == png_atom:
+        xlib.XChangeProperty(self._x_display, req.requestor, req.property, png_atom, 8,
+                             xlib.PropModeReplace, (c_ubyte * len(png)).from_buffer_copy(png),
+                             len(png))
+        reply.xselection.target, reply.xselection.property = req.target, req.property
+    elif ours and png is None and req.target == self._utf8_atom:
         data = text.encode("utf-8")
         xlib.XChangeProperty(self._x_display, req.requestor, req.property, req.target, 8,
                              xlib.PropModeReplace, (c_ubyte * len(data)).from_buffer_copy(data),
@@ -115,7 +124,7 @@ def _selection_request(self, ev) -> None:
 
 
 def _dispatch_events(self, _original) -> None:
-    from pyglet.libs.x11 import xlib  # noqa: PLC0415
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (pyglet's X11 library: X only)
 
     _original(self)
     event = xlib.XEvent()
@@ -127,6 +136,29 @@ def _dispatch_events(self, _original) -> None:
                 self.dispatch_platform_event(event)
             finally:
                 self._allow_dispatch_event = False
+
+
+def offer_png(window, data: bytes) -> bool:
+    """The clipboard holds the picture `data` (PNG bytes) from now on; False when the window
+    could not take the clipboard (or is no X window)."""
+    if not hasattr(window, "_clipboard_atom"):  # no X window: pyglet's X11 stays unloaded
+        return False
+    from pyglet.libs.x11 import xlib  # noqa: PLC0415  (an X window's: X only)
+
+    xlib.XSetSelectionOwner(window._x_display, window._clipboard_atom, window._window,
+                            xlib.CurrentTime)
+    if xlib.XGetSelectionOwner(window._x_display, window._clipboard_atom) != window._window:
+        return False
+    window._argitasuna_png = bytes(data)
+    window._clipboard_str = ""  # ours: pyglet's own paste must not ask the X server
+    xlib.XFlush(window._x_display)
+    return True
+
+
+def offer_text(window, text: str) -> None:
+    """Text on the clipboard (pyglet's own), and no picture any more."""
+    window._argitasuna_png = None
+    window.set_clipboard_text(text)
 
 
 def mend() -> None:
