@@ -9,6 +9,8 @@
     argitasuna report [-o DIR]              error against run time
     argitasuna stability [-o DIR]           the stiff and extreme cases
     argitasuna lessons                      the lessons, in order
+    argitasuna exercises / exercise LESSON [N] [--set K=V | --answer A] [--reveal]
+                                            the exercises: the task, the verdict (exit 0/1)
 
 A thin shell: the parser is the commands' own (each module in COMMANDS registers its
 subcommand, app/cli_common.py says how a command is written), and `main` turns what a
@@ -23,7 +25,15 @@ import os
 import sys
 from importlib import metadata
 
-from . import inspect_cmd, lessons_cmd, render_cmd, sweep_cmd, view_cmd
+from . import (
+    exercise_cmd,
+    exercises_cmd,
+    inspect_cmd,
+    lessons_cmd,
+    render_cmd,
+    sweep_cmd,
+    view_cmd,
+)
 from .analysis import compare_cmd, report_cmd, stability_cmd
 from .cli_common import (  # noqa: F401  (app.cli's names, which tests and scripts use)
     LESSONS_DIR,
@@ -41,7 +51,8 @@ from .core.output import OutputError, readable
 # In the order `argitasuna --help` lists them; "view" runs when the first word is no command.
 COMMANDS = {"view": view_cmd, "render": render_cmd, "compare": compare_cmd,
             "report": report_cmd, "stability": stability_cmd, "lessons": lessons_cmd,
-            "sweep": sweep_cmd, "inspect": inspect_cmd}
+            "sweep": sweep_cmd, "inspect": inspect_cmd, "exercises": exercises_cmd,
+            "exercise": exercise_cmd}
 
 
 def _version() -> str:

@@ -1,7 +1,8 @@
 """The views and what feeds them, for one viewer window: the gpu view drawn on the UI
 thread, the cpu reference and Mesa's fixed function on their worker threads, their
-textures, the difference heat map, the live error, the inspected pixel, and the exercise's
-pictures. Everything is asked for a Scene and a render size; nothing here draws imgui.
+textures, the difference heat map, the live error, the inspected pixel, and the exercise
+box (app/ui/exercise.py). Everything is asked for a Scene and a render size; nothing here
+draws imgui.
 
     vs = ViewSet(ctx, fixed=True)
     vs.poll(lesson)               finished frames into their textures; True: redraw
@@ -23,7 +24,7 @@ import time
 
 from ..analysis.report import FrameTimes, live_error
 from ..core.model import Scene
-from .exercise import ExerciseChecker
+from .exercise import ExerciseBox
 from .panels.inspector import InspectorData
 from .views import (
     GpuView,
@@ -105,12 +106,8 @@ class ViewSet:
         self._moved_at = -1e9  # perf_counter of the last camera gesture
         self.fixed = RenderedView(*r, make_fixed_renderer, "argitasuna-fixed",
                                   self.ready) if fixed else None
-        # exercise mode: the attempt judged on a thread of its own, the two pictures shown
-        self.exercise = ExerciseChecker()
-        self.target_tex = ImageTexture(ctx, retired=self.retired)
-        self.attempt_tex = ImageTexture(ctx, retired=self.retired)
-        self.target_shown = None  # the lesson whose target is in target_tex
-        self.attempt_shown = None  # the Check whose picture is in attempt_tex
+        # the exercise box: its pictures, judgements and records on a thread of its own
+        self.exercise = ExerciseBox(ctx, self.retired, progress=None)
         self.times = FrameTimes(PLOTTED_FRAMES)  # "frame", "gpu", "cpu" (seconds in)
         self.diff = None  # DiffResult in diff_tex
         self._diff_key: tuple | None = None
@@ -216,7 +213,7 @@ class ViewSet:
         if got is not None:
             self.inspect_result = got
             dirty = True
-        if self.exercise.poll():
+        if self.exercise.poll(lesson):
             dirty = True
         job = self._live_job
         if job is not None and job[1].done():
@@ -227,7 +224,6 @@ class ViewSet:
                 self._live, self._live_key = None, None
                 self.messages.append(f"live_error: {type(e).__name__}: {e}")
             dirty = True
-        self._show_exercise(lesson)
         return dirty
 
     def poll_coarse(self) -> bool:
@@ -266,13 +262,12 @@ class ViewSet:
             if self._inspect_requested != key:
                 self.cpu.worker.request_inspect(scene, size, inspected.x, inspected.y)
                 self._inspect_requested = key
-        if judge and lesson is not None and lesson.exercise is not None:
+        if judge and lesson is not None and lesson.exercises:
             # judged once the cpu view has caught up (or failed, or is off): the view comes
             # first on two cores, and a drag is judged where it stops, not all the way
-            self.exercise.prepare(lesson)
             r = self.cpu.shown
             if not cpu_wanted or (r is not None and r.matches(scene, size)):
-                self.exercise.request(lesson, scene)
+                self.exercise.on_scene(lesson, scene)
 
     def _update_diff(self, scene: Scene, size) -> None:
         key = self._diff_key_now(scene, size)
@@ -282,24 +277,6 @@ class ViewSet:
         self.diff = diff_heatmap(self._diff_gpu, self.cpu.shown.frame.rgba8)
         self.diff_tex.upload(self.diff.rgba8)
         self._diff_key = key
-
-    def _show_exercise(self, lesson) -> None:
-        """The exercise's pictures into their textures once they are rendered: the target
-        once per lesson, the attempt after each judgement."""
-        if lesson is None or lesson.exercise is None:
-            return
-        if self.target_shown is not lesson:
-            got = self.exercise.target(lesson)
-            if got is not None:
-                self.target_tex.has_image = False
-                if got[0] is not None:
-                    self.target_tex.upload(got[0])
-                self.target_shown = lesson
-        c = self.exercise.latest
-        if c is not None and c is not self.attempt_shown and c.lesson is lesson:
-            if c.attempt is not None:
-                self.attempt_tex.upload(c.attempt)
-            self.attempt_shown = c
 
     # --- what the panels show ---
 
@@ -366,8 +343,9 @@ class ViewSet:
         self.retired.flush()
         self.gpu.release()
         textures = [v.tex for v in (self.cpu, self.coarse, self.fixed) if v is not None]
-        for t in (*textures, self.diff_tex, self.target_tex, self.attempt_tex):
+        for t in (*textures, self.diff_tex):
             t.release()
+        self.exercise.release()
 
 
 def _same(a: tuple | None, b: tuple) -> bool:
