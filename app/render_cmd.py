@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from .analysis.reference import _renderer, reference_image
+from .analysis.reference import kept_renderer, reference_image
 from .cli_common import (
     RENDERERS,
     UsageError,
@@ -40,7 +40,7 @@ def cmd_render(args) -> int:
         t0 = time.perf_counter()
         rgba8 = reference_image(lesson, args.renderer, size)
         seconds, what = time.perf_counter() - t0, f"{len(lesson.variants)} variants"
-        used = _used(_renderer(args.renderer)) if args.verbose else None  # the one it drew with
+        used = _used(kept_renderer(args.renderer)) if args.verbose else None  # what drew it
     else:
         renderer = make_renderer(args.renderer)
         try:

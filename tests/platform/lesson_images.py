@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from app.analysis.reference import _renderer, reference_image
+from app.analysis.reference import kept_renderer, reference_image
 from app.core.frame import write_png_atomic
 from app.core.lesson import load_lesson
 from app.resources import lessons_dir
@@ -33,7 +33,7 @@ def pictures(renderers=RENDERERS) -> Iterator[tuple[str, str, np.ndarray]]:
 
 def contexts(renderers=RENDERERS) -> dict[str, str]:
     """Which context drew each renderer's pictures (--verbose's words)."""
-    return {r: getattr(_renderer(r), "gl_context", "no OpenGL context (numpy)")
+    return {r: getattr(kept_renderer(r), "gl_context", "no OpenGL context (numpy)")
             for r in renderers}
 
 
