@@ -43,6 +43,7 @@ from .cli_common import (  # noqa: F401  (app.cli's names, which tests and scrip
     lesson_paths,
     resolve_lesson,
 )
+from .contexts import NoContextError
 from .core.lesson import LessonError
 from .core.mesh import MeshError
 from .core.output import OutputError, readable
@@ -84,7 +85,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_output_argument(args)  # every command's -o, before any work
         return int(args.func(args) or 0)
-    except (UsageError, LessonError, MeshError, FileExistsError, OutputError) as e:
+    except (UsageError, LessonError, MeshError, FileExistsError, OutputError,
+            NoContextError) as e:  # NoContextError: no OpenGL context for gpu / fixed here
         return _fail(str(e))
     except BrokenPipeError:
         # The reader went away (`argitasuna lessons | head`): end quietly, as Unix tools do.

@@ -268,6 +268,10 @@ STRINGS: dict[str, str] = {
     "help_quit": "irten",
     "help_escape": ("goian dagoena bakarrik itxi: menu bat, elkarrizketa-koadro bat, "
         "laguntza, gero aurkezpen modua (leihoa inoiz ez)"),
+    # Honi buruz: zein OpenGL testuingururekin marrazten duen ikuspegi bakoitzak (issue 24)
+    "help_about": "Honi buruz: OpenGL testuinguruak",
+    "about_not_yet": "oraindik marraztu gabe",
+    "about_off": "itzalita",
     "help_m_drag": "Arrastatu bista bat",
     "help_m_drag_d": "kamera orbitan biratu",
     "help_m_wheel": "Gurpila bista batean",
