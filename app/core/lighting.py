@@ -9,14 +9,16 @@ What it computes by default is OpenGL's equation, in the lecture's names:
 c_spot (i_amb + d (i_diff + i_spec)), the ambient not attenuated: erratum E5, computed only
 when a scene asks for it (`light_share`).
 
-Every vector is in eye space, points are arrays of shape (N, 3), colours (3,) or (N, 3)
-RGB; alpha comes from the diffuse material alone. Each function takes `lecture=True` where
-the lecture writes a different formula (SEMANTICS.md, E1..E8); the default is OpenGL's.
+Every vector is in eye space, points are arrays of shape (N, 3) or their three coordinate
+planes, colours (3,) or (N, 3) RGB; alpha comes from the diffuse material alone. Each
+function takes `lecture=True` where the lecture writes a different formula (SEMANTICS.md,
+E1..E8); the default is OpenGL's. `light` is the equation: a loop over the lights that calls
+the term functions, one line each, and ends in i_tot.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -31,12 +33,28 @@ DIRECTION_FLOOR = 1e-30  # a vector shorter than this normalizes to zero, not Na
 # Every function keeps the float type of its vector inputs (float64, float32 or float16), so
 # the report can measure what the same equation gives in each; colours given as tuples are
 # cast to that type. In float64 nothing changes.
+#
+# Points are worked on as three coordinate arrays (structure of arrays), never as (N, 3) rows
+# broadcast against (3,) colours: numpy's inner loops are then long and contiguous, which
+# made the whole equation about twice as fast (issue 13's re-shade). A vector is taken as an
+# (N, 3) or (3,) array or as a tuple of three components, each an (N,) array or a scalar (one
+# vector for every point: a directional light's l, the infinite viewer's v). A colour term
+# comes back as an (N, 3) view of (3, N) planes ((3,) where every input is one vector).
+# `light` below calls these very functions: what the slides say is what renders.
 
 
 def _float_type(*xs) -> np.dtype:
-    """The float type the arrays among `xs` share (float64 when none is a float array)."""
-    arrays = [x for x in xs if isinstance(x, np.ndarray) and x.dtype.kind == "f"]
-    return np.result_type(*arrays) if arrays else np.dtype(np.float64)
+    """The float type the arrays among `xs` (or among a tuple's components) share (float64
+    when none is a float array)."""
+    types = set()
+    for x in xs:
+        for c in x if type(x) is tuple else (x,):
+            dt = getattr(c, "dtype", None)  # arrays and numpy scalars
+            if dt is not None and dt.kind == "f":
+                types.add(dt)
+    if len(types) == 1:
+        return types.pop()
+    return np.result_type(*types) if types else np.dtype(np.float64)
 
 
 def _rgb(c, dtype) -> np.ndarray:
@@ -55,18 +73,62 @@ def _normalize(v: np.ndarray, floor: float = DIRECTION_FLOOR) -> np.ndarray:
     return v / np.maximum(length, _floor(floor, v.dtype))
 
 
-def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x . y along the last axis. One side a single vector (a directional light's l, the
-    infinite viewer's v): a matrix-vector product, several times faster than broadcasting."""
-    x, y = np.asarray(x), np.asarray(y)
-    if y.ndim == 1 and x.ndim == 2:
-        return x @ y.astype(x.dtype, copy=False)
-    if x.ndim == 1 and y.ndim == 2:
-        return y @ x.astype(y.dtype, copy=False)
-    return np.einsum("...k,...k->...", x, y)
+def _vec(x, t) -> tuple:
+    """A vector's three components in float type t (views of an array's columns)."""
+    if type(x) is tuple:
+        a, b, c = x
+        if getattr(a, "dtype", None) == t == getattr(b, "dtype", None) == getattr(c, "dtype", None):
+            return x  # already planes of this type (as `light` hands them on)
+        return tuple(np.asarray(c).astype(t, copy=False) for c in x)
+    a = np.asarray(x, dtype=t)
+    return a[..., 0], a[..., 1], a[..., 2]
 
 
-def dot_pos(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+def _shape(*vectors) -> tuple:
+    """The points' shape, (N,) or () for one vector everywhere, of component tuples."""
+    for v in vectors:
+        for c in v:
+            if np.ndim(c):
+                return np.shape(c)
+    return ()
+
+
+def _times_rgb(k, rgb: np.ndarray, shape: tuple, t, out=None) -> np.ndarray:
+    """k (per point) times an RGB (3,), channel by channel: an (N, 3) view of (3, N)
+    planes (`out` when given)."""
+    if not shape:  # one vector: one colour
+        return np.asarray(k, dtype=t) * rgb
+    out = np.empty((3,) + shape, dtype=t) if out is None else out
+    for c in range(3):
+        np.multiply(k, rgb[c], out=out[c])
+    return out.T
+
+
+def _keep(keep: dict | None, **values) -> None:
+    """Record what a term was computed from (`keep`, the pixel record's breakdown)."""
+    if keep is not None:
+        keep.update(values)
+
+
+def _dot3(x: tuple, y: tuple, t) -> np.ndarray:
+    """x . y of component tuples, summed in order (x_0 y_0 + x_1 y_1) + x_2 y_2; float16 is
+    accumulated in float32 and rounded once, as numpy's own sums and einsum do."""
+    if t == np.float16:
+        x = tuple(np.asarray(c, np.float32) for c in x)
+        y = tuple(np.asarray(c, np.float32) for c in y)
+    out = x[0] * y[0]
+    out = out + x[1] * y[1]
+    out = out + x[2] * y[2]
+    return np.asarray(out).astype(t, copy=False)
+
+
+def dot(x, y) -> np.ndarray:
+    """x . y, per point."""
+    t = _float_type(x, y)
+    return _dot3(_vec(x, t), _vec(y, t), t)
+
+
+def dot_pos(x, y) -> np.ndarray:
     """GL's x (.) y = max(x . y, 0)."""
     return np.maximum(dot(x, y), 0.0)
 
@@ -91,63 +153,111 @@ def m_emi(m) -> np.ndarray:
     return _rgb(m, _float_type(m))
 
 
+def light_vector(s_pos, p, t) -> tuple[tuple, np.ndarray]:
+    """l = (s_pos - p) / |s_pos - p| and the distance |s_pos - p| (a light at the point:
+    l = 0)."""
+    to_light = tuple(s - q for s, q in zip(_vec(s_pos, t), _vec(p, t), strict=True))
+    dist = np.sqrt(_dot3(to_light, to_light, t))
+    inv = np.maximum(dist, _floor(1e-300, t))
+    return tuple(c / inv for c in to_light), dist
+
+
+def view_vector(p, local_viewer: bool, t=None) -> tuple:
+    """v: towards the eye, v = -p / |p|, or (0, 0, 1) for GL's infinite viewer (one vector
+    for every point)."""
+    t = _float_type(p) if t is None else t
+    if not local_viewer:
+        return t.type(0.0), t.type(0.0), t.type(1.0)
+    minus_p = tuple(-c for c in _vec(p, t))
+    length = np.maximum(np.sqrt(_dot3(minus_p, minus_p, t)), _floor(DIRECTION_FLOOR, t))
+    return tuple(c / length for c in minus_p)
+
+
 def i_amb(m_amb, s_amb) -> np.ndarray:
     """i_amb = m_amb (x) s_amb."""
     t = _float_type(m_amb, s_amb)
     return _rgb(m_amb, t) * _rgb(s_amb, t)
 
 
-def i_diff(n, l, m_diff, s_diff, lecture: bool = False) -> np.ndarray:
+def i_diff(n, l, m_diff, s_diff, lecture: bool = False, n_l=None, out=None) -> np.ndarray:
     """i_diff = (n . l) m_diff (x) s_diff, with n . l taken as max(n . l, 0) (GL).
-    lecture=True (E7): n . l as written, negative on the dark side."""
-    n_l = dot(n, l) if lecture else dot_pos(n, l)
-    t = n_l.dtype
-    return n_l[..., None] * (_rgb(m_diff, t) * _rgb(s_diff, t))
+    lecture=True (E7): n . l as written, negative on the dark side. `n_l`: n . l where the
+    caller has it already (the same number, not taken twice); `out`: (3, N) planes to
+    write it into."""
+    t = _float_type(n, l)
+    n, l = _vec(n, t), _vec(l, t)
+    n_l = _dot3(n, l, t) if n_l is None else n_l
+    k = n_l if lecture else np.maximum(n_l, 0.0)
+    return _times_rgb(k, _rgb(m_diff, t) * _rgb(s_diff, t), _shape(n, l), t, out)
 
 
-def f_lit(n, l) -> np.ndarray:
+def f_lit(n, l, n_l=None) -> np.ndarray:
     """GL's f_i: 1 where n . l > 0, else 0 (no highlight on the dark side)."""
-    n_l = dot(n, l)
+    n_l = dot(n, l) if n_l is None else n_l
     return (n_l > 0.0).astype(n_l.dtype)
 
 
-def halfway(l, v) -> tuple[np.ndarray, np.ndarray]:
+def halfway(l, v) -> tuple[tuple, np.ndarray]:
     """h = (l + v) / |l + v| and where it is defined (not where l = -v)."""
-    s = l + v
-    s2 = dot(s, s)
+    t = _float_type(l, v)
+    s = tuple(a + b for a, b in zip(_vec(l, t), _vec(v, t), strict=True))
+    s2 = _dot3(s, s, t)
     ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
-    inv = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(s.dtype)
-    return s * inv[..., None], ok
+    if ok.all():  # the usual case: no point has l = -v
+        inv = np.asarray(1.0 / np.sqrt(s2)).astype(t, copy=False)
+    else:
+        inv = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(t)
+    return tuple(c * inv for c in s), ok
 
 
-def reflect(n, l) -> np.ndarray:
+def reflect(n, l, n_l=None) -> tuple:
     """r = 2 (n . l) n - l."""
-    return 2.0 * dot(n, l)[..., None] * n - l
+    t = _float_type(n, l)
+    n, l = _vec(n, t), _vec(l, t)
+    two_nl = 2.0 * (_dot3(n, l, t) if n_l is None else n_l)
+    return tuple(two_nl * a - b for a, b in zip(n, l, strict=True))
 
 
-def i_spec_blinn(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarray:
+def i_spec_blinn(n, l, v, m, m_spec, s_spec, lecture: bool = False, n_l=None,
+                 keep: dict | None = None, out=None) -> np.ndarray:
     """GL: i_spec = f (n (.) h)^m m_spec (x) s_spec, h = (l + v)/|l + v|.
-    lecture=True (E1): max(0, (h . v)^m), which does not depend on n."""
+    lecture=True (E1): max(0, (h . v)^m), which does not depend on n.
+    `keep` (a dict) gets h and spec_dot, the dot the power is taken of, as it is; n_l
+    and out as in `i_diff`."""
+    t = _float_type(n, l, v)
+    n, l, v = _vec(n, t), _vec(l, t), _vec(v, t)
+    n_l = _dot3(n, l, t) if n_l is None else n_l
     h, ok = halfway(l, v)
     if lecture:
-        s = np.maximum(spec_pow(np.maximum(dot(h, v), 0.0), m), 0.0)
+        spec_dot = _dot3(h, v, t)  # h . v
+        s = np.maximum(spec_pow(np.maximum(spec_dot, 0.0), m), 0.0)
     else:
-        s = f_lit(n, l) * spec_pow(dot_pos(n, h), m)
-    s = np.where(ok, s, 0.0)
-    return s[..., None] * (_rgb(m_spec, s.dtype) * _rgb(s_spec, s.dtype))
+        spec_dot = _dot3(n, h, t)  # n . h
+        s = f_lit(n, l, n_l) * spec_pow(np.maximum(spec_dot, 0.0), m)
+    if not ok.all():
+        s = np.where(ok, s, 0.0)
+    _keep(keep, h=h, spec_dot=spec_dot)
+    return _times_rgb(s, _rgb(m_spec, t) * _rgb(s_spec, t), _shape(n, l, v), t, out)
 
 
-def i_spec_phong(n, l, v, m, m_spec, s_spec, lecture: bool = False) -> np.ndarray:
+def i_spec_phong(n, l, v, m, m_spec, s_spec, lecture: bool = False, n_l=None,
+                 keep: dict | None = None, out=None) -> np.ndarray:
     """i_spec = f max(r . v, 0)^m m_spec (x) s_spec, r = 2 (n . l) n - l.
     lecture=True (E2): max(0, (r . v)^m) as written: no f, and the power of a negative
-    number (a highlight on the back for even m, NaN for fractional m)."""
-    r = reflect(n, l)
+    number (a highlight on the back for even m, NaN for fractional m).
+    `keep` (a dict) gets r and spec_dot = r . v; n_l and out as in `i_diff`."""
+    t = _float_type(n, l, v)
+    n, l, v = _vec(n, t), _vec(l, t), _vec(v, t)
+    n_l = _dot3(n, l, t) if n_l is None else n_l
+    r = reflect(n, l, n_l)
+    spec_dot = _dot3(r, v, t)  # r . v
     if lecture:
         with np.errstate(invalid="ignore"):  # NaN stays NaN here: the inspector shows it
-            s = np.maximum(spec_pow(dot(r, v), m), 0.0)
+            s = np.maximum(spec_pow(spec_dot, m), 0.0)
     else:
-        s = f_lit(n, l) * spec_pow(np.maximum(dot(r, v), 0.0), m)
-    return s[..., None] * (_rgb(m_spec, s.dtype) * _rgb(s_spec, s.dtype))
+        s = f_lit(n, l, n_l) * spec_pow(np.maximum(spec_dot, 0.0), m)
+    _keep(keep, r=r, spec_dot=spec_dot)
+    return _times_rgb(s, _rgb(m_spec, t) * _rgb(s_spec, t), _shape(n, l, v), t, out)
 
 
 def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
@@ -156,18 +266,52 @@ def d(s_c: float, s_l: float, s_q: float, dist: np.ndarray) -> np.ndarray:
     return 1.0 / np.maximum(s_c + s_l * dist + s_q * dist * dist, ATTENUATION_FLOOR)
 
 
-def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False) -> np.ndarray:
+def c_spot(l, s_dir, s_exp: float, cutoff_deg: float, lecture: bool = False,
+           keep: dict | None = None) -> np.ndarray:
     """c_spot = max(-l . s_dir, 0)^s_exp inside the cone (-l . s_dir >= cos(cutoff)),
     0 outside, 1 with no cone (cutoff = model.NO_CONE, GL). lecture=True (E6): no cone at
-    all."""
-    cos_dir = dot(-l, np.asarray(s_dir, dtype=_float_type(l)))
+    all. `keep` (a dict) gets spot_cos = -l . s_dir."""
+    t = _float_type(l)
+    spot_cos = _dot3(_vec(l, t), tuple(-c for c in _vec(s_dir, t)), t)  # -l . s_dir
+    _keep(keep, spot_cos=spot_cos)
     cos_cut = spot_cos_cutoff(cutoff_deg)
     if cos_cut <= -1.0 and not lecture:
-        return np.ones(cos_dir.shape, dtype=cos_dir.dtype)
-    c = spec_pow(np.maximum(cos_dir, 0.0), s_exp)
+        return np.ones(np.shape(spot_cos), dtype=t)
+    c = spec_pow(np.maximum(spot_cos, 0.0), s_exp)
     if lecture:
         return c
-    return np.where(cos_dir >= cos_cut, c, 0.0)
+    return np.where(spot_cos >= cos_cut, c, 0.0)
+
+
+def light_share(amb, diff, spec, att, spot, lecture_e5: bool, out=None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """One light's (primary, secondary) share of i_tot from its terms i_amb (3,), i_diff
+    and i_spec (N, 3); att (d) and spot (c_spot) are (N,) arrays, or None where they are 1
+    (nothing to scale, nothing computed). `out`: (2, 3, N) planes for the two shares, which
+    may be i_diff's and i_spec's own (each is then overwritten by its share).
+    GL:              c_spot d (i_amb + i_diff)   and   c_spot d i_spec
+    lecture (E5):    c_spot (i_amb + d i_diff)   and   c_spot d i_spec"""
+    diff, spec = diff.T, spec.T  # (3, N) planes
+    k = None if att is None and spot is None else \
+        att if spot is None else spot if att is None else att * spot  # c_spot d
+    e5 = lecture_e5 and att is not None
+    primary, secondary = np.empty((2,) + diff.shape, dtype=diff.dtype) if out is None else out
+    if k is None:
+        secondary = spec
+    for c in range(3):  # in place, each product and sum as written above
+        p = primary[c]
+        if e5:
+            np.multiply(diff[c], att, out=p)  # d i_diff
+            p += amb[c]
+            if spot is not None:
+                p *= spot
+        else:
+            np.add(diff[c], amb[c], out=p)
+            if k is not None:
+                p *= k
+        if k is not None:
+            np.multiply(spec[c], k, out=secondary[c])
+    return primary.T, secondary.T
 
 
 def attenuation_gain_at_source(s_c: float, s_l: float, s_q: float) -> float:
@@ -189,8 +333,6 @@ _CM_CHANNELS = {
 
 
 def _with_color(material: Material, cm: ColorMaterial, color) -> Material:
-    from dataclasses import replace  # noqa: PLC0415
-
     return replace(material, **{ch: tuple(color) for ch in _CM_CHANNELS[cm.mode]})
 
 
@@ -293,67 +435,14 @@ class Terms:
 @dataclass(frozen=True, eq=False)
 class Lit:
     """The result of lighting N points: primary (emission, ambients, diffuse) and secondary
-    (specular) RGB, alpha, and, when asked for, every term per light for the inspector."""
+    (specular) RGB, their sum i_tot, alpha, and, when asked for, every term per light for
+    the inspector."""
 
     primary: np.ndarray  # (N, 3)
     secondary: np.ndarray  # (N, 3)
+    i_tot: np.ndarray  # (N, 3) primary + secondary, before clamping
     alpha: np.ndarray  # (N,)
     terms: Terms | None = None
-
-    @property
-    def i_tot(self) -> np.ndarray:
-        """(N, 3) i_tot before clamping: the primary plus the secondary colour."""
-        return self.primary + self.secondary
-
-
-def view_vector(p_eye: np.ndarray, local_viewer: bool) -> np.ndarray:
-    """v: towards the eye, or (0, 0, 1) for GL's infinite viewer."""
-    if local_viewer:
-        return _normalize(-np.asarray(p_eye, dtype=_float_type(p_eye)))
-    return np.broadcast_to(np.array([0.0, 0.0, 1.0], dtype=_float_type(p_eye)), p_eye.shape)
-
-
-def light_share(amb, diff, spec, att, spot, lecture_e5: bool) -> tuple[np.ndarray, np.ndarray]:
-    """One light's (primary, secondary) share of i_tot; att (d) and spot (c_spot) are (N,)
-    arrays, or None where they are 1.
-    GL:              att spot (i_amb + i_diff) and att spot i_spec
-    lecture (E5):    c_spot (i_amb + d i_diff) and c_spot d i_spec"""
-    if att is None and spot is None:  # d = c_spot = 1: nothing to scale
-        return amb + diff, spec
-    if lecture_e5:
-        count = len(att if spot is None else spot)
-        c = np.ones(count, dtype=diff.dtype) if spot is None else spot
-        a = np.ones(count, dtype=diff.dtype) if att is None else att
-        return c[:, None] * (amb + a[:, None] * diff), (c * a)[:, None] * spec
-    k = (att if spot is None else spot if att is None else att * spot)[:, None]
-    return k * (amb + diff), k * spec
-
-
-# Points are worked on as three coordinate arrays (structure of arrays), never as (N, 3) rows
-# broadcast against (3,) colours: numpy's inner loops are then long and contiguous, which
-# made the whole equation about twice as fast (issue 13's re-shade). A "vector" below is a
-# tuple of three components, each a (N,) array or a scalar (one vector for every point: a
-# directional light's l, the infinite viewer's v).
-
-
-def _components(a, t) -> tuple:
-    """(N, 3) points or a (3,) vector -> three components in float type t (views)."""
-    a = np.asarray(a, dtype=t)
-    if a.ndim == 1:
-        return a[0], a[1], a[2]
-    return a[:, 0], a[:, 1], a[:, 2]
-
-
-def _dot3(x: tuple, y: tuple, t) -> np.ndarray:
-    """x . y of component tuples, summed in order (x_0 y_0 + x_1 y_1) + x_2 y_2; float16 is
-    accumulated in float32 and rounded once, as numpy's own sums and einsum do."""
-    if t == np.float16:
-        x = tuple(np.asarray(c, np.float32) for c in x)
-        y = tuple(np.asarray(c, np.float32) for c in y)
-    out = x[0] * y[0]
-    out = out + x[1] * y[1]
-    out = out + x[2] * y[2]
-    return np.asarray(out).astype(t, copy=False)
 
 
 def _stack(v: tuple, count: int, t) -> np.ndarray:
@@ -386,175 +475,118 @@ def light(
     t = _float_type(p_eye, n)  # float64, or float32 / float16 for the precision study
     p_eye, n = np.asarray(p_eye, dtype=t), np.asarray(n, dtype=t)
     count = len(p_eye)
-    m_amb, m_e = np.asarray(material.ambient, t), np.asarray(material.emission, t)
     alpha = np.full(count, float(np.asarray(material.diffuse, t)[3]), dtype=t)
-    # i_tot's primary (emission, ambients, diffuse) and secondary (specular) parts, kept
-    # apart for GL_SEPARATE_SPECULAR_COLOR, as (3, N) planes handed out as (N, 3) views
-    primary = np.empty((3, count), dtype=t)
-    secondary = np.empty((3, count), dtype=t)
     if breakdown or count <= LIGHT_BLOCK:
-        per_light, v = _light_block(p_eye, n, material, lights, light_model, options, t,
-                                    primary, secondary, breakdown)
-    else:
+        i_tot, primary, secondary, per_light, v = _light_block(
+            p_eye, n, material, lights, light_model, options, t, breakdown)
+    else:  # (3, N) planes, filled a block at a time
+        i_tot, primary, secondary = np.empty((3, 3, count), dtype=t)
         for a in range(0, count, LIGHT_BLOCK):
             b = a + LIGHT_BLOCK
-            _light_block(p_eye[a:b], n[a:b], material, lights, light_model, options, t,
-                         primary[:, a:b], secondary[:, a:b], False)
-    # i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
-    #       = primary + secondary (Lit.i_tot)
-    terms = (Terms(a_glob(light_model.ambient, m_amb), m_emi(m_e),
-                   n, _stack(v, count, t), tuple(per_light))
+            i_tot[:, a:b], primary[:, a:b], secondary[:, a:b], _, _ = _light_block(
+                p_eye[a:b], n[a:b], material, lights, light_model, options, t, False)
+    terms = (Terms(a_glob(light_model.ambient, np.asarray(material.ambient, t)),
+                   m_emi(np.asarray(material.emission, t)), n, _stack(v, count, t),
+                   tuple(per_light))
              if breakdown else None)
-    return Lit(primary.T, secondary.T, alpha, terms)
+    return Lit(primary.T, secondary.T, i_tot.T, alpha, terms)
 
 
 def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
-                 light_model: LightModel, options: LightingOptions, t, primary, secondary,
-                 breakdown: bool):
-    """`light` at points p_eye (N, 3) into primary and secondary (3, N); returns the
-    per-light terms (breakdown) and v."""
+                 light_model: LightModel, options: LightingOptions, t, breakdown: bool):
+    """`light` at points p_eye (N, 3): (i_tot, primary, secondary) as (3, N) planes, the
+    per-light terms (breakdown) and v. One line per term of the slides, each computed by
+    the function of the term's name above (tests/core/test_one_equation.py holds them to
+    it)."""
     lecture = options.lecture_form
-    count = len(p_eye)
     m_amb, m_diff = np.asarray(material.ambient, t), np.asarray(material.diffuse, t)
     m_spec, m_e = np.asarray(material.specular, t), np.asarray(material.emission, t)
-    m = material.shininess
-    p = _components(p_eye, t)
-    nv = _components(n, t)
-    # GL's infinite viewer is one vector for every point
-    if options.local_viewer:
-        minus_p = tuple(-c for c in p)
-        length = np.maximum(np.sqrt(_dot3(minus_p, minus_p, t)), _floor(DIRECTION_FLOOR, t))
-        v = tuple(c / length for c in minus_p)
-    else:
-        v = (t.type(0.0), t.type(0.0), t.type(1.0))
-    # a_glob (x) m_amb + m_emi, then each light's share
-    base = m_emi(m_e) + a_glob(light_model.ambient, m_amb)
-    for c in range(3):
-        primary[c] = base[c]
-    secondary[...] = 0.0
+    i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
+    e_spec = "E2" if options.specular == "phong" else "E1"
+    count = len(p_eye)
+    p, n = _vec(p_eye, t), _vec(n, t)
+    v = view_vector(p, options.local_viewer, t)  # one vector for GL's infinite viewer
+    # i_tot's primary (emission, ambients, diffuse) and secondary (specular) parts, kept
+    # apart for GL_SEPARATE_SPECULAR_COLOR
+    primary = np.empty((3, count), dtype=t)
+    primary[...] = (a_glob(light_model.ambient, m_amb) + m_emi(m_e))[:, None]
+    secondary = np.zeros((3, count), dtype=t)
     per_light: list[LightTerms] = []
-    shares = None  # each light's (primary, secondary) share, reused unless kept
-    phong = options.specular == "phong"
-    e_spec = "E2" if phong else "E1"
+    # each light's terms kept for the record (breakdown), or made into its shares in place,
+    # in planes that every light reuses
+    shares = None if breakdown else np.empty((2, 3, count), dtype=t)
+    into = (None, None) if breakdown else shares
     for el in lights:
         li = el.light
-        if li.type == "directional":
-            l_vec = _components(el.position, t)
-            dist = None  # inf
-            att = None  # d = 1
+        kept = {} if breakdown else None  # what the terms were computed from
+        if li.type == "directional":  # l: one vector for every point, at no distance
+            l, dist = _vec(el.position, t), None
         else:
-            s_pos = _components(el.position, t)
-            to_light = tuple(s_pos[k] - p[k] for k in range(3))
-            dist = np.sqrt(_dot3(to_light, to_light, t))
-            inv = np.maximum(dist, _floor(1e-300, t))
-            l_vec = tuple(c / inv for c in to_light)
-            # (1, 0, 0) is d = 1 exactly at every finite distance: not computed
-            att = d(*li.attenuation, dist) if li.has_attenuation else None
-        spot = spot_cos = None  # c_spot = 1
-        if li.type == "spot":
-            sd = _components(el.spot_direction, t)
-            spot_cos = _dot3(l_vec, tuple(-c for c in sd), t)  # -l . s_dir, exactly
-            cos_cut = spot_cos_cutoff(li.spot_cutoff)
-            if cos_cut <= -1.0 and "E6" not in lecture:
-                spot = np.ones(np.shape(spot_cos), dtype=t)
-            else:
-                spot = spec_pow(np.maximum(spot_cos, 0.0), li.spot_exponent)
-                if "E6" not in lecture:
-                    spot = np.where(spot_cos >= cos_cut, spot, 0.0)
-            spot = np.broadcast_to(spot, (count,)) if np.ndim(spot) == 0 else spot
-        amb = i_amb(m_amb, li.ambient)  # (3,): the same at every point
-        n_l = _dot3(nv, l_vec, t)  # n . l as it is
-        diff_scale = n_l if "E7" in lecture else np.maximum(n_l, 0.0)
-        diff_rgb = _rgb(m_diff, t) * _rgb(li.diffuse, t)
-        spec_rgb = _rgb(m_spec, t) * _rgb(li.specular, t)
-        h = r = None
-        if phong:  # r = 2 (n . l) n - l
-            two_nl = 2.0 * n_l
-            r = tuple(two_nl * nv[k] - l_vec[k] for k in range(3))
-            spec_dot = _dot3(r, v, t)
-            if e_spec in lecture:  # E2: max(0, (r . v)^m), NaN kept
-                with np.errstate(invalid="ignore"):
-                    s = np.maximum(spec_pow(spec_dot, m), 0.0)
-            else:
-                s = (n_l > 0.0).astype(t) * spec_pow(np.maximum(spec_dot, 0.0), m)
-        else:  # h = (l + v) / |l + v|, undefined (specular 0) where l = -v
-            sum_lv = tuple(l_vec[k] + v[k] for k in range(3))
-            s2 = _dot3(sum_lv, sum_lv, t)
-            ok = np.asarray(s2, dtype=np.float64) >= HALFWAY_EPS  # 1e-12 is 0 in float16
-            everywhere = bool(np.all(ok))
-            if everywhere:  # the usual case: no point has l = -v
-                inv_h = np.asarray(1.0 / np.sqrt(s2)).astype(t, copy=False)
-            else:
-                inv_h = np.where(ok, 1.0 / np.sqrt(np.where(ok, s2, 1.0)), 0.0).astype(t)
-            h = tuple(c * inv_h for c in sum_lv)
-            if e_spec in lecture:  # E1: max(0, (h . v)^m), not depending on n
-                spec_dot = _dot3(h, v, t)
-                s = np.maximum(spec_pow(np.maximum(spec_dot, 0.0), m), 0.0)
-            else:
-                spec_dot = _dot3(nv, h, t)
-                s = (n_l > 0.0).astype(t) * spec_pow(np.maximum(spec_dot, 0.0), m)
-            if not everywhere:
-                s = np.where(ok, s, 0.0)
-        s = np.broadcast_to(np.asarray(s, dtype=t), (count,))
-        # this light's share (`light_share`): GL att spot (i_amb + i_diff), att spot i_spec;
-        # E5 c_spot (i_amb + d i_diff), c_spot d i_spec
-        e5 = "E5" in lecture and (att is not None or spot is not None)
-        if e5:
-            c_s = np.ones(count, dtype=t) if spot is None else spot
-            a_d = np.ones(count, dtype=t) if att is None else att
-            k_spec = c_s * a_d
-        else:
-            k = att if spot is None else spot if att is None else att * spot
-        if breakdown or shares is None:
-            shares = np.empty((2, 3, count), dtype=t)
-        share_p, share_s = shares
-        for c in range(3):  # in place, each product and sum as written above
-            sp, ss = share_p[c], share_s[c]
-            np.multiply(diff_scale, diff_rgb[c], out=sp)  # i_diff
-            if e5:
-                sp *= a_d
-            sp += amb[c]
-            np.multiply(s, spec_rgb[c], out=ss)  # i_spec
-            if e5:
-                sp *= c_s
-                ss *= k_spec
-            elif k is not None:  # else d = c_spot = 1: nothing to scale
-                sp *= k
-                ss *= k
-        primary += share_p
-        secondary += share_s
+            l, dist = light_vector(el.position, p, t)
+        # (1, 0, 0) is d = 1 exactly at every finite distance: not computed; no spot, no c_spot
+        d_j = d(*li.attenuation, dist) if li.has_attenuation else None
+        c_spot_j = c_spot(l, el.spot_direction, li.spot_exponent, li.spot_cutoff,
+                          "E6" in lecture, kept) if li.type == "spot" else None
+        n_l = _dot3(n, l, t)  # n . l, as it is
+        i_amb_j = i_amb(m_amb, li.ambient)
+        i_diff_j = i_diff(n, l, m_diff, li.diffuse, "E7" in lecture, n_l, into[0])
+        i_spec_j = i_spec(n, l, v, material.shininess, m_spec, li.specular, e_spec in lecture,
+                          n_l, kept, into[1])
+        primary_j, secondary_j = light_share(i_amb_j, i_diff_j, i_spec_j, d_j, c_spot_j,
+                                             "E5" in lecture, shares)
+        primary += primary_j.T  # c_spot d (i_amb + i_diff)  (E5: c_spot (i_amb + d i_diff))
+        secondary += secondary_j.T  # c_spot d i_spec
         if breakdown:
-            ones = np.ones(count, dtype=t)
-            per_light.append(LightTerms(
-                index=el.index, type=li.type, l=_stack(l_vec, count, t),
-                distance=np.full(count, np.inf, dtype=t) if dist is None else dist,
-                d=ones if att is None else att,
-                spot_cos=None if spot_cos is None else np.broadcast_to(spot_cos, (count,)),
-                c_spot=ones if spot is None else spot, n_dot_l=np.broadcast_to(n_l, (count,)),
-                i_amb=np.broadcast_to(amb, (count, 3)),
-                i_diff=np.asarray(diff_scale, t)[..., None] * diff_rgb,
-                i_spec=s[:, None] * spec_rgb,
-                h=None if h is None else _stack(h, count, t),
-                r=None if r is None else _stack(r, count, t),
-                spec_dot=np.broadcast_to(spec_dot, (count,)),
-                primary=share_p.T, secondary=share_s.T))
-    return per_light, v
+            per_light.append(_light_terms(el, count, t, kept, l, dist, d_j, c_spot_j, n_l,
+                                          i_amb_j, i_diff_j, i_spec_j, primary_j, secondary_j))
+    # i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
+    i_tot = primary + secondary
+    return i_tot, primary, secondary, per_light, v
+
+
+def _light_terms(el: EyeLight, count: int, t, kept: dict, l, dist, d_j, c_spot_j, n_l, i_amb_j,
+                 i_diff_j, i_spec_j, primary_j, secondary_j) -> LightTerms:
+    """One light's terms, as `_light_block` computed them, per point (1 where a term was not
+    computed because it is 1)."""
+    ones = np.ones(count, dtype=t)
+    return LightTerms(
+        index=el.index, type=el.light.type, l=_stack(l, count, t),
+        distance=np.full(count, np.inf, dtype=t) if dist is None else dist,
+        d=ones if d_j is None else d_j,
+        spot_cos=None if c_spot_j is None else np.broadcast_to(kept["spot_cos"], (count,)),
+        c_spot=ones if c_spot_j is None else np.broadcast_to(c_spot_j, (count,)),
+        n_dot_l=np.broadcast_to(n_l, (count,)), i_amb=np.broadcast_to(i_amb_j, (count, 3)),
+        i_diff=i_diff_j, i_spec=i_spec_j,
+        h=_stack(kept["h"], count, t) if "h" in kept else None,
+        r=_stack(kept["r"], count, t) if "r" in kept else None,
+        spec_dot=np.broadcast_to(kept["spec_dot"], (count,)),
+        primary=primary_j, secondary=secondary_j)
 
 
 def lit_color(lit: Lit, separate_specular: bool) -> np.ndarray:
-    """The (N, 4) colour GL hands to rasterization: clamped to [0, 1]; with
+    """The (N, 4) colour GL hands to rasterization: i_tot clamped to [0, 1]; with
     GL_SEPARATE_SPECULAR_COLOR the primary and the secondary colour are clamped apart and
     summed later (after texturing, of which we have none) and clamped again. (An (N, 4)
     view of (4, N) planes.)"""
-    primary, secondary = np.asarray(lit.primary), np.asarray(lit.secondary)
-    t = np.result_type(primary, secondary)
-    out = np.empty((4, len(primary)), dtype=t)
+    i_tot = np.asarray(lit.i_tot)
+    out = np.empty((4, len(i_tot)), dtype=i_tot.dtype)
     rgb = out[:3]
     with np.errstate(invalid="ignore"):
         if separate_specular:
-            np.add(np.clip(primary.T, 0.0, 1.0), np.clip(secondary.T, 0.0, 1.0), out=rgb)
+            np.add(np.clip(lit.primary.T, 0.0, 1.0), np.clip(lit.secondary.T, 0.0, 1.0), out=rgb)
+            np.clip(rgb, 0.0, 1.0, out=rgb)
         else:
-            np.add(primary.T, secondary.T, out=rgb)
-        np.clip(rgb, 0.0, 1.0, out=rgb)
+            np.clip(i_tot.T, 0.0, 1.0, out=rgb)
+    out[3] = np.clip(lit.alpha, 0.0, 1.0)
+    return out.T
+
+
+def primary_color(lit: Lit) -> np.ndarray:
+    """The (N, 4) primary colour alone, clamped, with alpha: what GL interpolates beside the
+    clamped secondary colour under GL_SEPARATE_SPECULAR_COLOR (3.9 Color Sum)."""
+    primary = np.asarray(lit.primary)
+    out = np.empty((4, len(primary)), dtype=primary.dtype)
+    with np.errstate(invalid="ignore"):
+        np.clip(primary.T, 0.0, 1.0, out=out[:3])
     out[3] = np.clip(lit.alpha, 0.0, 1.0)
     return out.T

@@ -570,7 +570,7 @@ def _fragment_colors(scene: Scene, obj: Object, g: ObjectGeometry, fr: ObjectFra
             elif options.separate_specular:
                 # GL interpolates the primary and the secondary colour apart (each clamped
                 # at the vertices) and sums them per fragment (3.9 Color Sum), then clamps.
-                primary = lt.lit_color(lt.Lit(lit.primary, 0 * lit.secondary, lit.alpha), False)
+                primary = lt.primary_color(lit)
                 secondary = np.clip(lit.secondary, 0.0, 1.0)
                 out[sl] = interpolate(w[sl], vidx[sl], primary)
                 out[sl, :3] = np.clip(out[sl, :3] + interpolate(w[sl], vidx[sl], secondary),
@@ -823,8 +823,7 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, size: tuple[int, int], i:
                 else:
                     vertex_values = np.stack([c.color for c in corners])
                 if options.separate_specular:
-                    primary = lt.lit_color(lt.Lit(vlit.primary, 0 * vlit.secondary, vlit.alpha),
-                                           False)
+                    primary = lt.primary_color(vlit)
                     color = primary[0] * w[0] + primary[1] * w[1] + primary[2] * w[2]
                     sec = np.clip(vlit.secondary, 0.0, 1.0)
                     color[:3] = np.clip(color[:3] + (sec[0] * w[0] + sec[1] * w[1]

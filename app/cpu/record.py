@@ -58,7 +58,7 @@ class LightRecord:
         """(primary, secondary) recombined from the three terms, d and c_spot by the one
         sum rule (`lighting.light_share`)."""
         one = np.ones(1)
-        p, s = lt.light_share(self.i_amb[None], self.i_diff[None], self.i_spec[None],
+        p, s = lt.light_share(self.i_amb, self.i_diff[None], self.i_spec[None],
                               self.d * one, self.c_spot * one, lecture_e5)
         return p[0], s[0]
 
@@ -95,7 +95,7 @@ class Lighting:
 
     def recombined_color(self) -> np.ndarray:
         p, s = self.recombined()
-        lit = lt.Lit(p[None], s[None], np.array([self.alpha]))
+        lit = lt.Lit(p[None], s[None], (p + s)[None], np.array([self.alpha]))
         return lt.lit_color(lit, self.separate_specular)[0]
 
 
@@ -124,7 +124,8 @@ def lighting_at(lit: lt.Lit, k: int, p, material: Material, options: lt.Lighting
             primary=_v(li.primary[k]), secondary=_v(li.secondary[k]))
         for li in t.lights)
     color = lt.lit_color(lt.Lit(lit.primary[k:k + 1], lit.secondary[k:k + 1],
-                                lit.alpha[k:k + 1]), options.separate_specular)[0]
+                                lit.i_tot[k:k + 1], lit.alpha[k:k + 1]),
+                         options.separate_specular)[0]
     return Lighting(p=_v(p), n=_v(t.n[k]), v=_v(t.v[k]), material=material,
                     a_glob=_v(t.a_glob), m_emi=_v(t.m_emi), lights=lights,
                     lecture_e5="E5" in options.lecture_form,
