@@ -39,7 +39,9 @@ from app.core.lesson import load_lesson  # noqa: E402
 from app.core.materials import classic_materials  # noqa: E402
 from app.core.mesh import build_mesh  # noqa: E402
 from app.core.model import Camera, Light, Object, Scene, Shading  # noqa: E402
-from app.cpu.pipeline import CpuRenderer, build_geometry, shade  # noqa: E402
+from app.cpu.geometry import build_geometry  # noqa: E402
+from app.cpu.pipeline import CpuRenderer  # noqa: E402
+from app.cpu.shading import shade  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TEAPOT_TESSELLATION = 13  # 10 712 triangles

@@ -23,7 +23,8 @@ from bench_cpu import ROOT, teapot_scene, timings_ms, with_lights  # noqa: E402
 
 from app.core.features import Features  # noqa: E402
 from app.core.lesson import load_lesson  # noqa: E402
-from app.cpu.pipeline import CpuRenderer, shade  # noqa: E402
+from app.cpu.pipeline import CpuRenderer  # noqa: E402
+from app.cpu.shading import shade  # noqa: E402
 from app.fixed.renderer import FixedRenderer  # noqa: E402
 from app.gpu.renderer import GpuRenderer  # noqa: E402
 

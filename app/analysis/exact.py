@@ -148,7 +148,7 @@ def teapot_uv(tessellation: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _teapot_hits(scene: Scene, obj: Object, rays: np.ndarray, seed_tessellation: int):
-    from ..cpu.pipeline import build_geometry  # noqa: PLC0415
+    from ..cpu.geometry import build_geometry  # noqa: PLC0415
 
     height, width = rays.shape[:2]
     seed_obj = replace(obj, mesh_params=(("tessellation", int(seed_tessellation)),))

@@ -213,7 +213,7 @@ def _cpu_phong_in(scene: Scene, geo, dtype) -> tuple[np.ndarray, np.ndarray]:
     """Per-pixel Phong shading of the geometry pass's fragments with every step after
     rasterization (interpolating p and n, renormalizing, lighting, clamping) in `dtype`.
     Returns the (H, W, 4) float image and where it is drawn."""
-    from ..cpu.pipeline import interpolate  # noqa: PLC0415
+    from ..cpu.geometry import interpolate  # noqa: PLC0415
 
     width, height = geo.size
     g, fr = geo.objects[0], geo.fragments[0]
@@ -244,7 +244,8 @@ def _make_gpu(config: Config, notes: list[str]):
 
 
 def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[dict]:
-    from ..cpu.pipeline import build_geometry, shade  # noqa: PLC0415
+    from ..cpu.geometry import build_geometry  # noqa: PLC0415
+    from ..cpu.shading import shade  # noqa: PLC0415
 
     rows: list[dict] = []
     size = config.size

@@ -23,7 +23,6 @@ highlight, LINEAR fog with start == end is 1 before end and 0 from it).
 from __future__ import annotations
 
 import csv
-import inspect
 import io
 import math
 import tempfile
@@ -186,7 +185,7 @@ class Careful:
 
 
 def careful_reference(scene: Scene, size: tuple[int, int] = SIZE) -> Careful:
-    from ..cpu.pipeline import build_geometry, interpolate  # noqa: PLC0415
+    from ..cpu.geometry import build_geometry, interpolate  # noqa: PLC0415
 
     width, height = size
     geo = build_geometry(scene, size)
@@ -273,29 +272,13 @@ class Outcome:
 def cpu_float(scene: Scene, size: tuple[int, int]) -> tuple[np.ndarray, int, int]:
     """The cpu renderer's colour of the top fragment at each pixel before 8-bit rounding
     (NaN kept), and how many fragments reaching the buffer had a NaN / an inf channel."""
-    from ..core.fog import apply_fog  # noqa: PLC0415
-    from ..cpu import pipeline as pl  # noqa: PLC0415
+    from ..cpu.geometry import build_geometry  # noqa: PLC0415
+    from ..cpu.shading import fragment_colors  # noqa: PLC0415
 
     width, height = size
-    geo = pl.build_geometry(scene, size)
-    lights = lt.eye_lights(scene) if scene.lighting else []
-    options = lt.LightingOptions.from_scene(scene)
-    colors = np.zeros((len(geo.ops.pixel), 4))
-    # the pipeline's own per-fragment colours (private; it has taken the scene's object
-    # since 80d3969, the cached geometry's before)
-    takes_obj = "obj" in inspect.signature(pl._fragment_colors).parameters
+    geo = build_geometry(scene, size)
     with np.errstate(all="ignore"):
-        for obj, g, fr in zip(scene.objects, geo.objects, geo.fragments, strict=True):
-            if not len(fr.sel):
-                continue
-            if takes_obj:
-                c = pl._fragment_colors(scene, obj, g, fr, lights, options)
-            else:
-                c = pl._fragment_colors(scene, g, fr, lights, options)
-            if scene.fog is not None:
-                c = apply_fog(c, scene.fog, pl._fog_distance(scene, fr),
-                              lecture=scene.lecture("E3"))
-            colors[fr.sel] = c
+        colors = fragment_colors(scene, geo)  # the shading pass's own, lit and fogged
     nan = int(np.isnan(colors).any(axis=1).sum())
     inf = int(np.isinf(colors).any(axis=1).sum())
     image = np.zeros((width * height, 4))

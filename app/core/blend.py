@@ -43,12 +43,18 @@ def blend_factor(name: str, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
     raise ValueError(f"unknown blend factor {name!r}")
 
 
-def blend(src: np.ndarray, dst: np.ndarray, s_factor: str, d_factor: str) -> np.ndarray:
-    """src * S + dst * D clamped to [0, 1], in float (before quantization)."""
+def blend_terms(src: np.ndarray, dst: np.ndarray, s_factor: str, d_factor: str
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(src * S + dst * D clamped to [0, 1], S, D), in float (before quantization)."""
     src = np.clip(np.asarray(src, dtype=np.float64), 0.0, 1.0)  # GL clamps fragment colours
     dst = np.asarray(dst, dtype=np.float64)
-    out = src * blend_factor(s_factor, src, dst) + dst * blend_factor(d_factor, src, dst)
-    return np.clip(out, 0.0, 1.0)
+    sigma, delta = blend_factor(s_factor, src, dst), blend_factor(d_factor, src, dst)
+    return np.clip(src * sigma + dst * delta, 0.0, 1.0), sigma, delta
+
+
+def blend(src: np.ndarray, dst: np.ndarray, s_factor: str, d_factor: str) -> np.ndarray:
+    """src * S + dst * D clamped to [0, 1], in float (before quantization)."""
+    return blend_terms(src, dst, s_factor, d_factor)[0]
 
 
 def quantize(rgba: np.ndarray) -> np.ndarray:

@@ -241,6 +241,25 @@ class BlendRecord:
 
 
 @dataclass(frozen=True, eq=False)
+class ShadingRecord:
+    """What the shading pass did for one fragment: the branch it took and its numbers
+    (app/cpu/shading.py hands them back with the colours; `CpuRenderer.inspect` packages
+    them into a FragmentRecord)."""
+
+    color: np.ndarray  # (4,) the fragment's colour before fog
+    lighting: Lighting | None = None  # Phong: at the pixel; flat: the provoking vertex (E8:
+    #                                   the centroid with the face normal)
+    flat_at: str | None = None  # "provoking" or "centroid" (E8)
+    provoking: int | None = None  # the corner (0, 1, 2) whose colour a flat triangle takes
+    vertex_lighting: tuple[Lighting, ...] | None = None  # Gouraud: the three corners'
+    vertex_values: np.ndarray | None = None  # (3, 4) Gouraud: what is interpolated per corner
+    corner_values: np.ndarray | None = None  # (3, K) the corner values interpolated that
+    #                                          lesson 03's scanline explains: I or N
+    quantity: str | None = None  # "I" (Gouraud's colours) or "N" (Phong's normals)
+    note: str | None = None  # why there is no scanline: "unlit" or "flat"
+
+
+@dataclass(frozen=True, eq=False)
 class FragmentRecord:
     """One fragment that reached the colour buffer at the pixel, and how its colour came."""
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from app.core import lighting as lt
 from app.core.model import Camera, Light, LightModel, Material, Scene
-from app.cpu import pipeline
+from app.cpu import geometry
 
 
 def test_light_in_blocks_gives_the_numbers_of_one_pass():
@@ -32,11 +32,11 @@ def test_light_in_blocks_gives_the_numbers_of_one_pass():
 
 def test_interpolation_in_blocks_is_the_sum_of_weighted_corners_in_order():
     rng = np.random.default_rng(5)
-    count = pipeline.BLOCK * 2 + 7
+    count = geometry.BLOCK * 2 + 7
     attr = rng.normal(size=(50, 4))
     vidx = rng.integers(0, 50, (count, 3))
     w = rng.random((count, 3))
     want = attr[vidx[:, 0]] * w[:, 0, None]
     want += attr[vidx[:, 1]] * w[:, 1, None]
     want += attr[vidx[:, 2]] * w[:, 2, None]
-    assert np.array_equal(pipeline.interpolate(w, vidx, attr), want)
+    assert np.array_equal(geometry.interpolate(w, vidx, attr), want)

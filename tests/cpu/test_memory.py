@@ -18,6 +18,7 @@ import app.cpu.pipeline as pl
 from app.core.lesson import load_lesson
 from app.core.mesh import MeshError
 from app.core.model import Camera, Light, Object, Scene
+from app.cpu import geometry
 
 ROOT = Path(__file__).resolve().parents[2]
 LESSON = ROOT / "lessons" / "02-itzaldura-ereduak.toml"
@@ -84,7 +85,7 @@ def test_bands_give_the_whole_images_frame(name, monkeypatch):
 
 
 def test_a_scene_over_the_triangle_limit_is_refused_in_one_line(monkeypatch):
-    monkeypatch.setattr(pl, "MAX_SCENE_TRIANGLES", 1000)
+    monkeypatch.setattr(geometry, "MAX_SCENE_TRIANGLES", 1000)
     ball = Object(mesh="icosphere", mesh_params=(("subdivisions", 3),))  # 1280 triangles
     scene = Scene(camera=Camera(eye=(0.0, 0.0, 3.0)), lights=(Light(),), objects=(ball,))
     with pytest.raises(MeshError) as err:

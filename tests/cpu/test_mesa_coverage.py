@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.cpu.pipeline import rasterize_clip
+from app.cpu.geometry import rasterize_clip
 
 moderngl = pytest.importorskip("moderngl")
 

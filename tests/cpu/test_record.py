@@ -20,11 +20,14 @@ import numpy as np
 import pytest
 
 from app.cli import lesson_paths
+from app.core import lighting as lt
 from app.core.frame import read_png, to_unorm8
 from app.core.lesson import load_lesson
 from app.core.model import ERRATA, Shading
 from app.cpu import record as rec
+from app.cpu.geometry import build_geometry
 from app.cpu.pipeline import CpuRenderer
+from app.cpu.shading import fragment_colors, object_colors
 
 SIZE = (40, 30)
 PIXELS = 6  # random covered pixels per scene, plus one of the background
@@ -300,3 +303,32 @@ def test_a_banded_image_is_inspected_from_its_row():
         assert np.array_equal(record.rgba8, frame.rgba8[y, x])
         assert np.array_equal(_replay(record), frame.rgba8[y, x])
         _check_scanline(record.top)
+
+
+@pytest.mark.parametrize("path", LESSONS, ids=[p.stem[:2] for p in LESSONS])
+def test_the_record_holds_the_shading_pass_own_numbers(path):
+    """The record's colour before fog and after it are the numbers the shading pass gave
+    that op when it shaded the whole frame, bit for bit: the record is the pass (issue 23),
+    with two-sided lighting and separate specular colour switched as well."""
+    rng = np.random.default_rng(100 + int(path.stem[:2]))
+    le = load_lesson(path)
+    for scene in [le.scene] + [v.scene for v in le.variants]:
+        lm = scene.light_model
+        for s in (scene, replace(scene, light_model=replace(
+                lm, two_side=not lm.two_side, separate_specular=not lm.separate_specular))):
+            geo = build_geometry(s, SIZE)
+            after = fragment_colors(s, geo)
+            lights = lt.eye_lights(s) if s.lighting else []
+            options = lt.LightingOptions.from_scene(s)
+            renderer = CpuRenderer()
+            for x, y in _pixels(renderer.render(s, SIZE), rng):
+                ops = np.flatnonzero(geo.ops.pixel == y * SIZE[0] + x)
+                record = renderer.inspect(s, SIZE, x, y)
+                assert len(record.fragments) == len(ops)
+                for i, f in zip(ops, record.fragments, strict=True):
+                    g, fr = geo.objects[f.object], geo.fragments[f.object]
+                    before, _ = object_colors(s, s.objects[f.object], g, fr, lights, options)
+                    k = int(np.flatnonzero(fr.sel == i)[0])
+                    assert np.array_equal(f.color, before[k], equal_nan=True), (x, y)
+                    fogged = f.fog.after if f.fog is not None else f.color
+                    assert np.array_equal(fogged, after[i], equal_nan=True), (x, y)
