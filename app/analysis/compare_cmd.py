@@ -7,26 +7,16 @@ from pathlib import Path
 
 import numpy as np
 
-# Lecture forms that Mesa's fixed function cannot express (it computes GL's equation).
-FIXED_CANNOT = frozenset({"E1", "E2", "E3", "E5", "E6", "E7", "E8"})
+from ..fixed.glcode import fixed_verdict
+
 HEAT_FULL_SCALE = 8.0  # 1/255 units at the top of the heat map's scale
 
 
 def fixed_applies(scene) -> tuple[bool, str]:
-    """Whether Mesa's fixed function draws this scene as specified, and if not, why."""
-    if scene.shading.model == "phong":
-        return False, "fixed function has no per-pixel (Phong) shading"
-    if scene.shading.specular == "phong":
-        return False, "fixed function has only Blinn's halfway-vector specular"
-    if scene.shading.interpolation == "screen":
-        return False, "fixed function always interpolates perspective-correctly"
-    lecture = sorted(set(scene.lecture_form) & FIXED_CANNOT)
-    if lecture:
-        names = ", ".join(lecture)
-        return False, f"fixed function computes OpenGL's form, not the lecture's ({names})"
-    if scene.fog is not None and scene.fog.distance == "radial":
-        return False, "Mesa's fixed-function fog uses |z_eye|, not the radial distance"
-    return True, ""
+    """Whether Mesa's fixed function draws this scene as specified, and if not, why: the
+    one rule the viewer and the fixed renderer's call list follow (`glcode.fixed_verdict`)."""
+    verdict = fixed_verdict(scene)
+    return verdict.applies, verdict.why
 
 
 def reference_band(ref) -> np.ndarray:

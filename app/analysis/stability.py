@@ -48,6 +48,7 @@ from ..core.model import (
 )
 from ..core.output import atomic_write_text
 from ..core.spaces import view_from_world
+from ..fixed.glcode import fixed_verdict
 
 SIZE = (32, 32)
 BLACK = (0.0, 0.0, 0.0, 1.0)
@@ -324,11 +325,9 @@ class Renderers:
             out.applies, out.why_not = False, self.unavailable[kind]
             return out
         if kind == "fixed":
-            from .compare_cmd import fixed_applies  # noqa: PLC0415
-
-            ok, why = fixed_applies(scene)
-            if not ok:
-                out.applies, out.why_not = False, why
+            verdict = fixed_verdict(scene)
+            if not verdict.applies:
+                out.applies, out.why_not = False, verdict.why
                 return out
         try:
             if kind == "cpu":

@@ -163,16 +163,55 @@ def _clamped(calls: CallList, what: str, value: float, lo: float, hi: float) -> 
     return clamped
 
 
-# --- Lecture-form errata (SEMANTICS.md): what fixed function can and cannot express ---
+# --- What the fixed function can draw, and why not: the one rule (issue 23) ---------------
+#
+# The call list below follows it (the lecture-form tricks), the viewer's fixed view, `compare`
+# and `stability` read it. Each answer was checked against what Mesa draws: every lesson and
+# variant with each erratum switched, and scenes that make E3 (linear fog), E5 (an attenuated
+# light with an ambient, point and spot), E6 (a spot with a cone, exponent 0 and 6), E8 (flat,
+# directional, two-sided) and radial fog matter: where the rule says yes, fixed and cpu are
+# within 1/255; where it says no they differ (E8 with a point light or a local viewer 40-48/255,
+# E3 with EXP fog 61, E5 without a free light 213, radial fog 2-4/255 on lesson 17's floor).
+
+_REASONS = {  # the viewer's i18n keys, and the text `compare` and `stability` print
+    "fixed_phong": "fixed function has no per-pixel (Phong) shading",
+    "fixed_phong_specular": "fixed function has only Blinn's halfway-vector specular",
+    "fixed_screen": "fixed function always interpolates perspective-correctly",
+    "fixed_lecture": "fixed function computes OpenGL's form, not the lecture's ({})",
+    "fixed_radial_fog": "Mesa's fixed-function radial fog (GL_NV_fog_distance) takes the "
+                        "distance per vertex and interpolates it, not per fragment",
+}
 
 
-def _lecture_forms(scene: Scene, calls: CallList, free_lights: int) -> dict[str, bool]:
-    """Which of the scene's lecture-form errata the call list reproduces; the others go to
-    info["lecture_form_unsupported"] (the frame then shows OpenGL's form for them)."""
+@dataclass(frozen=True)
+class FixedVerdict:
+    """Whether Mesa's fixed function draws a scene as cpu and gpu do, and if not, why."""
+
+    reasons: tuple[str, ...]  # keys of _REASONS; "fixed_lecture:E1,E7" names the errata
+    lecture: dict[str, bool]  # erratum -> the call list reproduces it (and the scene asks)
+    unsupported: tuple[str, ...]  # the scene's errata the call list cannot reproduce
+
+    @property
+    def applies(self) -> bool:
+        return not self.reasons
+
+    @property
+    def why(self) -> str:
+        """The reasons in one line of English ("" when it applies)."""
+        texts = []
+        for r in self.reasons:
+            key, _, names = r.partition(":")
+            texts.append(_REASONS[key].format(", ".join(names.split(","))))
+        return "; ".join(texts)
+
+
+def _lecture_forms(scene: Scene, free_lights: int) -> dict[str, bool]:
+    """Which errata the fixed function's state can reproduce for this scene (the scene may
+    not ask for them)."""
     lights = scene.enabled_lights if scene.lighting else ()
     directional_only = all(light.type == "directional" for light in lights)
     e5_lights = [light for light in lights if light.has_attenuation and any(light.ambient[:3])]
-    can = {
+    return {
         "E1": False,  # (h.v)^m: no GL state drops n from the specular term
         "E2": False,  # Phong's r.v specular: not in fixed function at all
         "E3": scene.fog is None or scene.fog.mode == "linear",  # LINEAR: phi = 1 - f, the same
@@ -184,11 +223,28 @@ def _lecture_forms(scene: Scene, calls: CallList, free_lights: int) -> dict[str,
         "E8": scene.shading.model != "flat"
         or (directional_only and not scene.light_model.local_viewer),
     }
-    wanted = sorted(scene.lecture_form)
-    unsupported = [e for e in wanted if not can.get(e, False)]
+
+
+def fixed_verdict(scene: Scene) -> FixedVerdict:
+    """The rule: what of `scene` Mesa's fixed function (driven by `build_calls`) draws."""
+    can = _lecture_forms(scene, MAX_LIGHTS - len(scene.lights))
+    unknown = sorted(set(scene.lecture_form) - set(can))
+    if unknown:
+        raise ValueError(f"unknown lecture form {', '.join(unknown)} (one of {', '.join(can)})")
+    unsupported = tuple(e for e in sorted(scene.lecture_form) if not can[e])
+    reasons = []
+    if scene.shading.model == "phong":
+        reasons.append("fixed_phong")  # fixed function lights per vertex: Gouraud
+    if scene.lighting and scene.shading.specular == "phong":
+        reasons.append("fixed_phong_specular")  # GL's specular is Blinn's
+    if scene.shading.interpolation == "screen":
+        reasons.append("fixed_screen")
     if unsupported:
-        calls.note("lecture_form_unsupported", unsupported)
-    return {e: e in scene.lecture_form and can.get(e, False) for e in can}
+        reasons.append("fixed_lecture:" + ",".join(unsupported))
+    if scene.fog is not None and scene.fog.distance == "radial":
+        reasons.append("fixed_radial_fog")
+    wanted = {e: e in scene.lecture_form and ok for e, ok in can.items()}
+    return FixedVerdict(tuple(reasons), wanted, unsupported)
 
 
 # --- The call list ---
@@ -326,14 +382,15 @@ def build_calls(
     lighting = scene.lighting
     shading = scene.shading
 
-    free = MAX_LIGHTS - len(lights)
-    lecture = _lecture_forms(scene, calls, free)
-    if shading.model == "phong":
-        calls.note("phong_unavailable", True)  # fixed function lights per vertex: Gouraud
-    if lighting and shading.specular == "phong":
-        calls.note("phong_specular_unavailable", True)  # GL's specular is Blinn's
-    if shading.interpolation == "screen":
-        calls.note("screen_interpolation_unavailable", True)
+    verdict = fixed_verdict(scene)
+    lecture = verdict.lecture
+    if verdict.unsupported:  # the frame then shows OpenGL's form for them
+        calls.note("lecture_form_unsupported", list(verdict.unsupported))
+    for reason, key in (("fixed_phong", "phong_unavailable"),
+                        ("fixed_phong_specular", "phong_specular_unavailable"),
+                        ("fixed_screen", "screen_interpolation_unavailable")):
+        if reason in verdict.reasons:
+            calls.note(key, True)
 
     # Frame: viewport, reset what glClear depends on, clear
     if size is not None:
@@ -582,4 +639,5 @@ def gl_calls(scene: Scene, size: tuple[int, int] | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["Call", "CallList", "E", "MeshRef", "Raw", "build_calls", "format_call", "gl_calls"]
+__all__ = ["Call", "CallList", "E", "FixedVerdict", "MeshRef", "Raw", "build_calls",
+           "fixed_verdict", "format_call", "gl_calls"]

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..core.frame import Frame
 from ..core.model import Camera, Scene
+from ..fixed.glcode import fixed_verdict
 
 # --- The camera: orbit and zoom about the target -------------------------------------------
 
@@ -247,23 +248,12 @@ def make_fixed_renderer():
 
 def fixed_notes(scene: Scene) -> list[str]:
     """Why Mesa's fixed function cannot draw `scene` as the others do (string keys for
-    i18n, the lecture-form ones as "fixed_lecture:E1,E2"); empty when it can."""
+    i18n, the lecture-form ones as "fixed_lecture:E1,E2"); empty when it can. The one rule
+    that `compare` and `stability` follow too (`glcode.fixed_verdict`)."""
     try:
-        from ..fixed.glcode import build_calls  # noqa: PLC0415
-
-        info = build_calls(scene).info
+        return list(fixed_verdict(scene).reasons)
     except Exception as e:  # noqa: BLE001
         return [f"error:{type(e).__name__}: {e}"]
-    notes = []
-    if info.get("phong_unavailable"):
-        notes.append("fixed_phong")
-    if info.get("phong_specular_unavailable"):
-        notes.append("fixed_phong_specular")
-    if info.get("screen_interpolation_unavailable"):
-        notes.append("fixed_screen")
-    if info.get("lecture_form_unsupported"):
-        notes.append("fixed_lecture:" + ",".join(info["lecture_form_unsupported"]))
-    return notes
 
 
 # --- The difference heat map ----------------------------------------------------------------

@@ -44,6 +44,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Fixed function has no Phong shading: Gouraud shown",
     "fixed_phong_specular": "Fixed function's specular is Blinn's",
     "fixed_screen": "Fixed function interpolates perspective-correct",
+    "fixed_radial_fog": "Fixed function (Mesa) takes the radial fog distance per vertex",
     "fixed_not_here": "does not apply",
     "fixed_short": "Mesa: does not apply (?)",
     "fixed_lecture": "OpenGL's form, not the lecture's: ",
