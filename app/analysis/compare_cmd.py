@@ -22,9 +22,9 @@ from ..core.frame import write_png_atomic
 from ..cpu.pipeline import CpuRenderer
 from ..fixed.glcode import fixed_verdict
 from ..renderers import make_renderer
-from .metrics import Metrics, compare, heat_map, silhouette_band
+from .metrics import Metrics, against_cpu, comparison_band, diff_heatmap
 
-HEAT_FULL_SCALE = 8.0  # 1/255 units at the top of the heat map's scale
+HEAT_FULL_SCALE = 8  # 1/255 units at the top of the heat map's scale
 
 
 def fixed_applies(scene) -> tuple[bool, str]:
@@ -32,28 +32,6 @@ def fixed_applies(scene) -> tuple[bool, str]:
     one rule the viewer and the fixed renderer's call list follow (`glcode.fixed_verdict`)."""
     verdict = fixed_verdict(scene)
     return verdict.applies, verdict.why
-
-
-def reference_band(ref) -> np.ndarray:
-    """The pixels whose coverage renderers may round differently, from a cpu frame: the
-    silhouettes and colour creases on top, and the edges of everything seen through a
-    blended surface (each write layer's own object boundaries). With the cpu's coverage
-    snapped as Mesa's (the default), `run_compare` masks it only for blended scenes."""
-    band = silhouette_band(ref.info["object_ids"], ref.depth,
-                           triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
-    layers = ref.info["layer_object_ids"]
-    if len(layers) > 1:
-        for ids in layers:
-            band |= silhouette_band(ids)
-    return band
-
-
-def needs_band(scene, snap: bool = True) -> bool:
-    """Whether a comparison masks edges. The cpu reference covers exactly the pixels
-    llvmpipe covers (app.cpu.raster, snapped), so an opaque scene is compared on every
-    pixel; blended scenes keep the band (edges seen through a translucent surface), and
-    so does the exact rasterization."""
-    return not snap or any(o.blend is not None for o in scene.objects)
 
 
 def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = True) -> dict:
@@ -71,10 +49,9 @@ def run_compare(scene, size, renderers=("cpu", "gpu", "fixed"), snap: bool = Tru
                 continue
         frames[name] = make_renderer(name).render(scene, size)
     ref = frames["cpu"]
-    band = reference_band(ref) if needs_band(scene, snap) else np.zeros(size[::-1], dtype=bool)
-    metrics = {name: compare(ref.rgba8, f.rgba8, band) for name, f in frames.items()
-               if name != "cpu"}
-    return {"frames": frames, "metrics": metrics, "skipped": skipped, "band": band}
+    metrics = {name: against_cpu(ref, f.rgba8) for name, f in frames.items() if name != "cpu"}
+    return {"frames": frames, "metrics": metrics, "skipped": skipped,
+            "band": comparison_band(ref)}
 
 
 def compare_files(out: Path, stem: str, scene) -> list[Path]:
@@ -111,13 +88,15 @@ def cmd_compare(args) -> int:
         for name, frame in result["frames"].items():
             write_png_atomic(out / f"{stem}-{name}.png", frame.rgba8, **keep)
             if name != "cpu":
-                heat = heat_map(ref, frame.rgba8, HEAT_FULL_SCALE)
+                heat = diff_heatmap(ref, frame.rgba8, HEAT_FULL_SCALE, scale_bar=True).rgba8
                 write_png_atomic(out / f"{stem}-diff-{name}.png", heat,
-                                 {"scale": f"black 0 .. yellow {HEAT_FULL_SCALE:.0f}/255"}, **keep)
+                                 {"scale": f"grey equal, dark 1 .. pale yellow "
+                                           f"{HEAT_FULL_SCALE}/255"}, **keep)
         band = np.repeat(result["band"][..., None].astype(np.uint8) * 255, 4, axis=2)
         band[..., 3] = 255
         write_png_atomic(out / f"{stem}-band.png", band, **keep)
-        say(f"images in {shown(out)}/ (heat maps: black 0, yellow >= {HEAT_FULL_SCALE:.0f}/255)")
+        say(f"images in {shown(out)}/ (heat maps: grey where equal, dark 1/255 .. pale yellow "
+            f">= {HEAT_FULL_SCALE}/255)")
     return 0
 
 

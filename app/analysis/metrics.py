@@ -1,8 +1,12 @@
-"""How far apart two 8-bit images are, away from silhouettes, and a picture of where.
+"""How far apart two 8-bit images are, where, and a picture of it: the one image
+difference. `compare`, the viewer's statistics panel and difference view, the lessons' and
+parity tests all measure with it, so the same images give the same numbers everywhere.
 
-Errors are in 1/255 units (one step of an 8-bit channel). Silhouettes, where a pixel's
-coverage depends on sub-pixel rounding that renderers are free to do differently, are
-masked by a 1-pixel band and reported apart (SEMANTICS.md, "Tolerances").
+Errors are in 1/255 units (one step of an 8-bit channel), the largest over RGBA at each
+pixel. Where renderers may round a pixel's coverage differently (silhouettes, edges seen
+through a blended surface, exact rather than Mesa's coverage), a 1-pixel band is masked
+and reported apart (SEMANTICS.md, "Tolerances"); `against_cpu` decides that from the cpu
+reference frame alone.
 """
 
 from __future__ import annotations
@@ -85,9 +89,14 @@ def silhouette_band(object_ids: np.ndarray, depth: np.ndarray | None = None,
     return dilate(edge, 1)
 
 
+def pixel_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(H, W) max over RGBA of |a - b| of two (H, W, 4) uint8 images, in 1/255."""
+    return np.abs(a.astype(np.int32) - b.astype(np.int32)).max(axis=2)
+
+
 def compare(a: np.ndarray, b: np.ndarray, band: np.ndarray | None = None) -> Metrics:
-    """Metrics of image b against the reference a (both (H, W, 4) uint8)."""
-    diff = np.abs(a.astype(np.int32) - b.astype(np.int32)).max(axis=2)
+    """Metrics of image b against the reference a (both (H, W, 4) uint8), `band` masked."""
+    diff = pixel_difference(a, b)
     sq = (a.astype(np.float64) - b.astype(np.float64)) ** 2
     band = np.zeros(diff.shape, dtype=bool) if band is None else band
     keep = ~band
@@ -104,27 +113,103 @@ def compare(a: np.ndarray, b: np.ndarray, band: np.ndarray | None = None) -> Met
     )
 
 
-def heat_map(a: np.ndarray, b: np.ndarray, full_scale: float = 8.0,
-             scale_bar: bool = True) -> np.ndarray:
-    """|a - b| (max over channels) as colours: black 0, blue, magenta, red, yellow at
-    `full_scale`/255 and above. With scale_bar, a 12-pixel strip at the bottom shows the
-    colours from 0 (left) to full_scale (right)."""
-    diff = np.abs(a.astype(np.int32) - b.astype(np.int32)).max(axis=2) / full_scale
-    rgba = colormap(np.clip(diff, 0.0, 1.0))
-    if scale_bar and rgba.shape[0] > 24:
-        ramp = colormap(np.linspace(0.0, 1.0, rgba.shape[1]))
-        rgba[-12:] = ramp[None]
-    return rgba
+# --- Against the cpu reference ----------------------------------------------------------------
 
 
-_STOPS = np.array([[0, 0, 0], [0, 0, 255], [200, 0, 200], [255, 0, 0], [255, 255, 0]], float)
+def reference_band(ref) -> np.ndarray:
+    """The pixels whose coverage renderers may round differently, from a cpu frame: the
+    silhouettes and colour creases on top, and the edges of everything seen through a
+    blended surface (each write layer's own object boundaries)."""
+    band = silhouette_band(ref.info["object_ids"], ref.depth,
+                           triangle_ids=ref.info["triangle_ids"], rgba8=ref.rgba8)
+    layers = ref.info["layer_object_ids"]
+    if len(layers) > 1:
+        for ids in layers:
+            band |= silhouette_band(ids)
+    return band
 
 
-def colormap(t: np.ndarray) -> np.ndarray:
-    """t in [0, 1] -> RGBA8 along black, blue, magenta, red, yellow."""
-    x = np.asarray(t, dtype=np.float64) * (len(_STOPS) - 1)
-    i = np.clip(np.floor(x).astype(int), 0, len(_STOPS) - 2)
-    f = (x - i)[..., None]
-    rgb = _STOPS[i] * (1 - f) + _STOPS[i + 1] * f
-    alpha = np.full(rgb.shape[:-1] + (1,), 255.0)
-    return np.concatenate([rgb, alpha], axis=-1).astype(np.uint8)
+def needs_band(scene, snap: bool = True) -> bool:
+    """Whether a comparison masks edges. The cpu reference covers exactly the pixels
+    llvmpipe covers (app.cpu.raster, snapped), so an opaque scene is compared on every
+    pixel; blended scenes keep the band (edges seen through a translucent surface), and
+    so does the exact rasterization."""
+    return not snap or any(o.blend is not None for o in scene.objects)
+
+
+def comparison_band(ref) -> np.ndarray:
+    """The band a comparison against the cpu frame `ref` masks (`needs_band`, from what the
+    frame says of its scene: blending, and whether its coverage was Mesa's)."""
+    if not ref.info.get("snap", True) or ref.info.get("blending", True):
+        return reference_band(ref)
+    return np.zeros(ref.rgba8.shape[:2], dtype=bool)
+
+
+def against_cpu(ref, rgba8: np.ndarray) -> Metrics:
+    """An image against the cpu reference frame `ref` (a Frame of CpuRenderer.render): what
+    `compare` prints for it and the viewer's statistics panel shows."""
+    if rgba8.shape != ref.rgba8.shape:
+        raise ValueError(f"image sizes differ: {rgba8.shape} vs {ref.rgba8.shape}")
+    return compare(ref.rgba8, rgba8, comparison_band(ref))
+
+
+# --- The heat map -------------------------------------------------------------------------------
+
+# A perceptual ramp (inferno-like): dark for small differences, bright yellow for the scale's top
+HEAT_STOPS = ((0.0, (20, 11, 52)), (0.25, (101, 21, 110)), (0.5, (188, 55, 84)),
+              (0.75, (249, 142, 9)), (1.0, (252, 255, 164)))
+
+
+def heat_lut() -> np.ndarray:
+    t = np.linspace(0.0, 1.0, 256)
+    xs = [s for s, _ in HEAT_STOPS]
+    return np.stack([np.interp(t, xs, [c[k] for _, c in HEAT_STOPS]) for k in range(3)],
+                    axis=1).astype(np.uint8)
+
+
+_LUT = heat_lut()
+
+
+def heat_color(t: float) -> tuple[float, float, float]:
+    """The ramp's colour at t in [0, 1], as floats (for the scale bar)."""
+    c = _LUT[int(round(min(max(t, 0.0), 1.0) * 255))]
+    return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
+
+
+def nice_scale(max_diff: int) -> int:
+    """The heat map's top, in 1/255: the smallest power of two >= the largest difference,
+    at least 4 (so 1/255 of rounding never looks alarming), at most 255."""
+    s = 4
+    while s < max_diff and s < 255:
+        s *= 2
+    return min(s, 255)
+
+
+@dataclass(frozen=True, eq=False)
+class DiffResult:
+    rgba8: np.ndarray  # (H, W, 4) the heat map, row 0 at the top
+    diff: np.ndarray  # (H, W) max over RGBA of |a - b|, in 1/255
+    max: int
+    share_over_2: float  # percent of pixels that differ by more than 2/255
+    scale: int
+
+
+def diff_heatmap(a: np.ndarray, b: np.ndarray, scale: int | None = None,
+                 scale_bar: bool = False) -> DiffResult:
+    """|a - b| of two RGBA8 images. Pixels that agree exactly show `b` as dim grey, so the
+    shape stays readable; the others take the ramp's colour at diff / scale (`scale`: the
+    top in 1/255, `nice_scale` of the largest difference when not given). With scale_bar, a
+    12-pixel strip at the bottom shows the ramp from 0 (left) to the scale (right)."""
+    d = pixel_difference(a, b)
+    mx = int(d.max()) if d.size else 0
+    scale = scale or nice_scale(mx)
+    t = np.clip(d.astype(np.float32) / scale, 0.0, 1.0)
+    heat = _LUT[(t * 255).astype(np.uint8)]
+    grey = (b[..., :3].astype(np.float32).mean(axis=2) * 0.3).astype(np.uint8)
+    rgb = np.where((d == 0)[..., None], grey[..., None].repeat(3, axis=2), heat)
+    if scale_bar and rgb.shape[0] > 24:
+        ramp = np.linspace(0.0, 1.0, rgb.shape[1])
+        rgb[-12:] = _LUT[(ramp * 255).astype(np.uint8)][None]
+    out = np.concatenate([rgb, np.full(d.shape + (1,), 255, np.uint8)], axis=2)
+    share = float((d > 2).mean() * 100.0) if d.size else 0.0
+    return DiffResult(out, d, mx, share, int(scale))

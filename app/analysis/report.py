@@ -543,36 +543,7 @@ def mark_pareto(rows: list[dict]) -> None:
             r["pareto"] = "yes" if i in front else ""
 
 
-# --- Helpers for the viewer's live-error panel -------------------------------------------------
-
-
-@dataclass(frozen=True)
-class LiveError:
-    max_abs: float  # 1/255 units, RGB, away from silhouettes
-    rmse: float
-    over_2: float  # share of compared pixels more than 2/255 off
-    pixels: int
-
-
-def live_error(gpu_rgba8: np.ndarray, cpu_frame) -> LiveError:
-    """The gpu view against the cpu reference frame (a Frame from CpuRenderer.render, whose
-    info carries object_ids): RGB errors in 1/255, a 1-pixel silhouette band masked.
-    Cheap enough to run every few frames at view sizes."""
-    from .metrics import silhouette_band  # noqa: PLC0415
-
-    ref = cpu_frame.rgba8
-    if gpu_rgba8.shape != ref.shape:
-        raise ValueError(f"image sizes differ: {gpu_rgba8.shape} vs {ref.shape}")
-    ids = cpu_frame.info.get("object_ids")
-    band = (silhouette_band(ids, cpu_frame.depth) if ids is not None
-            else np.zeros(ref.shape[:2], dtype=bool))
-    keep = ~band
-    diff = np.abs(gpu_rgba8[..., :3].astype(np.int32) - ref[..., :3].astype(np.int32))
-    d = diff[keep]
-    if not d.size:
-        return LiveError(0.0, 0.0, 0.0, 0)
-    return LiveError(float(d.max()), float(np.sqrt(np.mean(d.astype(np.float64) ** 2))),
-                     float((d.max(axis=1) > 2).mean()), int(keep.sum()))
+# --- Helpers for the viewer's statistics panel ----------------------------------------------
 
 
 class FrameTimes:

@@ -94,8 +94,11 @@ class CpuRenderer:
                     for a in lay] for lay in layers]
             layer_objects = np.concatenate([p[0] for p in pad], axis=1)
             layer_triangles = np.concatenate([p[1] for p in pad], axis=1)
+        # what a comparison against this frame masks depends on these (analysis/metrics.py)
+        blending = any(o.blend is not None for o in scene.objects)
         return Frame(rgba8, depth, seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
+                      "snap": self.snap, "blending": blending,
                       "fragments": covered, "object_ids": objects, "triangle_ids": triangles,
                       "layer_object_ids": layer_objects, "layer_triangle_ids": layer_triangles})
 

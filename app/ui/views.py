@@ -21,6 +21,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..analysis.metrics import (  # noqa: F401  (the difference view's, re-exported)
+    DiffResult,
+    diff_heatmap,
+    heat_color,
+    nice_scale,
+)
 from ..core.frame import Frame
 from ..core.model import Camera, Scene
 from ..fixed.glcode import fixed_verdict
@@ -256,61 +262,7 @@ def fixed_notes(scene: Scene) -> list[str]:
         return [f"error:{type(e).__name__}: {e}"]
 
 
-# --- The difference heat map ----------------------------------------------------------------
-
-# A perceptual ramp (inferno-like): dark for small differences, bright yellow for the scale's top
-HEAT_STOPS = ((0.0, (20, 11, 52)), (0.25, (101, 21, 110)), (0.5, (188, 55, 84)),
-              (0.75, (249, 142, 9)), (1.0, (252, 255, 164)))
-
-
-def heat_lut() -> np.ndarray:
-    t = np.linspace(0.0, 1.0, 256)
-    xs = [s for s, _ in HEAT_STOPS]
-    return np.stack([np.interp(t, xs, [c[k] for _, c in HEAT_STOPS]) for k in range(3)],
-                    axis=1).astype(np.uint8)
-
-
-_LUT = heat_lut()
-
-
-def heat_color(t: float) -> tuple[float, float, float]:
-    """The ramp's colour at t in [0, 1], as floats (for the scale bar)."""
-    c = _LUT[int(round(min(max(t, 0.0), 1.0) * 255))]
-    return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
-
-
-def nice_scale(max_diff: int) -> int:
-    """The heat map's top, in 1/255: the smallest power of two >= the largest difference,
-    at least 4 (so 1/255 of rounding never looks alarming), at most 255."""
-    s = 4
-    while s < max_diff and s < 255:
-        s *= 2
-    return min(s, 255)
-
-
-@dataclass(frozen=True, eq=False)
-class DiffResult:
-    rgba8: np.ndarray  # (H, W, 4) the heat map, row 0 at the top
-    diff: np.ndarray  # (H, W) max over RGBA of |a - b|, in 1/255
-    max: int
-    share_over_2: float  # percent of pixels that differ by more than 2/255
-    scale: int
-
-
-def diff_heatmap(a: np.ndarray, b: np.ndarray, scale: int | None = None) -> DiffResult:
-    """|a - b| of two RGBA8 images. Pixels that agree exactly show `b` as dim grey, so the
-    shape stays readable; the others take the ramp's colour at diff / scale."""
-    d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
-    mx = int(d.max()) if d.size else 0
-    scale = scale or nice_scale(mx)
-    t = np.clip(d.astype(np.float32) / scale, 0.0, 1.0)
-    heat = _LUT[(t * 255).astype(np.uint8)]
-    grey = (b[..., :3].astype(np.float32).mean(axis=2) * 0.3).astype(np.uint8)
-    rgb = np.where((d == 0)[..., None], grey[..., None].repeat(3, axis=2), heat)
-    out = np.concatenate([rgb, np.full(d.shape + (1,), 255, np.uint8)], axis=2)
-    share = float((d > 2).mean() * 100.0) if d.size else 0.0
-    return DiffResult(out, d, mx, share, scale)
-
+# --- The difference heat map: app/analysis/metrics.py, the one image difference -----------
 
 # --- Textures and the gpu view ---------------------------------------------------------------
 

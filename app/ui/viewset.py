@@ -21,7 +21,8 @@ import concurrent.futures
 import threading
 import time
 
-from ..analysis.report import FrameTimes, live_error
+from ..analysis.metrics import against_cpu
+from ..analysis.report import FrameTimes
 from ..core.model import Scene
 from .exercise import ExerciseChecker
 from .panels.inspector import InspectorData
@@ -285,10 +286,11 @@ class ViewSet:
     # --- what the panels show ---
 
     def live_error(self, scene: Scene, size):
-        """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
-        None while the cpu view is not current for `scene` or the numbers for it are still
-        being computed. Once per difference, when asked (the statistics panel), on a
-        thread: it takes milliseconds a frame cannot spare."""
+        """The gpu view against the cpu reference (analysis/metrics.against_cpu: the numbers
+        `compare` prints for the same images), or None while the cpu view is not current
+        for `scene` or the numbers for it are still being computed. Once per difference,
+        when asked (the statistics panel), on a thread: it takes milliseconds a frame cannot
+        spare."""
         if not self.diff_current(scene, size) or self._diff_gpu is None:
             return None
         key = self._diff_key
@@ -296,8 +298,8 @@ class ViewSet:
             return self._live
         if self._live_job is None or self._live_job[0] != key:
             # the arrays are never written again: _update_diff makes new ones
-            self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
-                                                           self.cpu.shown.frame))
+            self._live_job = (key, self._stats_pool.submit(against_cpu, self.cpu.shown.frame,
+                                                           self._diff_gpu))
         return None
 
     def inspector_data(self, scene: Scene, size, pixel, pinned: bool):

@@ -130,16 +130,6 @@ def test_exact_teapot_reference_matches_a_fine_tessellation():
     assert px > 500 and e_rms < 0.6 and e_max < 4.0, (e_max, e_rms)
 
 
-def test_live_error_of_identical_frames_is_zero_and_counts_a_changed_pixel():
-    scene = rp.study_scene("sphere", 16, "gouraud", 8.0)
-    frame = CpuRenderer().render(scene, (32, 32))
-    assert rp.live_error(frame.rgba8, frame).max_abs == 0.0
-    other = frame.rgba8.copy()
-    other[16, 16, 0] = (int(other[16, 16, 0]) + 9) % 256
-    e = rp.live_error(other, frame)
-    assert e.max_abs == 9 and e.over_2 > 0
-
-
 def test_frame_times_keep_the_last_ones():
     times = rp.FrameTimes(capacity=3)
     for t in (0.001, 0.002, 0.003, 0.010):

@@ -270,7 +270,7 @@ def test_the_gpu_pixel_is_the_records_within_one_step_off_silhouettes(gpu, path)
     """The record's rgba8 is the cpu pixel (above); the gpu's is within 1/255 of it
     wherever coverage cannot round differently (compare's silhouette band masked), for
     every variant and erratum switch."""
-    from app.analysis.compare_cmd import reference_band  # noqa: PLC0415
+    from app.analysis.metrics import reference_band  # noqa: PLC0415
 
     renderer = CpuRenderer()
     rng = np.random.default_rng(7)

@@ -1,7 +1,8 @@
 """Statistics: frame time, each renderer's time, the view size and the scene's Features
 (which program the gpu compiled, which terms the cpu evaluated); the live error of the gpu
-view against the cpu reference (app/analysis/report.py's `live_error`: max, RMSE, share over
-2/255, pixels compared, silhouettes masked; "kalkulatzen..." until the cpu view is current);
+view against the cpu reference (app/analysis/metrics.py's `against_cpu`, what `compare`
+prints: max, RMSE, share over 2/255, pixels compared, the band masked where coverage may
+round differently; "kalkulatzen..." until the cpu view is current);
 and an implot line plot of the last drawn frames' times.
 
 Cheap on purpose: the numbers come ready from the view set (the live error is computed once
