@@ -31,7 +31,7 @@ from typing import Any
 
 from .core.lesson import MISSING, LessonError, parse_toml_text, short_value
 from .core.mesh import MESHES
-from .core.model import Scene
+from .core.model import GL_PARAMETERS, Scene
 from .core.scene_io import (
     dumps_toml,
     scene_from_dict,
@@ -293,16 +293,19 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
 # --- labels -----------------------------------------------------------------------------------
 
 # The lecture's symbol and a short name for the keys a lecturer sweeps; others show the path.
+_GL = {k: p.symbol for k, p in GL_PARAMETERS.items()}  # the GL parameters' (core/model.py)
 _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
-    "shininess": ("m", "distira", "shininess"),
-    "spot_exponent": ("s_exp", "fokuaren berretzailea", "spot exponent"),
-    "spot_cutoff": ("cutoff", "ebaketa-angelua", "cutoff angle"),
-    "density": ("λ", "lanbroaren dentsitatea", "fog density"),
-    "start": ("z_0", "lanbroaren hasiera", "fog start"),
-    "end": ("z_1", "lanbroaren amaiera", "fog end"),
-    "constant_attenuation": ("s_c", "ahuldura konstantea", "constant attenuation"),
-    "linear_attenuation": ("s_l", "ahuldura lineala", "linear attenuation"),
-    "quadratic_attenuation": ("s_q", "ahuldura koadratikoa", "quadratic attenuation"),
+    "shininess": (_GL["shininess"], "distira", "shininess"),
+    "spot_exponent": (_GL["spot_exponent"], "fokuaren berretzailea", "spot exponent"),
+    "spot_cutoff": (_GL["spot_cutoff"], "ebaketa-angelua", "cutoff angle"),
+    "density": (_GL["density"], "lanbroaren dentsitatea", "fog density"),
+    "start": (_GL["start"], "lanbroaren hasiera", "fog start"),
+    "end": (_GL["end"], "lanbroaren amaiera", "fog end"),
+    "constant_attenuation": (_GL["constant_attenuation"], "ahuldura konstantea",
+                             "constant attenuation"),
+    "linear_attenuation": (_GL["linear_attenuation"], "ahuldura lineala", "linear attenuation"),
+    "quadratic_attenuation": (_GL["quadratic_attenuation"], "ahuldura koadratikoa",
+                              "quadratic attenuation"),
     "segments": ("", "zatiak", "segments"),
     "rings": ("", "eraztunak", "rings"),
     "divisions": ("", "zatiketak", "divisions"),

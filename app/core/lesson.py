@@ -89,10 +89,10 @@ from .model import (
     ERRATA,
     FOG_DISTANCES,
     FOG_MODES,
+    GL_PARAMETERS,
     INTERPOLATIONS,
     LIGHT_TYPES,
     MAX_LIGHTS,
-    NO_CONE,
     SHADING_MODELS,
     SOURCE_ONLY_FACTORS,
     SPECULAR_MODELS,
@@ -673,6 +673,14 @@ class _Ctx:
             self.fail(kp, v, f"must be {text}" + (f" ({gl})" if gl else ""))
         return x
 
+    def gl_parameter(self, kp: str, t: dict, key: str) -> float:
+        """t[key], a scalar GL parameter, within the range GL accepts (model.GL_PARAMETERS)."""
+        p = GL_PARAMETERS[key]
+        x = self.number(_k(kp, key), t[key])
+        if not p.accepts(x):
+            self.fail(_k(kp, key), t[key], f"must be {p.range_text} ({p.gl})")
+        return x
+
     def vec3(self, kp: str, v: Any) -> tuple[float, float, float]:
         what = "a 3-vector [x, y, z]"
         self.array(kp, v, what)
@@ -852,22 +860,9 @@ def _light(ctx: _Ctx, kp: str, v: Any, index: int) -> Light:
         changes["spot_direction"] = ctx.nonzero_vec3(
             _k(kp, "spot_direction"), t["spot_direction"], "GL_SPOT_DIRECTION"
         )
-    if "spot_exponent" in t:
-        changes["spot_exponent"] = ctx.ranged(
-            _k(kp, "spot_exponent"), t["spot_exponent"], 0, 128, gl="GL_SPOT_EXPONENT"
-        )
-    if "spot_cutoff" in t:
-        c = ctx.number(_k(kp, "spot_cutoff"), t["spot_cutoff"])
-        if not (0.0 <= c <= 90.0 or c == NO_CONE):
-            ctx.fail(
-                _k(kp, "spot_cutoff"),
-                t["spot_cutoff"],
-                "must be in [0, 90] or exactly 180 (GL_SPOT_CUTOFF)",
-            )
-        changes["spot_cutoff"] = c
-    for key in ATTENUATION_KEYS:
+    for key in ("spot_exponent", "spot_cutoff", *ATTENUATION_KEYS):
         if key in t:
-            changes[key] = ctx.ranged(_k(kp, key), t[key], 0, gl=f"GL_{key.upper()}")
+            changes[key] = ctx.gl_parameter(kp, t, key)
     if "enabled" in t:
         changes["enabled"] = ctx.boolean(_k(kp, "enabled"), t["enabled"])
     # All three attenuations 0 is legal GL (1 / 0: a stiff case every renderer guards), and
@@ -932,9 +927,7 @@ def _material(ctx: _Ctx, kp: str, v: Any) -> Material:
         if key in t:
             changes[key] = ctx.color(_k(kp, key), t[key], 0.0, 1.0, gl=_GL_MATERIAL[key])
     if "shininess" in t:
-        changes["shininess"] = ctx.ranged(
-            _k(kp, "shininess"), t["shininess"], 0, 128, gl="GL_SHININESS"
-        )
+        changes["shininess"] = ctx.gl_parameter(kp, t, "shininess")
     if "name" in t:
         name = ctx.string(_k(kp, "name"), t["name"])
     else:
@@ -1093,11 +1086,9 @@ def _fog(ctx: _Ctx, kp: str, v: Any) -> Fog:
         changes["mode"] = ctx.choice(_k(kp, "mode"), t["mode"], FOG_MODES)
     if "color" in t:
         changes["color"] = ctx.color(_k(kp, "color"), t["color"], 0.0, 1.0, gl="GL_FOG_COLOR")
-    if "density" in t:
-        changes["density"] = ctx.ranged(_k(kp, "density"), t["density"], 0, gl="GL_FOG_DENSITY")
-    for key in ("start", "end"):
+    for key in ("density", "start", "end"):
         if key in t:
-            changes[key] = ctx.number(_k(kp, key), t[key])
+            changes[key] = ctx.gl_parameter(kp, t, key)
     if "distance" in t:
         changes["distance"] = ctx.choice(_k(kp, "distance"), t["distance"], FOG_DISTANCES)
     return replace(Fog(), **changes)

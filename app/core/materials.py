@@ -15,13 +15,13 @@ import tomllib
 from pathlib import Path
 
 from ..resources import materials_path
-from .model import Material
+from .model import GL_PARAMETERS, Material
 
 MATERIALS_PATH = materials_path()  # assets/materials.toml, in a checkout or a wheel
 
 _COLOR_KEYS = ("ambient", "diffuse", "specular")
 _KEYS = frozenset({"name_eu", "name_en", *_COLOR_KEYS, "shininess"})
-SHININESS_RANGE = (0.0, 128.0)  # GL_SHININESS outside it is GL_INVALID_VALUE
+SHININESS = GL_PARAMETERS["shininess"]  # outside its range GL_INVALID_VALUE
 
 
 class MaterialTableError(ValueError):
@@ -55,9 +55,9 @@ def _entry(path: Path, key: str, entry: object) -> tuple[Material, str, str]:
         if not isinstance(entry[name_key], str) or not entry[name_key]:
             raise MaterialTableError(f"{path}: [{key}].{name_key} must be a non-empty string")
     m = entry["shininess"]
-    lo, hi = SHININESS_RANGE
-    if isinstance(m, bool) or not isinstance(m, int | float) or not (lo <= m <= hi):
-        raise MaterialTableError(f"{path}: [{key}].shininess {m!r} is not a number in [0, 128]")
+    if isinstance(m, bool) or not isinstance(m, int | float) or not SHININESS.accepts(m):
+        raise MaterialTableError(f"{path}: [{key}].shininess {m!r} is not a number "
+                                 f"{SHININESS.range_text}")
     material = Material(
         ambient=_color(path, key, "ambient", entry["ambient"]),
         diffuse=_color(path, key, "diffuse", entry["diffuse"]),

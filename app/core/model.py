@@ -70,7 +70,73 @@ ERRATA: dict[str, str] = {
     "E8": "flat: the face normal instead of the last vertex",
 }
 
+
+
+# --- The scalar GL parameters: GL's name, the range GL accepts, the lecture's symbol ---------
+#
+# One table, beside the defaults below: the lesson loader checks against it (its one-line
+# errors name the range and the GL name), the fixed renderer's call list clamps to it, the
+# viewer's sliders run over its `view` with its `step`, and sweeps label frames with its
+# symbol.
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
+
+
+@dataclass(frozen=True)
+class GLParameter:
+    gl: str  # the pname of glLight / glMaterial / glFog
+    lo: float | None  # the range GL accepts; None: unbounded
+    hi: float | None
+    symbol: str  # the lecture's
+    step: float  # the viewer's: a drag's speed, a slider's resolution
+    view: tuple[float, float]  # where the viewer's slider or drag runs
+    also: float | None = None  # the one value GL accepts outside [lo, hi] (a cutoff of 180)
+
+    def accepts(self, x: float) -> bool:
+        return ((self.lo is None or x >= self.lo) and (self.hi is None or x <= self.hi)
+                or x == self.also)
+
+    @property
+    def range_text(self) -> str:
+        """'in [0, 128]', 'in [0, 90] or exactly 180', '>= 0' (what the loader says)."""
+        if self.lo is not None and self.hi is not None:
+            text = f"in [{_num(self.lo)}, {_num(self.hi)}]"
+        elif self.lo is not None:
+            text = f">= {_num(self.lo)}"
+        elif self.hi is not None:
+            text = f"<= {_num(self.hi)}"
+        else:
+            text = "any number"
+        return text if self.also is None else f"{text} or exactly {_num(self.also)}"
+
+    def clamped(self, x: float) -> float:
+        """x brought into GL's range (as glcode hands it to Mesa, noting the change)."""
+        if self.accepts(x):
+            return x
+        return min(max(x, -math.inf if self.lo is None else self.lo),
+                   math.inf if self.hi is None else self.hi)
+
+
 NO_CONE = 180.0  # GL_SPOT_CUTOFF's one value outside [0, 90]: no cone, c_spot = 1 (GL 2.1, 2.14.1)
+
+GL_PARAMETERS: dict[str, GLParameter] = {  # by the field (and lesson key) of Material, Light, Fog
+    "shininess": GLParameter("GL_SHININESS", 0.0, 128.0, "m", 0.1, (0.0, 128.0)),
+    "spot_exponent": GLParameter("GL_SPOT_EXPONENT", 0.0, 128.0, "s_exp", 0.1, (0.0, 128.0)),
+    "spot_cutoff": GLParameter("GL_SPOT_CUTOFF", 0.0, 90.0, "s_cut", 0.1, (0.0, 90.0),
+                               also=NO_CONE),
+    # GL allows any attenuation >= 0; beyond 10 nothing is lit in a lesson
+    "constant_attenuation": GLParameter("GL_CONSTANT_ATTENUATION", 0.0, None, "s_c", 0.005,
+                                        (0.0, 10.0)),
+    "linear_attenuation": GLParameter("GL_LINEAR_ATTENUATION", 0.0, None, "s_l", 0.005,
+                                      (0.0, 10.0)),
+    "quadratic_attenuation": GLParameter("GL_QUADRATIC_ATTENUATION", 0.0, None, "s_q", 0.005,
+                                         (0.0, 10.0)),
+    "density": GLParameter("GL_FOG_DENSITY", 0.0, None, "λ", 0.002, (0.0, 100.0)),
+    "start": GLParameter("GL_FOG_START", None, None, "z_0", 0.02, (-1000.0, 1000.0)),
+    "end": GLParameter("GL_FOG_END", None, None, "z_1", 0.02, (-1000.0, 1000.0)),
+}
 
 
 def spot_cos_cutoff(cutoff_deg: float) -> float:
@@ -92,7 +158,7 @@ class Light:
     specular: Color = (1.0, 1.0, 1.0, 1.0)
     spot_direction: Vec3 = (0.0, 0.0, -1.0)
     spot_exponent: float = 0.0
-    spot_cutoff: float = 180.0
+    spot_cutoff: float = NO_CONE
     constant_attenuation: float = 1.0
     linear_attenuation: float = 0.0
     quadratic_attenuation: float = 0.0
@@ -261,6 +327,8 @@ class Scene:
 
 
 __all__ = [
+    "GL_PARAMETERS",
+    "GLParameter",
     "Blend",
     "Camera",
     "Color",

@@ -26,9 +26,16 @@ import numpy as np
 
 from ..core import spaces
 from ..core.mesh import build_mesh
-from ..core.model import MAX_LIGHTS, NO_CONE, Light, Material, Object, Scene, default_light
-
-MAX_SHININESS = 128.0  # GL's range for GL_SHININESS and GL_SPOT_EXPONENT is [0, 128]
+from ..core.model import (
+    GL_PARAMETERS,
+    MAX_LIGHTS,
+    NO_CONE,
+    Light,
+    Material,
+    Object,
+    Scene,
+    default_light,
+)
 
 
 class E(str):
@@ -120,7 +127,7 @@ def _gl_defaults() -> dict:
         d[f"GL_LIGHT{i}", "GL_POSITION"] = (0.0, 0.0, 1.0, 0.0)
         d[f"GL_LIGHT{i}", "GL_SPOT_DIRECTION"] = (0.0, 0.0, -1.0)
         d[f"GL_LIGHT{i}", "GL_SPOT_EXPONENT"] = 0.0
-        d[f"GL_LIGHT{i}", "GL_SPOT_CUTOFF"] = 180.0
+        d[f"GL_LIGHT{i}", "GL_SPOT_CUTOFF"] = NO_CONE
         d[f"GL_LIGHT{i}", "GL_CONSTANT_ATTENUATION"] = 1.0
         d[f"GL_LIGHT{i}", "GL_LINEAR_ATTENUATION"] = 0.0
         d[f"GL_LIGHT{i}", "GL_QUADRATIC_ATTENUATION"] = 0.0
@@ -153,13 +160,14 @@ def _fs(values) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
 
 
-def _clamped(calls: CallList, what: str, value: float, lo: float, hi: float) -> float:
-    if lo <= value <= hi:
-        return value
-    clamped = min(max(value, lo), hi)
-    calls.note_append(
-        "gl_range_clamped", f"{what} {value:g} -> {clamped:g} (GL allows [{lo:g}, {hi:g}])"
-    )
+def _clamped(calls: CallList, what: str, value: float, key: str) -> float:
+    """`value` of the GL parameter `key` within GL's range (model.GL_PARAMETERS); a value
+    clamped is noted in info["gl_range_clamped"]."""
+    p = GL_PARAMETERS[key]
+    clamped = p.clamped(value)
+    if clamped != value:
+        calls.note_append("gl_range_clamped", f"{what} {value:g} -> {clamped:g} "
+                                              f"(GL accepts {p.gl} {p.range_text})")
     return clamped
 
 
@@ -285,14 +293,13 @@ def _light_calls(
     name = f"light {index}"
     if light.type == "spot":
         direction = _fs(light.spot_direction)
-        exponent = _clamped(
-            calls, f"{name} spot_exponent", _f(light.spot_exponent), 0.0, MAX_SHININESS
-        )
+        exponent = _clamped(calls, f"{name} spot_exponent", _f(light.spot_exponent),
+                            "spot_exponent")
         cutoff = _f(light.spot_cutoff)
-        if lecture["E6"]:
-            cutoff = 90.0 if exponent > 0.0 else 180.0
-        elif light.has_cone:
-            cutoff = _clamped(calls, f"{name} spot_cutoff", cutoff, 0.0, 90.0)
+        if lecture["E6"]:  # no cone: GL's widest, or none at all where e = 0 (0^0 = 1)
+            cutoff = GL_PARAMETERS["spot_cutoff"].hi if exponent > 0.0 else NO_CONE
+        else:
+            cutoff = _clamped(calls, f"{name} spot_cutoff", cutoff, "spot_cutoff")
     else:  # point and directional lights are never spots
         direction, exponent, cutoff = (0.0, 0.0, -1.0), 0.0, NO_CONE
     for pname, value in (
@@ -306,7 +313,7 @@ def _light_calls(
         attenuation = (1.0, 0.0, 0.0)
     else:
         attenuation = tuple(
-            _clamped(calls, f"{name} {k}_attenuation", _f(v), 0.0, math.inf)
+            _clamped(calls, f"{name} {k}_attenuation", _f(v), f"{k}_attenuation")
             for k, v in zip(("constant", "linear", "quadratic"), light.attenuation, strict=True)
         )
     for pname, value in zip(
@@ -346,7 +353,7 @@ def _material_calls(calls: CallList, state: _State, scene: Scene, index: int, ob
             "GL_SPECULAR": _fs(material.specular),
             "GL_EMISSION": _fs(material.emission),
             "GL_SHININESS": _clamped(
-                calls, f"object {index} shininess", _f(material.shininess), 0.0, MAX_SHININESS
+                calls, f"object {index} shininess", _f(material.shininess), "shininess"
             ),
         }
         for pname, value in values.items():

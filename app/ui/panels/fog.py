@@ -10,11 +10,12 @@ import numpy as np
 from imgui_bundle import imgui
 
 from ...core.fog import fog_factor
-from ...core.model import FOG_DISTANCES, FOG_MODES, Fog, Scene
+from ...core.model import FOG_DISTANCES, FOG_MODES, GL_PARAMETERS, Fog, Scene
 from ..state import PanelContext
 
-DENSITY_MAX = 100.0
-DISTANCE_RANGE = 1000.0
+DENSITY = GL_PARAMETERS["density"]  # the drags' ranges and steps (core/model.py)
+START, END = GL_PARAMETERS["start"], GL_PARAMETERS["end"]
+DISTANCE_RANGE = END.view[1]
 PLOT_SAMPLES = 128
 
 
@@ -50,17 +51,15 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
     if changed:
         fog = replace(fog, color=c)
     if fog.mode == "linear":
-        changed, x = w.drag("fog.start", tr("fog_start"), fog.start, -DISTANCE_RANGE,
-                            DISTANCE_RANGE, 0.02)
+        changed, x = w.drag("fog.start", tr("fog_start"), fog.start, *START.view, START.step)
         if changed:
             fog = replace(fog, start=x)
-        changed, x = w.drag("fog.end", tr("fog_end"), fog.end, -DISTANCE_RANGE,
-                            DISTANCE_RANGE, 0.02)
+        changed, x = w.drag("fog.end", tr("fog_end"), fog.end, *END.view, END.step)
         if changed:
             fog = replace(fog, end=x)
     else:
-        changed, x = w.drag("fog.density", tr("fog_density"), fog.density, 0.0, DENSITY_MAX,
-                            0.002)
+        changed, x = w.drag("fog.density", tr("fog_density"), fog.density, *DENSITY.view,
+                            DENSITY.step)
         if changed:
             fog = replace(fog, density=x)
     changed, dist = w.choice("fog.distance", tr("fog_distance"), fog.distance, FOG_DISTANCES,

@@ -14,15 +14,13 @@ from dataclasses import replace
 
 from imgui_bundle import imgui
 
-from ...core.model import LIGHT_TYPES, MAX_LIGHTS, NO_CONE, Light, Scene
+from ...core.model import GL_PARAMETERS, LIGHT_TYPES, MAX_LIGHTS, NO_CONE, Light, Scene
 from ..state import PanelContext
 from .widgets import heading
 
 _DEFAULT = Light()
 POSITION_RANGE = 50.0
-ATTENUATION_MAX = 10.0  # GL allows any value >= 0; beyond 10 nothing is lit in a lesson
-SPOT_EXPONENT_MAX = 128.0  # GL_SPOT_EXPONENT in [0, 128]
-SPOT_CUTOFF_MAX = 90.0  # GL_SPOT_CUTOFF in [0, 90], or 180
+GL = GL_PARAMETERS  # each slider's range and step (core/model.py)
 
 
 def _unit(v) -> tuple[float, float, float]:
@@ -133,8 +131,8 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
         for field, key in (("constant_attenuation", "att_constant"),
                            ("linear_attenuation", "att_linear"),
                            ("quadratic_attenuation", "att_quadratic")):
-            changed, x = w.drag(f"{p}.{field}", tr(key), getattr(light, field), 0.0,
-                                ATTENUATION_MAX, 0.005)
+            changed, x = w.drag(f"{p}.{field}", tr(key), getattr(light, field),
+                                *GL[field].view, GL[field].step)
             if changed:
                 light = replace(light, **{field: x})
 
@@ -145,7 +143,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
         if changed and any(abs(c) > 1e-6 for c in v):
             light = replace(light, spot_direction=v)
         changed, x = w.slider(f"{p}.spot_exponent", tr("spot_exponent"), light.spot_exponent,
-                              0.0, SPOT_EXPONENT_MAX, "%.1f")
+                              *GL["spot_exponent"].view, "%.1f")
         if changed:
             light = replace(light, spot_exponent=x)
         changed, no_cone = w.checkbox(f"{p}.no_cone", tr("no_cone"), not light.has_cone)
@@ -153,7 +151,7 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
             light = replace(light, spot_cutoff=NO_CONE if no_cone else 45.0)
         if light.has_cone:
             changed, x = w.slider(f"{p}.spot_cutoff", tr("spot_cutoff"), light.spot_cutoff,
-                                  0.0, SPOT_CUTOFF_MAX, "%.1f°")
+                                  *GL["spot_cutoff"].view, "%.1f°")
             if changed:
                 light = replace(light, spot_cutoff=x)
 

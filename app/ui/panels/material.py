@@ -12,6 +12,7 @@ from ...core.materials import classic_materials, material_names_en, material_nam
 from ...core.model import (
     COLOR_MATERIAL_FACES,
     COLOR_MATERIAL_MODES,
+    GL_PARAMETERS,
     ColorMaterial,
     Object,
     Scene,
@@ -19,7 +20,7 @@ from ...core.model import (
 from ..state import PanelContext
 from .widgets import heading, wrapped_text
 
-SHININESS_MAX = 128.0  # GL_SHININESS in [0, 128]
+SHININESS = GL_PARAMETERS["shininess"]  # GL_SHININESS's range, symbol, step
 SWATCHES_PER_ROW = 8  # at most: fewer where the column is narrower (640x480)
 SWATCH = 22.0  # a swatch's side, pixels
 
@@ -90,8 +91,8 @@ def draw(scene: Scene, pc: PanelContext) -> Scene:
                              alpha=channel == "diffuse")
         if changed:
             edited = replace(edited, **{channel: c, "name": ""})
-    changed, x = w.slider("material.shininess", tr("shininess"), edited.shininess, 0.0,
-                          SHININESS_MAX, "%.1f")
+    changed, x = w.slider("material.shininess", tr("shininess"), edited.shininess,
+                          *SHININESS.view, "%.1f")
     if changed:
         edited = replace(edited, shininess=x, name="")
     if back:
