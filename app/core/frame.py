@@ -28,6 +28,29 @@ class Frame:
         return w, h
 
 
+def rows_from_gl(data, width: int, height: int, channels: int = 4, dtype=np.uint8,
+                 as_dtype=None) -> np.ndarray:
+    """GL's read-back (glReadPixels, a framebuffer's read: rows from the bottom) as an image
+    with row 0 at the top, (H, W, C) or (H, W) for one channel, a new array (`as_dtype`:
+    of that type). The one place GL's row order is turned."""
+    a = (np.frombuffer(data, dtype=dtype) if isinstance(data, bytes | bytearray | memoryview)
+         else np.asarray(data, dtype=dtype))
+    a = a.reshape((height, width) if channels == 1 else (height, width, channels))[::-1]
+    return a.astype(dtype if as_dtype is None else as_dtype)
+
+
+def gl_window_y(y: float, height: int) -> float:
+    """A position y in image rows (row 0 at the top) as GL's window y (up from the bottom
+    edge), and back: the same turn. A pixel's centre at row r is GL's y = height - (r + 0.5);
+    its GL row index is height - 1 - r (`gl_row`)."""
+    return height - y
+
+
+def gl_row(row: int, height: int) -> int:
+    """Image row `row` (0 at the top) as GL's row index (0 at the bottom), and back."""
+    return height - 1 - row
+
+
 def to_unorm8(rgba: np.ndarray) -> np.ndarray:
     """Float colour to an 8-bit target as GL does: clamp to [0, 1], round to nearest.
     NaN becomes 0, which is what llvmpipe writes for a NaN fragment."""

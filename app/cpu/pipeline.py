@@ -21,7 +21,7 @@ import numpy as np
 
 from ..core import lighting as lt
 from ..core.features import Features
-from ..core.frame import Frame, to_unorm8
+from ..core.frame import Frame, gl_window_y, to_unorm8
 from ..core.model import Scene
 from ..core.spaces import clip_from_view, homogeneous, window_from_ndc
 from . import record as rec
@@ -144,7 +144,7 @@ def _window_corners(scene: Scene, size: tuple[int, int], p_eye: np.ndarray):
     window = window_from_ndc(width, height)
     ndc = clip[:, :3] / clip[:, 3:4]
     xy = (ndc @ window[:3, :3].T + window[:3, 3])[:, :2]
-    return np.stack([xy[:, 0], height - xy[:, 1]], axis=1)
+    return np.stack([xy[:, 0], gl_window_y(xy[:, 1], height)], axis=1)
 
 
 def _inspect_fragment(scene: Scene, geo: GeometryPass, size: tuple[int, int], i: int, lights,
@@ -165,7 +165,7 @@ def _inspect_fragment(scene: Scene, geo: GeometryPass, size: tuple[int, int], i:
             note = "clipped"
         else:
             scan = rec.scanline(xy, shaded.corner_values, pixel[0] + 0.5,
-                                size[1] - (pixel[1] + 0.5), shaded.quantity)
+                                gl_window_y(pixel[1] + 0.5, size[1]), shaded.quantity)
             note = None if scan is not None else "degenerate"
     fogged = fog_fragments(scene, fr, colors, part)
     after = colors[0] if fogged is None else fogged.rgba[0]

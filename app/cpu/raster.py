@@ -30,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.frame import gl_window_y
+
 
 @dataclass(frozen=True, eq=False)
 class Fragments:
@@ -100,13 +102,13 @@ def snap_gl(window_gl: np.ndarray, height: int) -> np.ndarray:
     with np.errstate(invalid="ignore", over="ignore"):
         f = np.rint((window_gl.astype(np.float32) - half) * one)
     f = np.where(np.isfinite(f), f, 0.0).astype(np.int64)
-    return np.stack([f[..., 0], (height - 1) * FIXED_ONE - f[..., 1]], axis=-1)
+    return np.stack([f[..., 0], (height - 1) * FIXED_ONE - f[..., 1]], axis=-1)  # gl_row, 1/256
 
 
 def snap_window(xy: np.ndarray, height: int) -> np.ndarray:
     """`snap_gl` of (T, 3, 2) window positions with rows from the top, taken to float32
     as a GL window position (y = H - row) first."""
-    gl = np.stack([xy[..., 0], height - xy[..., 1]], axis=-1).astype(np.float32)
+    gl = np.stack([xy[..., 0], gl_window_y(xy[..., 1], height)], axis=-1).astype(np.float32)
     return snap_gl(gl, height)
 
 

@@ -29,7 +29,7 @@ import time
 
 import numpy as np
 
-from ..core.frame import Frame
+from ..core.frame import Frame, rows_from_gl
 from ..core.mesh import build_mesh
 from ..core.model import Scene
 from .binding import in_process_possible
@@ -131,8 +131,8 @@ class _Local:
             GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
             rgba = GL.glReadPixels(0, 0, w, h, GL.GL_RGBA, GL.GL_UNSIGNED_BYTE)
             depth = GL.glReadPixels(0, 0, w, h, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
-        rgba8 = np.frombuffer(rgba, dtype=np.uint8).reshape(h, w, 4)[::-1].copy()
-        depth = np.asarray(depth, dtype=np.float32).reshape(h, w)[::-1].copy()
+        rgba8 = rows_from_gl(rgba, w, h)
+        depth = rows_from_gl(depth, w, h, 1, np.float32)
         info = dict(call_list.info)
         info.update(
             renderer="fixed",

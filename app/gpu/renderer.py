@@ -24,7 +24,7 @@ import moderngl
 import numpy as np
 
 from ..core.features import Features
-from ..core.frame import Frame
+from ..core.frame import Frame, rows_from_gl
 from ..core.lighting import EyeLight, a_glob, eye_lights, i_amb, m_emi, resolve_materials
 from ..core.mesh import build_mesh
 from ..core.model import Fog, Material, Object, Scene
@@ -477,13 +477,11 @@ class GpuRenderer:
         with self.current():
             fbo = self._framebuffer((width, height), "f1")
             used = self._draw(scene, fbo, features)
-            rgba = np.frombuffer(fbo.read(components=4), dtype=np.uint8)
-            depth = np.frombuffer(fbo.read(components=1, attachment=-1, dtype="f4"),
-                                  dtype=np.float32)
-        rgba = rgba.reshape(height, width, 4)
-        depth = depth.reshape(height, width)
+            rgba = rows_from_gl(fbo.read(components=4), width, height)
+            depth = rows_from_gl(fbo.read(components=1, attachment=-1, dtype="f4"), width,
+                                 height, 1, np.float32, np.float64)
         seconds = time.perf_counter() - t0
-        return Frame(rgba[::-1].copy(), depth[::-1].astype(np.float64), seconds,
+        return Frame(rgba, depth, seconds,
                      {"renderer": "gpu", "features": used.describe(),
                       "programs": len(self.programs)})
 
@@ -495,8 +493,8 @@ class GpuRenderer:
         with self.current():
             fbo = self._framebuffer((width, height), "f4")
             self._draw(scene, fbo, features)
-            rgba = np.frombuffer(fbo.read(components=4, dtype="f4"), dtype=np.float32)
-        return rgba.reshape(height, width, 4)[::-1].copy()
+            return rows_from_gl(fbo.read(components=4, dtype="f4"), width, height, 4,
+                                np.float32)
 
     def time_frame(self, scene: Scene, size: tuple[int, int] = (512, 512), repeats: int = 30,
                    features: Features | None = None, warmup: int = 3) -> float:

@@ -13,8 +13,7 @@ import collections
 import concurrent.futures
 from pathlib import Path
 
-import numpy as np
-
+from ..core.frame import rows_from_gl
 from ..core.model import Scene
 from .state import tr
 
@@ -91,7 +90,7 @@ class Files:
         fb_w, fb_h = fb_size
         data = ctx.screen.read(viewport=(0, 0, fb_w, fb_h), components=4, alignment=1)
         _ = ctx.error  # reading the default framebuffer may leave an error flag behind
-        rgba = np.frombuffer(data, np.uint8).reshape(fb_h, fb_w, 4)[::-1].copy()
+        rgba = rows_from_gl(data, fb_w, fb_h)
         rgba[..., 3] = 255
 
         def job():

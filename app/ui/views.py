@@ -27,7 +27,7 @@ from ..analysis.metrics import (  # noqa: F401  (the difference view's, re-expor
     heat_color,
     nice_scale,
 )
-from ..core.frame import Frame
+from ..core.frame import Frame, gl_row, rows_from_gl
 from ..core.model import Camera, Scene
 from ..fixed.glcode import fixed_verdict
 
@@ -406,13 +406,13 @@ class GpuView:
         """The framebuffer as RGBA8, row 0 at the top."""
         w, h = self.size
         data = self.fbo.read(components=4, alignment=1)
-        return np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1].copy()
+        return rows_from_gl(data, w, h)
 
     def pixel(self, x: int, y: int) -> np.ndarray | None:
         w, h = self.size
         if not (0 <= x < w and 0 <= y < h) or self.fbo is None:
             return None
-        data = self.fbo.read(viewport=(x, h - 1 - y, 1, 1), components=4, alignment=1)
+        data = self.fbo.read(viewport=(x, gl_row(y, h), 1, 1), components=4, alignment=1)
         return np.frombuffer(data, np.uint8).copy()
 
     def release(self, retired: Retired | None = None) -> None:
