@@ -152,16 +152,27 @@ def careful_light(scene: Scene, material: Material, p: np.ndarray, n: np.ndarray
 
 def careful_fog_factor(fog: Fog, z: np.ndarray) -> np.ndarray:
     z = np.asarray(z, dtype=np.float64)
-    if fog.mode == "linear":
+    if fog.mode == "linear":  # the others: _exp_fog, which knows each
         if fog.end == fog.start:
             return np.where(z < fog.end, 1.0, 0.0)
         return np.clip((fog.end - z) / (fog.end - fog.start), 0.0, 1.0)
     if fog.density == 0.0:
         return np.ones_like(z)
     with np.errstate(over="ignore"):
-        dz = fog.density * z
-        f = np.exp(-dz) if fog.mode == "exp" else np.exp(-(dz * dz))
+        f = _exp_fog(fog.mode, fog.density * z)
     return np.clip(f, 0.0, 1.0)
+
+
+def _exp_fog(mode: str, dz):
+    """EXP's e^{-dz} or EXP2's e^{-dz^2}, as written (no guard: the careful and the naive
+    forms)."""
+    match mode:
+        case "exp":
+            return np.exp(-dz)
+        case "exp2":
+            return np.exp(-(dz * dz))
+        case _:
+            raise ValueError(f"not an exponential fog mode: {mode!r}")
 
 
 _FACTORS: dict[str, Callable] = {
@@ -728,7 +739,7 @@ def _fog_naive(mode: str, density: float) -> str:
     d32 = np.float32(density)
     with np.errstate(all="ignore"):
         dz = d32 * z32
-        f32 = np.exp(-dz) if mode == "exp" else np.exp(-(dz * dz))
+        f32 = _exp_fog(mode, dz)
         inf_z = np.exp(-(np.float64(density) * np.inf))
     from ..core.fog import fog_factor  # noqa: PLC0415
 

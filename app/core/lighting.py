@@ -501,8 +501,13 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
     lecture = options.lecture_form
     m_amb, m_diff = np.asarray(material.ambient, t), np.asarray(material.diffuse, t)
     m_spec, m_e = np.asarray(material.specular, t), np.asarray(material.emission, t)
-    i_spec = i_spec_phong if options.specular == "phong" else i_spec_blinn
-    e_spec = "E2" if options.specular == "phong" else "E1"
+    match options.specular:  # the function and its erratum
+        case "blinn":
+            i_spec, e_spec = i_spec_blinn, "E1"
+        case "phong":
+            i_spec, e_spec = i_spec_phong, "E2"
+        case other:
+            raise ValueError(f"unknown specular model {other!r} (blinn or phong)")
     count = len(p_eye)
     p, n = _vec(p_eye, t), _vec(n, t)
     v = view_vector(p, options.local_viewer, t)  # one vector for GL's infinite viewer

@@ -105,6 +105,7 @@ _COLOR_MATERIAL_MODES = {
     "emission": ("GL_EMISSION",),
     "ambient_and_diffuse": ("GL_AMBIENT", "GL_DIFFUSE"),
 }
+_SHADE_MODELS = {"flat": "GL_FLAT", "gouraud": "GL_SMOOTH", "phong": "GL_SMOOTH"}  # Phong: Gouraud
 _FACES = {"front": ("GL_FRONT",), "back": ("GL_BACK",), "front_and_back": ("GL_FRONT", "GL_BACK")}
 
 
@@ -423,7 +424,7 @@ def build_calls(
     calls.add("glLoadMatrixd", view_from_world, shown=False)
 
     # Rasterization state
-    model = "GL_FLAT" if shading.model == "flat" else "GL_SMOOTH"
+    model = _SHADE_MODELS[shading.model]
     state.changes("glShadeModel", model)
     calls.add("glShadeModel", E(model))  # the lecture always names it
     state.changes("GL_DEPTH_TEST", True)

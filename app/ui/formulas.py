@@ -855,9 +855,19 @@ def _fog_phi(ctx: _Ctx, lam: M, z0: M, z1: M) -> M:
     z = M("z", "z")
     if mode == "linear":
         return cat(PHI, EQ, frac(cat(z, MINUS, z0), cat(z1, MINUS, z0)))
-    arg = cat(NEG, lam, z) if mode == "exp" else cat(NEG, sup(par(cat(lam, z)), "2"))
-    e = expo(arg)
+    e = expo(_fog_exponent(mode, lam, z))
     return cat(PHI, EQ, e) if ctx.lecture("E3") else cat(PHI, EQ, "1", MINUS, e)
+
+
+def _fog_exponent(mode: str, lam: M, z: M) -> M:
+    """-λz (EXP) or -(λz)^2 (EXP2)."""
+    match mode:
+        case "exp":
+            return cat(NEG, lam, z)
+        case "exp2":
+            return cat(NEG, sup(par(cat(lam, z)), "2"))
+        case _:
+            raise ValueError(f"not an exponential fog mode: {mode!r}")
 
 
 def _fog_blocks(ctx: _Ctx) -> list[Block]:
@@ -876,8 +886,7 @@ def _fog_blocks(ctx: _Ctx) -> list[Block]:
     if fog.mode == "linear":
         blocks.append(_p(ctx, "fog_linear_ok", phi=PHI))
     else:
-        e = expo(cat(NEG, LAMBDA, M("z", "z")) if fog.mode == "exp"
-                 else cat(NEG, sup(par(cat(LAMBDA, M("z", "z"))), "2")))
+        e = expo(_fog_exponent(fog.mode, LAMBDA, M("z", "z")))
         blocks.append(_note(ctx, "E3", lecture=cat(PHI, EQ, e), gl=cat(gl_f, EQ, e)))
     blocks.append(_values_label(ctx))
     blocks.append(_eq(_fog_phi(ctx, num(fog.density), num(fog.start), num(fog.end))))
