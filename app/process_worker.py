@@ -2,7 +2,7 @@
 cannot be made current here (`fixed/worker.py`), and the viewer's coarse cpu frames, whose
 numpy work would otherwise contend with the UI thread for the GIL (`cpu/worker.py`).
 
-    worker = Worker("app.fixed.worker", "the fixed-function worker")
+    worker = Worker("app.fixed.child", "the fixed-function worker")
     worker.call("start")               # optional: the renderer made (imports done) now
     worker.call("render", scene, size) # -> what the child's renderer returns
     worker.close()                     # the child exits; also done when `worker` is collected

@@ -22,22 +22,21 @@ from __future__ import annotations
 
 import collections
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .obj import read_obj
 from .teapot import teapot_geometry
+from .trimesh import (  # noqa: F401  (the mesh type's module; callers import it from here)
+    MAX_TRIANGLES,
+    Mesh,
+    MeshError,
+    vertex_normals,
+)
 
-
-class MeshError(ValueError):
-    """An unknown mesh, a bad parameter or an unreadable OBJ file."""
-
-
-# A guard against a typo in a lesson (tessellation = 10000) eating all memory: per mesh
-# (procedural or OBJ file), and over a whole scene (the cpu renderer's transient memory is
-# about 700 bytes a triangle, so 8M stay within a few GB).
-MAX_TRIANGLES = 4_000_000
+# over a whole scene (the cpu renderer's transient memory is about 700 bytes a triangle, so
+# 8M stay within a few GB); per mesh: trimesh.MAX_TRIANGLES
 MAX_SCENE_TRIANGLES = 8_000_000
 
 
@@ -59,41 +58,6 @@ def _length(mesh: str, name: str, value: object) -> float:
 def _budget(mesh: str, triangles: int) -> None:
     if triangles > MAX_TRIANGLES:
         raise MeshError(f"{mesh}: {triangles} triangles is over the limit of {MAX_TRIANGLES}")
-
-
-@dataclass(frozen=True, eq=False)
-class Mesh:
-    positions: np.ndarray  # (V, 3) float64, object space
-    normals: np.ndarray  # (V, 3) float64, unit
-    triangles: np.ndarray  # (T, 3) int32 indices, CCW from the front
-
-    @property
-    def face_normals(self) -> np.ndarray:
-        """(T, 3) unit normals of the triangles' planes, from the winding."""
-        p = self.positions[self.triangles]
-        n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        length = np.linalg.norm(n, axis=1, keepdims=True)
-        return n / np.maximum(length, 1e-300)
-
-    def faceted(self) -> Mesh:
-        """Every triangle with its own three vertices and its face normal (a faceted look
-        even under Gouraud)."""
-        p = self.positions[self.triangles].reshape(-1, 3)
-        n = np.repeat(self.face_normals, 3, axis=0)
-        t = np.arange(len(p), dtype=np.int32).reshape(-1, 3)
-        return Mesh(p, n, t)
-
-
-def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Area-weighted average of the adjacent faces' normals."""
-    p = positions[triangles]
-    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
-    acc = np.zeros_like(positions)
-    idx = triangles.ravel()
-    for c in range(3):  # bincount sums per vertex far faster than np.add.at
-        acc[:, c] = np.bincount(idx, weights=np.repeat(n[:, c], 3), minlength=len(positions))
-    length = np.linalg.norm(acc, axis=1, keepdims=True)
-    return acc / np.maximum(length, 1e-300)
 
 
 def uv_sphere(segments: int = 24, rings: int = 12, radius: float = 1.0) -> Mesh:
@@ -336,8 +300,6 @@ def _keep(key: tuple, mesh: Mesh) -> Mesh:
 
 
 def _read_obj_cached(path: Path) -> Mesh:
-    from .obj import read_obj  # noqa: PLC0415  (only scenes with OBJ files need it)
-
     try:
         st = path.stat()
         key = ("obj", str(path.resolve()), st.st_mtime_ns, st.st_size)

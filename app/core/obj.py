@@ -24,11 +24,12 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from .mesh import MAX_TRIANGLES, Mesh, MeshError, vertex_normals
+from .trimesh import MAX_TRIANGLES, Mesh, MeshError, vertex_normals
 
 # Plain decimal numbers only: Python's float() and int() also take '1_0' (10), 'nan',
 # 'infinity' and non-ASCII digits, none of which an OBJ file means.
@@ -374,8 +375,6 @@ def _faces_of(text: bytes, n_faces: int, defined: tuple[int, int, int]):
 def _fromstring(text: bytes, dtype):
     """Whitespace-separated numbers parsed in C (no Python object per number); None if
     the text does not parse to its end."""
-    import warnings  # noqa: PLC0415
-
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:

@@ -1,7 +1,7 @@
 """A process of its own for the fixed-function oracle, for hosts that cannot make our EGL
 context current (a PyOpenGL bound to GLX only, a GLX context current on the thread).
 
-    worker = Worker()                  # starts `python -m app.fixed.worker`
+    worker = Worker()                  # starts `python -m app.fixed.child`
     worker.call("render", scene, size) # -> what _Local.render returns there
     worker.close()
 
@@ -11,7 +11,7 @@ The process, its protocol and its lifetime: `app/process_worker.py`.
 from __future__ import annotations
 
 from ..process_worker import Worker as _Process
-from ..process_worker import WorkerError, serve
+from ..process_worker import WorkerError
 
 __all__ = ["Worker", "WorkerError"]
 
@@ -20,15 +20,6 @@ class Worker(_Process):
     """One child process with one fixed-function context for its lifetime."""
 
     def __init__(self) -> None:
-        super().__init__("app.fixed.worker", "the fixed-function worker",
+        super().__init__("app.fixed.child", "the fixed-function worker",
                          {"PYOPENGL_PLATFORM": "egl"})
 
-
-def _make():
-    from .renderer import _Local  # noqa: PLC0415  (binds PyOpenGL to EGL in this process)
-
-    return _Local()
-
-
-if __name__ == "__main__":
-    serve(_make)
