@@ -33,6 +33,7 @@ from ..core import lighting as lt
 from ..core import teapot as tp
 from ..core.model import Object, Scene
 from ..core.spaces import clip_from_view, normal_matrix, view_from_world, world_from_object
+from ..cpu.geometry import build_geometry
 
 SEED_TESSELLATION = 40  # the teapot tessellation that seeds Newton (102 080 triangles)
 NEWTON_STEPS = 12
@@ -148,8 +149,6 @@ def teapot_uv(tessellation: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _teapot_hits(scene: Scene, obj: Object, rays: np.ndarray, seed_tessellation: int):
-    from ..cpu.geometry import build_geometry  # noqa: PLC0415
-
     height, width = rays.shape[:2]
     seed_obj = replace(obj, mesh_params=(("tessellation", int(seed_tessellation)),))
     seed_scene = replace(scene, objects=(seed_obj,), shading=replace(

@@ -27,6 +27,8 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
+import platform
 import statistics
 import sys
 import time
@@ -38,9 +40,14 @@ import numpy as np
 
 from ..core import lighting as lt
 from ..core.frame import to_unorm8
+from ..core.mesh import build_mesh
 from ..core.model import Camera, Light, LightModel, Material, Object, Scene, Shading
 from ..core.output import atomic_write, atomic_write_text
+from ..cpu.geometry import build_geometry, interpolate
+from ..cpu.raster import span_incremental
+from ..cpu.shading import shade
 from . import exact
+from .metrics import silhouette_band
 
 # --- What is measured --------------------------------------------------------------------------
 
@@ -98,8 +105,6 @@ def study_scene(kind: str, tessellation: int, shading: str, shininess: float) ->
 
 
 def triangle_count(scene: Scene) -> int:
-    from ..core.mesh import build_mesh  # noqa: PLC0415
-
     obj = scene.objects[0]
     return len(build_mesh(obj.mesh, obj.mesh_params).triangles)
 
@@ -110,8 +115,6 @@ def triangle_count(scene: Scene) -> int:
 def comparison_mask(ref: exact.Reference, covered: np.ndarray) -> np.ndarray:
     """Pixels compared: the exact point is known there, the method covers them, and they are
     at least a pixel away from either silhouette or a depth jump of the true surface."""
-    from .metrics import silhouette_band  # noqa: PLC0415
-
     band = silhouette_band(np.where(ref.covered, 0, -1), ref.depth)
     band |= silhouette_band(np.where(covered, 0, -1))
     return ref.valid & covered & ~band
@@ -213,8 +216,6 @@ def _cpu_phong_in(scene: Scene, geo, dtype) -> tuple[np.ndarray, np.ndarray]:
     """Per-pixel Phong shading of the geometry pass's fragments with every step after
     rasterization (interpolating p and n, renormalizing, lighting, clamping) in `dtype`.
     Returns the (H, W, 4) float image and where it is drawn."""
-    from ..cpu.geometry import interpolate  # noqa: PLC0415
-
     width, height = geo.size
     g, fr = geo.objects[0], geo.fragments[0]
     t = np.dtype(dtype)
@@ -235,7 +236,7 @@ def _make_gpu(config: Config, notes: list[str]):
     if "gpu" not in config.renderers:
         return None
     try:
-        from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
+        from ..gpu.renderer import GpuRenderer  # noqa: PLC0415  (GL: moderngl, when asked for)
 
         return GpuRenderer()
     except Exception as exc:  # no EGL / no Mesa here: the cpu rows still stand
@@ -244,8 +245,6 @@ def _make_gpu(config: Config, notes: list[str]):
 
 
 def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[dict]:
-    from ..cpu.geometry import build_geometry  # noqa: PLC0415
-    from ..cpu.shading import shade  # noqa: PLC0415
 
     rows: list[dict] = []
     size = config.size
@@ -379,8 +378,6 @@ def _span_case(rng, span: int):
 
 
 def stepping_rows(config: Config, progress: Progress) -> list[dict]:
-    from ..cpu.raster import span_incremental  # noqa: PLC0415
-
     rows = []
     rng = np.random.default_rng(6)
     h = np.array([0.0, 0.0, 1.0])  # the highlight's centre: n = h where the normal passes it
@@ -457,8 +454,6 @@ def count_steps(config: Config) -> int:
 
 
 def machine_description() -> str:
-    import os  # noqa: PLC0415
-    import platform  # noqa: PLC0415
 
     cpu = platform.processor() or platform.machine()
     try:
@@ -607,11 +602,11 @@ _MARKERS = {"gpu": "o", "cpu": "s", "cpu-float16": "v", "cpu-float32": "^", "cpu
 
 
 def plot_pareto(rows: list[dict], path: Path) -> None:
-    import matplotlib  # noqa: PLC0415
+    import matplotlib  # noqa: PLC0415  (0.8 s, for the report's plots only)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # noqa: PLC0415
-    import matplotlib.ticker  # noqa: PLC0415
+    matplotlib.use("Agg")  # the window choice: none, before pyplot loads
+    import matplotlib.pyplot as plt  # noqa: PLC0415  (after the backend is chosen)
+    import matplotlib.ticker  # noqa: PLC0415  (with pyplot)
 
     groups = panels(rows)
     keys = sorted(groups, key=lambda k: (k[0] != "sphere", k[0], k[1]))
@@ -650,7 +645,7 @@ def plot_pareto(rows: list[dict], path: Path) -> None:
         ax.grid(True, which="both", alpha=0.25)
     for ax in list(axes.flat)[len(keys):]:
         ax.axis("off")
-    from matplotlib.lines import Line2D  # noqa: PLC0415
+    from matplotlib.lines import Line2D  # noqa: PLC0415  (with pyplot, above)
 
     handles = [Line2D([], [], ls="", marker="o", color=c, label=s) for s, c in _COLORS.items()]
     handles += [Line2D([], [], ls="", marker=m, color="k", mfc="w", label=r)
@@ -665,10 +660,10 @@ def plot_pareto(rows: list[dict], path: Path) -> None:
 
 
 def plot_stepping(rows: list[dict], path: Path) -> None:
-    import matplotlib  # noqa: PLC0415
+    import matplotlib  # noqa: PLC0415  (0.8 s, for the report's plots only)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # noqa: PLC0415
+    matplotlib.use("Agg")  # the window choice: none, before pyplot loads
+    import matplotlib.pyplot as plt  # noqa: PLC0415  (after the backend is chosen)
 
     raw = [r for r in rows if r["study"] == "stepping" and r["unit"] == "attribute"]
     fig, ax = plt.subplots(figsize=(7, 5))
@@ -737,8 +732,6 @@ def convergence_order(rows: list[dict], floor: float = 2.0 / math.sqrt(12)) -> f
 def float16_stuck_share(span: int = 10000) -> float:
     """Share of the steps along a span from I = 0 to I = 1 at which float16's I_x + dI
     leaves I where it was (dI is below half an ulp of I): the lecture's loop stops moving."""
-    from ..cpu.raster import span_incremental  # noqa: PLC0415
-
     got = span_incremental([0.0], [1.0], 0.0, float(span), 0.5, span, np.float16)[:, 0]
     return float(np.mean(np.diff(got.astype(np.float64)) == 0.0))
 

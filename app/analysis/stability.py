@@ -25,6 +25,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -34,7 +35,9 @@ from pathlib import Path
 import numpy as np
 
 from ..core import lighting as lt
-from ..core.frame import to_unorm8
+from ..core.fog import fog_factor
+from ..core.frame import to_unorm8, write_png_atomic
+from ..core.mesh import build_mesh
 from ..core.model import (
     Blend,
     Camera,
@@ -47,8 +50,20 @@ from ..core.model import (
     Shading,
 )
 from ..core.output import atomic_write_text
-from ..core.spaces import view_from_world
+from ..core.spaces import (
+    clip_from_view,
+    normal_matrix,
+    view_from_world,
+    window_from_ndc,
+    world_from_object,
+)
+from ..cpu.geometry import build_geometry, interpolate
+from ..cpu.pipeline import CpuRenderer
+from ..cpu.raster import rasterize_edges, rasterize_scanline, span_incremental
+from ..cpu.shading import fragment_colors
 from ..fixed.glcode import fixed_verdict
+from ..fixed.renderer import FixedRenderer
+from .metrics import silhouette_band
 
 SIZE = (32, 32)
 BLACK = (0.0, 0.0, 0.0, 1.0)
@@ -197,8 +212,6 @@ class Careful:
 
 
 def careful_reference(scene: Scene, size: tuple[int, int] = SIZE) -> Careful:
-    from ..cpu.geometry import build_geometry, interpolate  # noqa: PLC0415
-
     width, height = size
     geo = build_geometry(scene, size)
     ops = geo.ops
@@ -248,8 +261,6 @@ def careful_reference(scene: Scene, size: tuple[int, int] = SIZE) -> Careful:
 
 
 def _normal_eye(scene: Scene, obj: Object) -> np.ndarray:
-    from ..core.spaces import normal_matrix, world_from_object  # noqa: PLC0415
-
     return normal_matrix(view_from_world(scene.camera) @ world_from_object(obj))
 
 
@@ -284,8 +295,6 @@ class Outcome:
 def cpu_float(scene: Scene, size: tuple[int, int]) -> tuple[np.ndarray, int, int]:
     """The cpu renderer's colour of the top fragment at each pixel before 8-bit rounding
     (NaN kept), and how many fragments reaching the buffer had a NaN / an inf channel."""
-    from ..cpu.geometry import build_geometry  # noqa: PLC0415
-    from ..cpu.shading import fragment_colors  # noqa: PLC0415
 
     width, height = size
     geo = build_geometry(scene, size)
@@ -308,15 +317,13 @@ class Renderers:
         self.unavailable: dict[str, str] = {}
         if "gpu" in kinds:
             try:
-                from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
+                from ..gpu.renderer import GpuRenderer  # noqa: PLC0415  (GL, when asked for)
 
                 self.gpu = GpuRenderer()
             except Exception as exc:  # no EGL here
                 self.unavailable["gpu"] = f"no gpu context: {exc}"
         if "fixed" in kinds:
             try:
-                from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
-
                 self.fixed = FixedRenderer()
             except Exception as exc:
                 self.unavailable["fixed"] = f"no fixed-function context: {exc}"
@@ -342,8 +349,6 @@ class Renderers:
                 return out
         try:
             if kind == "cpu":
-                from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
-
                 out.image = CpuRenderer().render(scene, size).rgba8
                 out.float_image, out.nan, out.inf = cpu_float(scene, size)
             elif kind == "gpu":
@@ -741,7 +746,6 @@ def _fog_naive(mode: str, density: float) -> str:
         dz = d32 * z32
         f32 = _exp_fog(mode, dz)
         inf_z = np.exp(-(np.float64(density) * np.inf))
-    from ..core.fog import fog_factor  # noqa: PLC0415
 
     app = fog_factor(Fog(mode=mode, density=density), np.array([np.inf]))[0]
     return (f"float32: density * z = {_fmt(dz)}, f = {_fmt(f32)}; "
@@ -763,8 +767,6 @@ def _depth_codes(near: float) -> str:
 
 
 def _span_naive() -> str:
-    from ..cpu.raster import span_incremental  # noqa: PLC0415
-
     parts = []
     for dtype in (np.float16, np.float32):
         for span in (1000, 10000):
@@ -776,8 +778,6 @@ def _span_naive() -> str:
 
 
 def _scanline_degenerate() -> list[str]:
-    from ..cpu.raster import rasterize_edges, rasterize_scanline  # noqa: PLC0415
-
     flat_top = np.array([[[2.0, 4.5], [12.0, 4.5], [7.0, 12.0]]])  # y1 == y2 on a centre row
     line = np.array([[[2.0, 2.0], [6.0, 6.0], [10.0, 10.0]]])  # collinear: area 0
     out = []
@@ -800,9 +800,6 @@ def _scanline_degenerate() -> list[str]:
 def _scanline_incremental(scene: Scene, size) -> list[str]:
     """The ramp scene's window triangle through the lecture's scanline form, incremental in
     float16/32/64, against the edge-function weights (float64)."""
-    from ..core.mesh import build_mesh  # noqa: PLC0415
-    from ..core.spaces import clip_from_view, window_from_ndc, world_from_object  # noqa: PLC0415
-    from ..cpu.raster import rasterize_edges, rasterize_scanline  # noqa: PLC0415
 
     obj = scene.objects[0]
     mesh = build_mesh(obj.mesh, obj.mesh_params)
@@ -829,8 +826,6 @@ def _scanline_incremental(scene: Scene, size) -> list[str]:
 
 
 def run_case(case: Case, renderers: Renderers) -> CaseResult:
-    from .metrics import silhouette_band  # noqa: PLC0415
-
     t0 = time.perf_counter()
     result = CaseResult(case)
     if case.lecture is not None:
@@ -861,8 +856,6 @@ def run_case(case: Case, renderers: Renderers) -> CaseResult:
 
 def run_stability(kinds=("cpu", "gpu", "fixed"), only: tuple[str, ...] = (),
                   progress: bool = True) -> list[CaseResult]:
-    import sys  # noqa: PLC0415
-
     renderers = Renderers(kinds)
     tmp = Path(tempfile.mkdtemp(prefix="argitasuna-stability-"))
     try:
@@ -940,7 +933,7 @@ def write_csv(results: list[CaseResult], path: Path) -> None:
 def case_image(result: CaseResult, scale: int = 4) -> np.ndarray:
     """Reference, cpu, gpu, fixed side by side (NaN pixels of a float output magenta,
     a renderer that does not apply grey), each `scale` times larger, labelled."""
-    from PIL import Image, ImageDraw  # noqa: PLC0415
+    from PIL import Image, ImageDraw  # noqa: PLC0415  (Pillow, 40 ms: the sheet only)
 
     size = result.case.size
     w, h = size
@@ -1130,8 +1123,6 @@ def stability_files(out_dir: str | Path, keys) -> list[Path]:
 
 def write_stability(results: list[CaseResult], out_dir: str | Path, seconds: float = 0.0,
                     machine: str = "") -> list[Path]:
-    from ..core.frame import write_png_atomic  # noqa: PLC0415
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = stability_files(out, [])

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .output import atomic_write
+
 
 @dataclass(frozen=True, eq=False)
 class Frame:
@@ -70,9 +72,7 @@ def write_png_atomic(path: str | Path, rgba8: np.ndarray, text: dict[str, str] |
     """Write the whole file or nothing (`output.atomic_write`: a temporary file in the same
     folder, then a rename; the umask's mode; no temporary file left by SIGINT/SIGTERM).
     With overwrite=False an existing file is an error, never silently replaced."""
-    from PIL import Image, PngImagePlugin  # noqa: PLC0415  (Pillow only where PNGs are written)
-
-    from .output import atomic_write  # noqa: PLC0415
+    from PIL import Image, PngImagePlugin  # noqa: PLC0415  (Pillow, 40 ms, only where PNGs are written)
 
     info = PngImagePlugin.PngInfo()
     for key, value in (text or {}).items():
@@ -85,9 +85,13 @@ def read_png(path: str | Path) -> tuple[np.ndarray, dict[str, str]]:
     """RGBA8 pixels and the PNG's text chunks. A file that is no PNG, is cut short, has
     more than MAX_READ_PIXELS pixels or a text chunk too large to inflate is a LessonError
     naming it (the project's one error for bad input files)."""
-    from PIL import Image  # noqa: PLC0415
+    from PIL import Image  # noqa: PLC0415  (Pillow, 40 ms, only where PNGs are read)
 
-    from .lesson import MISSING, LessonError, stat_regular_file  # noqa: PLC0415
+    from .lesson import (  # noqa: PLC0415  (the loader, 50 ms: no renderer reads a PNG)
+        MISSING,
+        LessonError,
+        stat_regular_file,
+    )
 
     def fail(reason: str) -> LessonError:
         return LessonError(str(path), "", MISSING, reason)

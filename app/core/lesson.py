@@ -81,6 +81,12 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NoReturn
 
+from .materials import (
+    MaterialTableError,
+    classic_materials,
+    material_names_en,
+    material_names_eu,
+)
 from .mesh import MESHES, MeshError, build_mesh
 from .model import (
     BLEND_FACTORS,
@@ -891,12 +897,6 @@ def _lights(ctx: _Ctx, kp: str, v: Any) -> tuple[Light, ...]:
 
 def _classic_material(ctx: _Ctx, kp: str, v: Any) -> Material:
     name = ctx.string(kp, v)
-    from .materials import (  # noqa: PLC0415  (reads assets/materials.toml on first use)
-        MaterialTableError,
-        classic_materials,
-        material_names_en,
-        material_names_eu,
-    )
 
     try:
         table = classic_materials()

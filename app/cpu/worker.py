@@ -16,6 +16,7 @@ from __future__ import annotations
 from ..core.frame import Frame
 from ..core.model import Scene
 from ..process_worker import Worker, WorkerError, serve
+from .pipeline import CpuRenderer
 
 
 class ProcessCpuRenderer:
@@ -52,8 +53,6 @@ class ProcessCpuRenderer:
 
 
 def _make():
-    from .pipeline import CpuRenderer  # noqa: PLC0415
-
     return CpuRenderer()
 
 

@@ -9,7 +9,7 @@ import pytest
 
 from app.core import lighting as lt
 from app.core.fog import apply_fog
-from app.core.model import Fog, Light, Material, Scene
+from app.core.model import Camera, Fog, Light, LightModel, Material, Object, Scene, Shading
 from app.cpu.pipeline import CpuRenderer
 
 from .scenes import BLACK, CENTRE, SIZE, facing_triangle_scene, white_light
@@ -85,7 +85,6 @@ def test_e7_lecture_diffuse_goes_negative_on_the_dark_side():
 def test_e8_flat_shading_takes_the_last_vertex_and_the_lecture_the_face_normal():
     # A sphere's smooth vertex normals differ around each triangle: GL's flat colour is the
     # last vertex's lit colour, the lecture's is the face normal's at the centroid.
-    from app.core.model import Camera, LightModel, Object, Shading  # noqa: PLC0415
 
     def scene(lecture):
         return Scene(camera=Camera(eye=(0, 0, 4)), shading=Shading(model="flat"),

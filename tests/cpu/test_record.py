@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from app.analysis.metrics import reference_band
 from app.cli import lesson_paths
 from app.core import lighting as lt
 from app.core.frame import read_png, to_unorm8
@@ -26,7 +27,7 @@ from app.core.lesson import load_lesson
 from app.core.model import ERRATA, Shading
 from app.cpu import record as rec
 from app.cpu.geometry import build_geometry
-from app.cpu.pipeline import CpuRenderer
+from app.cpu.pipeline import BAND_PIXELS, CpuRenderer
 from app.cpu.shading import fragment_colors, object_colors
 
 SIZE = (40, 30)
@@ -270,8 +271,6 @@ def test_the_gpu_pixel_is_the_records_within_one_step_off_silhouettes(gpu, path)
     """The record's rgba8 is the cpu pixel (above); the gpu's is within 1/255 of it
     wherever coverage cannot round differently (compare's silhouette band masked), for
     every variant and erratum switch."""
-    from app.analysis.metrics import reference_band  # noqa: PLC0415
-
     renderer = CpuRenderer()
     rng = np.random.default_rng(7)
     for name, scene in _scenes(path):
@@ -289,8 +288,6 @@ def test_the_gpu_pixel_is_the_records_within_one_step_off_silhouettes(gpu, path)
 def test_a_banded_image_is_inspected_from_its_row():
     """Above BAND_PIXELS `render` works in bands of rows; inspect then makes a pass of the
     pixel's row alone, and its record is still the rendered pixel, scanline and all."""
-    from app.cpu.pipeline import BAND_PIXELS  # noqa: PLC0415
-
     le = load_lesson(next(p for p in LESSONS if p.stem.startswith("03")))
     size = (1024, BAND_PIXELS // 1024 + 8)
     renderer = CpuRenderer()
