@@ -296,7 +296,7 @@ def make_sweep(base: Scene, sets, frames: int, source: str = "<sweep>") -> Sweep
 _GL = {k: p.symbol for k, p in GL_PARAMETERS.items()}  # the GL parameters' (core/model.py)
 _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
     "shininess": (_GL["shininess"], "distira", "shininess"),
-    "spot_exponent": (_GL["spot_exponent"], "fokuaren berretzailea", "spot exponent"),
+    "spot_exponent": (_GL["spot_exponent"], "ahuldura-faktorea", "spot exponent"),
     "spot_cutoff": (_GL["spot_cutoff"], "ebaketa-angelua", "cutoff angle"),
     "density": (_GL["density"], "lanbroaren dentsitatea", "fog density"),
     "start": (_GL["start"], "lanbroaren hasiera", "fog start"),

@@ -10,7 +10,8 @@ def cmd_view(args) -> int:
     from .ui.app import run_viewer  # noqa: PLC0415  (the window toolkit: only the viewer loads it)
 
     target = str(resolve_lesson(args.target)) if args.target else None
-    return run_viewer(target, presentation=args.presentation, lang=args.lang)
+    return run_viewer(target, presentation=args.presentation, lang=args.lang,
+                      fresh=args.fresh)
 
 
 def register(sub) -> None:
@@ -19,4 +20,6 @@ def register(sub) -> None:
     p.add_argument("--presentation", action="store_true", help="large fonts for a projector")
     p.add_argument("--lang", choices=("eu", "en"),
                    help="the viewer's language (default: the last one used, else eu)")
+    p.add_argument("--fresh", action="store_true",
+                   help="start without the last session's edits (they are kept aside)")
     p.set_defaults(func=cmd_view)

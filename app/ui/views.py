@@ -19,6 +19,7 @@ import time
 import traceback
 from dataclasses import dataclass, replace
 
+import moderngl
 import numpy as np
 
 from ..analysis.metrics import (  # noqa: F401  (the difference view's, re-exported)
@@ -29,7 +30,10 @@ from ..analysis.metrics import (  # noqa: F401  (the difference view's, re-expor
 )
 from ..core.frame import Frame, gl_row, rows_from_gl
 from ..core.model import Camera, Scene
+from ..cpu.pipeline import CpuRenderer
+from ..cpu.worker import ProcessCpuRenderer
 from ..fixed.glcode import fixed_verdict
+from ..gpu.renderer import GpuRenderer
 
 # --- The camera: orbit and zoom about the target -------------------------------------------
 
@@ -230,7 +234,6 @@ class RenderWorker:
 def make_cpu_renderer():
     """The cpu reference: its geometry pass is kept, so light, material and fog edits
     only re-shade."""
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
 
     return CpuRenderer()
 
@@ -238,13 +241,13 @@ def make_cpu_renderer():
 def make_coarse_cpu_renderer():
     """The cpu reference for the coarse frames while the camera orbits, in a process of its
     own (app/cpu/worker.py says why)."""
-    from ..cpu.worker import ProcessCpuRenderer  # noqa: PLC0415
 
     return ProcessCpuRenderer()
 
 
 def make_fixed_renderer():
-    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
+    # PyOpenGL binds EGL or GLX when first imported: after the viewer chose its window
+    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415  (GL binding: see above)
 
     return FixedRenderer()
 
@@ -314,8 +317,6 @@ class ImageTexture:
         self.has_image = False
 
     def _make(self, size):
-        import moderngl  # noqa: PLC0415
-
         texture = self.ctx.texture(size, 4)
         texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
         # Shown opaque, as a window shows its framebuffer: after blending the stored alpha
@@ -350,8 +351,6 @@ class GpuView:
         self.renderer = None
         self.error: str | None = None
         try:
-            from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
-
             self.renderer = GpuRenderer(ctx)
         except Exception as e:  # noqa: BLE001  (the view says so; the others go on)
             self.error = f"{type(e).__name__}: {e}"
@@ -369,7 +368,6 @@ class GpuView:
             return
         self.release(self.retired)
         self.size = size
-        import moderngl  # noqa: PLC0415
 
         self.texture = self.ctx.texture(size, 4)
         self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
