@@ -47,7 +47,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Funtzio finkoak ez du Phong itzaldurarik: Gouraud ikusten da",
     "fixed_phong_specular": "Funtzio finkoaren ispilu-isla Blinn-ena da",
     "fixed_screen": "Funtzio finkoak interpolazio perspektiba-zuzena erabiltzen du",
-    "fixed_radial_fog": "Funtzio finkoak lainoaren distantzia erradiala erpinetan hartzen du",
+    "fixed_radial_fog": "Funtzio finkoak lanbroaren distantzia erradiala erpinetan hartzen du",
     "fixed_not_here": "ez dagokio",
     "fixed_short": "Mesa: ez dagokio (?)",
     "fixed_lecture": "OpenGL-ren forma, ez apunteena: ",
