@@ -476,15 +476,17 @@ def light(
     p_eye, n = np.asarray(p_eye, dtype=t), np.asarray(n, dtype=t)
     count = len(p_eye)
     alpha = np.full(count, float(np.asarray(material.diffuse, t)[3]), dtype=t)
+    # i_tot and its primary (emission, ambients, diffuse) and secondary (specular) parts,
+    # kept apart for GL_SEPARATE_SPECULAR_COLOR: (3, N) planes, filled a block at a time
+    i_tot, primary, secondary = np.empty((3, 3, count), dtype=t)
     if breakdown or count <= LIGHT_BLOCK:
-        i_tot, primary, secondary, per_light, v = _light_block(
-            p_eye, n, material, lights, light_model, options, t, breakdown)
-    else:  # (3, N) planes, filled a block at a time
-        i_tot, primary, secondary = np.empty((3, 3, count), dtype=t)
+        per_light, v = _light_block(p_eye, n, material, lights, light_model, options, t,
+                                    (i_tot, primary, secondary), breakdown)
+    else:
         for a in range(0, count, LIGHT_BLOCK):
             b = a + LIGHT_BLOCK
-            i_tot[:, a:b], primary[:, a:b], secondary[:, a:b], _, _ = _light_block(
-                p_eye[a:b], n[a:b], material, lights, light_model, options, t, False)
+            _light_block(p_eye[a:b], n[a:b], material, lights, light_model, options, t,
+                         (i_tot[:, a:b], primary[:, a:b], secondary[:, a:b]), False)
     terms = (Terms(a_glob(light_model.ambient, np.asarray(material.ambient, t)),
                    m_emi(np.asarray(material.emission, t)), n, _stack(v, count, t),
                    tuple(per_light))
@@ -493,9 +495,9 @@ def light(
 
 
 def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
-                 light_model: LightModel, options: LightingOptions, t, breakdown: bool):
-    """`light` at points p_eye (N, 3): (i_tot, primary, secondary) as (3, N) planes, the
-    per-light terms (breakdown) and v. One line per term of the slides, each computed by
+                 light_model: LightModel, options: LightingOptions, t, out, breakdown: bool):
+    """`light` at points p_eye (N, 3) into out = (i_tot, primary, secondary), (3, N) planes;
+    returns the per-light terms (breakdown) and v. One line per term of the slides, each computed by
     the function of the term's name above (tests/core/test_one_equation.py holds them to
     it)."""
     lecture = options.lecture_form
@@ -511,11 +513,9 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
     count = len(p_eye)
     p, n = _vec(p_eye, t), _vec(n, t)
     v = view_vector(p, options.local_viewer, t)  # one vector for GL's infinite viewer
-    # i_tot's primary (emission, ambients, diffuse) and secondary (specular) parts, kept
-    # apart for GL_SEPARATE_SPECULAR_COLOR
-    primary = np.empty((3, count), dtype=t)
+    i_tot, primary, secondary = out
     primary[...] = (a_glob(light_model.ambient, m_amb) + m_emi(m_e))[:, None]
-    secondary = np.zeros((3, count), dtype=t)
+    secondary[...] = 0.0
     per_light: list[LightTerms] = []
     # each light's terms kept for the record (breakdown), or made into its shares in place,
     # in planes that every light reuses
@@ -545,8 +545,8 @@ def _light_block(p_eye, n, material: Material, lights: list[EyeLight],
             per_light.append(_light_terms(el, count, t, kept, l, dist, d_j, c_spot_j, n_l,
                                           i_amb_j, i_diff_j, i_spec_j, primary_j, secondary_j))
     # i_tot = a_glob (x) m_amb + m_emi + sum_j c_spot,j d_j (i_amb,j + i_diff,j + i_spec,j)
-    i_tot = primary + secondary
-    return i_tot, primary, secondary, per_light, v
+    i_tot = np.add(primary, secondary, out=i_tot)  # = primary + secondary, in its planes
+    return per_light, v
 
 
 def _light_terms(el: EyeLight, count: int, t, kept: dict, l, dist, d_j, c_spot_j, n_l, i_amb_j,
