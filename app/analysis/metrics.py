@@ -176,6 +176,12 @@ def heat_color(t: float) -> tuple[float, float, float]:
     return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0)
 
 
+def colormap(t: np.ndarray) -> np.ndarray:
+    """t in [0, 1] -> RGBA8 along the heat map's ramp (dark purple .. pale yellow)."""
+    rgb = _LUT[(np.clip(np.asarray(t, dtype=np.float64), 0.0, 1.0) * 255).astype(np.uint8)]
+    return np.concatenate([rgb, np.full(rgb.shape[:-1] + (1,), 255, np.uint8)], axis=-1)
+
+
 def nice_scale(max_diff: int) -> int:
     """The heat map's top, in 1/255: the smallest power of two >= the largest difference,
     at least 4 (so 1/255 of rounding never looks alarming), at most 255."""
