@@ -58,7 +58,7 @@ class LightRecord:
         """(primary, secondary) recombined from the three terms, d and c_spot by the one
         sum rule (`lighting.light_share`)."""
         one = np.ones(1)
-        p, s = lt.light_share(self.i_amb[None], self.i_diff[None], self.i_spec[None],
+        p, s = lt.light_share(self.i_amb, self.i_diff[None], self.i_spec[None],
                               self.d * one, self.c_spot * one, lecture_e5)
         return p[0], s[0]
 
@@ -95,7 +95,7 @@ class Lighting:
 
     def recombined_color(self) -> np.ndarray:
         p, s = self.recombined()
-        lit = lt.Lit(p[None], s[None], np.array([self.alpha]))
+        lit = lt.Lit(p[None], s[None], (p + s)[None], np.array([self.alpha]))
         return lt.lit_color(lit, self.separate_specular)[0]
 
 
@@ -124,7 +124,8 @@ def lighting_at(lit: lt.Lit, k: int, p, material: Material, options: lt.Lighting
             primary=_v(li.primary[k]), secondary=_v(li.secondary[k]))
         for li in t.lights)
     color = lt.lit_color(lt.Lit(lit.primary[k:k + 1], lit.secondary[k:k + 1],
-                                lit.alpha[k:k + 1]), options.separate_specular)[0]
+                                lit.i_tot[k:k + 1], lit.alpha[k:k + 1]),
+                         options.separate_specular)[0]
     return Lighting(p=_v(p), n=_v(t.n[k]), v=_v(t.v[k]), material=material,
                     a_glob=_v(t.a_glob), m_emi=_v(t.m_emi), lights=lights,
                     lecture_e5="E5" in options.lecture_form,
@@ -237,6 +238,25 @@ class BlendRecord:
     delta: np.ndarray | None  # (4,) the destination factor
     result: np.ndarray  # (4,) float, before quantization (clamped)
     rgba8: np.ndarray  # (4,) uint8: what the buffer holds afterwards
+
+
+@dataclass(frozen=True, eq=False)
+class ShadingRecord:
+    """What the shading pass did for one fragment: the branch it took and its numbers
+    (app/cpu/shading.py hands them back with the colours; `CpuRenderer.inspect` packages
+    them into a FragmentRecord)."""
+
+    color: np.ndarray  # (4,) the fragment's colour before fog
+    lighting: Lighting | None = None  # Phong: at the pixel; flat: the provoking vertex (E8:
+    #                                   the centroid with the face normal)
+    flat_at: str | None = None  # "provoking" or "centroid" (E8)
+    provoking: int | None = None  # the corner (0, 1, 2) whose colour a flat triangle takes
+    vertex_lighting: tuple[Lighting, ...] | None = None  # Gouraud: the three corners'
+    vertex_values: np.ndarray | None = None  # (3, 4) Gouraud: what is interpolated per corner
+    corner_values: np.ndarray | None = None  # (3, K) the corner values interpolated that
+    #                                          lesson 03's scanline explains: I or N
+    quantity: str | None = None  # "I" (Gouraud's colours) or "N" (Phong's normals)
+    note: str | None = None  # why there is no scanline: "unlit" or "flat"
 
 
 @dataclass(frozen=True, eq=False)
