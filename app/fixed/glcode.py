@@ -58,7 +58,8 @@ class MeshRef:
     def label(self) -> str:
         p = "_".join(f"{v}" for _, v in sorted(self.params) if not isinstance(v, bool))
         base = self.name.rsplit("/", 1)[-1].split(".")[0]
-        return "_".join(x for x in (base, p, "" if self.smooth else "faceted") if x)
+        faceted = not self.smooth or dict(self.params).get("smooth") is False  # face normals
+        return "_".join(x for x in (base, p, "faceted" if faceted else "") if x)
 
 
 @functools.lru_cache(maxsize=128)
@@ -427,6 +428,13 @@ def build_calls(
     model = _SHADE_MODELS[shading.model]
     state.changes("glShadeModel", model)
     calls.add("glShadeModel", E(model))  # the lecture always names it
+    # What the scene asks for and these calls cannot draw, said where a student reads it
+    if "fixed_phong" in verdict.reasons:
+        calls.comment("Phong (per pixel): not in the fixed function; GL_SMOOTH is Gouraud")
+    if "fixed_phong_specular" in verdict.reasons:
+        calls.comment("(r.v)^m: not in the fixed function; its specular is (n.h)^m")
+    if "fixed_screen" in verdict.reasons:
+        calls.comment("screen-linear: not in the fixed function; it is perspective-correct")
     state.changes("GL_DEPTH_TEST", True)
     calls.add("glEnable", E("GL_DEPTH_TEST"))
     calls.add("glDepthFunc", E("GL_LESS"), shown=False)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from app.core.model import (
     Blend,
     Camera,
@@ -208,3 +210,30 @@ def test_the_text_is_the_renderers_call_list():
         "glColor4f",
         "glBlendFunc",
     }
+
+
+def test_what_the_fixed_function_cannot_draw_is_said_beside_the_calls():
+    """Under Phong, Phong's r.v or screen-linear interpolation the panel still shows
+    glShadeModel(GL_SMOOTH); a comment says what those calls draw instead (issue 20)."""
+    base = lesson_scene()
+    plain = gl_calls(replace(base, shading=Shading(model="gouraud")))
+    assert "not in the fixed function" not in plain
+    phong = gl_calls(replace(base, shading=Shading(model="phong", specular="phong",
+                                                   interpolation="screen")))
+    lines = phong.splitlines()
+    shade = lines.index("glShadeModel(GL_SMOOTH);")
+    comments = lines[shade + 1:shade + 4]
+    assert [c.startswith("/* ") for c in comments] == [True] * 3
+    assert "GL_SMOOTH is Gouraud" in comments[0]
+    assert "(n.h)^m" in comments[1]
+    assert "perspective-correct" in comments[2]
+
+
+def test_face_normals_name_a_mesh_of_their_own():
+    """mesh_params.smooth = false draws other vertices and normals than the smooth mesh:
+    the call names them apart (lesson 04b's first two pictures printed the same line)."""
+    obj = Object(mesh="icosphere", mesh_params=(("subdivisions", 1),))
+    flat = replace(obj, mesh_params=(("smooth", False), ("subdivisions", 1)))
+    smooth_text = gl_calls(Scene(objects=(obj,)))
+    faceted_text = gl_calls(Scene(objects=(flat,)))
+    assert "icosphere_1);" in smooth_text and "icosphere_1_faceted);" in faceted_text
