@@ -47,7 +47,8 @@ import numpy as np
 from ..core.mesh import MESHES, build_mesh
 from ..core.model import Scene
 from ..core.output import atomic_write, atomic_write_text
-from ..cpu.pipeline import build_geometry, geometry_key, layer_ids, shade, top_ids
+from ..cpu.geometry import build_geometry, geometry_key, layer_ids, top_ids
+from ..cpu.shading import shade
 from .exact_scene import SceneReference, scene_reference
 from .metrics import silhouette_band
 

@@ -37,7 +37,8 @@ from ..core.fog import apply_fog
 from ..core.mesh import MESHES, build_mesh
 from ..core.model import Object, Scene
 from ..core.spaces import clip_from_view, normal_matrix, view_from_world, world_from_object
-from ..cpu.pipeline import build_geometry, layer_ids, shade, top_ids
+from ..cpu.geometry import build_geometry, layer_ids, top_ids
+from ..cpu.shading import shade
 from . import exact
 
 EXACT_MESHES = ("sphere", "icosphere", "plane", "cube", "triangle", "torus", "teapot")

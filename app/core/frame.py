@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .output import atomic_write
+
 
 @dataclass(frozen=True, eq=False)
 class Frame:
@@ -26,6 +28,29 @@ class Frame:
     def size(self) -> tuple[int, int]:
         h, w = self.rgba8.shape[:2]
         return w, h
+
+
+def rows_from_gl(data, width: int, height: int, channels: int = 4, dtype=np.uint8,
+                 as_dtype=None) -> np.ndarray:
+    """GL's read-back (glReadPixels, a framebuffer's read: rows from the bottom) as an image
+    with row 0 at the top, (H, W, C) or (H, W) for one channel, a new array (`as_dtype`:
+    of that type). The one place GL's row order is turned."""
+    a = (np.frombuffer(data, dtype=dtype) if isinstance(data, bytes | bytearray | memoryview)
+         else np.asarray(data, dtype=dtype))
+    a = a.reshape((height, width) if channels == 1 else (height, width, channels))[::-1]
+    return a.astype(dtype if as_dtype is None else as_dtype)
+
+
+def gl_window_y(y: float, height: int) -> float:
+    """A position y in image rows (row 0 at the top) as GL's window y (up from the bottom
+    edge), and back: the same turn. A pixel's centre at row r is GL's y = height - (r + 0.5);
+    its GL row index is height - 1 - r (`gl_row`)."""
+    return height - y
+
+
+def gl_row(row: int, height: int) -> int:
+    """Image row `row` (0 at the top) as GL's row index (0 at the bottom), and back."""
+    return height - 1 - row
 
 
 def to_unorm8(rgba: np.ndarray) -> np.ndarray:
@@ -47,9 +72,7 @@ def write_png_atomic(path: str | Path, rgba8: np.ndarray, text: dict[str, str] |
     """Write the whole file or nothing (`output.atomic_write`: a temporary file in the same
     folder, then a rename; the umask's mode; no temporary file left by SIGINT/SIGTERM).
     With overwrite=False an existing file is an error, never silently replaced."""
-    from PIL import Image, PngImagePlugin  # noqa: PLC0415  (Pillow only where PNGs are written)
-
-    from .output import atomic_write  # noqa: PLC0415
+    from PIL import Image, PngImagePlugin  # noqa: PLC0415  (Pillow, 40 ms, only where PNGs are written)
 
     info = PngImagePlugin.PngInfo()
     for key, value in (text or {}).items():
@@ -62,9 +85,13 @@ def read_png(path: str | Path) -> tuple[np.ndarray, dict[str, str]]:
     """RGBA8 pixels and the PNG's text chunks. A file that is no PNG, is cut short, has
     more than MAX_READ_PIXELS pixels or a text chunk too large to inflate is a LessonError
     naming it (the project's one error for bad input files)."""
-    from PIL import Image  # noqa: PLC0415
+    from PIL import Image  # noqa: PLC0415  (Pillow, 40 ms, only where PNGs are read)
 
-    from .lesson import MISSING, LessonError, stat_regular_file  # noqa: PLC0415
+    from .lesson import (  # noqa: PLC0415  (the loader, 50 ms: no renderer reads a PNG)
+        MISSING,
+        LessonError,
+        stat_regular_file,
+    )
 
     def fail(reason: str) -> LessonError:
         return LessonError(str(path), "", MISSING, reason)

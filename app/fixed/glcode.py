@@ -26,9 +26,16 @@ import numpy as np
 
 from ..core import spaces
 from ..core.mesh import build_mesh
-from ..core.model import MAX_LIGHTS, NO_CONE, Light, Material, Object, Scene, default_light
-
-MAX_SHININESS = 128.0  # GL's range for GL_SHININESS and GL_SPOT_EXPONENT is [0, 128]
+from ..core.model import (
+    GL_PARAMETERS,
+    MAX_LIGHTS,
+    NO_CONE,
+    Light,
+    Material,
+    Object,
+    Scene,
+    default_light,
+)
 
 
 class E(str):
@@ -51,7 +58,8 @@ class MeshRef:
     def label(self) -> str:
         p = "_".join(f"{v}" for _, v in sorted(self.params) if not isinstance(v, bool))
         base = self.name.rsplit("/", 1)[-1].split(".")[0]
-        return "_".join(x for x in (base, p, "" if self.smooth else "faceted") if x)
+        faceted = not self.smooth or dict(self.params).get("smooth") is False  # face normals
+        return "_".join(x for x in (base, p, "faceted" if faceted else "") if x)
 
 
 @functools.lru_cache(maxsize=128)
@@ -98,6 +106,7 @@ _COLOR_MATERIAL_MODES = {
     "emission": ("GL_EMISSION",),
     "ambient_and_diffuse": ("GL_AMBIENT", "GL_DIFFUSE"),
 }
+_SHADE_MODELS = {"flat": "GL_FLAT", "gouraud": "GL_SMOOTH", "phong": "GL_SMOOTH"}  # Phong: Gouraud
 _FACES = {"front": ("GL_FRONT",), "back": ("GL_BACK",), "front_and_back": ("GL_FRONT", "GL_BACK")}
 
 
@@ -120,7 +129,7 @@ def _gl_defaults() -> dict:
         d[f"GL_LIGHT{i}", "GL_POSITION"] = (0.0, 0.0, 1.0, 0.0)
         d[f"GL_LIGHT{i}", "GL_SPOT_DIRECTION"] = (0.0, 0.0, -1.0)
         d[f"GL_LIGHT{i}", "GL_SPOT_EXPONENT"] = 0.0
-        d[f"GL_LIGHT{i}", "GL_SPOT_CUTOFF"] = 180.0
+        d[f"GL_LIGHT{i}", "GL_SPOT_CUTOFF"] = NO_CONE
         d[f"GL_LIGHT{i}", "GL_CONSTANT_ATTENUATION"] = 1.0
         d[f"GL_LIGHT{i}", "GL_LINEAR_ATTENUATION"] = 0.0
         d[f"GL_LIGHT{i}", "GL_QUADRATIC_ATTENUATION"] = 0.0
@@ -153,26 +162,66 @@ def _fs(values) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
 
 
-def _clamped(calls: CallList, what: str, value: float, lo: float, hi: float) -> float:
-    if lo <= value <= hi:
-        return value
-    clamped = min(max(value, lo), hi)
-    calls.note_append(
-        "gl_range_clamped", f"{what} {value:g} -> {clamped:g} (GL allows [{lo:g}, {hi:g}])"
-    )
+def _clamped(calls: CallList, what: str, value: float, key: str) -> float:
+    """`value` of the GL parameter `key` within GL's range (model.GL_PARAMETERS); a value
+    clamped is noted in info["gl_range_clamped"]."""
+    p = GL_PARAMETERS[key]
+    clamped = p.clamped(value)
+    if clamped != value:
+        calls.note_append("gl_range_clamped", f"{what} {value:g} -> {clamped:g} "
+                                              f"(GL accepts {p.gl} {p.range_text})")
     return clamped
 
 
-# --- Lecture-form errata (SEMANTICS.md): what fixed function can and cannot express ---
+# --- What the fixed function can draw, and why not: the one rule (issue 23) ---------------
+#
+# The call list below follows it (the lecture-form tricks), the viewer's fixed view, `compare`
+# and `stability` read it. Each answer was checked against what Mesa draws: every lesson and
+# variant with each erratum switched, and scenes that make E3 (linear fog), E5 (an attenuated
+# light with an ambient, point and spot), E6 (a spot with a cone, exponent 0 and 6), E8 (flat,
+# directional, two-sided) and radial fog matter: where the rule says yes, fixed and cpu are
+# within 1/255; where it says no they differ (E8 with a point light or a local viewer 40-48/255,
+# E3 with EXP fog 61, E5 without a free light 213, radial fog 2-4/255 on lesson 17's floor).
+
+_REASONS = {  # the viewer's i18n keys, and the text `compare` and `stability` print
+    "fixed_phong": "fixed function has no per-pixel (Phong) shading",
+    "fixed_phong_specular": "fixed function has only Blinn's halfway-vector specular",
+    "fixed_screen": "fixed function always interpolates perspective-correctly",
+    "fixed_lecture": "fixed function computes OpenGL's form, not the lecture's ({})",
+    "fixed_radial_fog": "Mesa's fixed-function radial fog (GL_NV_fog_distance) takes the "
+                        "distance per vertex and interpolates it, not per fragment",
+}
 
 
-def _lecture_forms(scene: Scene, calls: CallList, free_lights: int) -> dict[str, bool]:
-    """Which of the scene's lecture-form errata the call list reproduces; the others go to
-    info["lecture_form_unsupported"] (the frame then shows OpenGL's form for them)."""
+@dataclass(frozen=True)
+class FixedVerdict:
+    """Whether Mesa's fixed function draws a scene as cpu and gpu do, and if not, why."""
+
+    reasons: tuple[str, ...]  # keys of _REASONS; "fixed_lecture:E1,E7" names the errata
+    lecture: dict[str, bool]  # erratum -> the call list reproduces it (and the scene asks)
+    unsupported: tuple[str, ...]  # the scene's errata the call list cannot reproduce
+
+    @property
+    def applies(self) -> bool:
+        return not self.reasons
+
+    @property
+    def why(self) -> str:
+        """The reasons in one line of English ("" when it applies)."""
+        texts = []
+        for r in self.reasons:
+            key, _, names = r.partition(":")
+            texts.append(_REASONS[key].format(", ".join(names.split(","))))
+        return "; ".join(texts)
+
+
+def _lecture_forms(scene: Scene, free_lights: int) -> dict[str, bool]:
+    """Which errata the fixed function's state can reproduce for this scene (the scene may
+    not ask for them)."""
     lights = scene.enabled_lights if scene.lighting else ()
     directional_only = all(light.type == "directional" for light in lights)
     e5_lights = [light for light in lights if light.has_attenuation and any(light.ambient[:3])]
-    can = {
+    return {
         "E1": False,  # (h.v)^m: no GL state drops n from the specular term
         "E2": False,  # Phong's r.v specular: not in fixed function at all
         "E3": scene.fog is None or scene.fog.mode == "linear",  # LINEAR: phi = 1 - f, the same
@@ -184,11 +233,28 @@ def _lecture_forms(scene: Scene, calls: CallList, free_lights: int) -> dict[str,
         "E8": scene.shading.model != "flat"
         or (directional_only and not scene.light_model.local_viewer),
     }
-    wanted = sorted(scene.lecture_form)
-    unsupported = [e for e in wanted if not can.get(e, False)]
+
+
+def fixed_verdict(scene: Scene) -> FixedVerdict:
+    """The rule: what of `scene` Mesa's fixed function (driven by `build_calls`) draws."""
+    can = _lecture_forms(scene, MAX_LIGHTS - len(scene.lights))
+    unknown = sorted(set(scene.lecture_form) - set(can))
+    if unknown:
+        raise ValueError(f"unknown lecture form {', '.join(unknown)} (one of {', '.join(can)})")
+    unsupported = tuple(e for e in sorted(scene.lecture_form) if not can[e])
+    reasons = []
+    if scene.shading.model == "phong":
+        reasons.append("fixed_phong")  # fixed function lights per vertex: Gouraud
+    if scene.lighting and scene.shading.specular == "phong":
+        reasons.append("fixed_phong_specular")  # GL's specular is Blinn's
+    if scene.shading.interpolation == "screen":
+        reasons.append("fixed_screen")
     if unsupported:
-        calls.note("lecture_form_unsupported", unsupported)
-    return {e: e in scene.lecture_form and can.get(e, False) for e in can}
+        reasons.append("fixed_lecture:" + ",".join(unsupported))
+    if scene.fog is not None and scene.fog.distance == "radial":
+        reasons.append("fixed_radial_fog")
+    wanted = {e: e in scene.lecture_form and ok for e, ok in can.items()}
+    return FixedVerdict(tuple(reasons), wanted, unsupported)
 
 
 # --- The call list ---
@@ -229,14 +295,13 @@ def _light_calls(
     name = f"light {index}"
     if light.type == "spot":
         direction = _fs(light.spot_direction)
-        exponent = _clamped(
-            calls, f"{name} spot_exponent", _f(light.spot_exponent), 0.0, MAX_SHININESS
-        )
+        exponent = _clamped(calls, f"{name} spot_exponent", _f(light.spot_exponent),
+                            "spot_exponent")
         cutoff = _f(light.spot_cutoff)
-        if lecture["E6"]:
-            cutoff = 90.0 if exponent > 0.0 else 180.0
-        elif light.has_cone:
-            cutoff = _clamped(calls, f"{name} spot_cutoff", cutoff, 0.0, 90.0)
+        if lecture["E6"]:  # no cone: GL's widest, or none at all where e = 0 (0^0 = 1)
+            cutoff = GL_PARAMETERS["spot_cutoff"].hi if exponent > 0.0 else NO_CONE
+        else:
+            cutoff = _clamped(calls, f"{name} spot_cutoff", cutoff, "spot_cutoff")
     else:  # point and directional lights are never spots
         direction, exponent, cutoff = (0.0, 0.0, -1.0), 0.0, NO_CONE
     for pname, value in (
@@ -250,7 +315,7 @@ def _light_calls(
         attenuation = (1.0, 0.0, 0.0)
     else:
         attenuation = tuple(
-            _clamped(calls, f"{name} {k}_attenuation", _f(v), 0.0, math.inf)
+            _clamped(calls, f"{name} {k}_attenuation", _f(v), f"{k}_attenuation")
             for k, v in zip(("constant", "linear", "quadratic"), light.attenuation, strict=True)
         )
     for pname, value in zip(
@@ -290,7 +355,7 @@ def _material_calls(calls: CallList, state: _State, scene: Scene, index: int, ob
             "GL_SPECULAR": _fs(material.specular),
             "GL_EMISSION": _fs(material.emission),
             "GL_SHININESS": _clamped(
-                calls, f"object {index} shininess", _f(material.shininess), 0.0, MAX_SHININESS
+                calls, f"object {index} shininess", _f(material.shininess), "shininess"
             ),
         }
         for pname, value in values.items():
@@ -326,14 +391,15 @@ def build_calls(
     lighting = scene.lighting
     shading = scene.shading
 
-    free = MAX_LIGHTS - len(lights)
-    lecture = _lecture_forms(scene, calls, free)
-    if shading.model == "phong":
-        calls.note("phong_unavailable", True)  # fixed function lights per vertex: Gouraud
-    if lighting and shading.specular == "phong":
-        calls.note("phong_specular_unavailable", True)  # GL's specular is Blinn's
-    if shading.interpolation == "screen":
-        calls.note("screen_interpolation_unavailable", True)
+    verdict = fixed_verdict(scene)
+    lecture = verdict.lecture
+    if verdict.unsupported:  # the frame then shows OpenGL's form for them
+        calls.note("lecture_form_unsupported", list(verdict.unsupported))
+    for reason, key in (("fixed_phong", "phong_unavailable"),
+                        ("fixed_phong_specular", "phong_specular_unavailable"),
+                        ("fixed_screen", "screen_interpolation_unavailable")):
+        if reason in verdict.reasons:
+            calls.note(key, True)
 
     # Frame: viewport, reset what glClear depends on, clear
     if size is not None:
@@ -359,9 +425,16 @@ def build_calls(
     calls.add("glLoadMatrixd", view_from_world, shown=False)
 
     # Rasterization state
-    model = "GL_FLAT" if shading.model == "flat" else "GL_SMOOTH"
+    model = _SHADE_MODELS[shading.model]
     state.changes("glShadeModel", model)
     calls.add("glShadeModel", E(model))  # the lecture always names it
+    # What the scene asks for and these calls cannot draw, said where a student reads it
+    if "fixed_phong" in verdict.reasons:
+        calls.comment("Phong (per pixel): not in the fixed function; GL_SMOOTH is Gouraud")
+    if "fixed_phong_specular" in verdict.reasons:
+        calls.comment("(r.v)^m: not in the fixed function; its specular is (n.h)^m")
+    if "fixed_screen" in verdict.reasons:
+        calls.comment("screen-linear: not in the fixed function; it is perspective-correct")
     state.changes("GL_DEPTH_TEST", True)
     calls.add("glEnable", E("GL_DEPTH_TEST"))
     calls.add("glDepthFunc", E("GL_LESS"), shown=False)
@@ -582,4 +655,5 @@ def gl_calls(scene: Scene, size: tuple[int, int] | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["Call", "CallList", "E", "MeshRef", "Raw", "build_calls", "format_call", "gl_calls"]
+__all__ = ["Call", "CallList", "E", "FixedVerdict", "MeshRef", "Raw", "build_calls",
+           "fixed_verdict", "format_call", "gl_calls"]

@@ -29,6 +29,7 @@ import signal
 import sys
 import threading
 import time
+from importlib import metadata
 from pathlib import Path
 
 import moderngl
@@ -36,6 +37,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from ..analysis.accuracy import label, with_point
+from ..contexts import NoContextError, describe_window, viewer_refusal
 from . import actions, clipboard
 from . import config as cfg
 from .accuracy_worker import AccuracyRunner
@@ -133,6 +135,10 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
         print(f"argitasuna: {e}", file=sys.stderr)
         store.close()
         return 2
+    except NoContextError as e:  # no OpenGL window can be opened here
+        print(f"argitasuna: {e}", file=sys.stderr)
+        store.close()
+        return 2
     if problem:
         app.say(problem)
     problem = app.views.exercise.use_progress_file()  # the student's exercises.toml
@@ -216,16 +222,19 @@ class ViewerApp:
         self._copy_views = False  # "Copy picture": read the views back after this frame
         self._close_popups = False  # Esc: the open menu or dialog closes in the next frame
 
-        self._pyglet = pyglet = _import_pyglet(headless)
-        # no depth buffer on the window: imgui does not use one and the gpu view draws into
-        # a framebuffer of its own; llvmpipe cleared 1920x1080 of depth every frame (2 ms)
-        config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
-                                  depth_size=0, double_buffer=True, major_version=3,
-                                  minor_version=3, forward_compatible=True)
-        self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
-                                           resizable=True, visible=not headless,
-                                           file_drops=not headless,  # XdndAware: drops come
-                                           caption="Argitasuna")
+        try:  # no OpenGL 3.3 window here (no EGL for headless, no GLX): one sentence
+            self._pyglet = pyglet = _import_pyglet(headless)
+            # no depth buffer on the window: imgui does not use one and the gpu view draws
+            # into a framebuffer of its own; llvmpipe cleared 1920x1080 of depth every frame
+            config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
+                                      depth_size=0, double_buffer=True, major_version=3,
+                                      minor_version=3, forward_compatible=True)
+            self.window = pyglet.window.Window(int(size[0]), int(size[1]), config=config,
+                                               resizable=True, visible=not headless,
+                                               file_drops=not headless,  # XdndAware
+                                               caption="Argitasuna")
+        except Exception as e:  # noqa: BLE001  (pyglet's import, display or config refusal)
+            raise NoContextError(viewer_refusal(e), "viewer") from e
         self.ctx = moderngl.create_context()
         # a software rasterizer (llvmpipe here) or a headless window: see step()
         renderer = self.ctx.info.get("GL_RENDERER", "").lower()
@@ -604,9 +613,22 @@ class ViewerApp:
         answer = self.file_dialog.draw(pc)
         if answer is not None:
             asked.append(answer)
-        help_panel.draw(pc, (w, h))
+        help_panel.draw(pc, (w, h), self.about() if ui.show_help else None)
         for action in asked:
             self.do(*action)
+
+    def about(self) -> list[tuple[str, str]]:
+        """The help window's About lines: the version and each OpenGL view's context."""
+        tr = self.ui.tr
+        fixed = self.views.gl_contexts().get("fixed") or tr(
+            "about_not_yet" if self.views.fixed is not None else "about_off")
+        try:
+            version = metadata.version("argitasuna")
+        except metadata.PackageNotFoundError:  # a checkout never installed
+            version = "(not installed)"
+        return [("Argitasuna", version),
+                (tr("view_gpu"), describe_window(self.window, self.ctx.info)),
+                (tr("view_fixed"), fixed)]
 
 
 def _views_picture(app: ViewerApp, fb: tuple[int, int]) -> str:

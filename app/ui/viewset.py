@@ -22,7 +22,8 @@ import concurrent.futures
 import threading
 import time
 
-from ..analysis.report import FrameTimes, live_error
+from ..analysis.metrics import against_cpu
+from ..analysis.report import FrameTimes
 from ..core.model import Scene
 from .exercise import ExerciseBox
 from .panels.inspector import InspectorData
@@ -169,6 +170,25 @@ class ViewSet:
     def fixed_applies(self, scene: Scene) -> bool:
         return not self.fixed_notes(scene)
 
+    @property
+    def fixed_unavailable(self) -> str | None:
+        """The sentence saying that this machine has no context for the fixed function
+        (app/contexts.py), shown in the view's place; None while it has one (or untried)."""
+        return self.fixed.worker.unavailable if self.fixed is not None else None
+
+    def gl_contexts(self) -> dict[str, str]:
+        """Which context each OpenGL view drew its last frame with, for the About box: the
+        fixed one as its renderer says (EGL, a hidden window; this process or a worker)."""
+        out = {}
+        r = self.fixed.shown if self.fixed is not None else None
+        if self.fixed_unavailable:
+            out["fixed"] = self.fixed_unavailable
+        elif r is not None and r.frame is not None and "gl_context" in r.frame.info:
+            where = {"worker": "a worker process"}.get(r.frame.info.get("fixed_mode"),
+                                                       "this process")
+            out["fixed"] = f"{r.frame.info['gl_context']}, in {where}"
+        return out
+
     # --- each frame ---
 
     def poll(self, scene: Scene, size, lesson) -> bool:
@@ -262,10 +282,11 @@ class ViewSet:
     # --- what the panels show ---
 
     def live_error(self, scene: Scene, size):
-        """The gpu view against the cpu reference (app/analysis/report.py's LiveError), or
-        None while the cpu view is not current for `scene` or the numbers for it are still
-        being computed. Once per difference, when asked (the statistics panel), on a
-        thread: it takes milliseconds a frame cannot spare."""
+        """The gpu view against the cpu reference (analysis/metrics.against_cpu: the numbers
+        `compare` prints for the same images), or None while the cpu view is not current
+        for `scene` or the numbers for it are still being computed. Once per difference,
+        when asked (the statistics panel), on a thread: it takes milliseconds a frame cannot
+        spare."""
         if not self.diff_current(scene, size) or self._diff_gpu is None:
             return None
         key = self._diff_key
@@ -273,8 +294,8 @@ class ViewSet:
             return self._live
         if self._live_job is None or self._live_job[0] != key:
             # the arrays are never written again: _update_diff makes new ones
-            self._live_job = (key, self._stats_pool.submit(live_error, self._diff_gpu,
-                                                           self.cpu.shown.frame))
+            self._live_job = (key, self._stats_pool.submit(against_cpu, self.cpu.shown.frame,
+                                                           self._diff_gpu))
         return None
 
     def inspector_data(self, scene: Scene, size, pixel, pinned: bool):

@@ -20,7 +20,8 @@ from app.cli import main, resolve_lesson
 from app.core.lesson import load_lesson
 from app.core.mesh import cube
 from app.core.model import Camera, Light, Material, Object, Scene, Shading
-from app.cpu.pipeline import build_geometry, shade
+from app.cpu.geometry import build_geometry
+from app.cpu.shading import shade
 
 FAST = ac.Timing(gpu_repeats=1, gpu_rounds=1, cpu_repeats=1)
 

@@ -44,6 +44,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Fixed function has no Phong shading: Gouraud shown",
     "fixed_phong_specular": "Fixed function's specular is Blinn's",
     "fixed_screen": "Fixed function interpolates perspective-correct",
+    "fixed_radial_fog": "Fixed function (Mesa) takes the radial fog distance per vertex",
     "fixed_not_here": "does not apply",
     "fixed_short": "Mesa: does not apply (?)",
     "fixed_lecture": "OpenGL's form, not the lecture's: ",
@@ -296,6 +297,10 @@ STRINGS: dict[str, str] = {
     "help_quit": "quit",
     "help_escape": ("close the topmost thing only: a menu, a dialog, the help, then "
         "presentation mode (never the window)"),
+    # About: which OpenGL context each view draws with (issue 24)
+    "help_about": "About: OpenGL contexts",
+    "about_not_yet": "not drawn yet",
+    "about_off": "off",
     "help_m_drag": "Drag a view",
     "help_m_drag_d": "orbit the camera",
     "help_m_wheel": "Wheel on a view",

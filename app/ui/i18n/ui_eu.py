@@ -47,6 +47,7 @@ STRINGS: dict[str, str] = {
     "fixed_phong": "Funtzio finkoak ez du Phong itzaldurarik: Gouraud ikusten da",
     "fixed_phong_specular": "Funtzio finkoaren ispilu-isla Blinn-ena da",
     "fixed_screen": "Funtzio finkoak interpolazio perspektiba-zuzena erabiltzen du",
+    "fixed_radial_fog": "Funtzio finkoak lanbroaren distantzia erradiala erpinetan hartzen du",
     "fixed_not_here": "ez dagokio",
     "fixed_short": "Mesa: ez dagokio (?)",
     "fixed_lecture": "OpenGL-ren forma, ez apunteena: ",
@@ -299,6 +300,10 @@ STRINGS: dict[str, str] = {
     "help_quit": "irten",
     "help_escape": ("goian dagoena bakarrik itxi: menu bat, elkarrizketa-koadro bat, "
         "laguntza, gero aurkezpen modua (leihoa inoiz ez)"),
+    # Honi buruz: zein OpenGL testuingururekin marrazten duen ikuspegi bakoitzak (issue 24)
+    "help_about": "Honi buruz: OpenGL testuinguruak",
+    "about_not_yet": "oraindik marraztu gabe",
+    "about_off": "itzalita",
     "help_m_drag": "Arrastatu bista bat",
     "help_m_drag_d": "kamera orbitan biratu",
     "help_m_wheel": "Gurpila bista batean",
