@@ -140,7 +140,7 @@ def test_the_panel_says_when_there_is_no_exact_surface_and_what_it_uses_instead(
     assert reference_line(eu, obj) == (
         "Ez dago gainazal zehatzik (kuboa.obj OBJ fitxategi bat da): erreferentzia Phong "
         "irudirik finena da (bere bereizmenean); Phong puntu horrek, beraz, ez du errorerik.")
-    assert "no exact surface (kristala is drawn with blending)" in reference_line(en, blend)
+    assert "No exact surface (kristala is drawn with blending)" in reference_line(en, blend)
     assert "the finest Phong image (esfera 256×128)" in reference_line(en, blend)
     assert reference_line(en, ac.ReferenceInfo(True), short=True).startswith(
         "Reference: the exact surfaces")
