@@ -15,7 +15,7 @@ if ! command -v Xvfb >/dev/null; then
     exit 2
 fi
 exec {fd}<> <(:)  # a pipe Xvfb writes its display number into
-Xvfb -displayfd "$fd" -screen 0 1920x1080x24 -nolisten tcp >/dev/null 2>&1 &
+Xvfb -displayfd "$fd" -screen 0 1920x1080x24 -noreset -nolisten tcp >/dev/null 2>&1 &
 server=$!
 trap 'kill "$server" 2>/dev/null; wait "$server" 2>/dev/null || true' EXIT
 read -r -t 30 -u "$fd" number || { echo "with_xvfb.sh: Xvfb did not start" >&2; exit 1; }

@@ -32,7 +32,7 @@ def xvfb(*extra: str) -> Iterator[str]:
         pytest.skip("Xvfb is not installed (apt-get install xvfb); .ci/run installs it")
     read_fd, write_fd = os.pipe()
     proc = subprocess.Popen([exe, "-displayfd", str(write_fd), "-screen", "0", "1920x1080x24",
-                             "-nolisten", "tcp", *extra], pass_fds=(write_fd,),
+                             "-noreset", "-nolisten", "tcp", *extra], pass_fds=(write_fd,),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_fd)
     with os.fdopen(read_fd) as f:

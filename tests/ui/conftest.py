@@ -170,8 +170,11 @@ def xvfb_display():
     if exe is None:
         pytest.skip("Xvfb is not installed (apt-get install xvfb); .ci/run installs it")
     read_fd, write_fd = os.pipe()
+    # -noreset: by default the server resets when its last client leaves, and a viewer
+    # started again right after another ended (the hot-exit tests) found it resetting:
+    # 'Cannot connect to "None"' (seen once under load)
     proc = subprocess.Popen([exe, "-displayfd", str(write_fd), "-screen", "0", "1920x1080x24",
-                             "-nolisten", "tcp"], pass_fds=(write_fd,),
+                             "-noreset", "-nolisten", "tcp"], pass_fds=(write_fd,),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_fd)
     with os.fdopen(read_fd) as f:
