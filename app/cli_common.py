@@ -10,7 +10,9 @@ It imports from here and from below (app.core, app.renderers, app.analysis, app.
 never app.cli and never another command; app/cli.py lists the modules in COMMANDS, and
 tests/test_cli.py checks both rules. A command that writes files takes
 `add_output_arguments` (-o and --force) and calls `claim_outputs` with every file it will
-write once it knows their names (after reading the lesson, before rendering).
+write once it knows their names (after reading the lesson, before rendering). A command
+that draws a lesson's scene takes LESSON, --variant and --size and reads them with
+`open_target`.
 """
 
 from __future__ import annotations
@@ -19,9 +21,11 @@ import argparse
 import os
 import sys
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 
-from .core.lesson import load_lesson
+from .core.lesson import DEFAULT_SIZE, Lesson, load_lesson
+from .core.model import Scene
 from .core.output import OutputError, check_output, readable, shown
 from .core.scene_io import read_scene_png
 from .renderers import RENDERERS
@@ -35,6 +39,7 @@ __all__ = [
     "LESSONS_DIR",
     "RENDERERS",
     "OutputError",
+    "Target",
     "UsageError",
     "add_output_arguments",
     "add_variant_argument",
@@ -42,6 +47,7 @@ __all__ = [
     "claim_outputs",
     "lesson_paths",
     "load_target",
+    "open_target",
     "parse_size",
     "pick_variant",
     "resolve_lesson",
@@ -142,6 +148,29 @@ def pick_variant(path: Path, scene, lesson, variant: str | None):
     if len(starts) == 1:  # "Phong" for "Phong (pixel bakoitzean)"
         return starts[0].scene, starts[0].label
     raise UsageError(f"{where}: --variant {variant!r}: no such variant (known: {known})")
+
+
+@dataclass(frozen=True)
+class Target:
+    """What a command's LESSON, --variant and --size name: the file, the scene to draw (the
+    lesson's own or the variant's), the lesson (None for a screenshot), the variant's label
+    (None for the lesson's own scene) and the size to draw at."""
+
+    path: Path
+    scene: Scene
+    lesson: Lesson | None
+    variant: str | None
+    size: tuple[int, int]
+
+
+def open_target(args, default_size: tuple[int, int] = DEFAULT_SIZE) -> Target:
+    """`args.lesson` resolved and loaded, `args.variant` picked, and the size: `args.size`,
+    else the lesson's, else `default_size` (a screenshot's scene has no lesson size)."""
+    path = resolve_lesson(args.lesson)
+    scene, lesson = load_target(path)
+    scene, variant = pick_variant(path, scene, lesson, args.variant)
+    size = args.size or (lesson.size if lesson is not None else default_size)
+    return Target(path, scene, lesson, variant, tuple(size))
 
 
 # --- the files a command writes ----------------------------------------------------------------

@@ -24,10 +24,8 @@ import numpy as np
 from .cli_common import (
     UsageError,
     add_variant_argument,
-    load_target,
+    open_target,
     parse_size,
-    pick_variant,
-    resolve_lesson,
     say,
 )
 from .cpu.pipeline import CpuRenderer
@@ -147,17 +145,16 @@ def record_text(record) -> list[str]:
 
 
 def cmd_inspect(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    scene, label = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)
+    size = target.size
     x, y = args.pixel
     if not (0 <= x < size[0] and 0 <= y < size[1]):
         raise UsageError(f"--pixel {x},{y}: outside the {size[0]}x{size[1]} image "
                          f"(x in 0..{size[0] - 1}, y in 0..{size[1] - 1}, row 0 at the top)")
-    record = CpuRenderer().inspect(scene, size, x, y)
+    record = CpuRenderer().inspect(target.scene, size, x, y)
     if args.json:
-        json.dump(record_json(record, str(path), label), sys.stdout, indent=1)  # ASCII
+        json.dump(record_json(record, str(target.path), target.variant), sys.stdout,
+                  indent=1)  # ASCII
         sys.stdout.write("\n")
     else:
         say("\n".join(record_text(record)))

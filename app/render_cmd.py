@@ -14,10 +14,8 @@ from .cli_common import (
     add_output_arguments,
     add_variant_argument,
     claim_outputs,
-    load_target,
+    open_target,
     parse_size,
-    pick_variant,
-    resolve_lesson,
     say,
     shown,
 )
@@ -26,12 +24,10 @@ from .renderers import make_renderer
 
 
 def cmd_render(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
     if args.variant is not None and args.variants:
         raise UsageError("--variant and --variants: pick one variant or all of them")
-    scene, _ = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)
+    scene, lesson, size = target.scene, target.lesson, target.size
     out = Path(args.output)
     if out.suffix.lower() != ".png":
         raise UsageError(f"{shown(out)}: the output must be a .png file")

@@ -21,10 +21,8 @@ from .cli_common import (
     add_output_arguments,
     add_variant_argument,
     claim_outputs,
-    load_target,
+    open_target,
     parse_size,
-    pick_variant,
-    resolve_lesson,
     say,
     shown,
 )
@@ -74,10 +72,9 @@ def _check_output(out: Path, sheet, force: bool) -> None:
 
 
 def cmd_sweep(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    base, variant = pick_variant(path, scene, lesson, args.variant)  # E's, as render's
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)  # the scene to start from, as render's
+    path, base, lesson, variant, size = (target.path, target.scene, target.lesson,
+                                         target.variant, target.size)
     out = Path(args.output)
     _check_output(out, args.sheet, args.force)
     try:

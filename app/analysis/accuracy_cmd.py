@@ -13,10 +13,8 @@ from ..cli_common import (
     add_output_arguments,
     add_variant_argument,
     claim_outputs,
-    load_target,
+    open_target,
     parse_size,
-    pick_variant,
-    resolve_lesson,
     say,
     shown,
 )
@@ -31,13 +29,11 @@ def accuracy_files(out_dir: str | Path) -> list[Path]:
 
 
 def cmd_accuracy(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    scene, variant = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (tuple(lesson.size) if lesson is not None else DEFAULT_SIZE)
+    target = open_target(args, DEFAULT_SIZE)
+    scene, lesson, size = target.scene, target.lesson, target.size
     paths = claim_outputs(accuracy_files(args.output), args.force)  # before the work
-    title = (lesson.slug if lesson is not None else path.name) + (
-        f" [{variant}]" if variant else "")
+    title = (lesson.slug if lesson is not None else target.path.name) + (
+        f" [{target.variant}]" if target.variant else "")
     keys = accuracy.plan(scene)
 
     def progress(k: int, n: int, point: accuracy.Point) -> None:

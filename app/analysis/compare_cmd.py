@@ -11,10 +11,8 @@ from ..cli_common import (
     add_output_arguments,
     add_variant_argument,
     claim_outputs,
-    load_target,
+    open_target,
     parse_size,
-    pick_variant,
-    resolve_lesson,
     say,
     shown,
 )
@@ -64,10 +62,8 @@ def compare_files(out: Path, stem: str, scene) -> list[Path]:
 
 
 def cmd_compare(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    scene, _ = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)
+    path, scene, size = target.path, target.scene, target.size
     out, stem = (Path(args.output) if args.output else None), path.stem
     if out is not None:  # every file it will write, before rendering
         claim_outputs(compare_files(out, stem, scene), args.force)
