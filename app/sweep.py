@@ -168,13 +168,21 @@ def spaced(start: float, end: float, frames: int, spacing: str = "lin") -> list[
 # --- key paths in the scene's data -----------------------------------------------------------
 
 
-def _walk(data: Any, s: SweepSet, source: str) -> tuple[Any, Step]:
-    """The container holding the set's last step, and that step (SweepError if the path
-    leads nowhere in this scene)."""
+def walk_key(data: Any, steps: tuple[Step, ...], source: str) -> tuple[Any, Step]:
+    """The container in the scene's data (scene_to_dict) holding a key path's last step, and
+    that step (SweepError if the path leads nowhere in this scene): how a sweep, and an
+    exercise's --set (app/analysis/exercises.py), find the value they change."""
     node = data
-    for i, step in enumerate(s.steps[:-1]):
-        node = _child(node, step, s.steps[:i], source)
-    return node, s.steps[-1]
+    for i, step in enumerate(steps[:-1]):
+        node = _child(node, step, steps[:i], source)
+    return node, steps[-1]
+
+
+def check_index(container: Any, step: Step, where: str) -> None:
+    """SweepError unless the last step of a key path names an entry of its array (`where`
+    opens the message: the source and the key)."""
+    if isinstance(container, list) and (not isinstance(step, int) or step >= len(container)):
+        raise SweepError(f"{where}: out of range; the array has {_entries(container)}")
 
 
 def _child(node: Any, step: Step, parent: tuple, source: str) -> Any:
@@ -216,8 +224,7 @@ def _is_int_key(s: SweepSet, container: Any, step: Step, data: dict) -> bool:
 
 
 def _check_sweepable(s: SweepSet, container: Any, step: Step, source: str) -> None:
-    if isinstance(container, list) and (not isinstance(step, int) or step >= len(container)):
-        raise SweepError(f"{source}: {s.key}: out of range; the array has {_entries(container)}")
+    check_index(container, step, f"{source}: {s.key}")
     if isinstance(container, dict) and step in container:
         v = container[step]
         if isinstance(v, bool) or not isinstance(v, int | float):
@@ -235,7 +242,7 @@ def apply_values(base_data: dict, sets, values, source: str) -> Scene:
     of the start scene's data, read back by the lesson loader (LessonError on a bad value)."""
     data = _copy(base_data)
     for s, v in zip(sets, values, strict=True):
-        container, step = _walk(data, s, source)
+        container, step = walk_key(data, s.steps, source)
         _check_sweepable(s, container, step, source)
         container[step] = v
     return scene_from_dict(data, source)
@@ -254,7 +261,7 @@ def frame_values(base: Scene, sets, frames: int, source: str = "<sweep>"):
     data = scene_to_dict(base)
     columns = []
     for s in sets:
-        container, step = _walk(_copy(data), s, source)
+        container, step = walk_key(_copy(data), s.steps, source)
         _check_sweepable(s, container, step, source)
         vs = spaced(s.start, s.end, frames, s.spacing)
         if _is_int_key(s, container, step, data):
@@ -378,6 +385,7 @@ __all__ = [
     "SweepError",
     "SweepSet",
     "apply_values",
+    "check_index",
     "check_spacing",
     "format_value",
     "frame_values",
@@ -389,4 +397,5 @@ __all__ = [
     "spaced",
     "sweep_from_toml",
     "sweep_to_toml",
+    "walk_key",
 ]

@@ -35,7 +35,7 @@ from ..core import exercise as exm
 from ..core.frame import read_png
 from ..core.model import Scene
 from ..core.scene_io import scene_from_dict, scene_to_dict
-from ..sweep import SweepError, SweepSet, _walk, parse_key_path  # its key-path walk, reused
+from ..sweep import SweepError, check_index, parse_key_path, walk_key
 from .metrics import silhouette_band
 from .reference import kept_renderer
 
@@ -120,11 +120,8 @@ def apply_sets(scene: Scene, sets, source: str = "--set") -> Scene:
                                  f"names each of the {n} objects once (0..{n - 1})")
             data["objects"] = [data["objects"][i] for i in value]
             continue
-        container, step = _walk(data, SweepSet(key, steps, 0, 0), source)
-        if isinstance(container, list) and not (isinstance(step, int)
-                                                and step < len(container)):
-            raise SweepError(f"{source} {key}: out of range; the array has {len(container)} "
-                             "entries")
+        container, step = walk_key(data, steps, source)
+        check_index(container, step, f"{source} {key}")
         container[step] = value
     return scene_from_dict(data, source)
 
@@ -134,7 +131,7 @@ def scene_value(scene: Scene, key: str) -> Any:
 
     data = scene_to_dict(scene)
     steps = parse_key_path(key)
-    container, step = _walk(data, SweepSet(key, steps, 0, 0), "given_keys")
+    container, step = walk_key(data, steps, "given_keys")
     try:
         return container[step]
     except (KeyError, IndexError, TypeError):
