@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import lighting as lt
-from ..core.fog import apply_fog
+from ..core.fog import apply_fog, fog_distance
 from ..core.mesh import MESHES, build_mesh
 from ..core.model import Object, Scene
 from ..core.spaces import clip_from_view, normal_matrix, view_from_world, world_from_object
@@ -283,9 +283,8 @@ def shade_object(scene: Scene, obj: Object, p_eye: np.ndarray, n_eye: np.ndarray
         lit = lt.light(p_eye, n_eye, front, lights, scene.light_model, options)
         out = lt.lit_color(lit, options.separate_specular)
     if scene.fog is not None:
-        z = (np.sqrt(np.sum(p_eye * p_eye, axis=1)) if scene.fog.distance == "radial"
-             else np.abs(p_eye[:, 2]))
-        out = apply_fog(out, scene.fog, z, lecture=scene.lecture("E3"))
+        out = apply_fog(out, scene.fog, fog_distance(scene.fog, p_eye),
+                        lecture=scene.lecture("E3"))
     return out
 
 
