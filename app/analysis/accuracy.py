@@ -45,6 +45,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from ..core.mesh import MESHES, build_mesh
+from ..core.mesh import triangle_count as mesh_triangles
 from ..core.model import Scene
 from ..core.output import atomic_write, atomic_write_text
 from ..cpu.geometry import build_geometry, geometry_key, layer_ids, top_ids
@@ -141,33 +142,16 @@ def family(scene: Scene) -> Scene:
                    objects=tuple(objects))
 
 
-def _mesh_triangles(mesh: str, p: dict) -> int:
-    if mesh == "sphere":
-        return 2 * p["segments"] * (p["rings"] - 1)
-    if mesh == "icosphere":
-        return 20 * 4 ** p["subdivisions"]
-    if mesh == "torus":
-        return 2 * p["segments"] * p["rings"]
-    if mesh in ("plane", "cube"):
-        return (2 if mesh == "plane" else 12) * p["divisions"] ** 2
-    if mesh == "teapot":
-        t = p["tessellation"]
-        return 52 if t == 1 else 64 * t * t - 8 * t
-    return 0
-
-
 def _triangles(scene: Scene, res: Resolution | None = None) -> int:
     """Triangles the scene draws with `res` (None: its own tessellation)."""
     total = 0
     for k, obj in enumerate(scene.objects):
-        if parametric(obj.mesh):
+        if obj.mesh in MESHES:  # procedural: counted, not built
             p = _defaults(obj.mesh)
             p.update(obj.params)
             if res is not None:
                 p.update(res[k])
-            total += _mesh_triangles(obj.mesh, p)
-        elif obj.mesh in MESHES:
-            total += 1  # the one triangle
+            total += mesh_triangles(obj.mesh, p)
         else:
             total += len(build_mesh(obj.mesh, obj.mesh_params).triangles)  # (cached)
     return total

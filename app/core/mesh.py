@@ -267,6 +267,30 @@ MESHES: dict[str, tuple] = {
 }
 
 
+def triangle_count(name: str, params: dict) -> int:
+    """The triangles procedural mesh `name` has with `params` (every parameter that sets
+    its tessellation given, e.g. the builder's defaults filled in), without building it:
+    the counts of the table above."""
+    match name:
+        case "sphere":
+            return 2 * params["segments"] * (params["rings"] - 1)
+        case "icosphere":
+            return 20 * 4 ** params["subdivisions"]
+        case "torus":
+            return 2 * params["segments"] * params["rings"]
+        case "plane":
+            return 2 * params["divisions"] ** 2
+        case "cube":
+            return 12 * params["divisions"] ** 2
+        case "triangle":
+            return 1
+        case "teapot":
+            t = params["tessellation"]
+            return 52 if t == 1 else 64 * t * t - 8 * t
+        case _:
+            raise MeshError(f"unknown mesh {name!r}; known: {', '.join(sorted(MESHES))}")
+
+
 def _build_cached(name: str, params: tuple) -> Mesh:
     key = ("mesh", name, params)
     mesh = _CACHE.get(key)

@@ -18,6 +18,7 @@ from app.core.mesh import (
     plane,
     single_triangle,
     torus,
+    triangle_count,
     utah_teapot,
     uv_sphere,
     vertex_normals,
@@ -121,6 +122,18 @@ def test_registry_parameters_match_the_builders(name):
     for key, kind in params.items():
         assert kind in (int, float)
         assert isinstance(signature[key].default, kind), f"{name}.{key}"
+
+
+@pytest.mark.parametrize(("name", "params"), [
+    ("sphere", {}), ("sphere", {"segments": 7, "rings": 9}), ("icosphere", {}),
+    ("icosphere", {"subdivisions": 0}), ("torus", {"segments": 5, "rings": 11}),
+    ("plane", {"divisions": 3}), ("cube", {}), ("cube", {"divisions": 4}), ("triangle", {}),
+    ("teapot", {"tessellation": 1}), ("teapot", {"tessellation": 3})])
+def test_triangle_count_is_what_the_builder_makes(name, params):
+    # the accuracy ladder counts its levels with it, without building them
+    builder, _ = MESHES[name]
+    full = {k: p.default for k, p in inspect.signature(builder).parameters.items()} | params
+    assert triangle_count(name, full) == len(build_mesh(name, tuple(params.items())).triangles)
 
 
 # ---- sphere, icosphere -------------------------------------------------------------------
