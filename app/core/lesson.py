@@ -1227,14 +1227,21 @@ def _merge_scene(base: dict, over: dict) -> dict:
     return out
 
 
+def _merged(
+    ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str]
+) -> tuple[dict, dict[str, str]]:
+    """The scene data `base` with the partial scene in table `t` (at key path `kp`) merged
+    in, and where each value was given."""
+    over, over_where = _scene_data(ctx, t, kp)
+    return _merge_scene(base, over), {**base_where, **over_where}
+
+
 def _override_scene(
     ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str]
 ) -> Scene:
     """The lesson's scene data `base` with the partial scene in table `t` (at key path
     `kp`) merged in, validated: an exercise's target and each [[variants]] entry."""
-    over, over_where = _scene_data(ctx, t, kp)
-    merged = _merge_scene(base, over)
-    where = {**base_where, **over_where}
+    merged, where = _merged(ctx, kp, t, base, base_where)
     return _scene(ctx, merged, kp, where)
 
 
@@ -1261,10 +1268,10 @@ def _texts(ctx: _Ctx, kp: str, t: dict) -> dict[str, Any]:
     return out
 
 
-def _exercise_base(ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str],
-                   variants: list) -> tuple[dict, dict[str, str], Scene]:
-    """The scene data an exercise is about: the lesson's, or variant k's (`variant = k`),
-    with its `scene = {...}` merged in; and that scene."""
+def _exercise_scene(ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str, str],
+                    variants: list) -> Scene:
+    """The scene an exercise is about: the lesson's, or variant k's (`variant = k`), with
+    its `scene = {...}` merged in."""
     data, where = base, base_where
     if "variant" in t:
         vk = _k(kp, "variant")
@@ -1272,15 +1279,13 @@ def _exercise_base(ctx: _Ctx, kp: str, t: dict, base: dict, base_where: dict[str
         if not 0 <= k < len(variants):
             ctx.fail(vk, t["variant"], f"no such variant: the lesson has {len(variants)} "
                      f"(0..{len(variants) - 1})" if variants else "the lesson has no [[variants]]")
-        over, over_where = _scene_data(ctx, variants[k], _i("variants", k))
-        data, where = _merge_scene(base, over), {**base_where, **over_where}
+        data, where = _merged(ctx, _i("variants", k), variants[k], data, where)
     skp = _k(kp, "scene")
     if "scene" in t:
         st = ctx.table(skp, t["scene"], "a table of scene sections (a partial scene)")
         ctx.keys(skp, st, SCENE_KEYS)
-        over, over_where = _scene_data(ctx, st, skp)
-        data, where = _merge_scene(data, over), {**where, **over_where}
-    return data, where, _scene(ctx, data, skp if "scene" in t else kp, where)
+        data, where = _merged(ctx, skp, st, data, where)
+    return _scene(ctx, data, skp if "scene" in t else kp, where)
 
 
 def _solution(ctx: _Ctx, kp: str, v: Any) -> tuple[exm.Step, ...]:
@@ -1400,7 +1405,7 @@ def _exercise(ctx: _Ctx, kp: str, v: Any, number: int, base: dict, base_where: d
                          f"{kind} one (keys of a {kind}: {', '.join(EXERCISE_KEYS[kind])})")
     ctx.keys(kp, t, ("kind", *EXERCISE_TEXT_KEYS, "variant", "scene", *EXERCISE_KEYS[kind]))
     common = _texts(ctx, kp, t)
-    _, _, scene = _exercise_base(ctx, kp, t, base, base_where, variants)
+    scene = _exercise_scene(ctx, kp, t, base, base_where, variants)
     common.update(kind=kind, number=number, scene=scene, size=size)
     if kind == "match":
         if "target_image" in t and "target" in t:
@@ -1459,6 +1464,11 @@ def _exercises(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str], varian
                  for i, item in enumerate(items))
 
 
+def _scene_part(t: dict) -> dict:
+    """A [[variants]] entry's partial scene: its entries but the label."""
+    return {key: value for key, value in t.items() if key in SCENE_KEYS}
+
+
 def _variants(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> tuple[Variant, ...]:
     kp = "variants"
     items = ctx.array(kp, v, "an array of tables ([[variants]])")
@@ -1475,8 +1485,7 @@ def _variants(ctx: _Ctx, v: Any, base: dict, base_where: dict[str, str]) -> tupl
         if not label.strip():
             ctx.fail(_k(vkp, "label"), label, "must not be empty")
         label_en = ctx.string(_k(vkp, "label_en"), t["label_en"]) if "label_en" in t else ""
-        part = {key: value for key, value in t.items() if key in SCENE_KEYS}
-        scene = _override_scene(ctx, vkp, part, base, base_where)
+        scene = _override_scene(ctx, vkp, _scene_part(t), base, base_where)
         out.append(Variant(label=label, label_en=label_en, scene=scene))
     return tuple(out)
 
@@ -1526,8 +1535,7 @@ def parse_lesson(
                  'array: kind = "match", title, task, hints = [...], target = {...}, '
                  "solution = [...] (docs/DESIGN.md, \"Exercises\")")
     variants = _variants(ctx, d["variants"], sd, where) if "variants" in d else ()
-    variant_parts = [{key: x for key, x in t.items() if key in SCENE_KEYS}
-                     for t in d["variants"]] if variants else []
+    variant_parts = [_scene_part(t) for t in d["variants"]] if variants else []
     exercises = (_exercises(ctx, d["exercises"], sd, where, variant_parts, size)
                  if "exercises" in d else ())
     p = Path(path) if path is not None else Path(source)
