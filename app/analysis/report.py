@@ -44,7 +44,7 @@ from ..core.output import atomic_write, atomic_write_text
 from ..cpu.geometry import interpolate
 from ..cpu.raster import span_incremental
 from . import accuracy, exact
-from .accuracy import gpu_timed, pareto_front, timed  # noqa: F401  (report's names, kept)
+from .accuracy import pareto_front, timed
 from .exact_scene import SceneReference, scene_reference, single_object
 
 # --- What is measured --------------------------------------------------------------------------
@@ -100,10 +100,6 @@ def study_scene(kind: str, tessellation: int, shading: str, shininess: float) ->
         camera = TEAPOT_CAMERA
     return Scene(camera=camera, shading=Shading(model=shading), light_model=LightModel(),
                  lights=(LIGHT,), objects=(obj,), background=(0.0, 0.0, 0.0, 0.0))
-
-
-def triangle_count(scene: Scene) -> int:
-    return accuracy.triangle_count(scene)
 
 
 # --- Errors against the reference: accuracy.errors --------------------------------------------
@@ -207,7 +203,7 @@ def shading_rows(config: Config, progress: Progress, notes: list[str]) -> list[d
                     for m in config.shininess}
             for tess in tessellations:
                 base = study_scene(kind, tess, "phong", config.shininess[0])
-                tris = triangle_count(base)
+                tris = accuracy.triangle_count(base)
                 for m in config.shininess:
                     ref = refs[m]
                     for shading in config.shadings:
@@ -394,7 +390,6 @@ def count_steps(config: Config) -> int:
 
 
 def machine_description() -> str:
-
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as fh:

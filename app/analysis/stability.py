@@ -33,6 +33,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
+from PIL import Image, ImageDraw
 
 from ..core import lighting as lt
 from ..core.fog import fog_factor
@@ -295,7 +296,6 @@ class Outcome:
 def cpu_float(scene: Scene, size: tuple[int, int]) -> tuple[np.ndarray, int, int]:
     """The cpu renderer's colour of the top fragment at each pixel before 8-bit rounding
     (NaN kept), and how many fragments reaching the buffer had a NaN / an inf channel."""
-
     width, height = size
     geo = build_geometry(scene, size)
     with np.errstate(all="ignore"):
@@ -800,7 +800,6 @@ def _scanline_degenerate() -> list[str]:
 def _scanline_incremental(scene: Scene, size) -> list[str]:
     """The ramp scene's window triangle through the lecture's scanline form, incremental in
     float16/32/64, against the edge-function weights (float64)."""
-
     obj = scene.objects[0]
     mesh = build_mesh(obj.mesh, obj.mesh_params)
     w, h = size
@@ -933,8 +932,6 @@ def write_csv(results: list[CaseResult], path: Path) -> None:
 def case_image(result: CaseResult, scale: int = 4) -> np.ndarray:
     """Reference, cpu, gpu, fixed side by side (NaN pixels of a float output magenta,
     a renderer that does not apply grey), each `scale` times larger, labelled."""
-    from PIL import Image, ImageDraw  # noqa: PLC0415  (Pillow, 40 ms: the sheet only)
-
     size = result.case.size
     w, h = size
     panels = []
