@@ -36,7 +36,7 @@ from ..core.frame import read_png
 from ..core.model import Scene
 from ..core.scene_io import scene_from_dict, scene_to_dict
 from ..sweep import SweepError, check_index, parse_key_path, walk_key
-from .metrics import silhouette_band
+from .metrics import pixel_difference, silhouette_band
 from .reference import kept_renderer
 
 _lock = threading.RLock()
@@ -235,8 +235,7 @@ def judge_match(ex: exm.MatchExercise, scene: Scene) -> Verdict:
     band = silhouette_band(f.info["object_ids"], f.depth)
     if target_band is not None:
         band = band | target_band
-    diff = np.abs(target[..., :3].astype(np.int32) - f.rgba8[..., :3].astype(np.int32)).max(2)
-    diff = np.where(band, 0, diff)
+    diff = np.where(band, 0, pixel_difference(target[..., :3], f.rgba8[..., :3]))
     error = float(diff.max())
     mask = diff > ex.tolerance
     attempt = np.array(f.rgba8, copy=True)

@@ -90,7 +90,8 @@ def silhouette_band(object_ids: np.ndarray, depth: np.ndarray | None = None,
 
 
 def pixel_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(H, W) max over RGBA of |a - b| of two (H, W, 4) uint8 images, in 1/255."""
+    """(H, W) max over the channels of |a - b| of two (H, W, C) uint8 images (RGBA, or
+    their RGB where alpha is not on screen), in 1/255."""
     return np.abs(a.astype(np.int32) - b.astype(np.int32)).max(axis=2)
 
 
