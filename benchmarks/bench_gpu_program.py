@@ -57,6 +57,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from app.core.features import Features  # noqa: E402
+from app.core.frame import rows_from_gl  # noqa: E402
 from app.core.materials import classic_materials  # noqa: E402
 from app.core.mesh import build_mesh  # noqa: E402
 from app.core.model import (  # noqa: E402
@@ -129,12 +130,13 @@ def scene(model: str, two_side: bool = False) -> Scene:
 
 
 class Minimal:
-    """The hand-written program, its mesh and its framebuffer, in the renderer's context."""
+    """The hand-written program, its mesh and its framebuffer, in the renderer's context;
+    `draw` sets its uniforms every frame, as a student's loop would."""
 
-    def __init__(self, ctx, s: Scene, size: tuple[int, int]):
-        self.ctx, self.scene = ctx, s
+    def __init__(self, ctx, s: Scene, size: tuple[int, int], fragment_shader: str = MINIMAL_FS):
+        self.ctx, self.scene, self.size = ctx, s, size
         mesh = build_mesh(*MESH)
-        self.program = ctx.program(vertex_shader=MINIMAL_VS, fragment_shader=MINIMAL_FS)
+        self.program = ctx.program(vertex_shader=MINIMAL_VS, fragment_shader=fragment_shader)
         vbo = ctx.buffer(np.concatenate([mesh.positions, mesh.normals], axis=1)
                          .astype("f4").tobytes())
         ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype="i4").tobytes())
@@ -142,12 +144,11 @@ class Minimal:
                                     index_buffer=ibo, index_element_size=4)
         self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)],
                                    depth_attachment=ctx.depth_renderbuffer(size))
-        self.size = size
 
-    def draw(self) -> None:
-        ctx, s, p = self.ctx, self.scene, self.program
+    def set_transforms(self) -> None:
+        """u_mvp, u_mv, u_nm and the light's eye-space position."""
+        s, p = self.scene, self.program
         obj, light = s.objects[0], s.lights[0]
-        m = obj.material
         view = view_from_world(s.camera)
         mv = view @ world_from_object(obj)
         mvp = clip_from_view(s.camera, self.size[0] / self.size[1]) @ mv
@@ -155,6 +156,11 @@ class Minimal:
         p["u_mv"].write(mv.T.astype("f4").tobytes())
         p["u_nm"].write(normal_matrix(mv).T.astype("f4").tobytes())
         p["u_light_pos"].value = tuple((view @ np.array([*light.position, 1.0]))[:3])
+
+    def draw(self) -> None:
+        s, p = self.scene, self.program
+        m, light = s.objects[0].material, s.lights[0]
+        self.set_transforms()
         amb = (np.array(s.light_model.ambient[:3]) + np.array(light.ambient[:3])) \
             * np.array(m.ambient[:3])
         p["u_ambient"].value = tuple(amb)
@@ -163,14 +169,14 @@ class Minimal:
         p["u_shininess"].value = m.shininess
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
-        self.fbo.clear(*s.background, depth=1.0)
-        ctx.enable(ctx.DEPTH_TEST)
-        self.vao.render()
-        ctx.disable(ctx.DEPTH_TEST)
+        self.clear_and_draw()
 
     def draw_again(self) -> None:
         """The same draw, uniforms as they are."""
         self.fbo.use()
+        self.clear_and_draw()
+
+    def clear_and_draw(self) -> None:
         self.fbo.clear(*self.scene.background, depth=1.0)
         self.ctx.enable(self.ctx.DEPTH_TEST)
         self.vao.render()
@@ -178,8 +184,7 @@ class Minimal:
 
     def image(self) -> np.ndarray:
         self.draw()
-        rgba = np.frombuffer(self.fbo.read(components=4), np.uint8)
-        return rgba.reshape(self.size[1], self.size[0], 4)[::-1]
+        return rows_from_gl(self.fbo.read(components=4), *self.size)
 
 
 def timed(draw, finish) -> tuple[float, float]:
@@ -271,33 +276,17 @@ def attenuation_written_in(light: Light) -> str:
     return f"1.0 / ({' + '.join(terms)})"
 
 
-class FrameMinimal:
+class FrameMinimal(Minimal):
     """The minimal program for frame_scene() at one size, its uniforms set once: a frame
     is clear + draw (+ finish)."""
 
     def __init__(self, ctx, s: Scene, size: tuple[int, int], written_in: bool):
-        self.ctx, self.scene, self.size = ctx, s, size
         obj, light = s.objects[0], s.lights[0]
         att = attenuation_written_in(light) if written_in else \
             "1.0 / (u_attenuation.x + u_attenuation.y * r + u_attenuation.z * r * r)"
-        p = ctx.program(vertex_shader=MINIMAL_VS,
-                        fragment_shader=FRAME_FS.replace("ATTENUATION", att))
-        mesh = build_mesh(*MESH)
-        vbo = ctx.buffer(np.concatenate([mesh.positions, mesh.normals], axis=1)
-                         .astype("f4").tobytes())
-        ibo = ctx.buffer(np.ascontiguousarray(mesh.triangles, dtype="i4").tobytes())
-        self.vao = ctx.vertex_array(p, [(vbo, "3f 3f", "in_position", "in_normal")],
-                                    index_buffer=ibo, index_element_size=4)
-        self.fbo = ctx.framebuffer(color_attachments=[ctx.renderbuffer(size, 4)],
-                                   depth_attachment=ctx.depth_renderbuffer(size))
-        m = obj.material
-        view = view_from_world(s.camera)
-        mv = view @ world_from_object(obj)
-        p["u_mvp"].write((clip_from_view(s.camera, size[0] / size[1]) @ mv).T.astype("f4")
-                         .tobytes())
-        p["u_mv"].write(mv.T.astype("f4").tobytes())
-        p["u_nm"].write(normal_matrix(mv).T.astype("f4").tobytes())
-        p["u_light_pos"].value = tuple((view @ np.array([*light.position, 1.0]))[:3])
+        super().__init__(ctx, s, size, FRAME_FS.replace("ATTENUATION", att))
+        p, m = self.program, obj.material
+        self.set_transforms()
         rgb = lambda c: np.array(c[:3])  # noqa: E731
         p["u_scene"].value = tuple(rgb(m.emission) + rgb(s.light_model.ambient) * rgb(m.ambient))
         p["u_ambient"].value = tuple(rgb(m.ambient) * rgb(light.ambient))
@@ -310,15 +299,7 @@ class FrameMinimal:
     def draw(self) -> None:
         self.fbo.use()
         self.fbo.viewport = (0, 0, *self.size)
-        self.fbo.clear(*self.scene.background, depth=1.0)
-        self.ctx.enable(self.ctx.DEPTH_TEST)
-        self.vao.render()
-        self.ctx.disable(self.ctx.DEPTH_TEST)
-
-    def image(self) -> np.ndarray:
-        self.draw()
-        rgba = np.frombuffer(self.fbo.read(components=4), np.uint8)
-        return rgba.reshape(self.size[1], self.size[0], 4)[::-1]
+        self.clear_and_draw()
 
 
 def frame_comparison(frames: int) -> bool:
