@@ -23,10 +23,12 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from app.ui.app import wait_cpu
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+from app.cli import resolve_lesson  # noqa: E402
+from app.ui.app import ViewerApp, wait_cpu  # noqa: E402
+
 CASES = ("02", "07:20", "07:128", "11")
 
 
@@ -41,9 +43,6 @@ def main(argv: list[str] | None = None) -> int:
                         help="cases whose picture shows the own point's tooltip (07:128)")
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
-
-    from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     out_dir = Path(args.output)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -27,6 +28,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+from app.analysis import exercises as judge  # noqa: E402
+from app.ui.app import ViewerApp, wait_cpu  # noqa: E402
+from app.ui.exercise import Progress  # noqa: E402
+from app.ui.state import EDIT_PANELS  # noqa: E402
 
 CASES = (  # (kind, lesson stem, exercise number, the widget to scroll to before, after;
     #         a widget to bring to the bottom of the panel, or "^" one to its top)
@@ -37,8 +43,6 @@ CASES = (  # (kind, lesson stem, exercise number, the widget to scroll to before
 
 
 def settle(app, timeout: float = 60.0) -> None:
-    from app.ui.app import wait_cpu  # noqa: PLC0415  (the window toolkit, after sys.path)
-
     wait_cpu(app, timeout)
     end = time.perf_counter() + timeout
     while time.perf_counter() < end:
@@ -83,8 +87,6 @@ def shot(app) -> Path:
 
 
 def solve(app, kind: str, ex) -> None:
-    from app.analysis import exercises as judge  # noqa: PLC0415
-
     if kind == "match":
         app.session.scene = judge.apply_sets(ex.scene, [(s.key, s.value) for s in ex.solution])
     elif kind == "predict":
@@ -106,16 +108,10 @@ def main(argv: list[str] | None = None) -> int:
                              "one headless GL window)")
     args = parser.parse_args(argv)
     if args.mode is None:
-        import subprocess  # noqa: PLC0415
-
         for mode in ("normal", "presentation"):
             subprocess.run([sys.executable, __file__, "--mode", mode, "-o", args.output,
                             *(["--force"] if args.force else [])], check=True)
         return 0
-
-    from app.ui.app import ViewerApp  # noqa: PLC0415
-    from app.ui.exercise import Progress  # noqa: PLC0415
-    from app.ui.state import EDIT_PANELS  # noqa: PLC0415
 
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)

@@ -18,10 +18,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from app.ui.app import wait_cpu
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+from app.cli import resolve_lesson  # noqa: E402
+from app.ui.app import ViewerApp, wait_cpu  # noqa: E402
 
 
 def take(app, fx: float, fy: float) -> Path:
@@ -58,9 +59,6 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
     fx, fy = (float(v) for v in args.at.split(","))
-
-    from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)

@@ -24,10 +24,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from app.ui.app import wait_cpu, wait_fixed
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+from app.cli import resolve_lesson  # noqa: E402
+from app.ui.app import ViewerApp, wait_cpu, wait_fixed  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -44,9 +45,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--force", action="store_true", help="replace existing screenshots")
     args = parser.parse_args(argv)
     w, h = (int(v) for v in args.size.lower().split("x"))
-
-    from app.cli import resolve_lesson  # noqa: PLC0415
-    from app.ui.app import ViewerApp  # noqa: PLC0415  (after pyglet's headless choice)
 
     paths = [resolve_lesson(name) for name in args.lessons] if args.lessons else None
     out_dir = Path(args.output)
