@@ -361,9 +361,10 @@ class EyeLight:
     spot_direction: np.ndarray  # (3,) unit, eye space
 
 
-def eye_lights(scene: Scene) -> list[EyeLight]:
-    """The enabled lights, transformed by the camera's view matrix once per frame."""
-    view = view_from_world(scene.camera)
+def eye_lights(scene: Scene, view: np.ndarray | None = None) -> list[EyeLight]:
+    """The enabled lights, transformed by the camera's view matrix once per frame (`view`:
+    view_from_world(scene.camera), where the caller has made it already)."""
+    view = view_from_world(scene.camera) if view is None else view
     out = []
     for i, light in enumerate(scene.lights):
         if not light.enabled:

@@ -67,18 +67,20 @@ def uses_face_attributes(features: Features) -> bool:
 _KINDS = ("directional", "point", "spot")
 
 
-def light_slots(scene: Scene, features: Features) -> list[tuple[int, EyeLight]]:
+def light_slots(scene: Scene, features: Features, view: np.ndarray | None = None
+                ) -> list[tuple[int, EyeLight]]:
     """(slot, light) for the scene's enabled lights in eye space: each kind's slots in scene
     order, directional first, then point, then spot, as the program's arrays are. A
     Features with more slots than the scene has lights (Features.everything) leaves the
-    rest neutral: no products (black) and, in LightsBlock, no attenuation and no cone."""
+    rest neutral: no products (black) and, in LightsBlock, no attenuation and no cone.
+    `view`: the camera's view matrix, where the caller has it (`eye_lights`)."""
     counts = {"directional": features.n_directional, "point": features.n_point,
               "spot": features.n_spot}
     first = {"directional": 0, "point": counts["directional"],
              "spot": counts["directional"] + counts["point"]}
     used = dict.fromkeys(_KINDS, 0)
     slots = []
-    for el in eye_lights(scene) if scene.lighting else []:
+    for el in eye_lights(scene, view) if scene.lighting else []:
         kind = el.light.type
         if used[kind] >= counts[kind]:
             raise ValueError(f"the program has {counts[kind]} {kind} light slots; "
@@ -453,11 +455,14 @@ class GpuRenderer:
 
         # Each block made again only when what it is made from changed, and written only
         # when its bytes changed (_Memo, _upload).
+        camera, aspect = scene.camera, width / height
+        view = self._view.get((camera,), lambda: view_from_world(camera))
+        clip_view = self._clip.get((camera, aspect), lambda: clip_from_view(camera, aspect))
         made: list = []  # light_slots, made once if a record is made at all
 
         def slots() -> list[tuple[int, EyeLight]]:
-            if not made:
-                made.append(light_slots(scene, features) if features.lighting else [])
+            if not made:  # the eye-space lights by the frame's view, not a second one
+                made.append(light_slots(scene, features, view) if features.lighting else [])
             return made[0]
 
         if features.lighting and "LightsBlock" in program:
@@ -470,9 +475,6 @@ class GpuRenderer:
             self._upload("FogBlock", self._fog.get((scene.fog,),
                                                    lambda: pack_fog(scene.fog).tobytes()))
 
-        camera, aspect = scene.camera, width / height
-        view = self._view.get((camera,), lambda: view_from_world(camera))
-        clip_view = self._clip.get((camera, aspect), lambda: clip_from_view(camera, aspect))
         faces = uses_face_attributes(features)
         while len(self._slots) < len(scene.objects):
             self._slots.append(_ObjectSlot())
