@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..renderers import make_renderer
+
 GAP = 4  # pixels between two variants
 GAP_COLOR = (255, 255, 255, 255)  # opaque white: visible on every lesson's background
 
@@ -26,8 +28,6 @@ def kept_renderer(kind: str, slot: str = ""):
     targets have slots of their own so that they do not evict each other's pass."""
     key = f"{kind}:{slot}"
     if key not in _renderers:
-        from ..renderers import make_renderer  # noqa: PLC0415
-
         _renderers[key] = make_renderer(kind)
     return _renderers[key]
 
