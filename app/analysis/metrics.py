@@ -1,6 +1,7 @@
 """How far apart two 8-bit images are, where, and a picture of it: the one image
-difference. `compare`, the viewer's statistics panel and difference view, the lessons' and
-parity tests all measure with it, so the same images give the same numbers everywhere.
+difference. `compare`, the viewer's statistics panel and difference view, a match
+exercise's judge, the lessons' and parity tests all measure with it, so the same images
+give the same numbers everywhere.
 
 Errors are in 1/255 units (one step of an 8-bit channel), the largest over RGBA at each
 pixel. Where renderers may round a pixel's coverage differently (silhouettes, edges seen

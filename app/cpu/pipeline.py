@@ -1,16 +1,17 @@
 """The cpu reference renderer: float64, GL 2.1's pipeline in numpy, every term inspectable.
 
-    vertices -> eye space -> (light per vertex: flat, Gouraud) -> clip (near and far planes)
-      -> window -> rasterize -> depth test LESS in draw order -> (light per pixel: Phong)
-      -> fog -> blend into an 8-bit buffer
+    vertices -> eye space -> (light per vertex: flat, Gouraud) -> clip (Mesa's planes, or
+      near and far) -> window -> rasterize -> depth test LESS in draw order
+      -> (light per pixel: Phong) -> fog -> blend into an 8-bit buffer
 
 The work splits in two passes so that moving a light or changing a material does not redo
 geometry: the geometry pass (app/cpu/geometry.py: transforms, clipping, rasterization, depth
 tests: which fragment lands on which pixel in which order) depends only on meshes,
-transforms, camera, size and interpolation; the shading pass (app/cpu/shading.py) lights the
-surviving fragments and composites them. `CpuRenderer` keeps the last geometry pass, makes
-frames and, for one pixel, the record of how it was made (app/cpu/record.py) from the
-shading pass's own numbers.
+transforms, camera, size, interpolation, the coverage rule (snap) and which objects blend
+or test and write depth (`geometry.geometry_key`); the shading pass (app/cpu/shading.py)
+lights the surviving fragments and composites them. `CpuRenderer` keeps the last geometry
+pass, makes frames and, for one pixel, the record of how it was made (app/cpu/record.py)
+from the shading pass's own numbers.
 """
 
 from __future__ import annotations

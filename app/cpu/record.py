@@ -218,7 +218,7 @@ def scanline(xy: np.ndarray, values: np.ndarray, x_p: float, y_s: float,
 
 @dataclass(frozen=True, eq=False)
 class FogRecord:
-    distance: str  # "eye_plane" (|z_eye|) or "radial"
+    distance: str  # fog.distance: "eye_z" (|z_eye|) or "radial"
     z: float
     f: float  # GL's factor: 1 no fog, 0 only fog
     phi: float | None  # the lecture's phi as written (E3 only; else phi = 1 - f)
