@@ -11,8 +11,8 @@ never app.cli and never another command; app/cli.py lists the modules in COMMAND
 tests/test_cli.py checks both rules. A command that writes files takes
 `add_output_arguments` (-o and --force) and calls `claim_outputs` with every file it will
 write once it knows their names (after reading the lesson, before rendering). A command
-that draws a lesson's scene takes LESSON, --variant and --size and reads them with
-`open_target`.
+that draws a lesson's scene takes LESSON, --variant and --size (`add_target_arguments`)
+and reads them with `open_target`.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ __all__ = [
     "Target",
     "UsageError",
     "add_output_arguments",
-    "add_variant_argument",
+    "add_target_arguments",
     "check_output_argument",
     "claim_outputs",
     "lesson_paths",
@@ -118,7 +118,11 @@ def load_target(path: Path):
     return lesson.scene, lesson
 
 
-def add_variant_argument(parser) -> None:
+def add_target_arguments(parser, size_help: str = "WIDTHxHEIGHT (default: the lesson's)"
+                         ) -> None:
+    """LESSON, --size and --variant: what `open_target` reads."""
+    parser.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    parser.add_argument("--size", type=parse_size, help=size_help)
     parser.add_argument("--variant", help="one of the lesson's variants, by index (0 is the "
                         "first) or label (default: the lesson's own scene)")
 

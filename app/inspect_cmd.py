@@ -23,9 +23,8 @@ import numpy as np
 
 from .cli_common import (
     UsageError,
-    add_variant_argument,
+    add_target_arguments,
     open_target,
-    parse_size,
     say,
 )
 from .cpu.pipeline import CpuRenderer
@@ -163,10 +162,8 @@ def cmd_inspect(args) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("inspect", help="how the cpu reference made one pixel (the inspector)")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    add_target_arguments(p)
     p.add_argument("--pixel", required=True, type=parse_pixel,
                    help="X,Y: column and row (row 0 at the top)")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
-    add_variant_argument(p)
     p.add_argument("--json", action="store_true", help="the whole record as JSON")
     p.set_defaults(func=cmd_inspect)

@@ -12,10 +12,9 @@ from .cli_common import (
     RENDERERS,
     UsageError,
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
     open_target,
-    parse_size,
     say,
     shown,
 )
@@ -60,14 +59,12 @@ def _used(renderer) -> str:
 
 def register(sub) -> None:
     p = sub.add_parser("render", help="render a lesson to PNG without a window")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    add_target_arguments(p)
     add_output_arguments(p, folder=False, required=True,
                          help="output .png (missing folders are created)")
     p.add_argument("--renderer", choices=RENDERERS, default="cpu")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--variants", action="store_true",
                    help="all the lesson's variants side by side (its reference picture)")
-    add_variant_argument(p)
     p.add_argument("--verbose", action="store_true",
                    help="say which OpenGL context drew it (EGL, GLX, WGL, CGL, a hidden "
                    "window), on stderr")

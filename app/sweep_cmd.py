@@ -19,10 +19,9 @@ from .cli_common import (
     RENDERERS,
     UsageError,
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
     open_target,
-    parse_size,
     say,
     shown,
 )
@@ -121,7 +120,8 @@ def cmd_sweep(args) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("sweep", help="a value moving: an animation or a contact sheet")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    # the scene to start from: a variant by index (from 0) or label
+    add_target_arguments(p, size_help="WIDTHxHEIGHT of a frame (default: the lesson's)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=FROM:TO[:lin|log]",
                    help="a key path as in the lesson file, e.g. "
                         "objects[0].material.shininess=1:128:log; several move together")
@@ -129,9 +129,6 @@ def register(sub) -> None:
     add_output_arguments(p, folder=False, required=True,
                          help=".gif, .webp, .png (animated PNG), or .png with --sheet")
     p.add_argument("--renderer", choices=RENDERERS, default="cpu")
-    p.add_argument("--size", type=parse_size,
-                   help="WIDTHxHEIGHT of a frame (default: the lesson's)")
-    add_variant_argument(p)  # the scene to start from: a variant by index (from 0) or label
     p.add_argument("--label", action="store_true", help="write the moving value(s) on each frame")
     p.add_argument("--lang", choices=("eu", "en"), default="eu", help="the label's language")
     p.add_argument("--sheet", type=parse_grid, metavar="COLSxROWS",

@@ -11,10 +11,9 @@ from pathlib import Path
 
 from ..cli_common import (
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
     open_target,
-    parse_size,
     say,
     shown,
 )
@@ -61,11 +60,9 @@ def cmd_accuracy(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("accuracy", help="error against run time of flat, Gouraud and Phong at "
                        "several tessellations, for one lesson's scene")
-    p.add_argument("lesson", help="a lesson (number, name or file) or a screenshot PNG")
-    add_variant_argument(p)
+    add_target_arguments(p)
     add_output_arguments(p, folder=True, default="accuracy", help="folder for accuracy.csv and "
                          "accuracy.png (default: ./accuracy; missing folders are created)")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--json", action="store_true", help="every point as JSON on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=cmd_accuracy)

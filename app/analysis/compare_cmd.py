@@ -9,10 +9,9 @@ import numpy as np
 
 from ..cli_common import (
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
     open_target,
-    parse_size,
     say,
     shown,
 )
@@ -98,12 +97,10 @@ def cmd_compare(args) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("compare", help="all renderers against the cpu reference")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    add_target_arguments(p)
     add_output_arguments(p, folder=True, help="folder for the images and heat maps "
                          "(missing folders are created)")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--exact", action="store_true",
                    help="cpu coverage by exact float64 edge functions instead of Mesa's "
                         "snapped vertices (silhouettes are then masked)")
-    add_variant_argument(p)
     p.set_defaults(func=cmd_compare)
