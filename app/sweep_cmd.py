@@ -19,12 +19,9 @@ from .cli_common import (
     RENDERERS,
     UsageError,
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
-    load_target,
-    parse_size,
-    pick_variant,
-    resolve_lesson,
+    open_target,
     say,
     shown,
 )
@@ -74,10 +71,9 @@ def _check_output(out: Path, sheet, force: bool) -> None:
 
 
 def cmd_sweep(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    base, variant = pick_variant(path, scene, lesson, args.variant)  # E's, as render's
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)  # the scene to start from, as render's
+    path, base, lesson, variant, size = (target.path, target.scene, target.lesson,
+                                         target.variant, target.size)
     out = Path(args.output)
     _check_output(out, args.sheet, args.force)
     try:
@@ -124,7 +120,8 @@ def cmd_sweep(args) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("sweep", help="a value moving: an animation or a contact sheet")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    # the scene to start from: a variant by index (from 0) or label
+    add_target_arguments(p, size_help="WIDTHxHEIGHT of a frame (default: the lesson's)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=FROM:TO[:lin|log]",
                    help="a key path as in the lesson file, e.g. "
                         "objects[0].material.shininess=1:128:log; several move together")
@@ -132,9 +129,6 @@ def register(sub) -> None:
     add_output_arguments(p, folder=False, required=True,
                          help=".gif, .webp, .png (animated PNG), or .png with --sheet")
     p.add_argument("--renderer", choices=RENDERERS, default="cpu")
-    p.add_argument("--size", type=parse_size,
-                   help="WIDTHxHEIGHT of a frame (default: the lesson's)")
-    add_variant_argument(p)  # the scene to start from: a variant by index (from 0) or label
     p.add_argument("--label", action="store_true", help="write the moving value(s) on each frame")
     p.add_argument("--lang", choices=("eu", "en"), default="eu", help="the label's language")
     p.add_argument("--sheet", type=parse_grid, metavar="COLSxROWS",

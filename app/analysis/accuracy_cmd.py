@@ -11,12 +11,9 @@ from pathlib import Path
 
 from ..cli_common import (
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
-    load_target,
-    parse_size,
-    pick_variant,
-    resolve_lesson,
+    open_target,
     say,
     shown,
 )
@@ -31,13 +28,11 @@ def accuracy_files(out_dir: str | Path) -> list[Path]:
 
 
 def cmd_accuracy(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    scene, variant = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (tuple(lesson.size) if lesson is not None else DEFAULT_SIZE)
+    target = open_target(args, DEFAULT_SIZE)
+    scene, lesson, size = target.scene, target.lesson, target.size
     paths = claim_outputs(accuracy_files(args.output), args.force)  # before the work
-    title = (lesson.slug if lesson is not None else path.name) + (
-        f" [{variant}]" if variant else "")
+    title = (lesson.slug if lesson is not None else target.path.name) + (
+        f" [{target.variant}]" if target.variant else "")
     keys = accuracy.plan(scene)
 
     def progress(k: int, n: int, point: accuracy.Point) -> None:
@@ -65,11 +60,9 @@ def cmd_accuracy(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("accuracy", help="error against run time of flat, Gouraud and Phong at "
                        "several tessellations, for one lesson's scene")
-    p.add_argument("lesson", help="a lesson (number, name or file) or a screenshot PNG")
-    add_variant_argument(p)
+    add_target_arguments(p)
     add_output_arguments(p, folder=True, default="accuracy", help="folder for accuracy.csv and "
                          "accuracy.png (default: ./accuracy; missing folders are created)")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--json", action="store_true", help="every point as JSON on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     p.set_defaults(func=cmd_accuracy)

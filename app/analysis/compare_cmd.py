@@ -9,12 +9,9 @@ import numpy as np
 
 from ..cli_common import (
     add_output_arguments,
-    add_variant_argument,
+    add_target_arguments,
     claim_outputs,
-    load_target,
-    parse_size,
-    pick_variant,
-    resolve_lesson,
+    open_target,
     say,
     shown,
 )
@@ -64,10 +61,8 @@ def compare_files(out: Path, stem: str, scene) -> list[Path]:
 
 
 def cmd_compare(args) -> int:
-    path = resolve_lesson(args.lesson)
-    scene, lesson = load_target(path)
-    scene, _ = pick_variant(path, scene, lesson, args.variant)
-    size = args.size or (lesson.size if lesson is not None else (512, 512))
+    target = open_target(args)
+    path, scene, size = target.path, target.scene, target.size
     out, stem = (Path(args.output) if args.output else None), path.stem
     if out is not None:  # every file it will write, before rendering
         claim_outputs(compare_files(out, stem, scene), args.force)
@@ -102,12 +97,10 @@ def cmd_compare(args) -> int:
 
 def register(sub) -> None:
     p = sub.add_parser("compare", help="all renderers against the cpu reference")
-    p.add_argument("lesson", help="lesson path, name or number, or a screenshot PNG")
+    add_target_arguments(p)
     add_output_arguments(p, folder=True, help="folder for the images and heat maps "
                          "(missing folders are created)")
-    p.add_argument("--size", type=parse_size, help="WIDTHxHEIGHT (default: the lesson's)")
     p.add_argument("--exact", action="store_true",
                    help="cpu coverage by exact float64 edge functions instead of Mesa's "
                         "snapped vertices (silhouettes are then masked)")
-    add_variant_argument(p)
     p.set_defaults(func=cmd_compare)

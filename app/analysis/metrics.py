@@ -1,6 +1,7 @@
 """How far apart two 8-bit images are, where, and a picture of it: the one image
-difference. `compare`, the viewer's statistics panel and difference view, the lessons' and
-parity tests all measure with it, so the same images give the same numbers everywhere.
+difference. `compare`, the viewer's statistics panel and difference view, a match
+exercise's judge, the lessons' and parity tests all measure with it, so the same images
+give the same numbers everywhere.
 
 Errors are in 1/255 units (one step of an 8-bit channel), the largest over RGBA at each
 pixel. Where renderers may round a pixel's coverage differently (silhouettes, edges seen
@@ -90,7 +91,8 @@ def silhouette_band(object_ids: np.ndarray, depth: np.ndarray | None = None,
 
 
 def pixel_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(H, W) max over RGBA of |a - b| of two (H, W, 4) uint8 images, in 1/255."""
+    """(H, W) max over the channels of |a - b| of two (H, W, C) uint8 images (RGBA, or
+    their RGB where alpha is not on screen), in 1/255."""
     return np.abs(a.astype(np.int32) - b.astype(np.int32)).max(axis=2)
 
 
