@@ -493,8 +493,8 @@ class ViewerApp:
             imgui.pop_font()
         if s.scene is not before and s.scene != before:
             self.scene_changed_at = time.perf_counter()
-        # one undo step per gesture: a slider held (an active item) keeps adding to it
-        s.track(imgui.is_any_item_active())
+        # one undo step per gesture: a slider or a light's gizmo held keeps adding to it
+        s.track(imgui.is_any_item_active() or self.views.overlays.dragging)
         if self._pending is not None:  # the text field has ended in its own lesson
             pending, self._pending = self._pending, None
             self.do(*pending)
@@ -509,7 +509,8 @@ class ViewerApp:
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
         self.views.retired.flush()  # imgui has drawn the textures this frame named
         _check_gl(self.ctx, self.gl_errors, "frame")
-        if self.files.window_pending is not None:
+        if self.files.window_pending is not None and self.views.overlays.ready_for_shot(
+                ui.shot_overlays):  # (else the next frame, drawn without the overlays)
             self.files.read_window(self.ctx, (fb_w, fb_h))
             self.say(ui.tr("saving"))
         if self._finish_before_swap:

@@ -27,6 +27,8 @@ def tr(key: str, lang: str = "eu", **fmt: object) -> str:
     language is unknown), with {fields} filled from `fmt`. An unknown key shows as itself:
     a missing string is visible, never fatal."""
     text = strings("ui", lang).get(key)
+    if text is None:  # the views' own strings (overlays, layouts: i18n/view_*.py)
+        text = strings("view", lang).get(key)
     if text is None:
         return key
     return text.format(**fmt) if fmt else text
@@ -86,6 +88,11 @@ class UiState:
     drag_start: tuple[float, float] | None = None  # where a press on a view began
     panels_folded: bool = True  # presentation: the edit panels folded away (Tab)
     show_help: bool = False  # F1
+    # over each view's picture, never in it (app/ui/panels/overlay_view.py): "lights",
+    # "wire", "vertex_normals", "face_normals"
+    overlays: dict[str, set[str]] = field(default_factory=lambda: {
+        "gpu": {"lights"}, "cpu": {"lights"}, "fixed": set()})
+    shot_overlays: bool = False  # a window screenshot keeps the overlays (else: left out)
 
     def tr(self, key: str, **fmt: object) -> str:
         return tr(key, self.lang, **fmt)

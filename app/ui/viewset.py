@@ -25,6 +25,7 @@ from ..analysis.report import FrameTimes, live_error
 from ..core.model import Scene
 from .exercise import ExerciseChecker
 from .panels.inspector import InspectorData
+from .panels.overlay_view import Overlays
 from .views import (
     GpuView,
     ImageTexture,
@@ -127,6 +128,7 @@ class ViewSet:
         self._fixed_notes: list[str] = []
         self._inspect_requested: tuple | None = None
         self.messages: collections.deque = collections.deque()  # for the status line
+        self.overlays = Overlays(ctx, self.retired)  # drawn over the views, never in them
 
     # --- what is current ---
 
@@ -345,6 +347,7 @@ class ViewSet:
     def release(self) -> None:
         """The GL objects, while the context is still current."""
         self.retired.flush()
+        self.overlays.release()
         self.gpu.release()
         textures = [v.tex for v in (self.cpu, self.coarse, self.fixed) if v is not None]
         for t in (*textures, self.diff_tex, self.target_tex, self.attempt_tex):

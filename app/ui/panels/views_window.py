@@ -19,6 +19,8 @@ from imgui_bundle import imgui
 from ...core.model import Scene
 from ..state import VIEWS, PanelContext, Pixel
 from ..views import ORBIT_DEG_PER_PIXEL, heat_color, orbit, zoom
+from . import overlay_menu
+from .overlay_view import OVERLAID_VIEWS
 
 SHOT_SIZES: tuple[tuple[int, int], ...] = ((512, 512), (1024, 1024), (1280, 720),
                                            (1920, 1080), (3840, 2160))
@@ -44,6 +46,7 @@ class ViewsFrame:
 def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
     """`window(name, rect, title, flags)` begins the fixed-place window (the viewer's)."""
     flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
+    f.vs.overlays.begin_frame()
     if window("views", f.layout.views, title, flags):
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         f.pc.w.rects["window.views"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
@@ -103,6 +106,8 @@ def shot_toolbar(f: ViewsFrame) -> None:
         current = tuple(ui.shot_size) if tuple(ui.shot_size) in sizes else sizes[0]
         _, i = imgui.combo(f"{ui.tr('shot_size')}##shot.size", sizes.index(current), names)
         ui.shot_size = sizes[i]
+    imgui.same_line()
+    overlay_menu.draw(f.pc, f.visible)
     imgui.same_line()
     hint, note = toolbar_texts(f, imgui.get_content_region_avail().x)
     if hint:
@@ -166,12 +171,25 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     if spare > gap:
         imgui.dummy(imgui.ImVec2(iw, spare - gap))
     pos = imgui.get_cursor_screen_pos()
-    imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
+    p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
+    ov = vs.overlays
+    gizmo_here = _gizmo_view(f, name, p0, p1)
+    aiming = ov.aim(f, name, pos, (iw, ih))  # a spot's aim point held: f.scene follows
+    if aiming or (gizmo_here and (ov.over or ov.gizmo_using)):
+        # the gizmo takes the press: no orbit button under it (ImGuizmo starts a drag only
+        # where no imgui item is hovered)
+        imgui.dummy(imgui.ImVec2(iw, ih))
+    else:
+        imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
+        if imgui.is_item_activated():
+            picked = ov.pick(f, name, pos, (iw, ih), imgui.get_io().mouse_pos)
+            ov.picked = picked is not None  # this press selects a light: it does not orbit
+            if ov.picked:
+                ui.selected_light = picked
+        view_input(f, name, pos, iw, ih)
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     f.pc.w.rects[f"view.{name}"] = (mn.x, mn.y, mx.x, mx.y)
-    view_input(f, name, mn, iw, ih)
     dl = imgui.get_window_draw_list()
-    p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
     has_image = {"gpu": vs.gpu.texture is not None and vs.gpu.renderer is not None,
                  "cpu": vs.cpu.tex.has_image, "diff": vs.diff is not None,
                  "fixed": vs.fixed is not None and vs.fixed.tex.has_image}[name]
@@ -221,6 +239,9 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             overlay = ui.tr("computing")
         else:
             status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
+    f.scene = ov.draw(f, name, dl, pos, (iw, ih))  # over the picture, never in it
+    if gizmo_here:
+        f.scene = ov.grab(f, name, dl, pos, (iw, ih))
     p = ui.inspected
     if p is not None:  # the same pixel in every view: where the inspector reads
         mark_pixel(f, dl, pos, iw, ih, p, p.view == name)
@@ -238,6 +259,20 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(status or " ")
         imgui.pop_text_wrap_pos()
+
+
+def _gizmo_view(f: ViewsFrame, name: str, p0, p1) -> bool:
+    """Whether the selected light's gizmo is drawn over view `name` this frame: a view
+    whose lights are shown and the mouse is in (or where a drag holds it)."""
+    ui, ov = f.pc.ui, f.vs.overlays
+    with_lights = [v for v in f.visible if "lights" in ui.overlays.get(v, set())
+                   and v in OVERLAID_VIEWS]
+    if name not in with_lights:
+        return False
+    if ov.gizmo_using:
+        return ov.gizmo_view == name
+    # only under the mouse: a picture nobody points at shows the glyphs alone
+    return imgui.is_mouse_hovering_rect(p0, p1) and imgui.is_window_hovered()
 
 
 def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
@@ -289,7 +324,7 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
     rw, rh = f.size
     if imgui.is_item_activated():
         ui.drag_start = (io.mouse_pos.x, io.mouse_pos.y)
-    if imgui.is_item_active():
+    if imgui.is_item_active() and not f.vs.overlays.picked:
         d = io.mouse_delta
         if d.x or d.y:
             cam = orbit(f.scene.camera, -d.x * ORBIT_DEG_PER_PIXEL, d.y * ORBIT_DEG_PER_PIXEL)
@@ -303,6 +338,8 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
         y = int((io.mouse_pos.y - mn.y) / ih * rh)
         if 0 <= x < rw and 0 <= y < rh:
             ui.hover = Pixel(name, x, y)
+    if imgui.is_item_deactivated():
+        f.vs.overlays.picked = False
     if imgui.is_item_deactivated() and ui.drag_start is not None:
         sx, sy = ui.drag_start
         if abs(io.mouse_pos.x - sx) + abs(io.mouse_pos.y - sy) < 3 and ui.hover:
