@@ -95,12 +95,14 @@ class GeometryLayer:
         ctx.disable(mgl.CULL_FACE)
         # the surfaces, depth only, pushed back a little so that their own edges pass
         self.fbo.color_mask = (False, False, False, False)
+        self.fbo.use()  # moderngl sets a framebuffer's colour mask when it binds it
         ctx.polygon_offset = (1.0, 2.0)
         opaque = [object_triangles(o) for o in scene.objects if o.blend is None]
         if opaque:
             self._lines_or_triangles(np.concatenate(opaque).reshape(-1, 3), mgl.TRIANGLES)
         ctx.polygon_offset = (0.0, 0.0)
         self.fbo.color_mask = (True, True, True, True)
+        self.fbo.use()
         self.counts = {"triangles": 0, "edges": 0, "vertex_normals": 0, "face_normals": 0}
         if wire:
             tris = [object_triangles(o) for o in scene.objects]

@@ -100,7 +100,10 @@ def moved_light(scene: Scene, index: int, before: np.ndarray, after: np.ndarray)
 
 class Overlays:
     def __init__(self, ctx, retired=None):
-        self.layer = GeometryLayer(ctx, retired)
+        self._ctx, self._retired = ctx, retired
+        # one layer per view: imgui draws them all at the frame's end, so a view showing
+        # other overlays than its neighbour needs a texture of its own
+        self.layers: dict[str, GeometryLayer] = {}
         self._glyphs_key: tuple | None = None
         self._glyphs: list[Glyph] = []
         self.gizmo_using = False  # ImGuizmo's gizmo is held
@@ -139,6 +142,11 @@ class Overlays:
             self._glyphs, self._glyphs_key = light_glyphs(scene, size), key
         return self._glyphs
 
+    def layer(self, view: str) -> GeometryLayer:
+        if view not in self.layers:
+            self.layers[view] = GeometryLayer(self._ctx, self._retired)
+        return self.layers[view]
+
     def wants_geometry(self, shown: set[str]) -> bool:
         return any(k in shown for k in GEOMETRY)
 
@@ -159,11 +167,12 @@ class Overlays:
         dl.push_clip_rect(p0, p1, True)
         if self.wants_geometry(shown):
             size = (int(round(iw)), int(round(ih)))
-            self.layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
-                            "face_normals" in shown)
-            dl.add_image(imgui.ImTextureRef(self.layer.texture.glo), p0, p1,
+            layer = self.layer(name)
+            layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
+                       "face_normals" in shown)
+            dl.add_image(imgui.ImTextureRef(layer.texture.glo), p0, p1,
                          imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
-            record["layer"] = dict(self.layer.counts)
+            record["layer"] = dict(layer.counts)
         scene = f.scene
         if "lights" in shown and scene.lights:
             rw, rh = f.size
@@ -277,7 +286,9 @@ class Overlays:
         return True
 
     def release(self) -> None:
-        self.layer.release()
+        for layer in self.layers.values():
+            layer.release()
+        self.layers.clear()
 
 
 def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool) -> None:
