@@ -52,12 +52,24 @@ ACTIONS: tuple[Action, ...] = (
     Action("fullscreen", ("F11",), "fullscreen", "help_fullscreen", ALWAYS),
     Action("screenshot", ("F12",), "screenshot", "help_screenshot", ALWAYS),
     Action("copy_picture", ("ctrl+shift+C",), "copy_picture", "help_copy_picture"),
+    Action("big", ("F",), "big_picture", "help_big", NO_WIDGET),
+    Action("overlay_lights", ("L",), "ov_lights_item", "help_ov_lights", NO_WIDGET),
+    Action("overlay_wire", ("W",), "ov_wire_item", "help_ov_wire", NO_WIDGET),
+    Action("overlay_normals", ("N",), "ov_normals_item", "help_ov_normals", NO_WIDGET),
+    Action("ab_split", ("B",), "ab_item", "help_ab", NO_WIDGET),
+    Action("screen_res", (), "screen_res_item"),
+    Action("ui_bigger", ("ctrl+EQUAL", "ctrl+shift+EQUAL", "ctrl+PLUS", "ctrl+shift+PLUS",
+                         "ctrl+NUM_ADD"), "ui_bigger", "help_ui_scale", ALWAYS,
+           "Ctrl+plus / Ctrl+minus"),
+    Action("ui_smaller", ("ctrl+MINUS", "ctrl+NUM_SUBTRACT"), "ui_smaller", None, ALWAYS),
+    Action("ui_reset", ("ctrl+_0", "ctrl+NUM_0"), "ui_reset", None, ALWAYS),
     Action("escape", ("ESCAPE",), None, "help_escape", ALWAYS, "Esc"),
     Action("quit", ("ctrl+Q",), "quit", "help_quit", ALWAYS),
 )
 
 _MODS = {"ctrl": "MOD_CTRL", "shift": "MOD_SHIFT", "alt": "MOD_ALT"}
-_NAMES = {"PAGEDOWN": "PgDn", "PAGEUP": "PgUp", "HOME": "Home", "ESCAPE": "Esc", "TAB": "Tab"}
+_NAMES = {"PAGEDOWN": "PgDn", "PAGEUP": "PgUp", "HOME": "Home", "ESCAPE": "Esc", "TAB": "Tab",
+          "EQUAL": "+", "MINUS": "-"}
 
 
 def find(name: str) -> Action:

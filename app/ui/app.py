@@ -34,7 +34,7 @@ import imgui_bundle
 import moderngl
 from imgui_bundle import imgui, implot
 
-from . import actions
+from . import actions, layouts, view_actions
 from . import config as cfg
 from .files import Files
 from .heap import HeapTrimmer
@@ -48,7 +48,6 @@ from .panels.sweep_dialog import SweepDialog
 from .panels.widgets import Widgets, fixed_window
 from .session import LessonSession, TargetError
 from .state import LESSONS_DIR, VIEWS, LessonDeck, PanelContext, UiState, both, panels_for
-from .views import layout
 from .viewset import ViewSet
 
 __all__ = ["TargetError", "ViewerApp", "run_viewer", "wait_cpu", "wait_fixed"]
@@ -113,6 +112,7 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
         return 2
     if problem:
         app.say(problem)
+    app.ui.ui_scale = settings.ui_scale
     try:
         frames = os.environ.get("ARGITASUNA_FRAMES")
         app.run(int(frames) if frames else None)
@@ -237,6 +237,7 @@ class ViewerApp:
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
         self._layout = None
+        self._fitter = layouts.Fitter()
 
     def _setup_imgui(self) -> None:
         # imgui-bundle's pyglet backend imports PyOpenGL, which binds EGL or GLX on import:
@@ -314,9 +315,13 @@ class ViewerApp:
             self._follow_lesson()
         elif name == "copy":
             self.copy_to_clipboard(args[0])
+        elif name in view_actions.NAMES:  # the views: overlays, big picture, UI scale, A/B
+            view_actions.do(ui, name, *args)
         elif name == "escape":  # the topmost thing only: never the window, in front of a class
             if ui.show_help:
                 ui.show_help = False
+            elif ui.big_view is not None:
+                ui.big_view = None
             else:
                 ui.presentation = False
         for key, fmt in notes:
@@ -382,7 +387,7 @@ class ViewerApp:
         size = self._windowed_size or tuple(self.window.get_size())
         return cfg.Config(lang=self.ui.lang, presentation=self.ui.presentation,
                           window=(max(int(size[0]), 640), max(int(size[1]), 480)),
-                          recent=list(self.session.recent))
+                          recent=list(self.session.recent), ui_scale=self.ui.ui_scale)
 
     def say(self, text: str) -> None:
         """A message in the menu bar, for a few seconds."""
@@ -469,7 +474,7 @@ class ViewerApp:
         if self._toggle_fullscreen:
             self._toggle_fullscreen = False
             self.toggle_fullscreen()
-        if self.views.poll(self.session.scene, self.render_size, self.session.lesson):
+        if self.views.poll(self.shown_scene, self.render_size, self.session.lesson):
             self._dirty = max(self._dirty, 1)
         for queue in (self.views.messages, self.files.messages):
             while queue:
@@ -488,6 +493,9 @@ class ViewerApp:
             imgui.push_font(self.font, 0.0)
         s = self.session
         before = s.scene
+        # a window screenshot asked for already (F12): this frame draws no overlay
+        self.views.overlays.hide_now = (self.files.window_pending is not None
+                                        and not self.ui.shot_overlays)
         self._gui()
         if self.font is not None:
             imgui.pop_font()
@@ -499,8 +507,8 @@ class ViewerApp:
             pending, self._pending = self._pending, None
             self.do(*pending)
         ui = self.ui
-        self.views.render(s.scene, self.render_size, ui.views, s.lesson,
-                          "lesson" in ui.open_panels, ui.inspected)
+        self.views.render(self.shown_scene, self.render_size, ui.views, s.lesson,
+                          "lesson" in ui.open_panels, ui.inspected, judged=s.scene)
         imgui.render()
         fb_w, fb_h = self.window.get_framebuffer_size()
         self.ctx.screen.use()
@@ -579,7 +587,23 @@ class ViewerApp:
     # --- the GUI -----------------------------------------------------------------------------
 
     def _font_scale(self) -> float:
-        return PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
+        base = PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
+        return base * self.ui.ui_scale  # Ctrl+plus / Ctrl+minus
+
+    @property
+    def shown_scene(self):
+        """The Scene the views draw: the session's, or, where presentation or the big
+        picture gives the pictures another shape than the lesson's, the same with the
+        lesson's horizontal field of view kept (app/ui/layouts.py `fitted`)."""
+        s, lay = self.session, self._layout
+        fit = lay.fit if lay is not None else None
+        return self._fitter.shown(s.scene, self._lesson_aspect(), fit)
+
+    def _lesson_aspect(self) -> float:
+        lesson = self.session.lesson
+        if lesson is not None and lesson.size[1]:
+            return lesson.size[0] / lesson.size[1]
+        return 1.0
 
     def visible_views(self) -> list[str]:
         v = [name for name in VIEWS if self.ui.views.get(name)]
@@ -597,35 +621,37 @@ class ViewerApp:
         top, asked = menu.draw(pc, s.deck, bool(getattr(self.window, "fullscreen", False)),
                                s.recent)
         w, h = self.window.get_size()
-        visible = self.visible_views()
-        aspect, lesson_size = 1.0, None
+        visible = layouts.shown_views(self.visible_views(), ui)
+        lesson_size = None
         if s.lesson is not None and s.lesson.size[1]:
             lesson_size = tuple(s.lesson.size)
-            aspect = lesson_size[0] / lesson_size[1]
-        self._layout = layout(w, h, top, len(visible), aspect, ui.presentation,
-                              imgui.get_text_line_height_with_spacing(),
-                              imgui.get_frame_height_with_spacing(), lesson_size,
-                              folded=ui.panels_folded)
+        self._layout = layouts.arrange(w, h, top, visible, lesson_size, ui,
+                                       imgui.get_text_line_height_with_spacing(),
+                                       imgui.get_frame_height_with_spacing())
         if self._layout.left[2] > 0:
             s.scene = edit_column.draw(pc, s.scene, self._layout.left, s.key)
         title = lesson_title(s.lesson, ui.lang) if s.lesson is not None \
             else ui.tr("app_title")
         self.views.poll_coarse()  # the orbit's newest coarse frame, if it came meanwhile
-        frame = views_window.ViewsFrame(pc, self.views, s.scene, self._layout, visible,
-                                        s.lesson)
-        s.scene, shown = views_window.draw(frame, fixed_window, title)
+        drawn = self.shown_scene  # the session's Scene, fitted to the pictures' shape
+        frame = views_window.ViewsFrame(pc, self.views, drawn, self._layout, visible,
+                                        s.lesson, original=s.original())
+        edited, shown = views_window.draw(frame, fixed_window, title)
+        s.scene = layouts.Fitter.back(edited, drawn, s.scene)
         if "camera" in shown:  # the cpu view's coarse frame, asked for before the panels
-            self.views.camera_moved(s.scene, self.render_size, ui.views)
+            self.views.camera_moved(self.shown_scene, self.render_size, ui.views)
             shown = [a for a in shown if a != "camera"]
-        asked += [(a,) for a in shown]
-        sources = info.InfoFrame(pc, self.views, s.scene, self.render_size, s.deck,
+        asked += [a if isinstance(a, tuple) else (a,) for a in shown]
+        sources = info.InfoFrame(pc, self.views, self.shown_scene, self.render_size, s.deck,
                                  s.lesson, s.lesson_error, self.md, self.formula,
                                  self.glcode, self.mono, self.picture)
-        if self._layout.side is not None:  # presentation: the formula over the lesson
+        if ui.big_view is not None:  # the big picture: the view alone
+            pass
+        elif self._layout.side is not None:  # presentation: the formula over the lesson
             asked += info.draw(sources, self._layout.side, fixed_window,
                                ["formula", "lesson"], vertical=True)
         elif ui.presentation:  # presentation: the formula and the lesson under the views
-            asked += info.draw(sources, self._layout.bottom, fixed_window,
+            asked += info.draw(sources, self._layout.bottom, layouts.strip_window,
                                ["formula", "lesson"])
         else:
             asked += info.draw(sources, self._layout.bottom, fixed_window,
@@ -639,7 +665,7 @@ class ViewerApp:
 def wait_cpu(app: ViewerApp, timeout: float = 10.0) -> bool:
     """Step `app` until its cpu view (and the difference) shows the Scene on screen."""
     def current():
-        scene, size = app.session.scene, app.render_size
+        scene, size = app.shown_scene, app.render_size
         return app.views.cpu.current(scene, size) and app.views.diff_current(scene, size)
     return app.step_until(current, timeout)
 
@@ -649,7 +675,7 @@ def wait_fixed(app: ViewerApp, timeout: float = 20.0) -> bool:
     fixed = app.views.fixed
 
     def done():
-        return fixed.current(app.session.scene, app.render_size) or (
+        return fixed.current(app.shown_scene, app.render_size) or (
             fixed.shown is not None and fixed.shown.error is not None)
     app.step_until(done, timeout, 0.01)
-    return fixed.current(app.session.scene, app.render_size)
+    return fixed.current(app.shown_scene, app.render_size)

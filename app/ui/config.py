@@ -18,6 +18,7 @@ LANGS = ("eu", "en")
 MAX_RECENT = 8
 MIN_WINDOW = (640, 480)
 MAX_WINDOW = (7680, 4320)
+MIN_UI_SCALE, MAX_UI_SCALE = 0.5, 3.0
 
 
 @dataclass
@@ -26,6 +27,7 @@ class Config:
     presentation: bool = False
     window: tuple[int, int] = (1280, 720)
     recent: list[str] = field(default_factory=list)
+    ui_scale: float = 1.0  # Ctrl+plus / Ctrl+minus (app/ui/view_actions.py)
 
     def remember(self, path: str | Path) -> None:
         """`path` first in the recent files (once), at most MAX_RECENT."""
@@ -50,10 +52,10 @@ def _check(data: dict, path: Path) -> Config:
     def fail(key, value, allowed):
         raise ConfigError(f"{path}: {key} = {value!r}: {allowed}")
 
-    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent"})
+    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent", "ui_scale"})
     if unknown:
         fail(unknown[0], data[unknown[0]], "unknown key (known: lang, presentation, window, "
-             "recent)")
+             "recent, ui_scale)")
     if "lang" in data:
         if data["lang"] not in LANGS:
             fail("lang", data["lang"], "allowed: eu, en")
@@ -74,6 +76,11 @@ def _check(data: dict, path: Path) -> Config:
         if not (isinstance(r, list) and all(isinstance(v, str) for v in r)):
             fail("recent", r, "a list of file paths")
         c.recent = r[:MAX_RECENT]
+    if "ui_scale" in data:
+        s = data["ui_scale"]
+        if type(s) not in (int, float) or not MIN_UI_SCALE <= s <= MAX_UI_SCALE:
+            fail("ui_scale", s, f"a number from {MIN_UI_SCALE} to {MAX_UI_SCALE}")
+        c.ui_scale = float(s)
     return c
 
 
@@ -106,7 +113,8 @@ def dumps(c: Config) -> str:
             f"lang = {toml_string(c.lang)}\n"
             f"presentation = {'true' if c.presentation else 'false'}\n"
             f"window = [{int(c.window[0])}, {int(c.window[1])}]\n"
-            f"recent = [{recent}]\n")
+            f"recent = [{recent}]\n"
+            f"ui_scale = {float(c.ui_scale)!r}\n")
 
 
 def save(c: Config, path: Path | None = None) -> Path:

@@ -93,6 +93,11 @@ class UiState:
     overlays: dict[str, set[str]] = field(default_factory=lambda: {
         "gpu": {"lights"}, "cpu": {"lights"}, "fixed": set()})
     shot_overlays: bool = False  # a window screenshot keeps the overlays (else: left out)
+    big_view: str | None = None  # the view filling the window (F, a double-click)
+    ui_scale: float = 1.0  # Ctrl+plus / Ctrl+minus, times presentation's larger text
+    screen_res: bool | None = None  # render at screen resolution (None: in presentation)
+    ab_split: bool = False  # the gpu view split against the lesson's own scene
+    ab_divider: float = 0.5  # where the split is, across the view (0 left, 1 right)
 
     def tr(self, key: str, **fmt: object) -> str:
         return tr(key, self.lang, **fmt)

@@ -494,6 +494,8 @@ class Layout:
     render: tuple[int, int]  # each view's render size in pixels
     side: tuple[float, float, float, float] | None = None  # presentation: formula, lesson
     per_row: int = 0  # views in a row (0: all in one row)
+    overlaid: bool = False  # captions and status over the pictures, no toolbar (layouts.py)
+    fit: float | None = None  # the pictures' aspect where it is not the lesson's
 
     def share_of_window(self, width: float, height: float) -> float:
         """The views window's share of the window's area."""

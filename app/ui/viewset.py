@@ -49,6 +49,10 @@ REST_SECONDS = 0.25
 # the next frame (ViewerApp.run): with a core free it takes 3 to 4 ms, but under
 # a frame's GUI and llvmpipe threads 10 to 30, which put it two frames after the move.
 COARSE_GRACE = 0.010
+# Above this many pixels (a view rendered at screen resolution) every edit gets a coarse
+# cpu frame first, then the full one: 320x256 (lesson 11) renders in a tenth of a second,
+# a 900x880 presentation view in about a second.
+COARSE_ABOVE = 400 * 320
 
 
 def coarse_size(size) -> tuple[int, int]:
@@ -229,14 +233,19 @@ class ViewSet:
         return True
 
     def render(self, scene: Scene, size, views: dict, lesson, judge: bool,
-               inspected) -> None:
+               inspected, judged: Scene | None = None) -> None:
         """After the GUI has edited the Scene: the gpu view now, the others on their threads.
-        `judge`: the lesson panel is open, so an exercise is judged."""
+        `judge`: the lesson panel is open, so an exercise is judged (`judged`: the Scene it
+        judges, when the views draw another shape of it: app/ui/layouts.py)."""
         cpu_wanted = views.get("cpu") or views.get("diff")
         if cpu_wanted and self.moving:
             self._request_coarse(scene, size)
-        elif cpu_wanted and self.cpu.request(scene, size):
-            pass
+        elif cpu_wanted and not _same(self.cpu.requested, (scene, tuple(size))):
+            if size[0] * size[1] > COARSE_ABOVE:
+                # rendered at screen resolution the full frame takes seconds: a coarse one
+                # first, as for an orbit (asked for before it: the full one replaces it)
+                self._request_coarse(scene, size)
+            self.cpu.request(scene, size)
         elif self.cpu_coarse and self.cpu.current(scene, size):
             self.cpu_coarse = False  # the camera came back to where the full image is
         if self.fixed is not None and views.get("fixed") and self.fixed_applies(scene):
@@ -255,7 +264,7 @@ class ViewSet:
             self.exercise.prepare(lesson)
             r = self.cpu.shown
             if not cpu_wanted or (r is not None and r.matches(scene, size)):
-                self.exercise.request(lesson, scene)
+                self.exercise.request(lesson, judged if judged is not None else scene)
 
     def _update_diff(self, scene: Scene, size) -> None:
         key = self._diff_key_now(scene, size)

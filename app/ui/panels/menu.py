@@ -14,6 +14,7 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from .. import actions as table
+from .. import view_actions
 from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
 from .lesson import lesson_title
 
@@ -78,6 +79,7 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
         imgui.separator()
         if imgui.menu_item(ui.tr("reset_camera"), "", False)[0]:
             actions.append(("reset_camera",))
+        view_actions.menu_items(pc, actions)  # overlays, big picture, A/B, UI scale
         imgui.end_menu()
     if imgui.begin_menu(ui.tr("menu_display")):
         item(pc, actions, "presentation", ui.presentation)

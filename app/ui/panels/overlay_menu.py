@@ -31,7 +31,7 @@ def toggle(ui, kind: str, views=OVERLAID_VIEWS[:2]) -> None:
 
 def draw(pc: PanelContext, views: list[str]) -> None:
     ui, w = pc.ui, pc.w
-    if w.button("overlays.open", ui.tr("overlays") + " ▾"):
+    if w.button("overlays.open", ui.tr("overlays")):
         imgui.open_popup("overlays.popup")
     if imgui.is_item_hovered():
         imgui.set_tooltip(ui.tr("overlays_help"))

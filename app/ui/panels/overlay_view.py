@@ -26,6 +26,7 @@ from ...core.model import Scene
 from ...core.spaces import clip_from_view, normalize, view_from_world
 from ..geometry_layer import GeometryLayer
 from ..overlays import Glyph, aimed_at, arrow_tail, light_glyphs
+from .ab_split import ABSplit
 
 OVERLAID_VIEWS = ("gpu", "cpu", "fixed")  # never "diff"
 KINDS = ("lights", "wire", "vertex_normals", "face_normals")
@@ -104,6 +105,7 @@ class Overlays:
         # one layer per view: imgui draws them all at the frame's end, so a view showing
         # other overlays than its neighbour needs a texture of its own
         self.layers: dict[str, GeometryLayer] = {}
+        self.ab = ABSplit(ctx, retired)  # the gpu view against the lesson's own Scene
         self._glyphs_key: tuple | None = None
         self._glyphs: list[Glyph] = []
         self.gizmo_using = False  # ImGuizmo's gizmo is held
@@ -114,12 +116,18 @@ class Overlays:
         self.rects: dict[str, tuple] = {}  # each view's picture on screen, last drawn
         self.picked = False  # the press held on a view selected a light (no orbit)
         self.hidden = False  # this frame draws none: a window screenshot is read from it
+        self.hide_now = False  # set before a frame whose window screenshot is asked already
         self._hide_next = False
 
     @property
     def dragging(self) -> bool:
         """A light is being dragged (the gizmo or a spot's aim point): one undo step."""
         return self.gizmo_using or self.aiming is not None
+
+    @property
+    def held(self) -> bool:
+        """Something over the views is held: a light, or the A/B divider."""
+        return self.dragging or self.ab.held
 
     def ready_for_shot(self, keep: bool) -> bool:
         """At the end of a frame with a window screenshot waiting: True when it may be
@@ -131,7 +139,8 @@ class Overlays:
         return False
 
     def begin_frame(self) -> None:
-        self.hidden, self._hide_next = self._hide_next, False
+        self.hidden, self._hide_next = self._hide_next or self.hide_now, False
+        self.hide_now = False
         gizmo.begin_frame()
         gizmo.set_gizmo_size_clip_space(GIZMO_SIZE)
         self.drawn = {}
@@ -289,6 +298,7 @@ class Overlays:
         for layer in self.layers.values():
             layer.release()
         self.layers.clear()
+        self.ab.release()
 
 
 def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool) -> None:

@@ -36,6 +36,7 @@ class ViewsFrame:
     layout: object  # app.ui.views.Layout
     visible: list[str]
     lesson: object | None = None
+    original: Scene | None = None  # the lesson's own Scene (the A/B split's other half)
     actions: list[str] = field(default_factory=list)
 
     @property
@@ -46,30 +47,79 @@ class ViewsFrame:
 def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
     """`window(name, rect, title, flags)` begins the fixed-place window (the viewer's)."""
     flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
+    overlaid = f.layout.overlaid  # presentation, the big picture: the pictures alone
+    if overlaid:
+        flags |= imgui.WindowFlags_.no_title_bar
     f.vs.overlays.begin_frame()
     if window("views", f.layout.views, title, flags):
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         f.pc.w.rects["window.views"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
-        if f.pc.ui.presentation:  # the folded edit panels, one click (or Tab) away
-            ui = f.pc.ui
-            label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
-            if f.pc.w.button("views.panels", label + " (Tab)"):
-                f.actions.append("fold")
-            imgui.same_line()
-        shot_toolbar(f)
         iw, ih = f.layout.image
+        if not overlaid:
+            if f.pc.ui.presentation:  # the folded edit panels, one click (or Tab) away
+                panels_button(f)
+                imgui.same_line()
+            shot_toolbar(f)
+        else:  # the pictures centred in their row
+            row = len(f.visible) * iw + imgui.get_style().item_spacing.x * (len(f.visible) - 1)
+            imgui.set_cursor_pos_x(max((size.x - row) / 2, imgui.get_cursor_pos_x()))
         per_row = f.layout.per_row or len(f.visible)
         # captions wrap in a narrow view; the images of a row stay level under the tallest
-        caption_h = max(imgui.calc_text_size(caption(f, name), False, iw).y
-                        for name in f.visible)
+        caption_h = 0.0 if overlaid else max(
+            imgui.calc_text_size(caption(f, name), False, iw).y for name in f.visible)
         for k, name in enumerate(f.visible):
             if k % per_row:
                 imgui.same_line()
             imgui.begin_group()
             view(f, name, iw, ih, caption_h)
             imgui.end_group()
+        if overlaid:
+            corner_buttons(f, pos, size)
     imgui.end()
     return f.scene, f.actions
+
+
+def panels_button(f: ViewsFrame) -> None:
+    ui = f.pc.ui
+    label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
+    if f.pc.w.button("views.panels", label + " (Tab)"):
+        f.actions.append("fold")
+
+
+def corner_buttons(f: ViewsFrame, pos, size) -> None:
+    """Over the first picture's top right corner, presentation's few buttons (the toolbar
+    is not there): the edit panels (Tab), the overlays; the big picture's way back."""
+    ui = f.pc.ui
+    style = imgui.get_style()
+    labels = []
+    if ui.big_view is not None:
+        labels.append(ui.tr("big_back"))
+    if ui.presentation:
+        labels.append((ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide"))
+                      + " (Tab)")
+    labels.append(ui.tr("overlays"))
+    width = sum(imgui.calc_text_size(t).x + 2 * style.frame_padding.x for t in labels) \
+        + style.item_spacing.x * (len(labels) - 1)
+    x0, y0, x1, y1 = f.pc.w.rects.get(f"view.{f.visible[0]}", (0, 0, size.x, 0))
+    imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - width - 6, y0 + 6))
+    if ui.big_view is not None:
+        if f.pc.w.button("views.big_back", labels[0]):
+            f.actions.append("big")
+        imgui.same_line()
+    if ui.presentation:
+        panels_button(f)
+        imgui.same_line()
+    overlay_menu.draw(f.pc, f.visible)
+    _, note = toolbar_texts(f, x1 - x0 - 12)  # the fixed-function view steps aside: why
+    if note:
+        tw = imgui.calc_text_size(note).x
+        imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - tw - 10, imgui.get_cursor_screen_pos().y))
+        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), note)
+        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        f.pc.w.rects["views.fixed_note"] = (mn.x, mn.y, mx.x, mx.y)
+        f.pc.w.values["views.fixed_note"] = note
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(fixed_note_text(f))
 
 
 def fixed_note_text(f: ViewsFrame) -> str:
@@ -149,8 +199,11 @@ def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
 def caption(f: ViewsFrame, name: str) -> str:
     """A view's title; the cpu view's says when it shows a coarse frame."""
     text = f.pc.ui.tr(f"view_{name}")
-    if name == "cpu" and f.vs.cpu_coarse:  # a quarter-resolution frame: the camera moves
-        text += " · " + f.pc.ui.tr("cpu_coarse")
+    if name == "cpu" and f.vs.cpu_coarse:  # a quarter-resolution frame: the camera moves,
+        # or a large render's full frame is on its way
+        text += " · " + f.pc.ui.tr("cpu_coarse" if f.vs.moving else "cpu_coarse_edit")
+    if name == "gpu" and f.pc.ui.ab_split and f.original is not None:
+        text += " · " + f.pc.ui.tr("ab_caption")
     return text
 
 
@@ -158,34 +211,43 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     ui, vs = f.pc.ui, f.vs
     title = caption(f, name)
     coarse = name == "cpu" and vs.cpu_coarse
+    overlaid = f.layout.overlaid
     f.pc.w.values[f"view.{name}.caption"] = title
-    top = imgui.get_cursor_pos_y()
-    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
-    if coarse:
-        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), title)
-    else:
-        imgui.text(title)
-    imgui.pop_text_wrap_pos()
-    gap = imgui.get_style().item_spacing.y
-    spare = top + caption_h + gap - imgui.get_cursor_pos_y()  # under a shorter caption
-    if spare > gap:
-        imgui.dummy(imgui.ImVec2(iw, spare - gap))
+    if not overlaid:
+        top = imgui.get_cursor_pos_y()
+        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+        if coarse:
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), title)
+        else:
+            imgui.text(title)
+        imgui.pop_text_wrap_pos()
+        gap = imgui.get_style().item_spacing.y
+        spare = top + caption_h + gap - imgui.get_cursor_pos_y()  # under a shorter caption
+        if spare > gap:
+            imgui.dummy(imgui.ImVec2(iw, spare - gap))
     pos = imgui.get_cursor_screen_pos()
     p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
     ov = vs.overlays
     gizmo_here = _gizmo_view(f, name, p0, p1)
     aiming = ov.aim(f, name, pos, (iw, ih))  # a spot's aim point held: f.scene follows
+    split = name == "gpu" and ui.ab_split and f.original is not None
+    if split and not aiming:
+        aiming = ov.ab.press(f, pos, (iw, ih))  # the A/B divider held
     if aiming or (gizmo_here and (ov.over or ov.gizmo_using)):
         # the gizmo takes the press: no orbit button under it (ImGuizmo starts a drag only
         # where no imgui item is hovered)
         imgui.dummy(imgui.ImVec2(iw, ih))
     else:
+        if overlaid:  # the buttons drawn over the picture (corner_buttons) take the clicks
+            imgui.set_next_item_allow_overlap()
         imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
         if imgui.is_item_activated():
             picked = ov.pick(f, name, pos, (iw, ih), imgui.get_io().mouse_pos)
             ov.picked = picked is not None  # this press selects a light: it does not orbit
             if ov.picked:
                 ui.selected_light = picked
+        if imgui.is_item_hovered() and imgui.is_mouse_double_clicked(0):
+            f.actions.append(("big", name))  # the view fills the window, or comes back
         view_input(f, name, pos, iw, ih)
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     f.pc.w.rects[f"view.{name}"] = (mn.x, mn.y, mx.x, mx.y)
@@ -239,26 +301,44 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             overlay = ui.tr("computing")
         else:
             status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
+    if split and has_image:  # the lesson's own Scene right of the divider
+        ov.ab.draw(f, dl, pos, (iw, ih))
     f.scene = ov.draw(f, name, dl, pos, (iw, ih))  # over the picture, never in it
     if gizmo_here:
         f.scene = ov.grab(f, name, dl, pos, (iw, ih))
     p = ui.inspected
     if p is not None:  # the same pixel in every view: where the inspector reads
         mark_pixel(f, dl, pos, iw, ih, p, p.view == name)
+    line = imgui.get_text_line_height()
+    label_y = pos.y
+    if overlaid:  # the caption over the picture's top left corner
+        colour = (1.0, 0.8, 0.4, 1.0) if coarse else (1.0, 1.0, 1.0, 1.0)
+        label(dl, pos.x, pos.y, title, colour)
+        label_y = pos.y + line + 8
     if overlay:
-        pad = 4
-        dl.add_rect_filled(imgui.ImVec2(pos.x, pos.y),
-                           imgui.ImVec2(pos.x + imgui.calc_text_size(overlay).x + 2 * pad,
-                                        pos.y + imgui.get_text_line_height() + 2 * pad),
-                           imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
-        dl.add_text(imgui.ImVec2(pos.x + pad, pos.y + pad),
-                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)), overlay)
-    if name == "diff":
+        label(dl, pos.x, label_y, overlay, (1.0, 0.85, 0.3, 1.0))
+    if overlaid:  # the status (and the difference's scale) over its bottom
+        if name == "diff":
+            diff_legend_over(f, dl, pos, iw, ih)
+        elif status:
+            label(dl, pos.x, pos.y + ih - line - 8, status, (0.75, 0.75, 0.75, 1.0))
+    elif name == "diff":
         diff_scale(f, iw)
     else:
         imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(status or " ")
         imgui.pop_text_wrap_pos()
+
+
+def label(dl, x: float, y: float, text: str, colour) -> None:
+    """A line of text on a dark box, over a picture."""
+    pad = 4
+    dl.add_rect_filled(imgui.ImVec2(x, y),
+                       imgui.ImVec2(x + imgui.calc_text_size(text).x + 2 * pad,
+                                    y + imgui.get_text_line_height() + 2 * pad),
+                       imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
+    dl.add_text(imgui.ImVec2(x + pad, y + pad), imgui.get_color_u32(imgui.ImVec4(*colour)),
+                text)
 
 
 def _gizmo_view(f: ViewsFrame, name: str, p0, p1) -> bool:
@@ -345,3 +425,20 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
         if abs(io.mouse_pos.x - sx) + abs(io.mouse_pos.y - sy) < 3 and ui.hover:
             ui.pinned = Pixel(ui.hover.view, ui.hover.x, ui.hover.y)
         ui.drag_start = None
+
+
+def diff_legend_over(f: ViewsFrame, dl, pos, iw: float, ih: float) -> None:
+    """The difference's scale drawn over the bottom of its picture (presentation, the big
+    picture): the same bar and words as under it in the normal layout."""
+    line = imgui.get_text_line_height()
+    h = 8.0 + 2 * line + 16
+    y = pos.y + ih - h
+    dl.add_rect_filled(imgui.ImVec2(pos.x, y), imgui.ImVec2(pos.x + iw, pos.y + ih),
+                       imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
+    keep = imgui.get_cursor_screen_pos()
+    imgui.set_cursor_screen_pos(imgui.ImVec2(pos.x + 6, y + 4))
+    imgui.begin_group()
+    diff_scale(f, iw - 12)
+    imgui.end_group()
+    imgui.set_cursor_screen_pos(keep)
+    imgui.dummy(imgui.ImVec2(0, 0))  # imgui asks for an item after a cursor moved back
