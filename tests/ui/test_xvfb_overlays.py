@@ -42,9 +42,12 @@ SCRIPT = textwrap.dedent(r"""
         return x0 + g.aim[0] * (x1 - x0) / rw, y0 + g.aim[1] * (y1 - y0) / rh
 
     def lit_centre():  # where the floor's lit disc is in the gpu view (a window shot)
-        # the pointer off the views first: the inspector's ring follows it
+        # the pointer off the views first, and no inspected pixel: its ring stays where
+        # the pointer last was over a view
         subprocess.run(xdo + ["mousemove", "--window", wid, "600", "700"], check=True)
-        pump(3)
+        pump(2)
+        app.ui.hover = app.ui.pinned = None
+        pump(2)
         future = app.screenshot("window")
         pump(3)
         rgba = read_png(future.result(timeout=30))[0]
@@ -136,4 +139,4 @@ def test_dragging_the_spots_glyph_moves_the_cone_the_cpu_follows_and_ctrl_z_rest
     assert n0 > 500 and n1 > 500
     assert ax - bx > 20 and ay - by > 5, log
     assert log["undone"] and log["cpu_back"], log
-    assert abs(ux - bx) < 0.5 and abs(uy - by) < 0.5 and abs(n2 - n0) <= 5, log
+    assert abs(ux - bx) < 0.5 and abs(uy - by) < 0.5 and abs(n2 - n0) <= 2, log
