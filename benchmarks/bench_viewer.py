@@ -36,6 +36,11 @@ warm-up frames (TECH-NOTES: GL timer queries are useless on llvmpipe). Measured:
                     attempt's, on the exercise thread
   slider -> exercise  from a light change until the panel shows the error for it
 
+`--overlays` adds interleaved rounds (overlays off, then the lights' glyphs and the
+wireframe on over the gpu and cpu views, `--rounds` times): the drag frame and the forced
+redraw with and without them, medians of each, in one process (a ratio survives a shared
+machine's load; absolute numbers do not).
+
 `--panels` opens more panels than the lesson does, or closes one (`-name`): e.g.
 `stats,-inspector` shows the statistics panel (its live error and frame-time plot) in a
 column of its own, not as a hidden tab, to measure what it costs each frame.
@@ -72,7 +77,9 @@ def frame(app, force: bool = False) -> float:
     app.views.ready.clear()
     app.step(force=force)
     seconds = time.perf_counter() - t0
-    app.wait_for_work(1.0 / 60.0 - seconds)
+    wait = app.views.wait_seconds(1.0 / 60.0 - seconds)  # as ViewerApp.run waits
+    if wait > 0:
+        app.views.ready.wait(wait)
     return seconds
 
 
@@ -115,6 +122,46 @@ def orbit_latencies(app, trials: int, settle) -> tuple[list[float], list[float]]
     return latencies, renders
 
 
+def overlay_rounds(app, frames: int, rounds: int) -> dict:
+    """Drag frames (a light's colour moving: the glyphs follow the light) and forced
+    redraws, `rounds` times overlays off then on, `frames` of each."""
+    ui = app.ui
+    bare = {v: set(s) for v, s in ui.overlays.items()}
+    shown = dict(bare, gpu={"lights", "wire"}, cpu={"lights", "wire"})
+    out = {(n, on): [] for n in ("drag frame", "full redraw") for on in (False, True)}
+    base = app.session.scene
+    light = base.lights[0]
+    k = 0
+    for _ in range(rounds):
+        for on in (False, True):
+            ui.overlays = {v: set(s) for v, s in (shown if on else bare).items()}
+            for _ in range(3):  # the layer drawn once, the frame settled
+                frame(app, force=True)
+            for _ in range(frames):
+                k += 1
+                g = 0.5 + 0.5 * ((k % 50) / 50)
+                app.session.scene = replace(base, lights=(replace(
+                    light, diffuse=(g, g, g, 1.0)), *base.lights[1:]))
+                out["drag frame", on].append(frame(app))
+            out["full redraw", on] += [frame(app, force=True) for _ in range(frames)]
+    ui.overlays = bare
+    app.session.scene = base
+    return out
+
+
+def print_rounds(rounds: dict) -> None:
+    print()
+    print("interleaved rounds (same process): overlays off / lights' glyphs + wireframe on")
+    print(f"{'':28s}{'median':>10s}{'p90':>10s}{'max':>10s}")
+    for name in ("drag frame", "full redraw"):
+        off, on = rounds[name, False], rounds[name, True]
+        print(f"{name + ', off':28s}{ms(statistics.median(off)):>10s}"
+              f"{ms(pct(off, 0.9)):>10s}{ms(max(off)):>10s}")
+        print(f"{name + ', on':28s}{ms(statistics.median(on)):>10s}"
+              f"{ms(pct(on, 0.9)):>10s}{ms(max(on)):>10s}"
+              f"   on/off {statistics.median(on) / statistics.median(off):.2f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=120)
@@ -130,6 +177,12 @@ def main(argv: list[str] | None = None) -> int:
                              "not a headless one: its swap copies the frame to the screen")
     parser.add_argument("--fullscreen", action="store_true",
                         help="with --x11: F11, the window fills the screen")
+    parser.add_argument("--overlays", action="store_true",
+                        help="also: drag frames and redraws with the lights' glyphs and the "
+                             "wireframe on, interleaved with rounds without them")
+    parser.add_argument("--rounds", type=int, default=6, help="with --overlays")
+    parser.add_argument("--overlays-only", action="store_true",
+                        help="with --overlays: only the interleaved rounds (no latencies)")
     parser.add_argument("--both", action="store_true",
                         help="this run, then 1920x1080 in presentation mode in a process of "
                              "its own (one headless viewer per process)")
@@ -187,6 +240,10 @@ def main(argv: list[str] | None = None) -> int:
               + ("" if "stats" not in app.ui.open_panels else
                  f" (statistics panel {'drawn' if drawn else 'a hidden tab'})"))
 
+        if args.overlays_only:
+            rounds = overlay_rounds(app, args.frames // 2, args.rounds)
+            print_rounds(rounds)
+            return 0
         # Idle: nothing changes; the viewer skips such frames, so also force full redraws
         idle = [frame(app) for _ in range(args.frames)]
         redraw = [frame(app, force=True) for _ in range(args.frames)]
@@ -240,6 +297,7 @@ def main(argv: list[str] | None = None) -> int:
                     frame(app)
                 judged.append(time.perf_counter() - t0)
         cpu_shade = app.views.cpu.shown.frame.seconds
+        rounds = overlay_rounds(app, args.frames // 2, args.rounds) if args.overlays else None
     finally:
         app.close()
 
@@ -259,6 +317,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'coarse cpu render (worker)':28s}{ms(statistics.median(coarse_render)):>10s}")
     print(f"{'gpu view draw alone':28s}{ms(gpu_draw):>10s}")
     print(f"{'cpu render (last, worker)':28s}{ms(cpu_shade):>10s}")
+    if rounds is not None:
+        print_rounds(rounds)
     ok_frame = statistics.median(drag) <= 0.016
     ok_cpu = statistics.median(slider) <= 0.100
     print()
