@@ -3,10 +3,11 @@ needed; the PNG carries its scene, so `render out.png` and the viewer open it ag
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
-from .analysis.reference import reference_image
+from .analysis.reference import kept_renderer, reference_image
 from .cli_common import (
     RENDERERS,
     UsageError,
@@ -39,18 +40,26 @@ def cmd_render(args) -> int:
         t0 = time.perf_counter()
         rgba8 = reference_image(lesson, args.renderer, size)
         seconds, what = time.perf_counter() - t0, f"{len(lesson.variants)} variants"
+        used = _used(kept_renderer(args.renderer)) if args.verbose else None  # what drew it
     else:
         renderer = make_renderer(args.renderer)
         try:
             frame = renderer.render(scene, size)
+            used = _used(renderer) if args.verbose else None
         finally:
             renderer.close()
         rgba8, seconds, what = frame.rgba8, frame.seconds, "the lesson's scene"
+    if used is not None:  # which OpenGL context drew it (app/gpu/context.py, fixed/context.py)
+        print(f"argitasuna: {args.renderer} renderer: {used}", file=sys.stderr)
     write_scene_png(out, rgba8, scene, {"argitasuna-renderer": args.renderer},
                     overwrite=args.force)
     w, h = size
     say(f"{shown(out)}: {what}, {w}x{h} each, {args.renderer}, {seconds * 1000:.1f} ms")
     return 0
+
+
+def _used(renderer) -> str:
+    return getattr(renderer, "gl_context", "no OpenGL context (numpy)")
 
 
 def register(sub) -> None:
@@ -63,4 +72,7 @@ def register(sub) -> None:
     p.add_argument("--variants", action="store_true",
                    help="all the lesson's variants side by side (its reference picture)")
     add_variant_argument(p)
+    p.add_argument("--verbose", action="store_true",
+                   help="say which OpenGL context drew it (EGL, GLX, WGL, CGL, a hidden "
+                   "window), on stderr")
     p.set_defaults(func=cmd_render)

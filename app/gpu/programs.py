@@ -58,14 +58,15 @@ def load(name: str, _seen: tuple[str, ...] = ()) -> str:
 
 
 # A frozenset field's elements become PREFIX_ELEMENT symbols.
-_SET_PREFIX = {"lecture_form": "LECTURE"}
+_SET_PREFIX = {"lecture_form": "LECTURE", "attenuation_terms": "ATTENUATION"}
 
 
 def all_defines(features: Features) -> dict[str, int]:
     """Every preprocessor symbol a Features value stands for, made from its fields alone
     (so a new field needs no line here): a true bool `two_side` -> TWO_SIDE; an int
     `n_point` -> N_POINT with its value; a str `shading` -> SHADING_PHONG; an optional str
-    `fog` -> FOG and FOG_EXP2; a set `lecture_form` -> LECTURE_E1, ... ."""
+    `fog` -> FOG and FOG_EXP2; a set `lecture_form` -> LECTURE_E1, ...,
+    `attenuation_terms` -> ATTENUATION_LINEAR, ... ."""
     d: dict[str, int] = {}
     for f in fields(features):
         value, name = getattr(features, f.name), f.name.upper()
@@ -155,6 +156,9 @@ class ProgramCache:
         self._programs: OrderedDict[tuple, moderngl.Program] = OrderedDict()
         self._on_release = on_release
         self.compiles = 0
+        # The last Features asked for and its key: a renderer asks again with the very same
+        # value every frame, and hashing a Features (17 fields) costs more than the draw call.
+        self._last: tuple[Features | None, tuple] = (None, ())
 
     def __len__(self) -> int:
         return len(self._programs)
@@ -163,7 +167,10 @@ class ProgramCache:
         return program_key(features) in self._programs
 
     def get(self, features: Features) -> moderngl.Program:
-        key = program_key(features)
+        last, key = self._last
+        if features is not last:
+            key = program_key(features)
+            self._last = (features, key)
         program = self._programs.get(key)
         if program is None:
             program = compile_program(self.ctx, features)

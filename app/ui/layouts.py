@@ -33,6 +33,7 @@ from .views import Layout, layout
 
 PRESENTATION_COVER = 0.80  # the pictures' share of the window in presentation
 MIN_STRIP_LINES = 2.3  # the formula and lesson strip: at least this many lines of text
+OPEN_STRIP_LINES = 9.0  # ...and this many while the lesson's exercise box is open in it
 MAX_VIEWS_PRESENTED = 3  # presentation shows the first three views on (fixed steps aside)
 MAX_SCREEN_RENDER = 2048  # "render at screen resolution": at most this many pixels a side
 PIXEL_LESSON = 64  # a lesson this small (03's 32x32) is about its pixels: shown enlarged
@@ -77,8 +78,11 @@ def _render_size(image, lesson_size, screen: bool) -> tuple[int, int]:
 
 
 def arrange(width: float, height: float, top: float, views: list[str], lesson_size,
-            ui, text_line: float = 17.0, frame_height: float = 19.0) -> Layout:
-    """The layout for the window, the views on screen and the UI's mode."""
+            ui, text_line: float = 17.0, frame_height: float = 19.0,
+            strip_lines: float = MIN_STRIP_LINES) -> Layout:
+    """The layout for the window, the views on screen and the UI's mode. `strip_lines`:
+    what presentation's strip keeps for the formula and the lesson (OPEN_STRIP_LINES while
+    an exercise box is open there: the pictures give up some of their 80 %)."""
     aspect = lesson_size[0] / lesson_size[1] if lesson_size and lesson_size[1] else 1.0
     screen = screen_resolution(ui, lesson_size)
     n = max(len(views), 1)
@@ -86,7 +90,7 @@ def arrange(width: float, height: float, top: float, views: list[str], lesson_si
         return big_picture(width, height, top, aspect, lesson_size, screen, text_line)
     if ui.presentation and screen:
         return presentation(width, height, top, n, aspect, lesson_size, screen, text_line,
-                            frame_height, folded=ui.panels_folded)
+                            frame_height, folded=ui.panels_folded, strip_lines=strip_lines)
     if ui.presentation:  # a pixel lesson, or screen resolution turned off: the pictures
         # keep the lesson's shape, arranged as large as they go (views.layout)
         return layout(width, height, top, n, aspect, True, text_line, frame_height,
@@ -114,7 +118,8 @@ def big_picture(width, height, top, aspect, lesson_size, screen, text_line) -> L
 
 
 def presentation(width, height, top, n, aspect, lesson_size, screen, text_line,
-                 frame_height, folded: bool = True) -> Layout:
+                 frame_height, folded: bool = True,
+                 strip_lines: float = MIN_STRIP_LINES) -> Layout:
     """The views in one row across the width (less the edit column when Tab unfolds it),
     the formula and the lesson in a strip under them. At screen resolution each picture
     takes its place's shape and the row is as tall as PRESENTATION_COVER of the window
@@ -122,7 +127,7 @@ def presentation(width, height, top, n, aspect, lesson_size, screen, text_line,
     left_w = 0.0 if folded else min(max(width * 0.24, 260.0), 520.0)
     area_w = max(width - left_w, 100.0)
     area_h = max(height - top, 50.0)
-    strip_min = MIN_STRIP_LINES * text_line + 2 * PAD
+    strip_min = strip_lines * text_line + 2 * PAD
     row_w = area_w - PAD * (n + 1)
     img_w = float(int(max(row_w / n, 32.0)))
     if screen:

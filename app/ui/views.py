@@ -19,10 +19,16 @@ import time
 import traceback
 from dataclasses import dataclass, replace
 
+import moderngl
 import numpy as np
 
+from ..contexts import NoContextError
 from ..core.frame import Frame
 from ..core.model import Camera, Scene
+from ..cpu.pipeline import CpuRenderer
+from ..cpu.worker import ProcessCpuRenderer
+from ..fixed.glcode import build_calls
+from ..gpu.renderer import GpuRenderer
 
 # --- The camera: orbit and zoom about the target -------------------------------------------
 
@@ -112,6 +118,9 @@ class RenderWorker:
         self._closed = False
         self.renderer = None
         self.error: str | None = None
+        # no OpenGL context for this renderer on this machine: its one sentence (the view
+        # shows it in its place; app/contexts.py), said without a traceback
+        self.unavailable: str | None = None
         self.thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self.thread.start()
 
@@ -199,6 +208,8 @@ class RenderWorker:
         if self.renderer is not None:
             try:
                 frame = self.renderer.render(scene, size)
+            except NoContextError as e:
+                error = self.unavailable = str(e)
             except Exception as e:  # noqa: BLE001
                 error = f"{type(e).__name__}: {e}"
                 traceback.print_exc()
@@ -223,7 +234,6 @@ class RenderWorker:
 def make_cpu_renderer():
     """The cpu reference: its geometry pass is kept, so light, material and fog edits
     only re-shade."""
-    from ..cpu.pipeline import CpuRenderer  # noqa: PLC0415
 
     return CpuRenderer()
 
@@ -231,13 +241,13 @@ def make_cpu_renderer():
 def make_coarse_cpu_renderer():
     """The cpu reference for the coarse frames while the camera orbits, in a process of its
     own (app/cpu/worker.py says why)."""
-    from ..cpu.worker import ProcessCpuRenderer  # noqa: PLC0415
 
     return ProcessCpuRenderer()
 
 
 def make_fixed_renderer():
-    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415
+    # PyOpenGL binds EGL or GLX when first imported: after the viewer chose its window
+    from ..fixed.renderer import FixedRenderer  # noqa: PLC0415  (GL binding: see above)
 
     return FixedRenderer()
 
@@ -249,8 +259,6 @@ def fixed_notes(scene: Scene) -> list[str]:
     """Why Mesa's fixed function cannot draw `scene` as the others do (string keys for
     i18n, the lecture-form ones as "fixed_lecture:E1,E2"); empty when it can."""
     try:
-        from ..fixed.glcode import build_calls  # noqa: PLC0415
-
         info = build_calls(scene).info
     except Exception as e:  # noqa: BLE001
         return [f"error:{type(e).__name__}: {e}"]
@@ -372,8 +380,6 @@ class ImageTexture:
         self.has_image = False
 
     def _make(self, size):
-        import moderngl  # noqa: PLC0415
-
         texture = self.ctx.texture(size, 4)
         texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
         # Shown opaque, as a window shows its framebuffer: after blending the stored alpha
@@ -408,8 +414,6 @@ class GpuView:
         self.renderer = None
         self.error: str | None = None
         try:
-            from ..gpu.renderer import GpuRenderer  # noqa: PLC0415
-
             self.renderer = GpuRenderer(ctx)
         except Exception as e:  # noqa: BLE001  (the view says so; the others go on)
             self.error = f"{type(e).__name__}: {e}"
@@ -427,7 +431,6 @@ class GpuView:
             return
         self.release(self.retired)
         self.size = size
-        import moderngl  # noqa: PLC0415
 
         self.texture = self.ctx.texture(size, 4)
         self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)

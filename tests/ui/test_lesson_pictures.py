@@ -24,6 +24,10 @@ def _open(app, lesson) -> None:
     app.ui.open_panels.add("lesson")
     for _ in range(3):
         app.step(force=True)
+    if lesson.exercises and not app.views.exercise.folded:
+        click(app, "exercise.header")  # the exercise box folded: the pictures in sight
+        for _ in range(2):
+            app.step(force=True)
 
 
 @pytest.mark.parametrize("lesson", [le for le in LESSONS if le.variants],
@@ -71,7 +75,7 @@ def test_every_label_the_panels_write_has_its_glyphs_in_the_ui_font(app):
     label and the inspector's rows showed a missing-glyph box)."""
     from app.ui.formulas import ASCII_FALLBACK  # noqa: PLC0415
 
-    font = app.font
+    font = app.gui.font
     labels = [v.label for le in LESSONS for v in le.variants] + \
              [v.label_en for le in LESSONS for v in le.variants] + list(ASCII_FALLBACK)
     missing = {ch for text in labels for ch in text if not font.is_glyph_in_font(ord(ch))}

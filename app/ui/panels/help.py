@@ -1,6 +1,9 @@
 """F1: the shortcuts and mouse gestures, in the UI's language, in a window over the others.
 
-    draw(pc, (width, height))   while ui.show_help; Close, F1 or Escape hides it
+    draw(pc, (width, height), about)   while ui.show_help; Close, F1 or Escape hides it
+
+`about`: (what, which) lines under the shortcuts: the version, and which OpenGL context
+each view draws with (EGL, GLX, WGL, CGL, a hidden window), or why it has none.
 """
 
 from __future__ import annotations
@@ -28,21 +31,31 @@ def rows(tr) -> list[tuple[str, str]]:
     return actions.help_rows(tr) + [(tr(g), tr(d)) for g, d in MOUSE]
 
 
-def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]]) -> None:
+def _table(pc: PanelContext, wid: str, lines: list[tuple[str, str]],
+           wrap_first: bool = False) -> None:
+    """Two columns; `wrap_first`: the first one wraps too, in 40 % of the width (a long
+    gesture would push what it does to a narrow strip at the right)."""
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
     if imgui.begin_table(wid, 2, flags):
-        imgui.table_setup_column("a", imgui.TableColumnFlags_.width_fixed)
-        imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch)
+        if wrap_first:
+            imgui.table_setup_column("a", imgui.TableColumnFlags_.width_stretch, 0.4)
+            imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch, 0.6)
+        else:
+            imgui.table_setup_column("a", imgui.TableColumnFlags_.width_fixed)
+            imgui.table_setup_column("b", imgui.TableColumnFlags_.width_stretch)
         for a, b in lines:
             imgui.table_next_row()
             imgui.table_next_column()
-            imgui.text_colored(imgui.ImVec4(1.0, 0.85, 0.4, 1.0), a)
+            imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.85, 0.4, 1.0))
+            (imgui.text_wrapped if wrap_first else imgui.text)(a)  # a fixed column: no wrap
+            imgui.pop_style_color()
             imgui.table_next_column()
             imgui.text_wrapped(b)
         imgui.end_table()
 
 
-def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
+def draw(pc: PanelContext, window_size: tuple[float, float],
+         about: list[tuple[str, str]] | None = None) -> None:
     ui, tr = pc.ui, pc.tr
     if not ui.show_help:
         return
@@ -69,7 +82,11 @@ def draw(pc: PanelContext, window_size: tuple[float, float]) -> None:
         imgui.separator_text(tr("help_keys"))
         _table(pc, "help.keys", lines[:len(KEYS)])
         imgui.separator_text(tr("help_mouse"))
-        _table(pc, "help.mouse", lines[len(KEYS):])
+        _table(pc, "help.mouse", lines[len(KEYS):], wrap_first=True)
+        if about:
+            imgui.separator_text(tr("help_about"))
+            _table(pc, "help.about", about)
+            pc.w.values["help.about"] = list(about)
     imgui.end()
     if not still_open:
         ui.show_help = False

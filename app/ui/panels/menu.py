@@ -16,6 +16,7 @@ from imgui_bundle import imgui
 from .. import actions as table
 from .. import view_actions
 from ..state import EDIT_PANELS, INFO_PANELS, VIEWS, PanelContext
+from .exercise_box import overview_menu
 from .lesson import lesson_title
 
 
@@ -26,8 +27,8 @@ def item(pc: PanelContext, out: list, name: str, selected: bool = False) -> None
         out.append((name,))
 
 
-def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None
-         ) -> tuple[float, list[tuple]]:
+def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | None = None,
+         exercises=None) -> tuple[float, list[tuple]]:
     ui = pc.ui
     actions: list[tuple] = []
     if not imgui.begin_main_menu_bar():
@@ -55,13 +56,18 @@ def draw(pc: PanelContext, deck, fullscreen: bool = False, recent: list[str] | N
         imgui.separator()
         item(pc, actions, "quit")
         imgui.end_menu()
-    if imgui.begin_menu(ui.tr("menu_lesson")):
+    lesson_menu = imgui.begin_menu(ui.tr("menu_lesson"))
+    mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    pc.w.rects["menu.lesson"] = (mn.x, mn.y, mx.x, mx.y)
+    if lesson_menu:
         for i, path in enumerate(deck.paths):
             lesson = deck.lessons.get(path)
             name = lesson_title(lesson, ui.lang) if lesson is not None else path.stem
             number = path.stem.split("-", 1)[0]  # the file's own number: 04b sits after 04
             if imgui.menu_item(f"{number}  {name}##lesson{i}", "", i == deck.index)[0]:
                 actions.append(("goto", i))
+        if exercises is not None:  # every exercise: solved, hints used (the exercise box)
+            actions += overview_menu(pc, deck, exercises)
         imgui.separator()
         for name in ("prev", "next", "reset", "undo", "redo"):
             item(pc, actions, name)

@@ -3,7 +3,6 @@
 screenshots, through the same code as `argitasuna sweep` (app.sweep, app.sweep_write).
 
 Hooks (the viewer's, two lines):
-
     Widgets.slider / Widgets.drag, after the imgui call:
         if self.on_context is not None: self.on_context(wid, value, lo, hi)
     ViewerApp, once:      self.widgets.on_context = self.sweep_dialog.context_menu
@@ -22,9 +21,12 @@ import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from imgui_bundle import imgui
+
 from ...core.model import Scene
 from ...sweep import SweepSet, make_sweep, parse_key_path
 from ...sweep_write import export_sweep
+from ..state import tr
 
 FORMATS = ("gif", "png", "webp", "sheet")  # .png: animated PNG; sheet: one PNG contact sheet
 _LIGHT = re.compile(r"light(\d+)\.(spot_exponent|spot_cutoff|constant_attenuation|"
@@ -126,9 +128,7 @@ class SweepDialog:
 
     def context_menu(self, wid: str, value: float, lo: float, hi: float) -> None:
         """Call right after a slider: its right-click menu, with "Sweep this value..."."""
-        from imgui_bundle import imgui  # noqa: PLC0415
 
-        from ..state import tr  # noqa: PLC0415
 
         if wid.startswith("sweep."):  # the dialog's own fields
             return
@@ -153,8 +153,6 @@ class SweepDialog:
         try:
             self.written = self.future.result()
             if say is not None:
-                from ..state import tr  # noqa: PLC0415
-
                 say(tr("sweep_written", self.lang, path=str(self.written)))
             self._close = True
         except Exception as e:  # noqa: BLE001  (the loader's one line, shown in the dialog)
@@ -162,10 +160,6 @@ class SweepDialog:
         self.future = None
 
     def draw(self, w, scene: Scene, ui, lesson=None, say=None) -> None:
-        from imgui_bundle import imgui  # noqa: PLC0415
-
-        from ..state import tr  # noqa: PLC0415
-
         self.lang = ui.lang
         if self._pending is not None:
             wid, value, lo, hi = self._pending

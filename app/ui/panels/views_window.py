@@ -20,6 +20,7 @@ from ...core.model import Scene
 from ..state import VIEWS, PanelContext, Pixel
 from ..views import ORBIT_DEG_PER_PIXEL, heat_color, orbit, zoom
 from . import overlay_menu
+from .lesson import ACTIVE
 from .overlay_view import OVERLAID_VIEWS
 
 SHOT_SIZES: tuple[tuple[int, int], ...] = ((512, 512), (1024, 1024), (1280, 720),
@@ -79,6 +80,11 @@ def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
     return f.scene, f.actions
 
 
+def _same_but_camera(f: ViewsFrame, scene: Scene) -> bool:
+    """The views show `scene` (up to the fitted camera of a presentation picture)."""
+    return replace(f.scene, camera=scene.camera) == scene
+
+
 def panels_button(f: ViewsFrame) -> None:
     ui = f.pc.ui
     label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
@@ -88,10 +94,12 @@ def panels_button(f: ViewsFrame) -> None:
 
 def corner_buttons(f: ViewsFrame, pos, size) -> None:
     """Over the first picture's top right corner, presentation's few buttons (the toolbar
-    is not there): the edit panels (Tab), the overlays; the big picture's way back."""
+    is not there): the lesson's pictures by number (as the digit keys), the edit panels
+    (Tab), the overlays; the big picture's way back."""
     ui = f.pc.ui
     style = imgui.get_style()
-    labels = []
+    variants = f.lesson.variants if (ui.presentation and f.lesson is not None) else ()
+    labels = [str(k + 1) for k in range(len(variants))]
     if ui.big_view is not None:
         labels.append(ui.tr("big_back"))
     if ui.presentation:
@@ -102,6 +110,17 @@ def corner_buttons(f: ViewsFrame, pos, size) -> None:
         + style.item_spacing.x * (len(labels) - 1)
     x0, y0, x1, y1 = f.pc.w.rects.get(f"view.{f.visible[0]}", (0, 0, size.x, 0))
     imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - width - 6, y0 + 6))
+    for k, v in enumerate(variants):  # the lesson strip may have scrolled its buttons away
+        shown = f.scene is v.scene or f.original is not None and _same_but_camera(f, v.scene)
+        if shown:
+            imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(*ACTIVE))
+        if f.pc.w.button(f"views.variant.{k}", str(k + 1)):
+            f.actions.append(("variant", k))
+        if shown:
+            imgui.pop_style_color()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip((v.label_en or v.label) if ui.lang == "en" else v.label)
+        imgui.same_line()
     if ui.big_view is not None:
         if f.pc.w.button("views.big_back", labels[0]):
             f.actions.append("big")
@@ -266,7 +285,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             status = f"{vs.gpu.seconds * 1000:.1f} ms"
         else:
             overlay = ui.tr("unavailable")
-            status = vs.gpu.error or ""
+            status = ui.tr("error_detail").format(error=vs.gpu.error) if vs.gpu.error else ""
     elif name == "cpu":
         if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
             dl.add_image(imgui.ImTextureRef(vs.coarse.tex.glo), p0, p1)
@@ -279,7 +298,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             if not vs.moving:  # the camera rests: the full image is on its way
                 overlay = ui.tr("computing")
         elif r is not None and r.error and r.frame is None:
-            overlay, status = ui.tr("unavailable"), r.error
+            overlay, status = ui.tr("unavailable"), ui.tr("error_detail").format(error=r.error)
         elif not vs.cpu.current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
@@ -292,15 +311,19 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         elif not vs.diff_current(f.scene, f.size):
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
-        if vs.fixed.tex.has_image:
+        if vs.fixed.tex.has_image and not vs.fixed_unavailable:
             dl.add_image(imgui.ImTextureRef(vs.fixed.tex.glo), p0, p1)
         r = vs.fixed.shown
-        if r is not None and r.frame is None and r.error:
-            overlay, status = ui.tr("unavailable"), r.error
+        if vs.fixed_unavailable:  # no context on this machine: its sentence in the view's place
+            unavailable_text(f, dl, p0, p1, vs.fixed_unavailable)
+        elif r is not None and r.frame is None and r.error:
+            overlay, status = ui.tr("unavailable"), ui.tr("error_detail").format(error=r.error)
         elif not vs.fixed.current(f.scene, f.size):
             overlay = ui.tr("computing")
         else:
-            status = f"{r.frame.seconds * 1000:.1f} ms · {r.frame.info.get('fixed_mode', '')}"
+            mode = r.frame.info.get("fixed_mode", "")  # process | worker: where Mesa ran
+            status = f"{r.frame.seconds * 1000:.1f} ms · " + (ui.tr(f"fixed_mode_{mode}")
+                                                               if mode else "")
     if split and has_image:  # the lesson's own Scene right of the divider
         ov.ab.draw(f, dl, pos, (iw, ih))
     f.scene = ov.draw(f, name, dl, pos, (iw, ih))  # over the picture, never in it
@@ -353,6 +376,20 @@ def _gizmo_view(f: ViewsFrame, name: str, p0, p1) -> bool:
         return ov.gizmo_view == name
     # only under the mouse: a picture nobody points at shows the glyphs alone
     return imgui.is_mouse_hovering_rect(p0, p1) and imgui.is_window_hovered()
+
+
+def unavailable_text(f: ViewsFrame, dl, p0, p1, sentence: str) -> None:
+    """Why a view cannot be drawn on this machine (app/contexts.py's sentence), wrapped
+    inside the view's black rectangle and clipped to it."""
+    pad = 8
+    font, size = imgui.get_font(), imgui.get_font_size()
+    wrap, clip = p1.x - p0.x - 2 * pad, imgui.ImVec4(p0.x, p0.y, p1.x, p1.y)
+    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad),
+                imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)),
+                f.pc.ui.tr("unavailable"), wrap, clip)
+    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad + 1.5 * size),
+                imgui.get_color_u32(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), sentence, wrap, clip)
+    f.pc.w.values["view.fixed.unavailable"] = sentence
 
 
 def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
