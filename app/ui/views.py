@@ -315,16 +315,53 @@ class DiffResult:
     scale: int
 
 
+# The difference worth seeing starts at the tolerance: 0 and 1/255 (rounding between two
+# correct renderers) are neutral greys, colour starts at SEEN_FROM/255. A lesson where the
+# gpu and the cpu differ by 1/255 at most (15, 16) shows grey, not a solid magenta area.
+SEEN_FROM = 2
+RAMP_FROM = 0.2  # SEEN_FROM takes the ramp's colour here: already a colour, not near black
+
+
+def diff_t(d, scale: int):
+    """Where a difference of `d`/255 (>= SEEN_FROM) sits on the ramp, for a scale whose top
+    is `scale`/255: RAMP_FROM at SEEN_FROM, 1 at the top."""
+    span = max(scale - SEEN_FROM, 1)
+    return np.clip(RAMP_FROM + (1.0 - RAMP_FROM) * (np.asarray(d, np.float32) - SEEN_FROM)
+                   / span, 0.0, 1.0)
+
+
+def diff_colors(d: np.ndarray, base: np.ndarray, scale: int) -> np.ndarray:
+    """(H, W, 3) uint8: the difference view's colour scale, decided here only (the view,
+    its screenshot, anything that marks where an error is). `d`: (H, W) differences in
+    1/255; `base`: (H, W, >=3) the picture whose shape shows where nothing differs.
+    0: the picture's luminance, dim grey; 1: a lighter neutral grey over it; from
+    SEEN_FROM: the ramp, RAMP_FROM at SEEN_FROM to its top at `scale`."""
+    lum = base[..., :3].astype(np.float32).mean(axis=2)
+    grey0 = lum * 0.3
+    grey1 = 70.0 + lum * 0.15  # rounding: seen, neutral, brighter than any dim grey
+    heat = _LUT[(diff_t(d, scale) * 255).astype(np.uint8)].astype(np.float32)
+    grey = np.where(d == 0, grey0, grey1)[..., None].repeat(3, axis=2)
+    return np.where((d >= SEEN_FROM)[..., None], heat, grey).astype(np.uint8)
+
+
+def legend_colors(scale: int) -> tuple[tuple, tuple, list[tuple[float, tuple]]]:
+    """The legend's colours, from diff_colors' rule: the grey of 0 and of 1 over a black
+    picture, and the ramp as (t along the ramp's part of the bar, colour) stops."""
+    g0, g1 = (0.0, 0.0, 0.0), (70 / 255.0,) * 3
+    stops = []
+    for k in range(9):
+        v = SEEN_FROM + (scale - SEEN_FROM) * k / 8
+        stops.append((k / 8, heat_color(float(diff_t(v, scale)))))
+    return g0, g1, stops
+
+
 def diff_heatmap(a: np.ndarray, b: np.ndarray, scale: int | None = None) -> DiffResult:
-    """|a - b| of two RGBA8 images. Pixels that agree exactly show `b` as dim grey, so the
-    shape stays readable; the others take the ramp's colour at diff / scale."""
+    """|a - b| of two RGBA8 images, coloured by `diff_colors` (0 and 1/255 grey, colour
+    from the tolerance up) at a top of `scale` (nice_scale of the largest difference)."""
     d = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
     mx = int(d.max()) if d.size else 0
     scale = scale or nice_scale(mx)
-    t = np.clip(d.astype(np.float32) / scale, 0.0, 1.0)
-    heat = _LUT[(t * 255).astype(np.uint8)]
-    grey = (b[..., :3].astype(np.float32).mean(axis=2) * 0.3).astype(np.uint8)
-    rgb = np.where((d == 0)[..., None], grey[..., None].repeat(3, axis=2), heat)
+    rgb = diff_colors(d, b, scale)
     out = np.concatenate([rgb, np.full(d.shape + (1,), 255, np.uint8)], axis=2)
     share = float((d > 2).mean() * 100.0) if d.size else 0.0
     return DiffResult(out, d, mx, share, scale)
@@ -511,9 +548,9 @@ NARROW = 1000.0  # below this window width the edit column gets narrower than 30
 
 def _chrome(text_line: float, frame_height: float, pad: float) -> float:
     """Around the images: the window's title bar and the screenshot toolbar, each view's
-    title above it, and below it the status line (the difference view: its scale bar and
-    two lines of numbers), plus the window's padding."""
-    return 2.0 * frame_height + 4.0 * text_line + 8.0 + 3 * pad
+    title above it, and below it the status line (the difference view: its scale bar, its
+    numbers, what its greys mean, the largest difference), plus the window's padding."""
+    return 2.0 * frame_height + 5.0 * text_line + 8.0 + 3 * pad
 
 
 def _images(area_w: float, max_h: float, n: int, aspect: float, pad: float,

@@ -55,6 +55,7 @@ def test_heat_map_is_grey_where_equal_and_scaled_where_not():
     d = diff_heatmap(a, b)
     assert d.max == 10 and d.scale == 16 and d.share_over_2 == pytest.approx(100 / 16)
     assert tuple(d.rgba8[0, 0, :3]) != tuple(d.rgba8[1, 1, :3])
+    assert len(set(d.rgba8[0, 0, :3])) > 1  # a colour: over the tolerance
     assert [nice_scale(m) for m in (0, 3, 5, 100, 255)] == [4, 4, 8, 128, 255]
 
 

@@ -32,4 +32,8 @@ STRINGS: dict[str, str] = {
     "help_ui_scale": "larger / smaller text (remembered); Ctrl+0: normal",
     "ui_scale_now": "Text scale: {scale}",
     "cpu_coarse_edit": "coarse (the full frame is coming)",
+    "diff_legend": "0–1/255 greys (rounding) · colour ≥ {seen}/255",
+    "diff_legend_help": (
+        "0 and 1/255: greys (the rounding between two correct renderers); "
+        "colour from {seen}/255 up (the tolerance): a difference worth seeing"),
 }

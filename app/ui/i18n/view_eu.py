@@ -34,4 +34,8 @@ STRINGS: dict[str, str] = {
     "help_ui_scale": "testua handiagoa / txikiagoa (gogoratzen da); Ctrl+0: arrunta",
     "ui_scale_now": "Testuaren eskala: {scale}",
     "cpu_coarse_edit": "zakarra (osoa kalkulatzen)",
+    "diff_legend": "0–1/255 grisak (biribiltzea) · kolorea ≥ {seen}/255",
+    "diff_legend_help": (
+        "0 eta 1/255: grisak (bi errendatzaile zuzenen arteko biribiltzea); "
+        "kolorea {seen}/255-etik aurrera (tolerantzia): ikustea merezi duen aldea"),
 }

@@ -18,7 +18,7 @@ from imgui_bundle import imgui
 
 from ...core.model import Scene
 from ..state import VIEWS, PanelContext, Pixel
-from ..views import ORBIT_DEG_PER_PIXEL, heat_color, orbit, zoom
+from ..views import ORBIT_DEG_PER_PIXEL, SEEN_FROM, legend_colors, orbit, zoom
 from . import overlay_menu
 from .lesson import ACTIVE
 from .overlay_view import OVERLAID_VIEWS
@@ -402,36 +402,53 @@ def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
 
 
 def diff_scale(f: ViewsFrame, iw: float) -> None:
-    """The heat map's scale: the ramp from 0 to its top, in 1/255, and the numbers."""
+    """The heat map's legend, from the colour scale's own rule (views.diff_colors): the two
+    greys of 0 and 1/255, then the ramp from 2/255 to the scale's top; under it what the
+    greys mean, and the numbers."""
     ui, vs = f.pc.ui, f.vs
     scale = vs.diff.scale if vs.diff is not None else 4
     pos = imgui.get_cursor_screen_pos()
     dl = imgui.get_window_draw_list()
     bar_h = 8.0
-    stops = 8
-    for k in range(stops):
-        a, b = k / stops, (k + 1) / stops
-        ca = imgui.get_color_u32(imgui.ImVec4(*heat_color(a), 1.0))
-        cb = imgui.get_color_u32(imgui.ImVec4(*heat_color(b), 1.0))
-        dl.add_rect_filled_multi_color(imgui.ImVec2(pos.x + a * iw, pos.y),
-                                       imgui.ImVec2(pos.x + b * iw, pos.y + bar_h),
-                                       ca, cb, cb, ca)
+    g0, g1, stops = legend_colors(scale)
+    cell = max(min(iw * 0.08, 28.0), 10.0)  # each grey's patch
+    ramp_x, ramp_w = pos.x + 2 * cell + 4, iw - 2 * cell - 4
+
+    def col(rgb):
+        return imgui.get_color_u32(imgui.ImVec4(*rgb, 1.0))
+
+    for k, g in enumerate((g0, g1)):
+        x = pos.x + k * cell
+        dl.add_rect_filled(imgui.ImVec2(x, pos.y), imgui.ImVec2(x + cell - 1, pos.y + bar_h),
+                           col(g))
+        dl.add_rect(imgui.ImVec2(x, pos.y), imgui.ImVec2(x + cell - 1, pos.y + bar_h),
+                    col((0.45, 0.45, 0.45)))
+    for (a, ca), (b, cb) in zip(stops, stops[1:], strict=False):
+        dl.add_rect_filled_multi_color(imgui.ImVec2(ramp_x + a * ramp_w, pos.y),
+                                       imgui.ImVec2(ramp_x + b * ramp_w, pos.y + bar_h),
+                                       col(ca), col(cb), col(cb), col(ca))
     imgui.dummy(imgui.ImVec2(iw, bar_h))
-    # the numbers under the bar: 0, the middle and the top of the scale
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(ui.tr("diff_legend_help", seen=SEEN_FROM))
+    # the numbers under the bar: 0 and 1 under the greys, 2, the middle and the top
     y = imgui.get_cursor_screen_pos().y
-    col = imgui.get_color_u32(imgui.Col_.text_disabled)
-    for t, label in ((0.0, "0"), (0.5, f"{scale // 2}"), (1.0, f"{scale}/255")):
-        tw = imgui.calc_text_size(label).x
-        x = min(max(pos.x + t * iw - tw / 2, pos.x), pos.x + iw - tw)
-        dl.add_text(imgui.ImVec2(x, y), col, label)
+    grey = imgui.get_color_u32(imgui.Col_.text_disabled)
+    marks = [(pos.x + cell / 2, "0"), (pos.x + 1.5 * cell, "1"), (ramp_x, str(SEEN_FROM)),
+             (ramp_x + ramp_w / 2, f"{(SEEN_FROM + scale) // 2}"),
+             (ramp_x + ramp_w, f"{scale}/255")]
+    for x, text in marks:
+        tw = imgui.calc_text_size(text).x
+        x = min(max(x - tw / 2, pos.x), pos.x + iw - tw)
+        dl.add_text(imgui.ImVec2(x, y), grey, text)
     imgui.dummy(imgui.ImVec2(iw, imgui.get_text_line_height()))
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+    imgui.text_disabled(ui.tr("diff_legend", seen=SEEN_FROM))
     if vs.diff is not None and vs.diff_current(f.scene, f.size):
-        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(ui.tr("diff_max", max=vs.diff.max,
                                   share=f"{vs.diff.share_over_2:.2f}"))
-        imgui.pop_text_wrap_pos()
     else:
         imgui.text_disabled(" ")
+    imgui.pop_text_wrap_pos()
 
 
 def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
@@ -468,7 +485,7 @@ def diff_legend_over(f: ViewsFrame, dl, pos, iw: float, ih: float) -> None:
     """The difference's scale drawn over the bottom of its picture (presentation, the big
     picture): the same bar and words as under it in the normal layout."""
     line = imgui.get_text_line_height()
-    h = 8.0 + 2 * line + 16
+    h = 8.0 + 3 * line + 20
     y = pos.y + ih - h
     dl.add_rect_filled(imgui.ImVec2(pos.x, y), imgui.ImVec2(pos.x + iw, pos.y + ih),
                        imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
