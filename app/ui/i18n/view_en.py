@@ -36,4 +36,7 @@ STRINGS: dict[str, str] = {
     "diff_legend_help": (
         "0 and 1/255: greys (the rounding between two correct renderers); "
         "colour from {seen}/255 up (the tolerance): a difference worth seeing"),
+    "insp_row_from_top": "{row}: the row counted from the top (the image's)",
+    "insp_y_up": "From here on y goes up, as in the lecture's scanline (y_s = {y_s}); the "
+                 "header's row counts from the top.",
 }

@@ -38,4 +38,7 @@ STRINGS: dict[str, str] = {
     "diff_legend_help": (
         "0 eta 1/255: grisak (bi errendatzaile zuzenen arteko biribiltzea); "
         "kolorea {seen}/255-etik aurrera (tolerantzia): ikustea merezi duen aldea"),
+    "insp_row_from_top": "{row}: errenkada goitik zenbatuta (irudiarena)",
+    "insp_y_up": "Hemendik behera y gorantz doa, apunteetako ekorketa-lerroan bezala "
+                 "(y_s = {y_s}); goiko errenkada goitik zenbatzen da.",
 }

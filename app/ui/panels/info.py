@@ -102,8 +102,10 @@ def draw(f: InfoFrame, rect, window, names: list[str] | None = None,
                     imgui.end_tab_bar()
             imgui.end()
         else:
+            # the inspector wraps every value instead (it fits at 1280x720; with a
+            # scrollbar its wrapping followed the widest line of the frame before)
             flags = imgui.WindowFlags_.horizontal_scrollbar if col in (
-                "formula", "inspector", "glcode") else 0
+                "formula", "glcode") else 0
             if window(f"info.{col}", col_rect, ui.tr(f"panel_{col}"), flags):
                 panel(f, col)
             imgui.end()

@@ -86,7 +86,10 @@ def _lighting_rows(li, tr) -> list[tuple[str, str]]:
 def _scanline_rows(f, tr) -> list[tuple[str, str]]:
     s = f.scanline
     q = s.quantity
-    rows = [(tr("insp_scanline"), tr(f"insp_scanline_{q}"))]
+    # where the two y meet: the scan line's y counts up (GL's window, the lecture's slide),
+    # the header's pixel row down from the top
+    rows = [(tr("insp_y_up", y_s=num(s.y_s)), ""),
+            (tr("insp_scanline"), tr(f"insp_scanline_{q}"))]
     for k in range(3):
         rows.append((f"{q}_{k + 1}", vec(s.values[k])))
         rows.append((f"  (x_{k + 1}, y_{k + 1})", vec((s.x[k], s.y[k]))))
@@ -218,11 +221,15 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
         imgui.text_wrapped(tr("inspector_hint"))
         return False
     p = data.pixel
-    imgui.text(f"{tr('pixel')} ({p.x}, {p.y})  [{tr('view_' + p.view)}]")
+    # every line wraps: at 1280x720 the inspector is a narrow column (values were cut)
+    imgui.text_wrapped(f"{tr('pixel')} ({p.x}, {p.y})  [{tr('view_' + p.view)}]")
     if data.pinned:
-        imgui.same_line()
+        if pc.w.fits_beside(tr("unpin")):
+            imgui.same_line()
         if pc.w.small_button("inspector.unpin", tr("unpin")):
             unpin = True
+    imgui.push_text_wrap_pos(0.0)
+    imgui.text_disabled(tr("insp_row_from_top", row=p.y))
     if data.gpu is not None:
         imgui.text(f"{tr('gpu_value')}: {rgba8(data.gpu)}")
     if data.cpu is not None:
@@ -230,6 +237,7 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     if data.gpu is not None and data.cpu is not None:
         d = np.abs(data.gpu.astype(int) - data.cpu.astype(int))
         imgui.text(f"{tr('difference')}: {rgba8(d)}  (max {int(d.max())}/255)")
+    imgui.pop_text_wrap_pos()
     if data.pending or data.terms is None:
         imgui.text_disabled(tr("computing"))
         return unpin
@@ -245,10 +253,11 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
 
 
 def _draw_rows(rows: list[tuple[str, str]]) -> None:
-    """Name and value in a two-column table; a row without a value is a heading, wrapped
-    across the panel between tables."""
+    """Name and value in a two-column table, both wrapped in their column (a vector breaks
+    between its numbers: nothing is cut, the panel never scrolls sideways); a row without
+    a value is a heading, wrapped across the panel between tables."""
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
-    width = imgui.get_font_size() * 9.0
+    width = min(imgui.get_font_size() * 9.0, imgui.get_content_region_avail().x * 0.42)
     table = 0
     open_ = False
     for name, value in rows:
@@ -267,8 +276,8 @@ def _draw_rows(rows: list[tuple[str, str]]) -> None:
             imgui.table_setup_column("value", imgui.TableColumnFlags_.width_stretch)
         imgui.table_next_row()
         imgui.table_next_column()
-        imgui.text(name)
+        imgui.text_wrapped(name)
         imgui.table_next_column()
-        imgui.text(value)
+        imgui.text_wrapped(value)
     if open_:
         imgui.end_table()
