@@ -309,7 +309,21 @@ _NAMES: dict[str, tuple[str, str, str]] = {  # key: (symbol, Basque, English)
     "tessellation": ("", "teselazioa", "tessellation"),
     "subdivisions": ("", "zatiketak", "subdivisions"),
     "fov_y": ("fovy", "ikus-eremua", "field of view"),
+    "position": ("", "posizioa", "position"),
+    "direction": ("", "norabidea", "direction"),
+    "spot_direction": ("s_dir", "fokuaren norabidea", "spot direction"),
 }
+# a vector's component: position[1] is "posizioa y"; a colour's [3] its alpha
+_COMPONENTS = ("x", "y", "z")
+_ALPHA = ("A_s", "alfa", "alpha")
+
+
+def _words(name: str, symbol: str) -> str:
+    """'name symbol', the symbol left out where the name already says it ('cutoff angle
+    cutoff' read twice the same word)."""
+    if not symbol or symbol.lower() in name.lower().replace("-", " ").split():
+        return name
+    return f"{name} {symbol}"
 
 
 def format_value(v: float | int) -> str:
@@ -323,9 +337,15 @@ def label_text(sets, values, lang: str = "eu") -> str:
     lines = []
     for s, v in zip(sets, values, strict=True):
         leaf = next((x for x in reversed(s.steps) if isinstance(x, str)), s.key)
-        if leaf in _NAMES:
+        index = s.steps[-1] if isinstance(s.steps[-1], int) else None
+        if index == 3 and leaf in ("diffuse", "color"):
+            symbol, eu, en = _ALPHA
+            name = _words(eu if lang == "eu" else en, symbol)
+        elif leaf in _NAMES:
             symbol, eu, en = _NAMES[leaf]
-            name = f"{eu if lang == 'eu' else en} {symbol}".strip()
+            name = _words(eu if lang == "eu" else en, symbol)
+            if index is not None and index < 3:
+                name = f"{name} {_COMPONENTS[index]}"
         else:
             name = s.key
         lines.append(f"{name} = {format_value(v)}")

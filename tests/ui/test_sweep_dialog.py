@@ -39,7 +39,7 @@ def test_slider_ids_name_their_lesson_key_paths():
     assert key_path("light0.spot_exponent", s) == "lights[0].spot_exponent"
     assert key_path("light3.spot_exponent", s) is None  # no such light
     assert key_path("fog.density", s) is None  # no fog in this scene
-    assert key_path("blend.alpha", s) is None  # the diffuse alpha: no single lesson value
+    assert key_path("blend.alpha", s) == "objects[0].material.diffuse[3]"  # A_s, lit
     assert default_end(0.12, 0.0, 100.0) == 0.24  # the value shown is the middle frame
     assert default_end(100.0, 0.0, 128.0) == 128.0 and default_end(0.0, 0.0, 128.0) == 128.0
     assert sheet_grid(12) == (4, 3) and sheet_grid(3) == (3, 1) and sheet_grid(9) == (4, 3)

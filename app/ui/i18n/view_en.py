@@ -39,4 +39,7 @@ STRINGS: dict[str, str] = {
     "insp_row_from_top": "{row}: the row counted from the top (the image's)",
     "insp_y_up": "From here on y goes up, as in the lecture's scanline (y_s = {y_s}); the "
                  "header's row counts from the top.",
+    "sweep_component": "Component",
+    "sweep_size": "Size",
+    "sweep_renderer": "Renderer",
 }

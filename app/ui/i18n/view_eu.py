@@ -41,4 +41,7 @@ STRINGS: dict[str, str] = {
     "insp_row_from_top": "{row}: errenkada goitik zenbatuta (irudiarena)",
     "insp_y_up": "Hemendik behera y gorantz doa, apunteetako ekorketa-lerroan bezala "
                  "(y_s = {y_s}); goiko errenkada goitik zenbatzen da.",
+    "sweep_component": "Osagaia",
+    "sweep_size": "Neurria",
+    "sweep_renderer": "Errendatzailea",
 }

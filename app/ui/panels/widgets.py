@@ -144,10 +144,10 @@ class Widgets:
             changed, v = True, list(forced)
         if not changed:
             self._record(wid, tuple(value))
-            return False, tuple(value)  # type: ignore[return-value]
+            return self._context(wid, lo, hi, (False, tuple(value)))  # type: ignore
         out = tuple(_clamp(_finite(c, float(o)), lo, hi) for c, o in zip(v, value, strict=True))
         self._record(wid, out)
-        return True, out  # type: ignore[return-value]
+        return self._context(wid, lo, hi, (True, out))  # type: ignore[return-value]
 
     def color(self, wid: str, text: str, value: Sequence[float], hdr: bool = False,
               alpha: bool = True) -> tuple[bool, tuple[float, float, float, float]]:
