@@ -36,9 +36,11 @@ from ..core.spaces import (
 CONE_RAYS = 40  # the footprint of a spot's cone: this many generators round its axis
 CONE_LINES = 4  # of which this many are drawn from the apex
 NEAR_W = 1e-4  # segments are clipped to w >= this before the divide (behind the eye: cut)
-# A directional light's arrow: from this many scene radii out to this many, towards the
-# scene's centre (GL's direction points towards the light)
-ARROW_FROM, ARROW_TO = 1.9, 1.15
+# A directional light's arrows: parallel, towards the camera's target (GL's direction points
+# towards the light), from this far out to this far, as fractions of the eye's distance to
+# the target (so they are in sight whatever the scene's size: a 7-unit floor put them
+# off-screen as scene radii); ARROW_APART between the three arrows.
+ARROW_FROM, ARROW_TO, ARROW_APART = 0.36, 0.14, 0.14
 
 
 # --- The renderers' transforms -------------------------------------------------------------
@@ -238,7 +240,7 @@ class Glyph:
     color: tuple[float, float, float]  # the light's diffuse colour, for the bulb
     lines: list[np.ndarray] = field(default_factory=list)  # open polylines (N, 2)
     loops: list[np.ndarray] = field(default_factory=list)  # closed polylines (the footprint)
-    head: np.ndarray | None = None  # a directional light's arrow head: (3, 2) triangle
+    heads: list[np.ndarray] = field(default_factory=list)  # arrow heads: (3, 2) triangles
     world: np.ndarray | None = None  # the anchor in world space (the gizmo's origin)
     reach: float = 0.0  # a spot's axis: how far it goes before it meets the scene
     aim: np.ndarray | None = None  # a spot: where its axis meets the scene, in pixels
@@ -251,10 +253,32 @@ def _basis(axis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return u, np.cross(axis, u)
 
 
+def _arrow_frame(scene: Scene, light: Light) -> tuple[np.ndarray, np.ndarray, float]:
+    """The camera's target, the unit direction towards the light, the eye's distance."""
+    target = np.asarray(scene.camera.target, dtype=np.float64)
+    dist = float(np.linalg.norm(np.asarray(scene.camera.eye, dtype=np.float64) - target))
+    return target, normalize(np.asarray(light.direction, dtype=np.float64)), max(dist, 1e-3)
+
+
 def arrow_tail(scene: Scene, light: Light) -> np.ndarray:
-    """Where a directional light's arrow starts: outside the scene, towards the light."""
-    centre, radius = scene_bounds(scene)
-    return centre + normalize(np.asarray(light.direction, dtype=np.float64)) * radius * ARROW_FROM
+    """Where a directional light's middle arrow starts: out towards the light."""
+    target, d, dist = _arrow_frame(scene, light)
+    return target + d * dist * ARROW_FROM
+
+
+def arrows(scene: Scene, light: Light) -> list[tuple[np.ndarray, np.ndarray]]:
+    """A directional light's three parallel arrows (tail, tip) in world space, side by side
+    across the view, pointing where the light goes (towards the target)."""
+    target, d, dist = _arrow_frame(scene, light)
+    eye = np.asarray(scene.camera.eye, dtype=np.float64)
+    side = np.cross(d, normalize(eye - target))
+    if float(np.linalg.norm(side)) < 1e-6:  # the light comes from the eye: any side
+        side = np.cross(d, np.array([0.0, 1.0, 0.0]))
+        if float(np.linalg.norm(side)) < 1e-6:
+            side = np.array([1.0, 0.0, 0.0])
+    side = normalize(side) * dist * ARROW_APART
+    return [(target + k * side + d * dist * ARROW_FROM, target + k * side + d * dist * ARROW_TO)
+            for k in (0, -1, 1)]
 
 
 def spot_reach(scene: Scene, light: Light) -> float:
@@ -307,15 +331,18 @@ def light_glyphs(scene: Scene, size: tuple[int, int]) -> list[Glyph]:
             continue
         color = tuple(float(min(max(c, 0.0), 1.0)) for c in light.diffuse[:3])
         if light.type == "directional":
-            tail = arrow_tail(scene, light)
-            centre, radius = scene_bounds(scene)
-            tip = centre + normalize(np.asarray(light.direction, float)) * radius * ARROW_TO
-            g = Glyph(i, "directional", None, color, world=tail)
-            g.lines = p.polyline([tail, tip])
-            px = p.pixels([tail, tip])
-            if not np.isnan(px).any():
-                g.anchor = px[0]
-                g.head = _arrow_head(px[0], px[1])
+            shafts = arrows(scene, light)
+            g = Glyph(i, "directional", None, color, world=shafts[0][0])
+            for k, (tail, tip) in enumerate(shafts):
+                g.lines += p.polyline([tail, tip])
+                px = p.pixels([tail, tip])
+                if np.isnan(px).any():
+                    continue
+                if k == 0:
+                    g.anchor = px[0]
+                head = _arrow_head(px[0], px[1])
+                if head is not None:
+                    g.heads.append(head)
             out.append(g)
             continue
         at = np.asarray(light.position, dtype=np.float64)

@@ -33,6 +33,12 @@ class ABSplit:
             return None
         return replace(f.original, camera=f.scene.camera)
 
+    def divider_x(self, f, view: str, pos, image) -> float | None:
+        """Where the divider is on screen over view `view`; None when it is not split."""
+        if view != "gpu" or not f.pc.ui.ab_split or f.original is None:
+            return None
+        return pos.x + f.pc.ui.ab_divider * image[0]
+
     def press(self, f, pos, image) -> bool:
         """A press on the divider grabs it; while held it follows the mouse. True while
         held (the view's orbit stays out of it)."""

@@ -33,7 +33,7 @@ KINDS = ("lights", "wire", "vertex_normals", "face_normals")
 GEOMETRY = ("wire", "vertex_normals", "face_normals")
 PICK_RADIUS = 12.0  # screen pixels from a glyph's anchor that a click selects its light
 AIM_RADIUS = 10.0  # screen pixels from a spot's aim point that a press grabs it
-GIZMO_SIZE = 0.16  # of the view's height (ImGuizmo's clip-space size)
+GIZMO_SIZE = 0.22  # of the view's height (ImGuizmo's clip-space size)
 CONE = (1.0, 0.9, 0.45)
 OUTLINE = (0.0, 0.0, 0.0, 0.65)
 
@@ -106,8 +106,7 @@ class Overlays:
         # other overlays than its neighbour needs a texture of its own
         self.layers: dict[str, GeometryLayer] = {}
         self.ab = ABSplit(ctx, retired)  # the gpu view against the lesson's own Scene
-        self._glyphs_key: tuple | None = None
-        self._glyphs: list[Glyph] = []
+        self._glyphs: dict[tuple, list[Glyph]] = {}
         self.gizmo_using = False  # ImGuizmo's gizmo is held
         self.aiming: tuple[str, int] | None = None  # (view, light): a spot's aim point held
         self.over = False  # the mouse was over the gizmo at its last drawing
@@ -146,10 +145,15 @@ class Overlays:
         self.drawn = {}
 
     def glyphs(self, scene: Scene, size) -> list[Glyph]:
+        """The lights' glyphs of `scene` at `size`; the last few kept (the A/B split draws
+        two scenes' every frame)."""
         key = (scene.lights, scene.objects, scene.camera, tuple(size))
-        if key != self._glyphs_key:
-            self._glyphs, self._glyphs_key = light_glyphs(scene, size), key
-        return self._glyphs
+        got = self._glyphs.get(key)
+        if got is None:
+            got = self._glyphs[key] = light_glyphs(scene, size)
+            while len(self._glyphs) > 4:
+                self._glyphs.pop(next(iter(self._glyphs)))
+        return got
 
     def layer(self, view: str) -> GeometryLayer:
         if view not in self.layers:
@@ -188,8 +192,17 @@ class Overlays:
             glyphs = self.glyphs(scene, (rw, rh))
             sx, sy = iw / rw, ih / rh
             selected = ui.selected_light
+            split = self.ab.divider_x(f, name, pos, image)
+            if split is not None:  # each half its own scene's lights
+                dl.push_clip_rect(p0, imgui.ImVec2(split, p1.y), True)
             for g in glyphs:
-                draw_glyph(dl, g, pos, sx, sy, g.index == selected)
+                draw_glyph(dl, g, pos, sx, sy, g.index == selected, image)
+            if split is not None:
+                dl.pop_clip_rect()
+                dl.push_clip_rect(imgui.ImVec2(split, p0.y), p1, True)
+                for g in self.glyphs(self.ab.other(f), (rw, rh)):
+                    draw_glyph(dl, g, pos, sx, sy, False, image)
+                dl.pop_clip_rect()
             record["glyphs"] = [(g.index, g.kind,
                                  None if g.anchor is None else
                                  (pos.x + g.anchor[0] * sx, pos.y + g.anchor[1] * sy))
@@ -301,9 +314,11 @@ class Overlays:
         self.ab.release()
 
 
-def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool) -> None:
+def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool,
+               image: tuple[float, float] | None = None) -> None:
     """One light's glyph: the lines and loops (a dark stroke under a bright one, so they
-    read on a white floor and on black), then its bulb or arrow head."""
+    read on a white floor and on black), then its bulb or arrow head; a light outside the
+    picture (`image`: its size on screen) gets a marker at the edge pointing to it."""
     def pt(xy):
         return imgui.ImVec2(pos.x + float(xy[0]) * sx, pos.y + float(xy[1]) * sy)
 
@@ -323,13 +338,17 @@ def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool) -> None:
         dl.add_circle_filled(a, 6.0, dark, 16)
         dl.add_circle(a, 6.0, bright, 16, 2.0)
         dl.add_circle_filled(a, 2.0, bright, 8)
-    if g.head is not None:
-        a, b, c = (pt(p) for p in g.head)
+    for head in g.heads:
+        a, b, c = (pt(p) for p in head)
         dl.add_triangle_filled(a, b, c, bright)
         dl.add_triangle(a, b, c, dark, 1.0)
     if g.anchor is None:
         return
     centre = pt(g.anchor)
+    if image is not None and not (pos.x <= centre.x <= pos.x + image[0]
+                                  and pos.y <= centre.y <= pos.y + image[1]):
+        edge_marker(dl, g, pos, image, centre, bright, dark)
+        return
     r = 7.0 if g.kind != "directional" else 4.0
     if g.kind != "directional":  # a bulb: rays, then the glass in the light's colour
         for k in range(8):
@@ -343,6 +362,28 @@ def draw_glyph(dl, g: Glyph, pos, sx: float, sy: float, selected: bool) -> None:
     if selected:
         dl.add_circle(centre, r + 9.0, _u32((1.0, 1.0, 1.0), 0.9), 24, 1.5)
     dl.add_text(imgui.ImVec2(centre.x + r + 6, centre.y - r - 14), bright, str(g.index))
+
+
+def edge_marker(dl, g: Glyph, pos, image, at, bright, dark) -> None:
+    """A light out of the picture: a triangle at the picture's edge, pointing to it, and
+    the light's number (its lines already run towards it)."""
+    iw, ih = image
+    cx, cy = pos.x + iw / 2, pos.y + ih / 2
+    dx, dy = at.x - cx, at.y - cy
+    n = math.hypot(dx, dy) or 1.0
+    ux, uy = dx / n, dy / n
+    inset = 12.0
+    t = min((iw / 2 - inset) / abs(ux) if ux else math.inf,
+            (ih / 2 - inset) / abs(uy) if uy else math.inf)
+    x, y = cx + ux * t, cy + uy * t
+    size = 9.0
+    tip = imgui.ImVec2(x + ux * size, y + uy * size)
+    bx, by = x - ux * size * 0.4, y - uy * size * 0.4  # the base's middle
+    left = imgui.ImVec2(bx - uy * size * 0.7, by + ux * size * 0.7)
+    right = imgui.ImVec2(bx + uy * size * 0.7, by - ux * size * 0.7)
+    dl.add_triangle_filled(tip, left, right, bright)
+    dl.add_triangle(tip, left, right, dark, 1.5)
+    dl.add_text(imgui.ImVec2(x - ux * 22 - 4, y - uy * 22 - 8), bright, str(g.index))
 
 
 def _visible(rgb) -> tuple[float, float, float]:
