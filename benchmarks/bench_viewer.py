@@ -179,6 +179,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="also: drag frames and redraws with the lights' glyphs and the "
                              "wireframe on, interleaved with rounds without them")
     parser.add_argument("--rounds", type=int, default=6, help="with --overlays")
+    parser.add_argument("--lesson-size", action="store_true",
+                        help="render the views at the lesson's size, not at screen "
+                             "resolution (presentation's default)")
     parser.add_argument("--overlays-only", action="store_true",
                         help="with --overlays: only the interleaved rounds (no latencies)")
     parser.add_argument("--both", action="store_true",
@@ -206,6 +209,8 @@ def main(argv: list[str] | None = None) -> int:
         for _ in range(20):
             frame(app)
     app.ui.views.update(gpu=True, cpu=True, diff=True, fixed=False)
+    if args.lesson_size:
+        app.ui.screen_res = False
     for name in filter(None, args.panels.split(",")):
         if name.startswith("-"):
             app.ui.open_panels.discard(name[1:])

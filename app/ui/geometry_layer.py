@@ -4,7 +4,10 @@ into the gpu view's framebuffer, so no rendered pixel, difference or comparison 
 
     layer = GeometryLayer(ctx, retired)
     layer.draw(scene, (w, h), wire=True, vertex_normals=False, face_normals=False)
-    layer.texture.glo, layer.counts         what imgui draws; what was drawn (for tests)
+    layer.texture.glo, layer.counts         the lines alone (transparent); what was drawn
+    shown = Composite(ctx, retired)
+    shown.draw(picture_texture, flip, version, layer)   the view's picture with the lines
+    shown.texture.glo                       what imgui draws instead of the picture
 
 The wires are the triangles the rasterizer gets: every object's `build_mesh` triangles (the
 ones the gpu renderer uploads), transformed by the same gluLookAt and gluPerspective, each
@@ -33,6 +36,24 @@ FRAGMENT_SHADER = """
 uniform vec4 u_color;
 out vec4 f_color;
 void main() { f_color = u_color; }
+"""
+
+QUAD_VERTEX = """
+#version 330
+uniform int u_flip;
+out vec2 v_uv;
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);  // a triangle over the target
+    v_uv = u_flip == 1 ? p : vec2(p.x, 1.0 - p.y);  // (0, 0) .. (1, 1) over the target
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+"""
+QUAD_FRAGMENT = """
+#version 330
+uniform sampler2D u_image;
+in vec2 v_uv;
+out vec4 f_color;
+void main() { f_color = texture(u_image, v_uv); }
 """
 
 WIRE_COLOR = (0.35, 0.95, 1.0, 0.85)
@@ -157,4 +178,70 @@ class GeometryLayer:
     def release(self) -> None:
         self.retired = None
         self._release_targets()
+        self.program.release()
+
+
+class Composite:
+    """A view's picture with its layer's lines over it, in a texture of its own that imgui
+    draws instead of the picture: the lines cost llvmpipe nothing on a frame that changes
+    nothing (a second, mostly transparent quad over each picture cost 13 ms a redraw at
+    1920x1080 in presentation). Drawn again only when the picture or the layer changes;
+    the picture's own texture is only read."""
+
+    def __init__(self, ctx, retired=None):
+        self.ctx = ctx
+        self.retired = retired
+        self.program = ctx.program(vertex_shader=QUAD_VERTEX, fragment_shader=QUAD_FRAGMENT)
+        self.vao = ctx.vertex_array(self.program, [])
+        self.size: tuple[int, int] | None = None
+        self.texture = self.fbo = None
+        self.key: tuple | None = None
+        self.draws = 0
+
+    def _ensure(self, size) -> None:
+        if size == self.size:
+            return
+        for obj in (self.fbo, self.texture):
+            if obj is not None:
+                (self.retired.later if self.retired is not None else type(obj).release)(obj)
+        self.size = size
+        self.texture = self.ctx.texture(size, 4)
+        self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        self.texture.swizzle = "RGB1"  # shown opaque, as the picture is
+        self.fbo = self.ctx.framebuffer(color_attachments=[self.texture])
+        self.key = None
+
+    def draw(self, picture, flip: bool, version, layer: GeometryLayer) -> bool:
+        """`picture` (a moderngl texture; `flip`: its row 0 is the bottom, a framebuffer's)
+        scaled to the layer's size, nearest, then the layer's lines blended over it."""
+        key = (picture.glo, version, flip, layer.key, layer.draws)
+        if key == self.key:
+            return False
+        self._ensure(layer.size)
+        ctx = self.ctx
+        self.fbo.use()
+        self.fbo.viewport = (0, 0, *layer.size)
+        ctx.disable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.BLEND)
+        picture.use(location=0)
+        self.program["u_image"].value = 0
+        self.program["u_flip"].value = 1 if flip else 0
+        self.vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.enable(moderngl.BLEND)  # the lines, transparent around them, over the picture
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA)
+        layer.texture.use(location=0)
+        self.program["u_flip"].value = 1
+        self.vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.disable(moderngl.BLEND)
+        ctx.screen.use()
+        self.key = key
+        self.draws += 1
+        return True
+
+    def release(self) -> None:
+        for obj in (self.fbo, self.texture):
+            if obj is not None:
+                obj.release()
+        self.fbo = self.texture = None
+        self.vao.release()
         self.program.release()

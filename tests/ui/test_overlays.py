@@ -240,3 +240,33 @@ def test_the_gizmos_rotation_turns_a_spots_direction_and_keeps_its_length():
     assert out.position == scene.lights[0].position
     assert np.isclose(np.linalg.norm(new), np.linalg.norm(old))
     assert np.allclose(new, turn[:3, :3] @ old)
+
+
+@pytest.mark.parametrize("view", ["gpu", "cpu"])
+def test_a_view_with_its_wires_shows_its_own_picture_under_them(ov, view):
+    """The picture and its lines are drawn together into a copy (Composite): off the lines
+    it is the view's picture, enlarged with nearest filtering, the right way up."""
+    app = ov
+    show(app, spot_scene(), {"lights"})
+    app.ui.overlays.update(gpu=set(), cpu=set())
+    app.ui.overlays[view] = {"wire"}
+    assert wait_cpu(app, 60)
+    for _ in range(2):
+        app.step(force=True)
+    comp = app.views.overlays.composites[view]
+    layer = app.views.overlays.layers[view]
+    w, h = comp.size
+    got = np.frombuffer(comp.fbo.read(components=4, alignment=1), np.uint8).reshape(h, w, 4)
+    got = got[::-1, :, :3]  # row 0 at the top
+    lines = layer.read()[..., 3] > 0
+    picture = app.views.gpu.read() if view == "gpu" else app.views.cpu.shown.frame.rgba8
+    ph, pw = picture.shape[:2]
+    rows = ((np.arange(h) + 0.5) * ph / h).astype(int)
+    cols = ((np.arange(w) + 0.5) * pw / w).astype(int)
+    expected = picture[rows][:, cols, :3]
+    off = ~lines
+    assert lines.sum() > 500 and off.sum() > 0.5 * w * h
+    same = (np.abs(got.astype(int) - expected.astype(int)).max(axis=2) <= 1)[off]
+    assert same.mean() > 0.99, same.mean()
+    on = got[lines].astype(int) - expected[lines].astype(int)
+    assert np.abs(on).max(axis=1).mean() > 40  # and the lines are over it

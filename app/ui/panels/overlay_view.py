@@ -24,7 +24,7 @@ from imgui_bundle.imguizmo import im_guizmo as gizmo
 
 from ...core.model import Scene
 from ...core.spaces import clip_from_view, normalize, view_from_world
-from ..geometry_layer import GeometryLayer
+from ..geometry_layer import Composite, GeometryLayer
 from ..overlays import Glyph, aimed_at, arrow_tail, light_glyphs
 from .ab_split import ABSplit
 
@@ -105,6 +105,8 @@ class Overlays:
         # one layer per view: imgui draws them all at the frame's end, so a view showing
         # other overlays than its neighbour needs a texture of its own
         self.layers: dict[str, GeometryLayer] = {}
+        self.composites: dict[str, Composite] = {}  # each view's picture with its lines
+        self.composited: set[str] = set()
         self.ab = ABSplit(ctx, retired)  # the gpu view against the lesson's own Scene
         self._glyphs: dict[tuple, list[Glyph]] = {}
         self.gizmo_using = False  # ImGuizmo's gizmo is held
@@ -143,6 +145,7 @@ class Overlays:
         gizmo.begin_frame()
         gizmo.set_gizmo_size_clip_space(GIZMO_SIZE)
         self.drawn = {}
+        self.composited: set[str] = set()  # the views whose picture came with its lines
 
     def glyphs(self, scene: Scene, size) -> list[Glyph]:
         """The lights' glyphs of `scene` at `size`; the last few kept (the A/B split draws
@@ -159,6 +162,28 @@ class Overlays:
         if view not in self.layers:
             self.layers[view] = GeometryLayer(self._ctx, self._retired)
         return self.layers[view]
+
+    def picture(self, f, name: str, dl, p0, p1, texture, flip: bool, version) -> None:
+        """View `name`'s picture (`texture`; `flip`: a framebuffer's, row 0 at the bottom;
+        `version` changes when its content does): as it is, or, with the wireframe or
+        normals asked for, the copy with the lines over it (Composite), drawn instead."""
+        shown = f.pc.ui.overlays.get(name, set()) if name in OVERLAID_VIEWS else set()
+        if self.hidden or not self.wants_geometry(shown):
+            uv0, uv1 = (imgui.ImVec2(0, 1), imgui.ImVec2(1, 0)) if flip else \
+                (imgui.ImVec2(0, 0), imgui.ImVec2(1, 1))
+            dl.add_image(imgui.ImTextureRef(texture.glo), p0, p1, uv0, uv1)
+            return
+        layer = self.layer(name)
+        size = (int(round(p1.x - p0.x)), int(round(p1.y - p0.y)))
+        layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
+                   "face_normals" in shown)
+        if name not in self.composites:
+            self.composites[name] = Composite(self._ctx, self._retired)
+        comp = self.composites[name]
+        comp.draw(texture, flip, version, layer)
+        dl.add_image(imgui.ImTextureRef(comp.texture.glo), p0, p1, imgui.ImVec2(0, 1),
+                     imgui.ImVec2(1, 0))
+        self.composited.add(name)
 
     def wants_geometry(self, shown: set[str]) -> bool:
         return any(k in shown for k in GEOMETRY)
@@ -179,12 +204,13 @@ class Overlays:
             return f.scene
         dl.push_clip_rect(p0, p1, True)
         if self.wants_geometry(shown):
-            size = (int(round(iw)), int(round(ih)))
             layer = self.layer(name)
-            layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
-                       "face_normals" in shown)
-            dl.add_image(imgui.ImTextureRef(layer.texture.glo), p0, p1,
-                         imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+            if name not in self.composited:  # no picture yet: the lines alone, over black
+                size = (int(round(iw)), int(round(ih)))
+                layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
+                           "face_normals" in shown)
+                dl.add_image(imgui.ImTextureRef(layer.texture.glo), p0, p1,
+                             imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
             record["layer"] = dict(layer.counts)
         scene = f.scene
         if "lights" in shown and scene.lights:
@@ -308,9 +334,10 @@ class Overlays:
         return True
 
     def release(self) -> None:
-        for layer in self.layers.values():
+        for layer in (*self.layers.values(), *self.composites.values()):
             layer.release()
         self.layers.clear()
+        self.composites.clear()
         self.ab.release()
 
 

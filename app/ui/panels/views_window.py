@@ -280,17 +280,17 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     if name == "gpu":
         if vs.gpu.texture is not None and vs.gpu.renderer is not None:
             # the framebuffer's row 0 is the bottom: flip it with the uv
-            dl.add_image(imgui.ImTextureRef(vs.gpu.texture.glo), p0, p1,
-                         imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+            ov.picture(f, name, dl, p0, p1, vs.gpu.texture, True, vs.gpu.draws)
             status = f"{vs.gpu.seconds * 1000:.1f} ms"
         else:
             overlay = ui.tr("unavailable")
             status = ui.tr("error_detail").format(error=vs.gpu.error) if vs.gpu.error else ""
     elif name == "cpu":
         if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
-            dl.add_image(imgui.ImTextureRef(vs.coarse.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.coarse.tex.texture, False,
+                       ("coarse", id(vs.coarse.shown)))
         elif vs.cpu.tex.has_image:
-            dl.add_image(imgui.ImTextureRef(vs.cpu.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.cpu.tex.texture, False, id(vs.cpu.shown))
         r = vs.cpu.shown
         if coarse:
             c = vs.coarse.shown.frame
@@ -312,7 +312,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
         if vs.fixed.tex.has_image and not vs.fixed_unavailable:
-            dl.add_image(imgui.ImTextureRef(vs.fixed.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.fixed.tex.texture, False, id(vs.fixed.shown))
         r = vs.fixed.shown
         if vs.fixed_unavailable:  # no context on this machine: its sentence in the view's place
             unavailable_text(f, dl, p0, p1, vs.fixed_unavailable)
