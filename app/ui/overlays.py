@@ -284,14 +284,20 @@ def arrows(scene: Scene, light: Light) -> list[tuple[np.ndarray, np.ndarray]]:
 def spot_reach(scene: Scene, light: Light) -> float:
     """How far a spot's axis goes from the light before it meets the scene (the scene's
     far side when it meets nothing)."""
-    return _reach(light, scene.objects)
+    return _reach(tuple(light.position), tuple(light.spot_direction), scene.objects)
+
+
+def _shape(light: Light) -> tuple:
+    """What a spot's cone depends on (its colours and exponent do not move it): the cones
+    are kept by this, so a colour dragged casts no ray again."""
+    return tuple(light.position), tuple(light.spot_direction), float(light.spot_cutoff)
 
 
 @functools.lru_cache(maxsize=64)
-def _reach(light: Light, objects: tuple[Object, ...]) -> float:
-    scene = Scene(lights=(light,), objects=objects)
-    o = np.asarray(light.position, dtype=np.float64)
-    d = normalize(np.asarray(light.spot_direction, dtype=np.float64))
+def _reach(position: tuple, spot_direction: tuple, objects: tuple[Object, ...]) -> float:
+    scene = Scene(lights=(), objects=objects)
+    o = np.asarray(position, dtype=np.float64)
+    d = normalize(np.asarray(spot_direction, dtype=np.float64))
     t = ray_hits(o[None], d[None], scene)[0]
     if math.isnan(t):
         centre, radius = scene_bounds(scene)
@@ -303,21 +309,22 @@ def cone_footprint(scene: Scene, light: Light, rays: int = CONE_RAYS) -> np.ndar
     """(rays, 3) where the cone's surface (the cutoff angle round the spot's axis) meets
     the scene, generator by generator; one that meets nothing ends as far as the axis.
     Kept per light and objects: an orbit only projects it again."""
-    return _footprint(light, scene.objects, rays)
+    return _footprint(_shape(light), scene.objects, rays)
 
 
 @functools.lru_cache(maxsize=64)
-def _footprint(light: Light, objects: tuple[Object, ...], rays: int) -> np.ndarray:
-    scene = Scene(lights=(light,), objects=objects)
-    o = np.asarray(light.position, dtype=np.float64)
-    axis = normalize(np.asarray(light.spot_direction, dtype=np.float64))
+def _footprint(shape: tuple, objects: tuple[Object, ...], rays: int) -> np.ndarray:
+    position, spot_direction, cutoff = shape
+    scene = Scene(lights=(), objects=objects)
+    o = np.asarray(position, dtype=np.float64)
+    axis = normalize(np.asarray(spot_direction, dtype=np.float64))
     u, v = _basis(axis)
-    cut = math.radians(min(light.spot_cutoff, 89.0))
+    cut = math.radians(min(cutoff, 89.0))
     a = np.linspace(0.0, 2.0 * math.pi, rays, endpoint=False)[:, None]
     dirs = math.cos(cut) * axis + math.sin(cut) * (np.cos(a) * u + np.sin(a) * v)
     among = in_cone(scene, o, axis, cut)
     t = ray_hits(np.repeat(o[None], rays, axis=0), dirs, scene, among)
-    reach = spot_reach(scene, light) / max(math.cos(cut), 0.05)
+    reach = _reach(position, spot_direction, objects) / max(math.cos(cut), 0.05)
     t = np.where(np.isnan(t), reach, t)
     return o + dirs * t[:, None]
 
