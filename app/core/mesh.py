@@ -12,7 +12,8 @@ meshes are wound CCW seen from outside. `MESHES` lists them with their parameter
     torus      major_radius, minor_radius,      2 s r triangles
                segments, rings
     plane      size, divisions                  2 d^2 triangles, y = 0, facing +y
-    cube       size                             12 triangles, 24 vertices (face normals)
+    cube       size, divisions                  12 d^2 triangles, 6 (d + 1)^2 vertices (face
+                                                normals; d = 1: 12 and 24)
     triangle   size                             1 triangle, z = 0, facing +z
     teapot     tessellation                     64 t^2 - 8 t triangles (t >= 2; 52 at t = 1),
                                                 t = 13 gives 10 712 (see teapot.py)
@@ -22,22 +23,21 @@ from __future__ import annotations
 
 import collections
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .obj import read_obj
 from .teapot import teapot_geometry
+from .trimesh import (  # noqa: F401  (the mesh type's module; callers import it from here)
+    MAX_TRIANGLES,
+    Mesh,
+    MeshError,
+    vertex_normals,
+)
 
-
-class MeshError(ValueError):
-    """An unknown mesh, a bad parameter or an unreadable OBJ file."""
-
-
-# A guard against a typo in a lesson (tessellation = 10000) eating all memory: per mesh
-# (procedural or OBJ file), and over a whole scene (the cpu renderer's transient memory is
-# about 700 bytes a triangle, so 8M stay within a few GB).
-MAX_TRIANGLES = 4_000_000
+# over a whole scene (the cpu renderer's transient memory is about 700 bytes a triangle, so
+# 8M stay within a few GB); per mesh: trimesh.MAX_TRIANGLES
 MAX_SCENE_TRIANGLES = 8_000_000
 
 
@@ -59,41 +59,6 @@ def _length(mesh: str, name: str, value: object) -> float:
 def _budget(mesh: str, triangles: int) -> None:
     if triangles > MAX_TRIANGLES:
         raise MeshError(f"{mesh}: {triangles} triangles is over the limit of {MAX_TRIANGLES}")
-
-
-@dataclass(frozen=True, eq=False)
-class Mesh:
-    positions: np.ndarray  # (V, 3) float64, object space
-    normals: np.ndarray  # (V, 3) float64, unit
-    triangles: np.ndarray  # (T, 3) int32 indices, CCW from the front
-
-    @property
-    def face_normals(self) -> np.ndarray:
-        """(T, 3) unit normals of the triangles' planes, from the winding."""
-        p = self.positions[self.triangles]
-        n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        length = np.linalg.norm(n, axis=1, keepdims=True)
-        return n / np.maximum(length, 1e-300)
-
-    def faceted(self) -> Mesh:
-        """Every triangle with its own three vertices and its face normal (a faceted look
-        even under Gouraud)."""
-        p = self.positions[self.triangles].reshape(-1, 3)
-        n = np.repeat(self.face_normals, 3, axis=0)
-        t = np.arange(len(p), dtype=np.int32).reshape(-1, 3)
-        return Mesh(p, n, t)
-
-
-def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Area-weighted average of the adjacent faces' normals."""
-    p = positions[triangles]
-    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
-    acc = np.zeros_like(positions)
-    idx = triangles.ravel()
-    for c in range(3):  # bincount sums per vertex far faster than np.add.at
-        acc[:, c] = np.bincount(idx, weights=np.repeat(n[:, c], 3), minlength=len(positions))
-    length = np.linalg.norm(acc, axis=1, keepdims=True)
-    return acc / np.maximum(length, 1e-300)
 
 
 def uv_sphere(segments: int = 24, rings: int = 12, radius: float = 1.0) -> Mesh:
@@ -222,10 +187,16 @@ _CUBE_FACES = (
 )
 
 
-def cube(size: float = 1.0) -> Mesh:
-    """Axis-aligned cube of edge `size` centred on the origin. Each face has its own four
-    vertices with the face's normal, so even Gouraud shading shows sharp edges."""
+def cube(size: float = 1.0, divisions: int = 1) -> Mesh:
+    """Axis-aligned cube of edge `size` centred on the origin. Each face has its own
+    vertices with the face's normal, so even Gouraud shading shows sharp edges; each face
+    is cut into divisions x divisions cells of two triangles (as the plane's: Gouraud
+    shading sees a point light or a spotlight only at vertices)."""
     half = _length("cube", "size", size) / 2.0
+    divisions = _count("cube", "divisions", divisions, 1)
+    _budget("cube", 12 * divisions**2)
+    if divisions > 1:
+        return _divided_cube(half, divisions)
     positions, normals, tris = [], [], []
     for k, (normal, u, v) in enumerate(_CUBE_FACES):
         n, u, v = np.array(normal, float), np.array(u, float), np.array(v, float)
@@ -234,6 +205,24 @@ def cube(size: float = 1.0) -> Mesh:
             normals.append(n)
         tris += [(4 * k, 4 * k + 1, 4 * k + 2), (4 * k, 4 * k + 2, 4 * k + 3)]
     return Mesh(np.array(positions), np.array(normals), np.array(tris, dtype=np.int32))
+
+
+def _divided_cube(half: float, divisions: int) -> Mesh:
+    """The cube's faces as (divisions + 1)^2-vertex grids, CCW seen from outside."""
+    s = np.linspace(-1.0, 1.0, divisions + 1)
+    # rows along v, columns along u: the grid's row x column direction is v x u = -n, so
+    # each cell's triangles are taken with the columns as rows (u x v = n, CCW outside)
+    su, sv = np.meshgrid(s, s, indexing="ij")  # row: u, column: v
+    grid = _grid_triangles(divisions, divisions)
+    positions, normals, tris = [], [], []
+    for k, (normal, u, v) in enumerate(_CUBE_FACES):
+        n, u, v = np.array(normal, float), np.array(u, float), np.array(v, float)
+        p = half * (n + su[..., None] * u + sv[..., None] * v)
+        positions.append(p.reshape(-1, 3))
+        normals.append(np.tile(n, (p.shape[0] * p.shape[1], 1)))
+        tris.append(grid + k * (divisions + 1) ** 2)
+    return Mesh(np.concatenate(positions), np.concatenate(normals),
+                np.concatenate(tris).astype(np.int32))
 
 
 def utah_teapot(tessellation: int = 8) -> Mesh:
@@ -272,7 +261,7 @@ MESHES: dict[str, tuple] = {
         {"major_radius": float, "minor_radius": float, "segments": int, "rings": int},
     ),
     "plane": (plane, {"size": float, "divisions": int}),
-    "cube": (cube, {"size": float}),
+    "cube": (cube, {"size": float, "divisions": int}),
     "triangle": (single_triangle, {"size": float}),
     "teapot": (utah_teapot, {"tessellation": int}),
 }
@@ -336,8 +325,6 @@ def _keep(key: tuple, mesh: Mesh) -> Mesh:
 
 
 def _read_obj_cached(path: Path) -> Mesh:
-    from .obj import read_obj  # noqa: PLC0415  (only scenes with OBJ files need it)
-
     try:
         st = path.stat()
         key = ("obj", str(path.resolve()), st.st_mtime_ns, st.st_size)

@@ -5,654 +5,28 @@
       -> fog -> blend into an 8-bit buffer
 
 The work splits in two passes so that moving a light or changing a material does not redo
-geometry: `GeometryPass` (transforms, clipping, rasterization, depth tests: which fragment
-lands on which pixel in which order) depends only on meshes, transforms, camera, size and
-interpolation; `shade` lights the surviving fragments and composites them.
+geometry: the geometry pass (app/cpu/geometry.py: transforms, clipping, rasterization, depth
+tests: which fragment lands on which pixel in which order) depends only on meshes,
+transforms, camera, size and interpolation; the shading pass (app/cpu/shading.py) lights the
+surviving fragments and composites them. `CpuRenderer` keeps the last geometry pass, makes
+frames and, for one pixel, the record of how it was made (app/cpu/record.py) from the
+shading pass's own numbers.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..core import lighting as lt
-from ..core.blend import blend, blend_factor
 from ..core.features import Features
-from ..core.fog import apply_fog, fog_factor, phi_lecture
-from ..core.frame import Frame, to_unorm8
-from ..core.mesh import MAX_SCENE_TRIANGLES, Mesh, MeshError, build_mesh
-from ..core.model import Object, Scene
-from ..core.spaces import (
-    clip_from_view,
-    homogeneous,
-    normal_matrix,
-    normalize,
-    transform_points,
-    view_from_world,
-    window_from_ndc,
-    world_from_object,
-)
+from ..core.frame import Frame, gl_window_y, to_unorm8
+from ..core.model import Scene
+from ..core.spaces import clip_from_view, homogeneous, window_from_ndc
 from . import record as rec
-from .clip import DEPTH_PLANES, MESA_PLANES, clip_triangles, vertex_clip32, window32
-from .raster import (
-    Fragments,
-    barycentric,
-    rasterize_edges,
-    rasterize_scanline,
-    signed_area2,
-    snap_gl,
-)
-
-# --- Geometry: everything that does not depend on lights, materials or fog -----------------
-
-
-@dataclass(frozen=True, eq=False)
-class ObjectGeometry:
-    obj: Object  # as it was when the pass was built: read geometry from it, never materials
-    mesh: Mesh
-    p_eye: np.ndarray  # (V, 3) vertex positions in eye space
-    n_eye: np.ndarray  # (V, 3) unit vertex normals in eye space
-
-
-@dataclass(frozen=True, eq=False)
-class Ops:
-    """The fragments that reach the colour buffer, in the order GL writes them: sorted by
-    pixel, then by draw order. Each has the weights of its triangle's three (original,
-    unclipped) vertices, already perspective-corrected when the scene asks for it."""
-
-    obj: np.ndarray  # (F,) object index
-    tri: np.ndarray  # (F,) triangle index within the object's mesh
-    pixel: np.ndarray  # (F,) y * width + x
-    w: np.ndarray  # (F, 3) interpolation weights over the triangle's vertices
-    front: np.ndarray  # (F,) bool: the triangle faces the viewer (GL_CCW)
-    depth: np.ndarray  # (F,) window z
-    layer: np.ndarray  # (F,) 0 for the first op at its pixel, then 1, 2, ...
-
-
-@dataclass(frozen=True, eq=False)
-class ObjectFragments:
-    """One object's ops with what lighting needs of them that does not depend on lights or
-    materials: computed once per geometry pass, reused by every re-shade."""
-
-    sel: np.ndarray  # (F,) indices into Ops
-    vidx: np.ndarray  # (F, 3) the triangle's vertex indices
-    w: np.ndarray  # (F, 3) interpolation weights
-    front: np.ndarray  # (F,) bool
-    p_eye: np.ndarray  # (F, 3) interpolated eye-space position
-    n_eye: np.ndarray  # (F, 3) interpolated normal, renormalized (floored length)
-
-
-# Fragments worked at a time where a computation makes several temporaries per fragment:
-# a block's stay in the core's L2 cache (interpolating one attribute to the icosphere's
-# 150 000 fragments: 4.3 -> 2.7 ms). Per fragment the operations are the same.
-BLOCK = 16384
-
-
-def interpolate(w: np.ndarray, vidx: np.ndarray, attr: np.ndarray) -> np.ndarray:
-    """sum_k w_k attr[vidx_k]: one attribute at every fragment, ((w_0 a_0) + (w_1 a_1)) +
-    (w_2 a_2). Worked channel by channel on contiguous (F,) planes, BLOCK fragments at a
-    time (an (F, C) view of a (C, F) array comes back): gathers and products over rows of
-    three or four numbers cost several times more."""
-    attr = np.asarray(attr)
-    count, channels = len(w), attr.shape[1]
-    out = np.empty((channels, count), dtype=attr.dtype)
-    if not count:
-        return out.T
-    idx = [np.ascontiguousarray(vidx[:, k]) for k in range(3)]
-    wk = [w[:, k] for k in range(3)]
-    cols = [np.ascontiguousarray(attr[:, c]) for c in range(channels)]
-    term = np.empty(min(count, BLOCK), dtype=attr.dtype)
-    for a in range(0, count, BLOCK):
-        b = min(a + BLOCK, count)
-        tb = term[:b - a]
-        for c in range(channels):
-            o = out[c, a:b]
-            np.take(cols[c], idx[0][a:b], out=o)
-            o *= wk[0][a:b]
-            for k in (1, 2):  # in place: no temporary per term
-                np.take(cols[c], idx[k][a:b], out=tb)
-                tb *= wk[k][a:b]
-                o += tb
-    return out.T
-
-
-def _normalize_rows(v: np.ndarray, floor: float) -> np.ndarray:
-    """spaces.normalize of (N, 3) rows (the same sums and division), by columns."""
-    count = len(v)
-    out = np.empty((3, count))
-    length = np.empty(min(count, BLOCK))
-    for a in range(0, count, BLOCK):
-        b = min(a + BLOCK, count)
-        x, y, z = v[a:b, 0], v[a:b, 1], v[a:b, 2]
-        ln = length[:b - a]
-        np.multiply(x, x, out=ln)
-        ln += y * y
-        ln += z * z
-        np.sqrt(ln, out=ln)
-        np.maximum(ln, floor, out=ln)
-        for k in range(3):
-            np.divide(v[a:b, k], ln, out=out[k, a:b])
-    return out.T
-
-
-def _take_rows(table: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    """table[rows] for a small (T, K) table, as an (F, K) view of (K, F) planes."""
-    planes = np.ascontiguousarray(table.T)
-    out = np.empty((planes.shape[0], len(rows)), dtype=table.dtype)
-    for k in range(planes.shape[0]):
-        np.take(planes[k], rows, out=out[k])
-    return out.T
-
-
-def object_fragments(ops: Ops, objects: list[ObjectGeometry]) -> list[ObjectFragments]:
-    out = []
-    for oi, g in enumerate(objects):
-        sel = np.flatnonzero(ops.obj == oi)
-        whole = len(sel) == len(ops.obj)  # the only object with ops: its arrays as they are
-        tri, w, front = (ops.tri, ops.w, ops.front) if whole else \
-            (ops.tri[sel], ops.w[sel], ops.front[sel])
-        vidx = _take_rows(g.mesh.triangles, tri)
-        out.append(ObjectFragments(sel, vidx, w, front, interpolate(w, vidx, g.p_eye),
-                                   _normalize_rows(interpolate(w, vidx, g.n_eye),
-                                                   lt.NORMAL_FLOOR)))
-    return out
-
-
-@dataclass(frozen=True, eq=False)
-class GeometryPass:
-    size: tuple[int, int]
-    objects: list[ObjectGeometry]
-    ops: Ops
-    fragments: list[ObjectFragments]  # per object
-    depth: np.ndarray  # (H, W) final depth buffer
-    covered: int  # fragments rasterized before depth testing
-
-
-def geometry_key(scene: Scene, size: tuple[int, int], rasterizer: str,
-                 snap: bool = True) -> tuple:
-    """What the geometry pass depends on; equal keys let `shade` reuse a pass."""
-    objs = tuple(
-        (o.mesh, o.mesh_params, o.translate, o.rotate, o.scale, o.blend is None, o.depth_mask,
-         o.depth_test)
-        for o in scene.objects
-    )
-    return (scene.camera, objs, tuple(size), scene.shading.interpolation, rasterizer, snap)
-
-
-@dataclass(frozen=True, eq=False)
-class _Raster:
-    """One object's rasterized fragments before depth testing."""
-
-    tri: np.ndarray  # (F,) index of the (clipped) triangle
-    pixel: np.ndarray  # (F,)
-    lam: _Weights  # screen-space weights of the clipped triangle's vertices, on demand
-    z: np.ndarray  # (F,) window depth, linear in screen space (GL)
-    seq: np.ndarray  # (F,) global draw order of the triangle
-    src: np.ndarray  # (T',) source triangle of each clipped triangle
-    wv: np.ndarray | None  # (T', 3, 3) clipped vertices as source weights; None: unclipped
-    clip_w: np.ndarray  # (T', 3) clip-space w of the vertices
-    front: np.ndarray  # (T',) bool, front facing (GL_CCW)
-    wv_screen: np.ndarray | None = None  # wv for screen-linear (noperspective) attributes
-
-    def weights(self, sel, perspective: bool) -> np.ndarray:
-        """Interpolation weights over the source triangle's vertices for fragments `sel`."""
-        t, lam = self.tri[sel], self.lam[sel]
-        if perspective:  # divide by each vertex's clip w, then renormalize
-            if self.lam.given is not None:
-                lam = lam.copy()  # a view into the rasterizer's own
-            cw = np.ascontiguousarray(self.clip_w.T)
-            total = np.empty(min(len(t), BLOCK))
-            for a in range(0, len(t), BLOCK):
-                b = min(a + BLOCK, len(t))
-                part, tb = lam[a:b], t[a:b]
-                for k in range(3):  # column by column: contiguous where lam is planes
-                    part[:, k] /= np.take(cw[k], tb)
-                tot = total[:b - a]
-                np.add(part[:, 0], part[:, 1], out=tot)
-                tot += part[:, 2]  # the sum, in its order
-                for k in range(3):
-                    part[:, k] /= tot
-        if self.wv is None:
-            return lam
-        return np.einsum("fj,fjk->fk", lam, self.wv[t] if perspective else self.wv_screen[t])
-
-
-@dataclass(frozen=True, eq=False)
-class _Weights:
-    """The screen-space weights of fragments, computed when asked for (`w[sel]`), so that
-    fragments a depth test discards never get any: they are most of the work of a
-    rasterizer, and in a closed mesh half the fragments are hidden."""
-
-    xy: np.ndarray  # (T', 2) float64 window positions of the pieces
-    tri: np.ndarray  # (F,)
-    x: np.ndarray  # (F,)
-    y: np.ndarray  # (F,)
-    fixed: np.ndarray | None  # snapped positions, for slivers the snap changed
-    given: np.ndarray | None = None  # (F, 3) when the rasterizer gave them already
-
-    def __getitem__(self, sel) -> np.ndarray:
-        if self.given is not None:
-            return self.given[sel]
-        return barycentric(self.xy, self.tri[sel], self.x[sel], self.y[sel], self.fixed)
-
-
-def _plane_depth(win: np.ndarray, tri: np.ndarray, x: np.ndarray, y: np.ndarray,
-                 lam: _Weights) -> np.ndarray:
-    """Window z at the centres, from each piece's plane z = z_0 + A (x - x_0) + B (y - y_0)
-    (linear in screen space, as GL interpolates it); by the weights where a piece is flat
-    in float64 (a sliver only the snap gave an area)."""
-    p0, e1, e2 = win[:, 0], win[:, 1] - win[:, 0], win[:, 2] - win[:, 0]
-    n = np.cross(e1, e2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a, b = -n[:, 0] / n[:, 2], -n[:, 1] / n[:, 2]
-    t = tri
-    px, py, pz = (np.ascontiguousarray(p0[:, k]) for k in range(3))
-    na, nb = -a, -b
-    count = len(t)
-    z = np.empty(count)
-    tx, ty = np.empty(min(count, BLOCK)), np.empty(min(count, BLOCK))
-    for s in range(0, count, BLOCK):  # BLOCK fragments at a time: in cache
-        e = min(s + BLOCK, count)
-        tb, u, v = t[s:e], tx[:e - s], ty[:e - s]
-        np.take(px, tb, out=u)
-        u -= x[s:e] + 0.5
-        u *= np.take(na, tb)  # a (x + 0.5 - x_0), in place
-        np.take(py, tb, out=v)
-        v -= y[s:e] + 0.5
-        v *= np.take(nb, tb)
-        zb = z[s:e]
-        np.take(pz, tb, out=zb)
-        zb += u
-        zb += v
-    bad = ~np.isfinite(z)
-    if bad.any():
-        idx = np.flatnonzero(bad)
-        z[idx] = np.einsum("fk,fk->f", lam[idx], win[t[idx], :, 2])
-    return z
-
-
-def screen_weights(wv: np.ndarray, source_w: np.ndarray) -> np.ndarray:
-    """Clip-space weights of clipped vertices (T', 3, 3) -> their weights in screen space
-    over the source's projected vertices: a point sum_k wv_k C_k projects to
-    sum_k (wv_k w_k / sum_j wv_j w_j) (C_k / w_k). Screen-linear attributes of a new
-    vertex are interpolated with these (Mesa's t_nopersp in draw_pipe_clip.c)."""
-    s = wv * source_w[:, None, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return s / s.sum(axis=2, keepdims=True)
-
-
-@dataclass(frozen=True, eq=False)
-class Rasterized:
-    """Clip-space triangles clipped and rasterized (`rasterize_clip`)."""
-
-    src: np.ndarray  # (T',) source triangle of each piece
-    wv: np.ndarray | None  # (T', 3, 3) piece vertices as weights over the source's; None: identity
-    win: np.ndarray  # (T', 3, 3) float64 window positions of the piece vertices (rows down)
-    clip: np.ndarray  # (T', 3, 4) float64 clip positions of the piece vertices
-    fragments: Fragments  # .tri indexes the pieces; .lam (None from the edge rasterizer:
-    # see `_Weights`) weighs the piece vertices
-    front: np.ndarray  # (T',) bool, front facing (GL_CCW)
-    fixed: np.ndarray | None = None  # (T', 3, 2) snapped positions (1/256 pixel)
-
-
-def rasterize_clip(clip_tris: np.ndarray, size: tuple[int, int], rasterizer: str = "edge",
-                   snap: bool = True, rows: tuple[int, int] | None = None,
-                   clip32: np.ndarray | None = None) -> Rasterized:
-    """Clip (T, 3, 4) clip-space triangles and rasterize them.
-
-    With snap (the default: GL's behaviour on llvmpipe) coverage and facing are Mesa's:
-    its clipper in float32, x and y included, then vertices snapped to 1/256 pixel
-    (app.cpu.clip, app.cpu.raster). Without it (and for the scanline rasterizer, the
-    lecture's exact algorithm) coverage is exact float64 edge functions on triangles
-    clipped only at the near and far planes. Weights and depth are float64 either way:
-    a piece cut off only at the window's border keeps its source triangle's own vertices
-    for them (the cut changes the covered pixels, not the plane being interpolated)."""
-    width, height = size
-    snap = snap and rasterizer != "scanline"
-    cl = clip_triangles(clip_tris, MESA_PLANES if snap else DEPTH_PLANES, clip32)
-    cv = clip_tris if cl.unclipped else clip_tris[cl.src]  # unclipped: src is 0, 1, 2, ...
-    wv = None
-    if not cl.unclipped:
-        d = np.stack([cv[..., 2] + cv[..., 3], cv[..., 3] - cv[..., 2]])
-        cut = (d < 0).any(axis=(0, 2))  # pieces of triangles the near or far plane cuts
-        if cut.any():
-            wv = np.where(cut[:, None, None], cl.weights, np.identity(3))
-            cv = np.einsum("tjk,tkc->tjc", wv, cv)
-    window = window_from_ndc(width, height)
-    # ndc = c / w, then the viewport's diagonal scale and offset, coordinate by coordinate
-    # (the same products and sums as the matrix, without a batched matmul)
-    win = np.empty(cv.shape[:-1] + (3,))
-    w = np.ascontiguousarray(cv[..., 3])
-    plane = np.empty(w.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for k in range(3):
-            np.divide(cv[..., k], w, out=plane)
-            plane *= window[k, k]
-            plane += window[k, 3]
-            win[..., k] = plane
-    xy = win[..., :2]
-    fixed = snap_gl(window32(cl.clip32, width, height, cl.original), height) if snap else None
-    if rasterizer == "scanline":
-        frags = rasterize_scanline(xy, width, height)
-        if rows is not None:
-            sel = (frags.y >= rows[0]) & (frags.y < rows[1])
-            frags = Fragments(frags.tri[sel], frags.x[sel], frags.y[sel], frags.lam[sel])
-    else:
-        frags = rasterize_edges(xy, width, height, fixed=fixed, rows=rows, weights=False)
-    front = signed_area2(fixed if fixed is not None else xy) < 0
-    return Rasterized(cl.src, wv, win, cv, frags, front, fixed)
-
-
-def _rasterize_object(mesh: Mesh, clip: np.ndarray, size, rasterizer: str, snap: bool,
-                      seq_base: int, rows: tuple[int, int], clip32=None) -> _Raster:
-    width, _ = size
-    c32 = None if clip32 is None else clip32[mesh.triangles]
-    r = rasterize_clip(clip[mesh.triangles], size, rasterizer, snap, rows, c32)
-    frags = r.fragments
-    t = frags.tri
-    lam = _Weights(r.win[..., :2], t, frags.x, frags.y, r.fixed, frags.lam)
-    z = _plane_depth(r.win, t, frags.x, frags.y, lam)
-    ws = None if r.wv is None else screen_weights(r.wv, clip[mesh.triangles[r.src]][..., 3])
-    # GL processes triangles in order, clipped pieces in place of their source
-    return _Raster(t, (frags.y - rows[0]) * width + frags.x, lam, z, seq_base + t, r.src,
-                   r.wv, r.clip[..., 3], r.front, ws)
-
-
-def build_geometry(scene: Scene, size: tuple[int, int], rasterizer: str = "edge",
-                   snap: bool = True, rows: tuple[int, int] | None = None) -> GeometryPass:
-    """The geometry pass; `snap` as in `rasterize_clip` (False: exact coverage). With
-    `rows` = (r0, r1), only image rows r0 <= y < r1 of the `size` image: the pass is then
-    that band's, of size (width, r1 - r0), pixels counted from row r0, and exactly the
-    same as those rows of the whole image's pass (the projection is the whole image's)."""
-    width, full_height = size
-    rows = (0, full_height) if rows is None else rows
-    height = rows[1] - rows[0]
-    view = view_from_world(scene.camera)
-    clip_view = clip_from_view(scene.camera, width / full_height)
-    perspective = scene.shading.interpolation == "perspective"
-    objects: list[ObjectGeometry] = []
-    rasters: list[_Raster] = []
-    seq_base = 0
-    meshes = [build_mesh(obj.mesh, obj.mesh_params) for obj in scene.objects]
-    total = sum(len(m.triangles) for m in meshes)
-    if total > MAX_SCENE_TRIANGLES:
-        raise MeshError(f"scene: {total} triangles in all its objects is over the limit of "
-                        f"{MAX_SCENE_TRIANGLES}")
-    for obj, mesh in zip(scene.objects, meshes, strict=True):
-        view_obj = view @ world_from_object(obj)
-        p_eye = transform_points(view_obj, mesh.positions)
-        n_eye = normalize(mesh.normals @ normal_matrix(view_obj).T)
-        objects.append(ObjectGeometry(obj, mesh, p_eye, n_eye))
-        clip = homogeneous(clip_view, p_eye)
-        # llvmpipe snaps what the gpu renderer's vertex shader computes in float32
-        clip32 = vertex_clip32(clip_view @ view_obj, mesh.positions) if snap else None
-        r = _rasterize_object(mesh, clip, size, rasterizer, snap, seq_base, rows, clip32)
-        seq_base += len(r.src)
-        rasters.append(r)
-    covered = sum(len(r.pixel) for r in rasters)
-    opaque = all(o.blend is None and o.depth_mask and o.depth_test for o in scene.objects)
-    if not rasters:  # nothing to draw: the cleared buffers
-        ops, depth = _order_ops([]), np.ones(width * height)
-    elif opaque:
-        ops, depth = _resolve_opaque(rasters, width * height, perspective)
-    else:
-        ops, depth = _resolve_in_order(scene.objects, rasters, width * height, perspective)
-    return GeometryPass((width, height), objects, ops, object_fragments(ops, objects),
-                        depth.reshape(height, width), covered)
-
-
-def _resolve_opaque(rasters: list[_Raster], pixels: int, perspective: bool):
-    """Every object opaque, depth test LESS, depth writes on: each pixel ends with its
-    nearest fragment, the first drawn among equals. One scatter-min, no sort."""
-    z, pixel, seq = ((getattr(rasters[0], k) if len(rasters) == 1 else
-                      np.concatenate([getattr(r, k) for r in rasters]))
-                     for k in ("z", "pixel", "seq"))
-    nearest = np.ones(pixels)  # the cleared depth buffer: 1.0, and LESS
-    np.minimum.at(nearest, pixel, z)
-    winners = np.flatnonzero((z == nearest[pixel]) & (z < 1.0))
-    # The winners in pixel order from a pixel -> fragment table, not a sort; each object's
-    # ops are then computed straight into that order.
-    at = np.full(pixels, -1)
-    px = pixel[winners]
-    at[px] = winners
-    if not np.array_equal(at[px], winners):  # equal depths at a pixel: the first drawn wins
-        first = np.full(pixels, np.iinfo(np.int64).max)
-        np.minimum.at(first, px, seq[winners])
-        winners = winners[seq[winners] == first[px]]
-        at[px] = -1
-        at[pixel[winners]] = winners
-    order = at[at >= 0]
-    n = len(order)
-    if len(rasters) == 1:  # one object: its arrays are the ops
-        r, sel = rasters[0], order
-        t = r.tri[sel]
-        return Ops(np.zeros(n, dtype=np.int64), r.src[t], r.pixel[sel],
-                   r.weights(sel, perspective), r.front[t], r.z[sel],
-                   np.zeros(n, dtype=np.int64)), nearest
-    offsets = np.cumsum([0] + [len(r.pixel) for r in rasters])
-    obj = np.searchsorted(offsets, order, side="right") - 1
-    tri, px, front = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64), np.empty(n, bool)
-    w, depth = np.empty((n, 3)), np.empty(n)
-    for oi, r in enumerate(rasters):
-        m = np.flatnonzero(obj == oi)
-        sel = order[m] - offsets[oi]
-        t = r.tri[sel]
-        tri[m], px[m], front[m] = r.src[t], r.pixel[sel], r.front[t]
-        w[m], depth[m] = r.weights(sel, perspective), r.z[sel]
-    return Ops(obj, tri, px, w, front, depth, np.zeros(n, dtype=np.int64)), nearest
-
-
-def _resolve_in_order(objects, rasters: list[_Raster], pixels: int, perspective: bool):
-    """The general case: depth tests object by object in draw order, then the write order
-    per pixel for blending."""
-    depth = np.ones(pixels)
-    parts = []
-    for oi, (obj, r) in enumerate(zip(objects, rasters, strict=True)):
-        passed = np.flatnonzero(_depth_test(r.pixel, r.z, r.seq, depth, obj))
-        parts.append((np.full(len(passed), oi), r.src[r.tri[passed]], r.pixel[passed],
-                      r.weights(passed, perspective), r.front[r.tri[passed]], r.z[passed],
-                      r.seq[passed], obj.blend is not None))
-    return _order_ops(parts), depth
-
-
-def _segment_min(keys_sorted_pixel: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """Running minimum of `values` within runs of equal pixel (input sorted by pixel):
-    offset each run below the previous ones so one accumulate cannot leak across runs."""
-    _, start = np.unique(keys_sorted_pixel, return_index=True)
-    run = np.zeros(len(values), dtype=np.int64)
-    run[start[1:]] = 1
-    run = np.cumsum(run)
-    return np.minimum.accumulate(values - 4.0 * run) + 4.0 * run
-
-
-def _depth_test(pixel, z, seq, depth: np.ndarray, obj: Object) -> np.ndarray:
-    """GL_LESS against the buffer, fragment by fragment in draw order; updates `depth` where
-    the object writes depth. Returns which fragments pass."""
-    if not obj.depth_test:
-        return np.ones(len(z), dtype=bool)  # and, as in GL, the depth buffer is not written
-    order = np.lexsort((seq, pixel))
-    p, zs = pixel[order], z[order]
-    if obj.depth_mask:
-        # Each fragment meets the buffer as left by the earlier fragments of this object.
-        running = _segment_min(p, zs)
-        before = np.concatenate([[np.inf], running[:-1]])
-        first = np.concatenate([[True], p[1:] != p[:-1]])
-        before = np.where(first, np.inf, before)
-        ok = zs < np.minimum(depth[p], before)
-        np.minimum.at(depth, p[ok], zs[ok])
-    else:
-        ok = zs < depth[p]
-    passed = np.empty(len(z), dtype=bool)
-    passed[order] = ok
-    return passed
-
-
-def _order_ops(parts) -> Ops:
-    """Keep, per pixel, the last fragment that replaces the colour (no blending) and the
-    blended ones after it; everything earlier is overwritten."""
-    if not parts:
-        z = np.zeros(0, dtype=np.int64)
-        return Ops(z, z, z, np.zeros((0, 3)), z.astype(bool), np.zeros(0), z)
-    # seq is global across objects: sorting by pixel, then seq, is GL's write order
-    obj, tri, pixel, w, front, depth, seq, blended = (
-        np.concatenate([p[k] if k != 7 else np.full(len(p[0]), p[7]) for p in parts])
-        for k in range(8)
-    )
-    order = np.lexsort((seq, pixel))
-    obj, tri, pixel, w, front, depth, blended = (
-        a[order] for a in (obj, tri, pixel, w, front, depth, blended)
-    )
-    n = len(pixel)
-    idx = np.arange(n)
-    first = np.concatenate([[True], pixel[1:] != pixel[:-1]]) if n else np.zeros(0, bool)
-    run_start = np.maximum.accumulate(np.where(first, idx, 0))
-    # the last replacing op of each pixel run (-1: none, keep the whole run)
-    run_id = np.cumsum(first) - 1
-    run_last = np.zeros(run_id[-1] + 1 if n else 0, dtype=np.int64)
-    np.maximum.at(run_last, run_id, np.where(~blended, idx, -1))
-    keep_from = np.maximum(run_last[run_id], run_start) if n else idx
-    keep = idx >= keep_from
-    obj, tri, pixel, w, front, depth = (a[keep] for a in (obj, tri, pixel, w, front, depth))
-    first = np.concatenate([[True], pixel[1:] != pixel[:-1]]) if len(pixel) else first[:0]
-    idx = np.arange(len(pixel))
-    layer = idx - np.maximum.accumulate(np.where(first, idx, 0))
-    return Ops(obj, tri, pixel, w, front, depth, layer)
-
-
-# --- Shading: lights, materials, fog and blending -------------------------------------------
-
-
-def _fragment_colors(scene: Scene, obj: Object, g: ObjectGeometry, fr: ObjectFragments,
-                     lights, options, part: np.ndarray | None = None) -> np.ndarray:
-    """(F, 4) colours of an object's fragments (or of the subset `part`), before fog.
-    `obj` is the scene's object now (its materials), `g` the cached geometry."""
-    vidx, w, front = fr.vidx, fr.w, fr.front
-    p_eye, n_eye = fr.p_eye, fr.n_eye
-    if part is not None:
-        vidx, w, front, p_eye, n_eye = vidx[part], w[part], front[part], p_eye[part], n_eye[part]
-    count = len(vidx)
-    if not scene.lighting:
-        return np.tile(np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1), (count, 1))
-    mat_front, mat_back = lt.resolve_materials(obj)
-    model = scene.shading.model
-    if scene.light_model.two_side:  # back faces: the back material and -n
-        sides = ((front, mat_front, False), (~front, mat_back, True))
-    else:
-        sides = ((None, mat_front, False),)
-    out = np.empty((count, 4))
-    for side, material, flip in sides:
-        if side is not None and not side.any():
-            continue
-        sl = slice(None) if side is None else side
-        if model == "phong":
-            n = -n_eye[sl] if flip else n_eye[sl]
-            lit = lt.light(p_eye[sl], n, material, lights, scene.light_model, options)
-            c = lt.lit_color(lit, options.separate_specular)
-            if side is None and c.dtype == out.dtype and c.shape == out.shape:
-                out = c  # one side: the colours as they are, not copied
-            else:
-                out[sl] = c
-        elif model == "flat" and scene.lecture("E8"):
-            # The lecture's flat shading: light the face normal at the triangle's centroid.
-            pts = g.p_eye[vidx[sl]]
-            fn = normalize(np.cross(pts[:, 1] - pts[:, 0], pts[:, 2] - pts[:, 0]))
-            lit = lt.light(pts.mean(axis=1), -fn if flip else fn, material, lights,
-                           scene.light_model, options)
-            out[sl] = lt.lit_color(lit, options.separate_specular)
-        else:
-            n = -g.n_eye if flip else g.n_eye
-            lit = lt.light(g.p_eye, n, material, lights, scene.light_model, options)
-            colors = lt.lit_color(lit, options.separate_specular)  # clamped per vertex
-            if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
-                out[sl] = colors[vidx[sl, 2]]
-            elif options.separate_specular:
-                # GL interpolates the primary and the secondary colour apart (each clamped
-                # at the vertices) and sums them per fragment (3.9 Color Sum), then clamps.
-                primary = lt.lit_color(lt.Lit(lit.primary, 0 * lit.secondary, lit.alpha), False)
-                secondary = np.clip(lit.secondary, 0.0, 1.0)
-                out[sl] = interpolate(w[sl], vidx[sl], primary)
-                out[sl, :3] = np.clip(out[sl, :3] + interpolate(w[sl], vidx[sl], secondary),
-                                      0.0, 1.0)
-            else:
-                out[sl] = interpolate(w[sl], vidx[sl], colors)
-    return out
-
-
-def _fog_distance(scene: Scene, fr: ObjectFragments, part=None) -> np.ndarray:
-    p = fr.p_eye if part is None else fr.p_eye[part]
-    if scene.fog.distance == "radial":
-        return np.sqrt(np.sum(p * p, axis=1))
-    return np.abs(p[:, 2])
-
-
-def shade(scene: Scene, geo: GeometryPass) -> np.ndarray:
-    """The (H, W, 4) RGBA8 colour buffer for `scene` over `geo`."""
-    width, height = geo.size
-    ops = geo.ops
-    lights = lt.eye_lights(scene) if scene.lighting else []
-    options = lt.LightingOptions.from_scene(scene)
-    color = np.empty((len(ops.pixel), 4))
-    for obj, g, fr in zip(scene.objects, geo.objects, geo.fragments, strict=True):
-        if not len(fr.sel):
-            continue
-        c = _fragment_colors(scene, obj, g, fr, lights, options)
-        if scene.fog is not None:
-            c = apply_fog(c, scene.fog, _fog_distance(scene, fr), lecture=scene.lecture("E3"))
-        if len(fr.sel) == len(color):
-            color = c  # the only object with ops: no scatter
-        else:
-            color[fr.sel] = c
-    buffer = np.tile(to_unorm8(np.asarray(scene.background, dtype=np.float64)),
-                     (height * width, 1))
-    blends = [o.blend for o in scene.objects]
-    layers = int(ops.layer.max()) + 1 if len(ops.layer) else 0
-    for layer in range(layers):
-        at = np.flatnonzero(ops.layer == layer) if layers > 1 else slice(None)
-        px = ops.pixel[at]
-        src = color[at]
-        out = to_unorm8(src)
-        for oi, b in enumerate(blends):
-            if b is None:
-                continue
-            m = ops.obj[at] == oi
-            if not m.any():
-                continue
-            dst = buffer[px[m]] / 255.0  # what the 8-bit buffer holds
-            out[m] = to_unorm8(blend(src[m], dst, b.src, b.dst))
-        buffer[px] = out
-    return buffer.reshape(height, width, 4)
-
-
-def layer_ids(geo: GeometryPass) -> tuple[np.ndarray, np.ndarray]:
-    """(L, H, W) maps, per write layer at each pixel (0 = the first write that stays, then
-    the blended ones over it), of the object and of the triangle (numbered across all
-    objects) written there; -1 where a pixel has fewer layers. The last layer present at a
-    pixel is what is on top."""
-    width, height = geo.size
-    ops = geo.ops
-    count = int(ops.layer.max()) + 1 if len(ops.layer) else 1
-    objects = np.full((count, width * height), -1, dtype=np.int32)
-    triangles = np.full((count, width * height), -1, dtype=np.int32)
-    first_tri = np.cumsum([0] + [len(g.mesh.triangles) for g in geo.objects])
-    objects[ops.layer, ops.pixel] = ops.obj
-    triangles[ops.layer, ops.pixel] = first_tri[ops.obj] + ops.tri
-    return objects.reshape(count, height, width), triangles.reshape(count, height, width)
-
-
-def top_ids(objects: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The (H, W) object and triangle on top at each pixel, from the per-layer maps."""
-    if len(objects) == 1:
-        return objects[0], triangles[0]
-    top = np.maximum.accumulate(np.where(objects >= 0, np.arange(len(objects))[:, None, None],
-                                         0), axis=0)[-1]
-    rows, cols = np.indices(top.shape)
-    return objects[top, rows, cols], triangles[top, rows, cols]
-
-
-# --- The renderer --------------------------------------------------------------------------
-
+from .geometry import GeometryPass, build_geometry, geometry_key, layer_ids, top_ids
+from .shading import fog_fragments, object_colors, shade, write
 
 # Images above this many pixels render in bands of about this many (memory: a few hundred
 # bytes per pixel of a band at most, whatever the image size). At or below it the geometry
@@ -720,8 +94,11 @@ class CpuRenderer:
                     for a in lay] for lay in layers]
             layer_objects = np.concatenate([p[0] for p in pad], axis=1)
             layer_triangles = np.concatenate([p[1] for p in pad], axis=1)
+        # what a comparison against this frame masks depends on these (analysis/metrics.py)
+        blending = any(o.blend is not None for o in scene.objects)
         return Frame(rgba8, depth, seconds,
                      {"renderer": "cpu", "features": Features.from_scene(scene).describe(),
+                      "snap": self.snap, "blending": blending,
                       "fragments": covered, "object_ids": objects, "triangle_ids": triangles,
                       "layer_object_ids": layer_objects, "layer_triangle_ids": layer_triangles})
 
@@ -767,112 +144,51 @@ def _window_corners(scene: Scene, size: tuple[int, int], p_eye: np.ndarray):
     window = window_from_ndc(width, height)
     ndc = clip[:, :3] / clip[:, 3:4]
     xy = (ndc @ window[:3, :3].T + window[:3, 3])[:, :2]
-    return np.stack([xy[:, 0], height - xy[:, 1]], axis=1)
+    return np.stack([xy[:, 0], gl_window_y(xy[:, 1], height)], axis=1)
 
 
 def _inspect_fragment(scene: Scene, geo: GeometryPass, size: tuple[int, int], i: int, lights,
                       options, dst8: np.ndarray, pixel: tuple[int, int]) -> rec.FragmentRecord:
     """The record of op i of `geo` (a pass of the whole `size` image, or of the pixel's row):
-    the lighting `_fragment_colors` does for it, kept term by term."""
+    what the shading pass hands back for it (`shading.object_colors(..., record=True)`, the
+    fog and the write), and lesson 03's scanline explanation of what it interpolated."""
     ops = geo.ops
     oi = int(ops.obj[i])
     g, fr, obj = geo.objects[oi], geo.fragments[oi], scene.objects[oi]
-    k = int(np.flatnonzero(fr.sel == i)[0])
-    vidx, w, front = fr.vidx[k], fr.w[k], bool(fr.front[k])
-    model = scene.shading.model
-    lighting = vertex_lighting = vertex_values = scan = provoking = flat_at = None
-    note = None
-    if not scene.lighting:
-        color = np.clip(np.asarray(obj.color, dtype=np.float64), 0, 1)
-        note = "unlit"
-    else:
-        mat_front, mat_back = lt.resolve_materials(obj)
-        flip = scene.light_model.two_side and not front  # back faces: back material, -n
-        material = mat_back if flip else mat_front
-
-        def lit_points(p, n):
-            return lt.light(p, n, material, lights, scene.light_model, options, breakdown=True)
-
-        if model == "phong":
-            p = fr.p_eye[k:k + 1]
-            n = -fr.n_eye[k:k + 1] if flip else fr.n_eye[k:k + 1]
-            lighting = rec.lighting_at(lit_points(p, n), 0, p[0], material, options)
-            color = lighting.color
-        elif model == "flat" and scene.lecture("E8"):
-            pts = g.p_eye[vidx]
-            fn = normalize(np.cross(pts[1] - pts[0], pts[2] - pts[0])[None])
-            centre = pts.mean(axis=0)[None]
-            lighting = rec.lighting_at(lit_points(centre, -fn if flip else fn), 0, centre[0],
-                                       material, options)
-            color, flat_at = lighting.color, "centroid"
+    part = np.flatnonzero(fr.sel == i)[:1]
+    k = int(part[0])
+    colors, (shaded,) = object_colors(scene, obj, g, fr, lights, options, part, record=True)
+    scan, note = None, shaded.note
+    if shaded.corner_values is not None:
+        xy = _window_corners(scene, size, g.p_eye[fr.vidx[k]])
+        if xy is None:
+            note = "clipped"
         else:
-            vn = -g.n_eye[vidx] if flip else g.n_eye[vidx]
-            vlit = lit_points(g.p_eye[vidx], vn)
-            corners = tuple(rec.lighting_at(vlit, c, g.p_eye[vidx[c]], material, options)
-                            for c in range(3))
-            if model == "flat":  # GL_FLAT: the provoking vertex is the triangle's last
-                provoking, flat_at = 2, "provoking"
-                lighting = corners[2]
-                color = lighting.color
-            else:
-                vertex_lighting = corners
-                if options.separate_specular:  # primary and secondary interpolated apart
-                    vertex_values = np.stack([np.concatenate([
-                        np.clip(c.primary, 0, 1) + np.clip(c.secondary, 0, 1),
-                        [np.clip(c.alpha, 0, 1)]]) for c in corners])
-                else:
-                    vertex_values = np.stack([c.color for c in corners])
-                if options.separate_specular:
-                    primary = lt.lit_color(lt.Lit(vlit.primary, 0 * vlit.secondary, vlit.alpha),
-                                           False)
-                    color = primary[0] * w[0] + primary[1] * w[1] + primary[2] * w[2]
-                    sec = np.clip(vlit.secondary, 0.0, 1.0)
-                    color[:3] = np.clip(color[:3] + (sec[0] * w[0] + sec[1] * w[1]
-                                                     + sec[2] * w[2]), 0.0, 1.0)
-                else:
-                    colors = np.stack([c.color for c in corners])
-                    color = colors[0] * w[0] + colors[1] * w[1] + colors[2] * w[2]
-        if model in ("gouraud", "phong"):
-            xy = _window_corners(scene, size, g.p_eye[vidx])
-            values = vertex_values if model == "gouraud" else (
-                -g.n_eye[vidx] if flip else g.n_eye[vidx])
-            if xy is None:
-                note = "clipped"
-            else:
-                scan = rec.scanline(xy, values, pixel[0] + 0.5, size[1] - (pixel[1] + 0.5),
-                                    "I" if model == "gouraud" else "N")
-                note = None if scan is not None else "degenerate"
-        else:
-            note = "flat"
-    color = np.asarray(color, dtype=np.float64)
-    fog = None
-    after = color
-    if scene.fog is not None:
-        z = _fog_distance(scene, fr, np.array([k]))
-        after = apply_fog(color[None], scene.fog, z, scene.lecture("E3"))[0]
-        fog = rec.FogRecord(scene.fog.distance, float(z[0]), float(fog_factor(scene.fog, z)[0]),
-                            float(phi_lecture(scene.fog, z)[0]) if scene.lecture("E3") else None,
-                            np.asarray(scene.fog.color, dtype=np.float64), after)
-    dst = dst8 / 255.0
+            scan = rec.scanline(xy, shaded.corner_values, pixel[0] + 0.5,
+                                gl_window_y(pixel[1] + 0.5, size[1]), shaded.quantity)
+            note = None if scan is not None else "degenerate"
+    fogged = fog_fragments(scene, fr, colors, part)
+    after = colors[0] if fogged is None else fogged.rgba[0]
+    fog = None if fogged is None else rec.FogRecord(
+        scene.fog.distance, float(fogged.z[0]), float(fogged.f[0]),
+        None if fogged.phi is None else float(fogged.phi[0]),
+        np.asarray(scene.fog.color, dtype=np.float64), after)
     b = obj.blend
-    if b is None:
-        blend_rec = rec.BlendRecord(None, None, after, dst, None, None, after, to_unorm8(after))
-    else:
-        src = np.clip(after, 0.0, 1.0)[None]
-        result = blend(after[None], dst[None], b.src, b.dst)[0]
-        blend_rec = rec.BlendRecord(b.src, b.dst, after, dst,
-                                    blend_factor(b.src, src, dst[None])[0],
-                                    blend_factor(b.dst, src, dst[None])[0], result,
-                                    to_unorm8(result))
+    w = write(after[None], dst8[None], b)
+    blend_rec = rec.BlendRecord(
+        None if b is None else b.src, None if b is None else b.dst, after, w.dst[0],
+        None if w.sigma is None else w.sigma[0], None if w.delta is None else w.delta[0],
+        w.result[0], w.rgba8[0])
     return rec.FragmentRecord(
         layer=int(ops.layer[i]), object=oi, name=obj.name or obj.mesh,
-        triangle=int(ops.tri[i]), vertices=tuple(int(v) for v in vidx), front=front,
-        depth=float(ops.depth[i]), p_eye=np.array(fr.p_eye[k]), shading=model,
-        interpolation=scene.shading.interpolation, weights=np.array(w), lit=scene.lighting,
+        triangle=int(ops.tri[i]), vertices=tuple(int(v) for v in fr.vidx[k]),
+        front=bool(fr.front[k]), depth=float(ops.depth[i]), p_eye=np.array(fr.p_eye[k]),
+        shading=scene.shading.model, interpolation=scene.shading.interpolation,
+        weights=np.array(fr.w[k]), lit=scene.lighting,
         gl_color=None if scene.lighting else np.asarray(obj.color, dtype=np.float64),
-        lighting=lighting, flat_at=flat_at, provoking=provoking,
-        vertex_lighting=vertex_lighting, vertex_values=vertex_values, scanline=scan,
-        scanline_note=note, color=color, fog=fog, blend=blend_rec)
+        lighting=shaded.lighting, flat_at=shaded.flat_at, provoking=shaded.provoking,
+        vertex_lighting=shaded.vertex_lighting, vertex_values=shaded.vertex_values,
+        scanline=scan, scanline_note=note, color=shaded.color, fog=fog, blend=blend_rec)
 
 
 def render(scene: Scene, size: tuple[int, int] = (512, 512), rasterizer: str = "edge",

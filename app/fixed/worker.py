@@ -2,7 +2,7 @@
 context current (a PyOpenGL bound to GLX only, a GLX context current on the thread, a
 thread other than the main one where only a hidden window would do).
 
-    worker = Worker()                  # starts `python -m app.fixed.worker`
+    worker = Worker()                  # starts `python -m app.fixed.child`
     worker.call("render", scene, size) # -> what _Local.render returns there
     worker.close()
 
@@ -12,7 +12,7 @@ The process, its protocol and its lifetime: `app/process_worker.py`.
 from __future__ import annotations
 
 from ..process_worker import Worker as _Process
-from ..process_worker import WorkerError, serve
+from ..process_worker import WorkerError
 
 __all__ = ["Worker", "WorkerError"]
 
@@ -23,15 +23,5 @@ class Worker(_Process):
     def __init__(self) -> None:
         # PyOpenGL's platform is the child's to choose (binding.choose_platform): EGL where
         # libEGL loads, else the window system's, whatever this process was bound to
-        super().__init__("app.fixed.worker", "the fixed-function worker",
+        super().__init__("app.fixed.child", "the fixed-function worker",
                          {"PYOPENGL_PLATFORM": None})
-
-
-def _make():
-    from .renderer import _Local  # noqa: PLC0415  (binds PyOpenGL in this process)
-
-    return _Local()
-
-
-if __name__ == "__main__":
-    serve(_make)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 from imgui_bundle import imgui
 
-from app.ui.state import Pixel
+from app.ui.state import INFO_PANELS, Pixel
 from tests.ui.conftest import wait_until
 
 
@@ -25,7 +25,10 @@ def test_every_inspector_value_is_in_sight_at_1280x720(app, lang, lesson, at):
     app.ui.lang = lang
     index = next(i for i, p in enumerate(app.session.deck.paths) if p.name.startswith(lesson))
     app.do("goto", index)
-    app.ui.open_panels |= {"inspector"}
+    # the lesson's edit panels and three info panels, the inspector in a column of its own
+    # (with more they share tabs, and another tab may be the one shown)
+    app.ui.open_panels = {p for p in app.ui.open_panels if p not in INFO_PANELS} | {
+        "lesson", "formula", "inspector"}
     for _ in range(2):
         app.step(force=True)
     w, h = app.render_size

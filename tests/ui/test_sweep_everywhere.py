@@ -33,7 +33,7 @@ def test_every_numeric_slider_names_a_lesson_key_path():
 
 
 @pytest.mark.parametrize("key, en, eu", [
-    ("lights[0].spot_cutoff", "cutoff angle = 30", None),
+    ("lights[0].spot_cutoff", "cutoff angle s_cut = 30", "ebaketa-angelua s_cut = 30"),
     ("lights[0].position[1]", "position y = 30", "posizioa y = 30"),
     ("objects[0].material.diffuse[3]", "alpha A_s = 30", "alfa A_s = 30"),
     ("objects[0].material.shininess", "shininess m = 30", "distira m = 30"),

@@ -402,7 +402,7 @@ def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
 
 
 def diff_scale(f: ViewsFrame, iw: float) -> None:
-    """The heat map's legend, from the colour scale's own rule (views.diff_colors): the two
+    """The heat map's legend, from the colour scale's own rule (metrics.diff_colors): the two
     greys of 0 and 1/255, then the ramp from 2/255 to the scale's top; under it what the
     greys mean, and the numbers."""
     ui, vs = f.pc.ui, f.vs
