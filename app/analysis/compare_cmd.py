@@ -95,8 +95,8 @@ def cmd_compare(args) -> int:
         band = np.repeat(result["band"][..., None].astype(np.uint8) * 255, 4, axis=2)
         band[..., 3] = 255
         write_png_atomic(out / f"{stem}-band.png", band, **keep)
-        say(f"images in {shown(out)}/ (heat maps: grey where equal, dark 1/255 .. pale yellow "
-            f">= {HEAT_FULL_SCALE}/255)")
+        say(f"images in {shown(out)}/ (heat maps: grey where equal or 1/255 apart, colour "
+            f"from 2/255 .. pale yellow >= {HEAT_FULL_SCALE}/255)")
     return 0
 
 
