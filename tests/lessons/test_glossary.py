@@ -13,6 +13,7 @@ from app.cli import LESSONS_DIR
 from app.core.lesson import load_lesson
 from app.ui.i18n.formulas_eu import STRINGS as FORMULAS_EU
 from app.ui.i18n.ui_eu import STRINGS as UI_EU
+from app.ui.i18n.view_eu import STRINGS as VIEW_EU
 
 GLOSSARY = Path(__file__).resolve().parents[2] / "docs" / "GLOSSARY.md"
 
@@ -72,7 +73,7 @@ def test_the_glossary_has_the_terms_of_the_lectures_material_list():
 @pytest.mark.parametrize("row", ROWS, ids=[r[0] for r in ROWS])
 def test_ui_strings_use_the_chosen_term(row):
     _, chosen, _, rejected, _ = row
-    bad = {key: found for key, text in {**UI_EU, **FORMULAS_EU}.items()
+    bad = {key: found for key, text in {**UI_EU, **FORMULAS_EU, **VIEW_EU}.items()
            if (found := offending(text, chosen, rejected))}
     assert not bad, f"rejected spellings in the viewer's Basque strings: {bad}"
 
