@@ -107,6 +107,7 @@ class Overlays:
         self.layers: dict[str, GeometryLayer] = {}
         self.composites: dict[str, Composite] = {}  # each view's picture with its lines
         self.composited: set[str] = set()
+        self._versions: dict[str, tuple] = {}  # each view's picture, last frame
         self.ab = ABSplit(ctx, retired)  # the gpu view against the lesson's own Scene
         self._glyphs: dict[tuple, list[Glyph]] = {}
         self.gizmo_using = False  # ImGuizmo's gizmo is held
@@ -168,7 +169,11 @@ class Overlays:
         `version` changes when its content does): as it is, or, with the wireframe or
         normals asked for, the copy with the lines over it (Composite), drawn instead."""
         shown = f.pc.ui.overlays.get(name, set()) if name in OVERLAID_VIEWS else set()
-        if self.hidden or not self.wants_geometry(shown):
+        # a picture that changed since the last frame (a drag) is drawn as it is and the
+        # lines over it (ov.draw): copying it too would cost llvmpipe a third quad a frame
+        changing = self._versions.get(name) != (texture.glo, version)
+        self._versions[name] = (texture.glo, version)
+        if self.hidden or not self.wants_geometry(shown) or changing:
             uv0, uv1 = (imgui.ImVec2(0, 1), imgui.ImVec2(1, 0)) if flip else \
                 (imgui.ImVec2(0, 0), imgui.ImVec2(1, 1))
             dl.add_image(imgui.ImTextureRef(texture.glo), p0, p1, uv0, uv1)
@@ -205,7 +210,8 @@ class Overlays:
         dl.push_clip_rect(p0, p1, True)
         if self.wants_geometry(shown):
             layer = self.layer(name)
-            if name not in self.composited:  # no picture yet: the lines alone, over black
+            if name not in self.composited:  # the lines over the picture (a changing one, or
+                # none yet), as a layer of their own
                 size = (int(round(iw)), int(round(ih)))
                 layer.draw(f.scene, size, "wire" in shown, "vertex_normals" in shown,
                            "face_normals" in shown)
