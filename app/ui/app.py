@@ -38,7 +38,7 @@ from imgui_bundle import imgui
 
 from ..analysis.accuracy import label, with_point
 from ..contexts import NoContextError, describe_window, viewer_refusal
-from . import actions, clipboard
+from . import actions, clipboard, layouts, view_actions
 from . import config as cfg
 from .accuracy_worker import AccuracyRunner
 from .files import Files
@@ -67,7 +67,6 @@ from .state import (
     panels_for,
     rescaled,
 )
-from .views import layout
 from .viewset import ViewSet
 
 __all__ = ["TargetError", "ViewerApp", "run_viewer", "wait_cpu", "wait_fixed", "wait_for_work"]
@@ -141,6 +140,7 @@ def run_viewer(target: str | None, presentation: bool = False, lang: str | None 
         return 2
     if problem:
         app.say(problem)
+    app.ui.ui_scale = settings.ui_scale
     problem = app.views.exercise.use_progress_file()  # the student's exercises.toml
     if problem:
         app.say(problem)
@@ -287,6 +287,7 @@ class ViewerApp:
         self.scene_changed_at = time.perf_counter()
         self.clipboard = ""
         self._layout = None
+        self._fitter = layouts.Fitter()
 
     # --- what the viewer does: keys, menus, buttons --------------------------------------
 
@@ -338,11 +339,15 @@ class ViewerApp:
         elif name == "copy":
             self.clipboard = args[0]
             self.say(ui.tr("copied") if clipboard.copy_text(self.window, args[0]) else "")
+        elif name in view_actions.NAMES:  # the views: overlays, big picture, UI scale, A/B
+            view_actions.do(ui, name, *args)
         elif name == "escape":  # the topmost thing only; never the window, before a class
             if self.file_dialog.showing:
                 self.file_dialog.close()
             elif ui.show_help:
                 ui.show_help = False
+            elif ui.big_view is not None:
+                ui.big_view = None
             else:
                 ui.presentation = False
         for key, fmt in notes:
@@ -413,7 +418,7 @@ class ViewerApp:
         return cfg.Config(lang=self.ui.lang, presentation=self.ui.presentation,
                           window=(max(int(size[0]), 640), max(int(size[1]), 480)),
                           recent=list(self.session.recent),
-                          output=self._output)
+                          output=self._output, ui_scale=self.ui.ui_scale)
 
     def say(self, text: str, seconds: float = STATUS_SECONDS) -> None:
         """A message in the menu bar, for a few seconds."""
@@ -469,7 +474,8 @@ class ViewerApp:
                 self._windowed_size = _toggle_fullscreen(self.window)
                 self.pacer.event()
         s, ui = self.session, self.ui
-        if self.views.poll(s.scene, self.render_size, s.lesson) or self.accuracy.poll():
+        if self.views.poll(self.shown_scene, self.render_size, s.lesson) \
+                or self.accuracy.poll():
             self.pacer.wake()
         for queue in (self.views.messages, self.files.messages):
             while queue:
@@ -482,29 +488,33 @@ class ViewerApp:
         state_before = _frame_state(self)
         if not force and not self.pacer.needs(state_before, urgent):
             return False  # (a text field's cursor blinks; a desktop dialog may answer)
-        self.gui.new_frame(PRESENTATION_FONT_SCALE if ui.presentation else 1.0)
+        self.gui.new_frame(self._font_scale())
         self.widgets.begin_frame()
         self.md.begin_frame()  # the last frame is drawn: formula textures may go now
         before = s.scene
+        # a window screenshot asked for already (F12): this frame draws no overlay
+        self.views.overlays.hide_now = (self.files.window_pending is not None
+                                        and not ui.shot_overlays)
         self.accuracy_status = self.accuracy.update(
             s.scene, s.lesson.size if s.lesson is not None else self.render_size,
             "accuracy" in ui.open_panels)
         self._gui()
         if s.scene is not before and s.scene != before:
             self.scene_changed_at = time.perf_counter()
-        # one undo step per gesture: a slider held (an active item) keeps adding to it
-        s.track(imgui.is_any_item_active())
+        # one undo step per gesture: a slider or a light's gizmo held keeps adding to it
+        s.track(imgui.is_any_item_active() or self.views.overlays.dragging)
         if self._pending is not None:  # the text field has ended in its own lesson
             pending, self._pending = self._pending, None
             self.do(*pending)
-        self.views.render(s.scene, self.render_size, ui.views, s.lesson,
-                          "lesson" in ui.open_panels, ui.inspected)
+        self.views.render(self.shown_scene, self.render_size, ui.views, s.lesson,
+                          "lesson" in ui.open_panels, ui.inspected, judged=s.scene)
         self.gui.end_frame()
         fb = self.window.get_framebuffer_size()
         self.gui.draw(self.ctx, fb)
         self.views.retired.flush()  # imgui has drawn the textures this frame named
         _check_gl(self.ctx, self.gl_errors, "frame")
-        if self.files.window_pending is not None:
+        if self.files.window_pending is not None and self.views.overlays.ready_for_shot(
+                ui.shot_overlays):  # (else the next frame, drawn without the overlays)
             self.files.read_window(self.ctx, fb)
             self.say(ui.tr("saving"))
         if self._copy_views:
@@ -552,6 +562,25 @@ class ViewerApp:
 
     # --- the GUI -----------------------------------------------------------------------------
 
+    def _font_scale(self) -> float:
+        base = PRESENTATION_FONT_SCALE if self.ui.presentation else 1.0
+        return base * self.ui.ui_scale  # Ctrl+plus / Ctrl+minus
+
+    @property
+    def shown_scene(self):
+        """The Scene the views draw: the session's, or, where presentation or the big
+        picture gives the pictures another shape than the lesson's, the same with the
+        lesson's horizontal field of view kept (app/ui/layouts.py `fitted`)."""
+        s, lay = self.session, self._layout
+        fit = lay.fit if lay is not None else None
+        return self._fitter.shown(s.scene, self._lesson_aspect(), fit)
+
+    def _lesson_aspect(self) -> float:
+        lesson = self.session.lesson
+        if lesson is not None and lesson.size[1]:
+            return lesson.size[0] / lesson.size[1]
+        return 1.0
+
     def visible_views(self) -> list[str]:
         v = [name for name in VIEWS if self.ui.views.get(name)]
         if "fixed" in v and (self.views.fixed is None
@@ -571,16 +600,18 @@ class ViewerApp:
         top, asked = menu.draw(pc, s.deck, bool(getattr(self.window, "fullscreen", False)),
                                s.recent, self.views.exercise)
         w, h = self.window.get_size()
-        visible = self.visible_views()
-        aspect, lesson_size = 1.0, None
+        visible = layouts.shown_views(self.visible_views(), ui)
+        lesson_size = None
         if s.lesson is not None and s.lesson.size[1]:
             lesson_size = tuple(s.lesson.size)
-            aspect = lesson_size[0] / lesson_size[1]
         old = self.render_size
-        self._layout = layout(w, h, top, len(visible), aspect, ui.presentation,
-                              imgui.get_text_line_height_with_spacing(),
-                              imgui.get_frame_height_with_spacing(), lesson_size,
-                              folded=ui.panels_folded)
+        box_open = bool(s.lesson is not None and s.lesson.exercises
+                        and not self.views.exercise.folded_in[True])
+        self._layout = layouts.arrange(w, h, top, visible, lesson_size, ui,
+                                       imgui.get_text_line_height_with_spacing(),
+                                       imgui.get_frame_height_with_spacing(),
+                                       layouts.OPEN_STRIP_LINES if box_open
+                                       else layouts.MIN_STRIP_LINES)
         if self._layout.render != old:  # the inspected pixel stays where it was, in sight
             ui.hover, ui.pinned = (rescaled(p, old, self.render_size)
                                    for p in (ui.hover, ui.pinned))
@@ -589,26 +620,30 @@ class ViewerApp:
         title = lesson_title(s.lesson, ui.lang) if s.lesson is not None \
             else ui.tr("app_title")
         self.views.poll_coarse()  # the orbit's newest coarse frame, if it came meanwhile
-        frame = views_window.ViewsFrame(pc, self.views, s.scene, self._layout, visible,
-                                        s.lesson)
-        s.scene, shown = views_window.draw(frame, fixed_window, title)
+        drawn = self.shown_scene  # the session's Scene, fitted to the pictures' shape
+        frame = views_window.ViewsFrame(pc, self.views, drawn, self._layout, visible,
+                                        s.lesson, original=s.original())
+        edited, shown = views_window.draw(frame, fixed_window, title)
+        s.scene = layouts.Fitter.back(edited, drawn, s.scene)
         if "camera" in shown:  # the cpu view's coarse frame, asked for before the panels
-            self.views.camera_moved(s.scene, self.render_size, ui.views)
+            self.views.camera_moved(self.shown_scene, self.render_size, ui.views)
             shown = [a for a in shown if a != "camera"]
-        asked += [(a,) for a in shown]
-        sources = info.InfoFrame(pc, self.views, s.scene, self.render_size, s.deck,
+        asked += [a if isinstance(a, tuple) else (a,) for a in shown]
+        sources = info.InfoFrame(pc, self.views, self.shown_scene, self.render_size, s.deck,
                                  s.lesson, s.lesson_error, self.md, self.formula,
                                  self.glcode, self.gui.mono, self.picture,
                                  (self.accuracy_panel, self.accuracy_status))
-        if self._layout.side is not None:  # presentation: the formula over the lesson
+        if ui.big_view is not None:  # the big picture: the view alone
+            pass
+        elif self._layout.side is not None:  # presentation: the formula over the lesson
             asked += info.draw(sources, self._layout.side, fixed_window,
                                ["formula", "lesson"], vertical=True)
         elif ui.presentation:  # presentation: the formula and the lesson under the views
-            asked += info.draw(sources, self._layout.bottom, fixed_window,
+            asked += info.draw(sources, self._layout.bottom, layouts.strip_window,
                                ["formula", "lesson"])
         else:
             asked += info.draw(sources, self._layout.bottom, fixed_window,
-                               font_scale=PRESENTATION_FONT_SCALE if ui.presentation else 1.0)
+                               font_scale=self._font_scale())
         self.sweep_dialog.draw(self.widgets, s.scene, ui, s.lesson, self.say)
         answer = self.file_dialog.draw(pc)
         if answer is not None:
@@ -666,7 +701,7 @@ def wait_for_work(app: ViewerApp, seconds: float) -> None:
 def wait_cpu(app: ViewerApp, timeout: float = 10.0) -> bool:
     """Step `app` until its cpu view (and the difference) shows the Scene on screen."""
     def current():
-        scene, size = app.session.scene, app.render_size
+        scene, size = app.shown_scene, app.render_size
         return app.views.cpu.current(scene, size) and app.views.diff_current(scene, size)
     return app.step_until(current, timeout)
 
@@ -676,7 +711,7 @@ def wait_fixed(app: ViewerApp, timeout: float = 20.0) -> bool:
     fixed = app.views.fixed
 
     def done():
-        return fixed.current(app.session.scene, app.render_size) or (
+        return fixed.current(app.shown_scene, app.render_size) or (
             fixed.shown is not None and fixed.shown.error is not None)
     app.step_until(done, timeout, 0.01)
-    return fixed.current(app.session.scene, app.render_size)
+    return fixed.current(app.shown_scene, app.render_size)

@@ -22,6 +22,7 @@ LANGS = ("eu", "en")
 MAX_RECENT = 8
 MIN_WINDOW = (640, 480)
 MAX_WINDOW = (7680, 4320)
+MIN_UI_SCALE, MAX_UI_SCALE = 0.5, 3.0
 
 
 @dataclass
@@ -31,6 +32,7 @@ class Config:
     window: tuple[int, int] = (1280, 720)
     recent: list[str] = field(default_factory=list)
     output: str | None = None  # where screenshots and saved lessons go (None: ./screenshots)
+    ui_scale: float = 1.0  # Ctrl+plus / Ctrl+minus (app/ui/view_actions.py)
 
     def remember(self, path: str | Path) -> None:
         """`path` first in the recent files (once), at most MAX_RECENT."""
@@ -55,10 +57,11 @@ def _check(data: dict, path: Path) -> Config:
     def fail(key, value, allowed):
         raise ConfigError(f"{path}: {key} = {value!r}: {allowed}")
 
-    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent", "output"})
+    unknown = sorted(set(data) - {"lang", "presentation", "window", "recent", "output",
+                                  "ui_scale"})
     if unknown:
         fail(unknown[0], data[unknown[0]], "unknown key (known: lang, presentation, window, "
-             "recent, output)")
+             "recent, output, ui_scale)")
     if "lang" in data:
         if data["lang"] not in LANGS:
             fail("lang", data["lang"], "allowed: eu, en")
@@ -83,6 +86,11 @@ def _check(data: dict, path: Path) -> Config:
         if not (isinstance(data["output"], str) and Path(data["output"]).is_absolute()):
             fail("output", data["output"], "an absolute folder path")
         c.output = data["output"]
+    if "ui_scale" in data:
+        s = data["ui_scale"]
+        if type(s) not in (int, float) or not MIN_UI_SCALE <= s <= MAX_UI_SCALE:
+            fail("ui_scale", s, f"a number from {MIN_UI_SCALE} to {MAX_UI_SCALE}")
+        c.ui_scale = float(s)
     return c
 
 
@@ -132,7 +140,8 @@ def dumps(c: Config) -> str:
             f"presentation = {'true' if c.presentation else 'false'}\n"
             f"window = [{int(c.window[0])}, {int(c.window[1])}]\n"
             f"recent = [{recent}]\n"
-            + (f"output = {toml_string(c.output)}\n" if c.output else ""))
+            + (f"output = {toml_string(c.output)}\n" if c.output else "")
+            + f"ui_scale = {float(c.ui_scale)!r}\n")
 
 
 def save(c: Config, path: Path | None = None) -> Path:

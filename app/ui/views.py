@@ -23,9 +23,12 @@ import moderngl
 import numpy as np
 
 from ..analysis.metrics import (  # noqa: F401  (the difference view's, re-exported)
+    SEEN_FROM,
     DiffResult,
+    diff_colors,
     diff_heatmap,
     heat_color,
+    legend_colors,
     nice_scale,
 )
 from ..contexts import NoContextError
@@ -440,6 +443,8 @@ class Layout:
     render: tuple[int, int]  # each view's render size in pixels
     side: tuple[float, float, float, float] | None = None  # presentation: formula, lesson
     per_row: int = 0  # views in a row (0: all in one row)
+    overlaid: bool = False  # captions and status over the pictures, no toolbar (layouts.py)
+    fit: float | None = None  # the pictures' aspect where it is not the lesson's
 
     def share_of_window(self, width: float, height: float) -> float:
         """The views window's share of the window's area."""
@@ -452,9 +457,9 @@ NARROW = 1000.0  # below this window width the edit column gets narrower than 30
 
 def _chrome(text_line: float, frame_height: float, pad: float) -> float:
     """Around the images: the window's title bar and the screenshot toolbar, each view's
-    title above it, and below it the status line (the difference view: its scale bar and
-    two lines of numbers), plus the window's padding."""
-    return 2.0 * frame_height + 4.0 * text_line + 8.0 + 3 * pad
+    title above it, and below it the status line (the difference view: its scale bar, its
+    numbers, what its greys mean, the largest difference), plus the window's padding."""
+    return 2.0 * frame_height + 5.0 * text_line + 8.0 + 3 * pad
 
 
 def _images(area_w: float, max_h: float, n: int, aspect: float, pad: float,

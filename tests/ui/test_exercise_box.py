@@ -274,7 +274,9 @@ def test_in_presentation_the_box_starts_folded_at_the_top_and_opens_in_one_click
     press_widget(app, "exercise.header")
     assert not app.widgets.values["exercise.folded"]
     box = app.widgets.rects["exercise.box"]
-    assert panel[1] <= box[1] < panel[3] - 60  # in sight as it opens, before the text
+    opened = app.widgets.rects["panel.lesson"]  # the strip grows for an open box
+    assert opened[1] < panel[1] and opened[3] == panel[3]
+    assert opened[1] <= box[1] < opened[3] - 60  # in sight as it opens, before the text
     reach(app, "exercise.answer")  # the answer field, the panel scrolled to it
     app.ui.presentation = False
     assert not app.views.exercise.folded  # normal mode keeps its own: open

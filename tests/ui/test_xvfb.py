@@ -160,7 +160,7 @@ CLASSROOM = textwrap.dedent(r"""
         app.do("goto", app.session.deck.find(Path("lessons/07-ispilu-isla-phong.toml")))
         press("F5"); pump(5)
         before_variant = app.session.scene
-        point_at("lesson.variant.3")
+        point_at("views.variant.3")  # presentation's own buttons, over the pictures
         subprocess.run([xdotool, "click", "1"], check=True)
         pump(4)
         log["variant_clicked"] = app.session.scene == app.session.lesson.variants[3].scene

@@ -18,7 +18,10 @@ from imgui_bundle import imgui
 
 from ...core.model import Scene
 from ..state import VIEWS, PanelContext, Pixel
-from ..views import ORBIT_DEG_PER_PIXEL, heat_color, orbit, zoom
+from ..views import ORBIT_DEG_PER_PIXEL, SEEN_FROM, legend_colors, orbit, zoom
+from . import overlay_menu
+from .lesson import ACTIVE
+from .overlay_view import OVERLAID_VIEWS
 
 SHOT_SIZES: tuple[tuple[int, int], ...] = ((512, 512), (1024, 1024), (1280, 720),
                                            (1920, 1080), (3840, 2160))
@@ -34,6 +37,7 @@ class ViewsFrame:
     layout: object  # app.ui.views.Layout
     visible: list[str]
     lesson: object | None = None
+    original: Scene | None = None  # the lesson's own Scene (the A/B split's other half)
     actions: list[str] = field(default_factory=list)
 
     @property
@@ -44,29 +48,97 @@ class ViewsFrame:
 def draw(f: ViewsFrame, window, title: str) -> tuple[Scene, list[str]]:
     """`window(name, rect, title, flags)` begins the fixed-place window (the viewer's)."""
     flags = imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse
+    overlaid = f.layout.overlaid  # presentation, the big picture: the pictures alone
+    if overlaid:
+        flags |= imgui.WindowFlags_.no_title_bar
+    f.vs.overlays.begin_frame()
     if window("views", f.layout.views, title, flags):
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         f.pc.w.rects["window.views"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
-        if f.pc.ui.presentation:  # the folded edit panels, one click (or Tab) away
-            ui = f.pc.ui
-            label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
-            if f.pc.w.button("views.panels", label + " (Tab)"):
-                f.actions.append("fold")
-            imgui.same_line()
-        shot_toolbar(f)
         iw, ih = f.layout.image
+        if not overlaid:
+            if f.pc.ui.presentation:  # the folded edit panels, one click (or Tab) away
+                panels_button(f)
+                imgui.same_line()
+            shot_toolbar(f)
+        else:  # the pictures centred in their row
+            row = len(f.visible) * iw + imgui.get_style().item_spacing.x * (len(f.visible) - 1)
+            imgui.set_cursor_pos_x(max((size.x - row) / 2, imgui.get_cursor_pos_x()))
         per_row = f.layout.per_row or len(f.visible)
         # captions wrap in a narrow view; the images of a row stay level under the tallest
-        caption_h = max(imgui.calc_text_size(caption(f, name), False, iw).y
-                        for name in f.visible)
+        caption_h = 0.0 if overlaid else max(
+            imgui.calc_text_size(caption(f, name), False, iw).y for name in f.visible)
         for k, name in enumerate(f.visible):
             if k % per_row:
                 imgui.same_line()
             imgui.begin_group()
             view(f, name, iw, ih, caption_h)
             imgui.end_group()
+        if overlaid:
+            corner_buttons(f, pos, size)
     imgui.end()
     return f.scene, f.actions
+
+
+def _same_but_camera(f: ViewsFrame, scene: Scene) -> bool:
+    """The views show `scene` (up to the fitted camera of a presentation picture)."""
+    return replace(f.scene, camera=scene.camera) == scene
+
+
+def panels_button(f: ViewsFrame) -> None:
+    ui = f.pc.ui
+    label = ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide")
+    if f.pc.w.button("views.panels", label + " (Tab)"):
+        f.actions.append("fold")
+
+
+def corner_buttons(f: ViewsFrame, pos, size) -> None:
+    """Over the first picture's top right corner, presentation's few buttons (the toolbar
+    is not there): the lesson's pictures by number (as the digit keys), the edit panels
+    (Tab), the overlays; the big picture's way back."""
+    ui = f.pc.ui
+    style = imgui.get_style()
+    variants = f.lesson.variants if (ui.presentation and f.lesson is not None) else ()
+    labels = [str(k + 1) for k in range(len(variants))]
+    if ui.big_view is not None:
+        labels.append(ui.tr("big_back"))
+    if ui.presentation:
+        labels.append((ui.tr("panels_show") if ui.panels_folded else ui.tr("panels_hide"))
+                      + " (Tab)")
+    labels.append(ui.tr("overlays"))
+    width = sum(imgui.calc_text_size(t).x + 2 * style.frame_padding.x for t in labels) \
+        + style.item_spacing.x * (len(labels) - 1)
+    x0, y0, x1, y1 = f.pc.w.rects.get(f"view.{f.visible[0]}", (0, 0, size.x, 0))
+    imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - width - 6, y0 + 6))
+    for k, v in enumerate(variants):  # the lesson strip may have scrolled its buttons away
+        shown = f.scene is v.scene or f.original is not None and _same_but_camera(f, v.scene)
+        if shown:
+            imgui.push_style_color(imgui.Col_.button, imgui.ImVec4(*ACTIVE))
+        if f.pc.w.button(f"views.variant.{k}", str(k + 1)):
+            f.actions.append(("variant", k))
+        if shown:
+            imgui.pop_style_color()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip((v.label_en or v.label) if ui.lang == "en" else v.label)
+        imgui.same_line()
+    if ui.big_view is not None:
+        if f.pc.w.button("views.big_back", labels[0]):
+            f.actions.append("big")
+        imgui.same_line()
+    if ui.presentation:
+        panels_button(f)
+        imgui.same_line()
+    overlay_menu.draw(f.pc, f.visible)
+    _, note = toolbar_texts(f, x1 - x0 - 12)  # the fixed-function view steps aside: why
+    if note:
+        tw = imgui.calc_text_size(note).x
+        imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - tw - 10, imgui.get_cursor_screen_pos().y))
+        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), note)
+        mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        f.pc.w.rects["views.fixed_note"] = (mn.x, mn.y, mx.x, mx.y)
+        f.pc.w.values["views.fixed_note"] = note
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(fixed_note_text(f))
 
 
 def fixed_note_text(f: ViewsFrame) -> str:
@@ -103,6 +175,8 @@ def shot_toolbar(f: ViewsFrame) -> None:
         current = tuple(ui.shot_size) if tuple(ui.shot_size) in sizes else sizes[0]
         _, i = imgui.combo(f"{ui.tr('shot_size')}##shot.size", sizes.index(current), names)
         ui.shot_size = sizes[i]
+    imgui.same_line()
+    overlay_menu.draw(f.pc, f.visible)
     imgui.same_line()
     hint, note = toolbar_texts(f, imgui.get_content_region_avail().x)
     if hint:
@@ -144,8 +218,11 @@ def toolbar_texts(f: ViewsFrame, room: float) -> tuple[str, str]:
 def caption(f: ViewsFrame, name: str) -> str:
     """A view's title; the cpu view's says when it shows a coarse frame."""
     text = f.pc.ui.tr(f"view_{name}")
-    if name == "cpu" and f.vs.cpu_coarse:  # a quarter-resolution frame: the camera moves
-        text += " · " + f.pc.ui.tr("cpu_coarse")
+    if name == "cpu" and f.vs.cpu_coarse:  # a quarter-resolution frame: the camera moves,
+        # or a large render's full frame is on its way
+        text += " · " + f.pc.ui.tr("cpu_coarse" if f.vs.moving else "cpu_coarse_edit")
+    if name == "gpu" and f.pc.ui.ab_split and f.original is not None:
+        text += " · " + f.pc.ui.tr("ab_caption")
     return text
 
 
@@ -153,25 +230,47 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     ui, vs = f.pc.ui, f.vs
     title = caption(f, name)
     coarse = name == "cpu" and vs.cpu_coarse
+    overlaid = f.layout.overlaid
     f.pc.w.values[f"view.{name}.caption"] = title
-    top = imgui.get_cursor_pos_y()
-    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
-    if coarse:
-        imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), title)
-    else:
-        imgui.text(title)
-    imgui.pop_text_wrap_pos()
-    gap = imgui.get_style().item_spacing.y
-    spare = top + caption_h + gap - imgui.get_cursor_pos_y()  # under a shorter caption
-    if spare > gap:
-        imgui.dummy(imgui.ImVec2(iw, spare - gap))
+    if not overlaid:
+        top = imgui.get_cursor_pos_y()
+        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+        if coarse:
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.4, 1.0), title)
+        else:
+            imgui.text(title)
+        imgui.pop_text_wrap_pos()
+        gap = imgui.get_style().item_spacing.y
+        spare = top + caption_h + gap - imgui.get_cursor_pos_y()  # under a shorter caption
+        if spare > gap:
+            imgui.dummy(imgui.ImVec2(iw, spare - gap))
     pos = imgui.get_cursor_screen_pos()
-    imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
+    p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
+    ov = vs.overlays
+    gizmo_here = _gizmo_view(f, name, p0, p1)
+    aiming = ov.aim(f, name, pos, (iw, ih))  # a spot's aim point held: f.scene follows
+    split = name == "gpu" and ui.ab_split and f.original is not None
+    if split and not aiming:
+        aiming = ov.ab.press(f, pos, (iw, ih))  # the A/B divider held
+    if aiming or (gizmo_here and (ov.over or ov.gizmo_using)):
+        # the gizmo takes the press: no orbit button under it (ImGuizmo starts a drag only
+        # where no imgui item is hovered)
+        imgui.dummy(imgui.ImVec2(iw, ih))
+    else:
+        if overlaid:  # the buttons drawn over the picture (corner_buttons) take the clicks
+            imgui.set_next_item_allow_overlap()
+        imgui.invisible_button(f"view.{name}", imgui.ImVec2(iw, ih))
+        if imgui.is_item_activated():
+            picked = ov.pick(f, name, pos, (iw, ih), imgui.get_io().mouse_pos)
+            ov.picked = picked is not None  # this press selects a light: it does not orbit
+            if ov.picked:
+                ui.selected_light = picked
+        if imgui.is_item_hovered() and imgui.is_mouse_double_clicked(0):
+            f.actions.append(("big", name))  # the view fills the window, or comes back
+        view_input(f, name, pos, iw, ih)
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     f.pc.w.rects[f"view.{name}"] = (mn.x, mn.y, mx.x, mx.y)
-    view_input(f, name, mn, iw, ih)
     dl = imgui.get_window_draw_list()
-    p0, p1 = imgui.ImVec2(pos.x, pos.y), imgui.ImVec2(pos.x + iw, pos.y + ih)
     has_image = {"gpu": vs.gpu.texture is not None and vs.gpu.renderer is not None,
                  "cpu": vs.cpu.tex.has_image, "diff": vs.diff is not None,
                  "fixed": vs.fixed is not None and vs.fixed.tex.has_image}[name]
@@ -181,17 +280,17 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     if name == "gpu":
         if vs.gpu.texture is not None and vs.gpu.renderer is not None:
             # the framebuffer's row 0 is the bottom: flip it with the uv
-            dl.add_image(imgui.ImTextureRef(vs.gpu.texture.glo), p0, p1,
-                         imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+            ov.picture(f, name, dl, p0, p1, vs.gpu.texture, True, vs.gpu.draws)
             status = f"{vs.gpu.seconds * 1000:.1f} ms"
         else:
             overlay = ui.tr("unavailable")
             status = ui.tr("error_detail").format(error=vs.gpu.error) if vs.gpu.error else ""
     elif name == "cpu":
         if coarse:  # scaled up with nearest filtering: its pixels show it is coarse
-            dl.add_image(imgui.ImTextureRef(vs.coarse.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.coarse.tex.texture, False,
+                       ("coarse", id(vs.coarse.shown)))
         elif vs.cpu.tex.has_image:
-            dl.add_image(imgui.ImTextureRef(vs.cpu.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.cpu.tex.texture, False, id(vs.cpu.shown))
         r = vs.cpu.shown
         if coarse:
             c = vs.coarse.shown.frame
@@ -213,7 +312,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             overlay = ui.tr("waiting_cpu")
     elif name == "fixed":
         if vs.fixed.tex.has_image and not vs.fixed_unavailable:
-            dl.add_image(imgui.ImTextureRef(vs.fixed.tex.glo), p0, p1)
+            ov.picture(f, name, dl, p0, p1, vs.fixed.tex.texture, False, id(vs.fixed.shown))
         r = vs.fixed.shown
         if vs.fixed_unavailable:  # no context on this machine: its sentence in the view's place
             unavailable_text(f, dl, p0, p1, vs.fixed_unavailable)
@@ -225,23 +324,58 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
             mode = r.frame.info.get("fixed_mode", "")  # process | worker: where Mesa ran
             status = f"{r.frame.seconds * 1000:.1f} ms · " + (ui.tr(f"fixed_mode_{mode}")
                                                                if mode else "")
+    if split and has_image:  # the lesson's own Scene right of the divider
+        ov.ab.draw(f, dl, pos, (iw, ih))
+    f.scene = ov.draw(f, name, dl, pos, (iw, ih))  # over the picture, never in it
+    if gizmo_here:
+        f.scene = ov.grab(f, name, dl, pos, (iw, ih))
     p = ui.inspected
     if p is not None:  # the same pixel in every view: where the inspector reads
         mark_pixel(f, dl, pos, iw, ih, p, p.view == name)
+    line = imgui.get_text_line_height()
+    label_y = pos.y
+    if overlaid:  # the caption over the picture's top left corner
+        colour = (1.0, 0.8, 0.4, 1.0) if coarse else (1.0, 1.0, 1.0, 1.0)
+        label(dl, pos.x, pos.y, title, colour)
+        label_y = pos.y + line + 8
     if overlay:
-        pad = 4
-        dl.add_rect_filled(imgui.ImVec2(pos.x, pos.y),
-                           imgui.ImVec2(pos.x + imgui.calc_text_size(overlay).x + 2 * pad,
-                                        pos.y + imgui.get_text_line_height() + 2 * pad),
-                           imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
-        dl.add_text(imgui.ImVec2(pos.x + pad, pos.y + pad),
-                    imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)), overlay)
-    if name == "diff":
+        label(dl, pos.x, label_y, overlay, (1.0, 0.85, 0.3, 1.0))
+    if overlaid:  # the status (and the difference's scale) over its bottom
+        if name == "diff":
+            diff_legend_over(f, dl, pos, iw, ih)
+        elif status:
+            label(dl, pos.x, pos.y + ih - line - 8, status, (0.75, 0.75, 0.75, 1.0))
+    elif name == "diff":
         diff_scale(f, iw)
     else:
         imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(status or " ")
         imgui.pop_text_wrap_pos()
+
+
+def label(dl, x: float, y: float, text: str, colour) -> None:
+    """A line of text on a dark box, over a picture."""
+    pad = 4
+    dl.add_rect_filled(imgui.ImVec2(x, y),
+                       imgui.ImVec2(x + imgui.calc_text_size(text).x + 2 * pad,
+                                    y + imgui.get_text_line_height() + 2 * pad),
+                       imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
+    dl.add_text(imgui.ImVec2(x + pad, y + pad), imgui.get_color_u32(imgui.ImVec4(*colour)),
+                text)
+
+
+def _gizmo_view(f: ViewsFrame, name: str, p0, p1) -> bool:
+    """Whether the selected light's gizmo is drawn over view `name` this frame: a view
+    whose lights are shown and the mouse is in (or where a drag holds it)."""
+    ui, ov = f.pc.ui, f.vs.overlays
+    with_lights = [v for v in f.visible if "lights" in ui.overlays.get(v, set())
+                   and v in OVERLAID_VIEWS]
+    if name not in with_lights:
+        return False
+    if ov.gizmo_using:
+        return ov.gizmo_view == name
+    # only under the mouse: a picture nobody points at shows the glyphs alone
+    return imgui.is_mouse_hovering_rect(p0, p1) and imgui.is_window_hovered()
 
 
 def unavailable_text(f: ViewsFrame, dl, p0, p1, sentence: str) -> None:
@@ -268,36 +402,53 @@ def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
 
 
 def diff_scale(f: ViewsFrame, iw: float) -> None:
-    """The heat map's scale: the ramp from 0 to its top, in 1/255, and the numbers."""
+    """The heat map's legend, from the colour scale's own rule (metrics.diff_colors): the two
+    greys of 0 and 1/255, then the ramp from 2/255 to the scale's top; under it what the
+    greys mean, and the numbers."""
     ui, vs = f.pc.ui, f.vs
     scale = vs.diff.scale if vs.diff is not None else 4
     pos = imgui.get_cursor_screen_pos()
     dl = imgui.get_window_draw_list()
     bar_h = 8.0
-    stops = 8
-    for k in range(stops):
-        a, b = k / stops, (k + 1) / stops
-        ca = imgui.get_color_u32(imgui.ImVec4(*heat_color(a), 1.0))
-        cb = imgui.get_color_u32(imgui.ImVec4(*heat_color(b), 1.0))
-        dl.add_rect_filled_multi_color(imgui.ImVec2(pos.x + a * iw, pos.y),
-                                       imgui.ImVec2(pos.x + b * iw, pos.y + bar_h),
-                                       ca, cb, cb, ca)
+    g0, g1, stops = legend_colors(scale)
+    cell = max(min(iw * 0.08, 28.0), 10.0)  # each grey's patch
+    ramp_x, ramp_w = pos.x + 2 * cell + 4, iw - 2 * cell - 4
+
+    def col(rgb):
+        return imgui.get_color_u32(imgui.ImVec4(*rgb, 1.0))
+
+    for k, g in enumerate((g0, g1)):
+        x = pos.x + k * cell
+        dl.add_rect_filled(imgui.ImVec2(x, pos.y), imgui.ImVec2(x + cell - 1, pos.y + bar_h),
+                           col(g))
+        dl.add_rect(imgui.ImVec2(x, pos.y), imgui.ImVec2(x + cell - 1, pos.y + bar_h),
+                    col((0.45, 0.45, 0.45)))
+    for (a, ca), (b, cb) in zip(stops, stops[1:], strict=False):
+        dl.add_rect_filled_multi_color(imgui.ImVec2(ramp_x + a * ramp_w, pos.y),
+                                       imgui.ImVec2(ramp_x + b * ramp_w, pos.y + bar_h),
+                                       col(ca), col(cb), col(cb), col(ca))
     imgui.dummy(imgui.ImVec2(iw, bar_h))
-    # the numbers under the bar: 0, the middle and the top of the scale
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(ui.tr("diff_legend_help", seen=SEEN_FROM))
+    # the numbers under the bar: 0 and 1 under the greys, 2, the middle and the top
     y = imgui.get_cursor_screen_pos().y
-    col = imgui.get_color_u32(imgui.Col_.text_disabled)
-    for t, label in ((0.0, "0"), (0.5, f"{scale // 2}"), (1.0, f"{scale}/255")):
-        tw = imgui.calc_text_size(label).x
-        x = min(max(pos.x + t * iw - tw / 2, pos.x), pos.x + iw - tw)
-        dl.add_text(imgui.ImVec2(x, y), col, label)
+    grey = imgui.get_color_u32(imgui.Col_.text_disabled)
+    marks = [(pos.x + cell / 2, "0"), (pos.x + 1.5 * cell, "1"), (ramp_x, str(SEEN_FROM)),
+             (ramp_x + ramp_w / 2, f"{(SEEN_FROM + scale) // 2}"),
+             (ramp_x + ramp_w, f"{scale}/255")]
+    for x, text in marks:
+        tw = imgui.calc_text_size(text).x
+        x = min(max(x - tw / 2, pos.x), pos.x + iw - tw)
+        dl.add_text(imgui.ImVec2(x, y), grey, text)
     imgui.dummy(imgui.ImVec2(iw, imgui.get_text_line_height()))
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
+    imgui.text_disabled(ui.tr("diff_legend", seen=SEEN_FROM))
     if vs.diff is not None and vs.diff_current(f.scene, f.size):
-        imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + iw)
         imgui.text_disabled(ui.tr("diff_max", max=vs.diff.max,
                                   share=f"{vs.diff.share_over_2:.2f}"))
-        imgui.pop_text_wrap_pos()
     else:
         imgui.text_disabled(" ")
+    imgui.pop_text_wrap_pos()
 
 
 def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
@@ -307,7 +458,7 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
     rw, rh = f.size
     if imgui.is_item_activated():
         ui.drag_start = (io.mouse_pos.x, io.mouse_pos.y)
-    if imgui.is_item_active():
+    if imgui.is_item_active() and not f.vs.overlays.picked:
         d = io.mouse_delta
         if d.x or d.y:
             cam = orbit(f.scene.camera, -d.x * ORBIT_DEG_PER_PIXEL, d.y * ORBIT_DEG_PER_PIXEL)
@@ -321,8 +472,27 @@ def view_input(f: ViewsFrame, name: str, mn, iw: float, ih: float) -> None:
         y = int((io.mouse_pos.y - mn.y) / ih * rh)
         if 0 <= x < rw and 0 <= y < rh:
             ui.hover = Pixel(name, x, y)
+    if imgui.is_item_deactivated():
+        f.vs.overlays.picked = False
     if imgui.is_item_deactivated() and ui.drag_start is not None:
         sx, sy = ui.drag_start
         if abs(io.mouse_pos.x - sx) + abs(io.mouse_pos.y - sy) < 3 and ui.hover:
             ui.pinned = Pixel(ui.hover.view, ui.hover.x, ui.hover.y)
         ui.drag_start = None
+
+
+def diff_legend_over(f: ViewsFrame, dl, pos, iw: float, ih: float) -> None:
+    """The difference's scale drawn over the bottom of its picture (presentation, the big
+    picture): the same bar and words as under it in the normal layout."""
+    line = imgui.get_text_line_height()
+    h = 8.0 + 3 * line + 20
+    y = pos.y + ih - h
+    dl.add_rect_filled(imgui.ImVec2(pos.x, y), imgui.ImVec2(pos.x + iw, pos.y + ih),
+                       imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
+    keep = imgui.get_cursor_screen_pos()
+    imgui.set_cursor_screen_pos(imgui.ImVec2(pos.x + 6, y + 4))
+    imgui.begin_group()
+    diff_scale(f, iw - 12)
+    imgui.end_group()
+    imgui.set_cursor_screen_pos(keep)
+    imgui.dummy(imgui.ImVec2(0, 0))  # imgui asks for an item after a cursor moved back
