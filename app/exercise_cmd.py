@@ -138,7 +138,7 @@ def computation_rows(record, lang: str) -> list[tuple[str, str]]:
     from .ui.panels.inspector import term_lines  # noqa: PLC0415  (imgui only when asked)
     from .ui.state import tr  # noqa: PLC0415
 
-    return term_lines(record, lambda key: tr(key, lang))
+    return term_lines(record, lambda key, **fmt: tr(key, lang, **fmt))
 
 
 def cmd_exercise(args) -> int:
