@@ -258,6 +258,7 @@ class ExerciseBox:
         self.verdicts: dict[tuple, object] = {}  # (slug, n) -> the last Verdict (choose)
         self.pending: dict[tuple, str] = {}  # (slug, n) -> a predict's text being judged
         self.errors: dict[tuple, str | None] = {}  # (slug, n) -> why the text cannot be read
+        self.lifted: set[tuple] = set()  # (slug, n): the inspector shown during it anyway
         self._requested: tuple | None = None  # UI thread: the last (ex, scene) judged
         # the box folded away (its header only), per mode: in presentation it starts folded,
         # the lesson's pictures and their buttons in sight in the short strip, and one click
@@ -432,6 +433,22 @@ class ExerciseBox:
 
     def solved(self, lesson, ex) -> bool:
         return self.progress.get(*self.key(lesson, ex)).solved
+
+    def withheld(self, lesson):
+        """The predict exercise whose answer the inspector and the formula's pixel numbers
+        would give away (the box open on it, not solved, its solution not shown, not lifted
+        this session with "show it anyway"), or None: the student is asked to compute what
+        those rows print, and on lesson 03 every pixel of the scan line prints the same I_a."""
+        ex = self.current(lesson)
+        if ex is None or ex.kind != "predict" or self.folded:
+            return None
+        k = self.key(lesson, ex)
+        done = self.progress.get(*k)
+        return None if done.solved or done.revealed or k in self.lifted else ex
+
+    def lift(self, lesson, ex) -> None:
+        """Show the inspector's rows during `ex` anyway (a lecturer explaining them)."""
+        self.lifted.add(self.key(lesson, ex))
 
     def mark_solved(self, lesson, ex) -> None:
         self.progress.update(*self.key(lesson, ex), solved=True)

@@ -14,7 +14,7 @@ import pytest
 from app.analysis import exercises as judge
 from app.core.model import Blend
 from app.ui.exercise import ExerciseBox, Progress
-from tests.ui.conftest import click, wait_cpu, wait_until
+from tests.ui.conftest import center, click, inspector_of, wait_cpu, wait_until
 
 ANSWER_15 = Blend("ONE_MINUS_DST_COLOR", "ONE")
 
@@ -87,6 +87,7 @@ def box_app(app):
     app.views.exercise.verdicts.clear()
     app.views.exercise.answers.clear()
     app.views.exercise.pending.clear()
+    app.views.exercise.lifted.clear()
     app.ui.show_target = False
     app.views.exercise.folded_in.update({False: False, True: True})
     return app
@@ -200,6 +201,37 @@ def test_a_predict_is_typed_checked_and_its_computation_shown(box_app):
     assert rows["I_p"] == "(" + ", ".join(f"{c:.4g}" for c in
                                           judge.record(ex.scene, ex.size, 12, 12).top
                                           .scanline.i_p) + ")"
+
+
+def test_an_unanswered_predict_is_not_given_away_by_the_inspector_or_the_formula(box_app):
+    """On 03 every pixel of the scan line prints the I_a asked for: until the student answers
+    (or the lecturer lifts it, or shows the solution), the inspector shows the pixel without
+    its values and rows and the formula only the scene's numbers."""
+    app = box_app
+    goto(app, "03-gouraud-eskaneatzea", 2)
+    app.ui.open_panels.update({"inspector", "formula"})
+    settle(app)
+    x, y = center(app, "view.cpu")
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    assert wait_until(app, lambda: inspector_of(app).terms is not None)
+    app.step()
+    assert app.widgets.values.get("inspector.withheld") == 2
+    assert app.formula._key[-1] is None
+    click(app, "inspector.show_anyway")
+    app.window.dispatch_event("on_mouse_motion", x, y, 0, 0)
+    assert wait_until(app, lambda: app.formula._key[-1] is not None)
+    assert "inspector.withheld" not in app.widgets.values
+    # another predict (a fresh one) is withheld again, and solving it lifts it for good
+    box = app.views.exercise
+    goto(app, "03-gouraud-eskaneatzea", 1)
+    assert box.withheld(app.session.lesson) is app.session.lesson.exercises[0]
+    box.mark_solved(app.session.lesson, app.session.lesson.exercises[0])
+    assert box.withheld(app.session.lesson) is None
+    # a folded box asks nothing: the lecturer's inspector is whole
+    box.select(app.session.lesson, 2)
+    box.lifted.clear()
+    box.folded = True
+    assert box.withheld(app.session.lesson) is None
 
 
 def test_a_choose_is_clicked_and_every_wrong_option_says_why(box_app):

@@ -162,6 +162,9 @@ STRINGS: dict[str, str] = {
     "pixel": "Pixel",
     "pinned": "pinned",
     "unpin": "Unpin",
+    "insp_withheld": "Until you answer exercise {n} (predict), the pixels' values and "
+                     "computation are hidden: they are what you are asked to work out.",
+    "insp_show_anyway": "Show them anyway",
     "background": "background",
     "fragment": "Fragment",
     "gpu_value": "GPU",

@@ -165,6 +165,9 @@ STRINGS: dict[str, str] = {
     "pixel": "Pixela",
     "pinned": "finkatuta",
     "unpin": "Askatu",
+    "insp_withheld": "{n}. ariketari (aurreikusi) erantzun arte, pixelen balioak eta "
+                     "kalkulua ezkutatuta daude: horiexek kalkulatu behar dituzu.",
+    "insp_show_anyway": "Erakutsi hala ere",
     "background": "hondoa",
     "fragment": "Zatia",
     "gpu_value": "GPU",

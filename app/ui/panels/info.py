@@ -134,12 +134,22 @@ def panel(f: InfoFrame, name: str) -> None:
         # the pixel's numbers: the fragment that was written last there (the top one)
         data = f.inspector_data()
         entry = data.terms.top if data.terms and not data.pending else None
+        if f.vs.exercise.withheld(f.lesson) is not None:
+            entry = None  # the pixel's numbers are a predict's answer: the scene's only
         p = data.pixel
         key = (p.x, p.y) if entry is not None else None
         text = f.formula.get(f.scene, f.lesson, ui.lang, entry, key)
         formula.draw(pc, f.formula, text, f.md)
     elif name == "inspector":
-        if inspector.draw(pc, f.inspector_data()):
+        box = f.vs.exercise
+        ex = box.withheld(f.lesson)
+        if ex is None:
+            unpin = inspector.draw(pc, f.inspector_data())
+        else:
+            unpin, lift = inspector.draw_withheld(pc, f.inspector_data(), ex.number)
+            if lift:
+                box.lift(f.lesson, ex)
+        if unpin:
             ui.pinned = None
     elif name == "glcode":
         text = f.glcode.get(f.scene, f.size)

@@ -252,6 +252,23 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     return unpin
 
 
+def draw_withheld(pc: PanelContext, data: InspectorData, number: int) -> tuple[bool, bool]:
+    """The inspector while predict exercise `number` is open and unanswered: the pixel, not
+    its values or computation (they are the answer). Returns (unpin, show it anyway)."""
+    tr = pc.tr
+    if data.pixel is None:
+        imgui.text_wrapped(tr("inspector_hint"))
+    else:
+        p = data.pixel
+        imgui.text_wrapped(f"{tr('pixel')} ({p.x}, {p.y})  [{tr('view_' + p.view)}]")
+    unpin = data.pinned and pc.w.small_button("inspector.unpin", tr("unpin"))
+    imgui.push_text_wrap_pos(0.0)
+    imgui.text_disabled(tr("insp_withheld", n=number))
+    imgui.pop_text_wrap_pos()
+    pc.w.values["inspector.withheld"] = number
+    return bool(unpin), pc.w.small_button("inspector.show_anyway", tr("insp_show_anyway"))
+
+
 def _draw_rows(rows: list[tuple[str, str]]) -> None:
     """Name and value in a two-column table, both wrapped in their column (a vector breaks
     between its numbers: nothing is cut, the panel never scrolls sideways); a row without
