@@ -300,7 +300,7 @@ class ExerciseBox:
     def on_scene(self, lesson, scene: Scene) -> None:
         """Judge `scene` against the current exercise when it is a match (newest only)."""
         ex = self.current(lesson)
-        if ex is None or ex.kind != "match":
+        if ex is None or ex.kind != "match" or self.waits_for_start(lesson, ex, scene):
             return
         self.want_target(ex)
         r = self._requested
@@ -308,6 +308,13 @@ class ExerciseBox:
             return
         self._requested = (ex, scene)
         self.work.ask("match", (id(ex), scene), lambda: self._judge(ex, scene))
+
+    @staticmethod
+    def waits_for_start(lesson, ex, scene: Scene) -> bool:
+        """A match that starts from a scene of its own, and the views still show the
+        lesson's: nothing to judge yet (16's lesson scene is the right drawing order, its
+        exercise's start the wrong one: judged, the lesson opened "solved" itself)."""
+        return ex.scene != lesson.scene and scene == lesson.scene
 
     def _judge(self, ex, scene) -> MatchCheck:
 

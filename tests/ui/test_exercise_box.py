@@ -281,6 +281,11 @@ def test_a_match_that_starts_elsewhere_puts_its_scene_in_the_views(box_app):
     app = box_app
     goto(app, "16-objektu-gardenak")
     ex = app.session.lesson.exercises[0]
+    # the lesson's own scene is the answer (the right order): shown, it is not judged, and
+    # the exercise is not solved by opening the lesson
+    settle(app)
+    assert state(app) == "not_started"
+    assert not app.views.exercise.solved(app.session.lesson, ex)
     press_widget(app, "exercise.start")
     assert app.session.scene == ex.scene != app.session.lesson.scene
     assert wait_cpu(app)
@@ -288,6 +293,8 @@ def test_a_match_that_starts_elsewhere_puts_its_scene_in_the_views(box_app):
     assert state(app) == "above"
     app.do("undo")
     assert app.session.scene == app.session.lesson.scene
+    app.step()
+    assert state(app) == "not_started"
 
 
 def test_in_presentation_the_box_starts_folded_at_the_top_and_opens_in_one_click(box_app):

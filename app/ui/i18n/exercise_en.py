@@ -16,6 +16,8 @@ STRINGS: dict[str, str] = {
     "start_scene": "Put the exercise's starting scene in the views",
     "start_scene_help": "This exercise does not start from the lesson's scene: put its scene "
                         "in the views (Ctrl+Z undoes it).",
+    "not_started": "The views show the lesson's scene, not the exercise's: press the "
+                   "button above to begin.",
     "judging": "Comparing with the target...",
     "computing": "computing...",
     "failed": "It cannot be computed: {error}",

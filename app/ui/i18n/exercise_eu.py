@@ -16,6 +16,8 @@ STRINGS: dict[str, str] = {
     "start_scene": "Jarri ariketaren hasierako eszena",
     "start_scene_help": "Ariketa ez da ikasgaiaren eszenatik abiatzen: jarri haren eszena "
                         "ikuspegietan (Ctrl+Z-k desegiten du).",
+    "not_started": "Ikuspegietan ikasgaiaren eszena dago, ez ariketarena: sakatu goiko "
+                   "botoia hasteko.",
     "judging": "Helburuarekin alderatzen...",
     "computing": "kalkulatzen...",
     "failed": "Ezin da kalkulatu: {error}",

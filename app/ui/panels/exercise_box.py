@@ -270,7 +270,11 @@ def _match(pc, f: ExerciseFrame, ex, md) -> tuple | None:
             imgui.set_tooltip(t(pc, "start_scene_help"))
     check = box.match_check(lesson, scene)
     v = check.verdict if check is not None else None
-    if check is not None and check.failure:
+    if box.waits_for_start(lesson, ex, scene):
+        check = v = None
+        state = "not_started"
+        coloured(t(pc, "not_started"), GREY)
+    elif check is not None and check.failure:
         state = "failed"
         coloured(t(pc, "failed", error=check.failure), AMBER)
     elif v is None:
