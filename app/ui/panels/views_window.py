@@ -109,7 +109,13 @@ def corner_buttons(f: ViewsFrame, pos, size) -> None:
     width = sum(imgui.calc_text_size(t).x + 2 * style.frame_padding.x for t in labels) \
         + style.item_spacing.x * (len(labels) - 1)
     x0, y0, x1, y1 = f.pc.w.rects.get(f"view.{f.visible[0]}", (0, 0, size.x, 0))
-    imgui.set_cursor_screen_pos(imgui.ImVec2(x1 - width - 6, y0 + 6))
+    # beside the caption written over the picture's corner, else under it (1280x720's
+    # narrow pictures: the buttons ran over 'GPU (GLSL)')
+    beside = x0 + imgui.calc_text_size(caption(f, f.visible[0])).x + 2 * style.item_spacing.x
+    top = y0 + 6
+    if x1 - width - 6 < beside:
+        top += imgui.get_frame_height_with_spacing()
+    imgui.set_cursor_screen_pos(imgui.ImVec2(max(x1 - width - 6, x0 + 6), top))
     for k, v in enumerate(variants):  # the lesson strip may have scrolled its buttons away
         shown = f.scene is v.scene or f.original is not None and _same_but_camera(f, v.scene)
         if shown:
