@@ -26,6 +26,7 @@ VIEWER = textwrap.dedent(r"""
            "visible": app.visible_views()}
     steps.pump(app, 3)
     log["shown"] = app.widgets.values.get("view.fixed.unavailable")
+    log["why"] = app.widgets.values.get("view.fixed.unavailable_why")
     log["rect"] = app.widgets.rects.get("view.fixed")
     app.ui.show_help = True
     steps.pump(app, 3)
@@ -53,6 +54,8 @@ def test_the_fixed_view_without_a_context_shows_its_sentence_in_its_place(tmp_pa
                         "ARGITASUNA_CONTEXTS; hidden window (GLX): not in ARGITASUNA_CONTEXTS); "
                         "the cpu renderer needs none (--renderer cpu)")
     assert log["shown"] == sentence and "fixed" in log["visible"] and log["rect"]
+    # the why in the viewer's language (Basque here) above the sentence, English, the details
+    assert log["why"].startswith("Funtzio finkoak (glLight, glMaterial) OpenGL-en ")
     assert log["cpu"] and log["gl_errors"] == []
     about = dict(log["about"])
     assert about["Funtzio finkoa (Mesa)"] == sentence

@@ -41,6 +41,9 @@ STRINGS: dict[str, str] = {
     "computing": "computing...",
     "waiting_cpu": "waiting for the CPU...",
     "unavailable": "not available",
+    "fixed_no_context": "The fixed function (glLight, glMaterial) needs an OpenGL "
+                        "compatibility-profile context, and none could be made on this "
+                        "machine. The gpu and cpu views do not need it. Details:",
     "fixed_phong": "Fixed function has no Phong shading: Gouraud shown",
     "fixed_phong_specular": "Fixed function's specular is Blinn's",
     "fixed_screen": "Fixed function interpolates perspective-correct",

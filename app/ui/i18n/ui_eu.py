@@ -44,6 +44,9 @@ STRINGS: dict[str, str] = {
     "computing": "kalkulatzen...",
     "waiting_cpu": "CPUaren zain...",
     "unavailable": "ez dago erabilgarri",
+    "fixed_no_context": "Funtzio finkoak (glLight, glMaterial) OpenGL-en bateragarritasun-"
+                        "profileko testuinguru bat behar du, eta makina honetan ezin izan da "
+                        "sortu. GPU eta CPU bistek ez dute behar. Xehetasunak:",
     "fixed_phong": "Funtzio finkoak ez du Phong itzaldurarik: Gouraud ikusten da",
     "fixed_phong_specular": "Funtzio finkoaren ispilu-isla Blinn-ena da",
     "fixed_screen": "Funtzio finkoak interpolazio perspektiba-zuzena erabiltzen du",

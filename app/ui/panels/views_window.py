@@ -390,12 +390,17 @@ def unavailable_text(f: ViewsFrame, dl, p0, p1, sentence: str) -> None:
     pad = 8
     font, size = imgui.get_font(), imgui.get_font_size()
     wrap, clip = p1.x - p0.x - 2 * pad, imgui.ImVec4(p0.x, p0.y, p1.x, p1.y)
-    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad),
-                imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.3, 1.0)),
-                f.pc.ui.tr("unavailable"), wrap, clip)
-    dl.add_text(font, size, imgui.ImVec2(p0.x + pad, p0.y + pad + 1.5 * size),
-                imgui.get_color_u32(imgui.ImVec4(0.9, 0.9, 0.9, 1.0)), sentence, wrap, clip)
+    y = p0.y + pad
+    # the why in the viewer's language, then the contexts' own sentence (the command line's,
+    # in English) as the details for whoever sets the machine up
+    for text, colour in ((f.pc.ui.tr("unavailable"), (1.0, 0.85, 0.3, 1.0)),
+                         (f.pc.ui.tr("fixed_no_context"), (0.9, 0.9, 0.9, 1.0)),
+                         (sentence, (0.62, 0.62, 0.62, 1.0))):
+        dl.add_text(font, size, imgui.ImVec2(p0.x + pad, y),
+                    imgui.get_color_u32(imgui.ImVec4(*colour)), text, wrap, clip)
+        y += imgui.calc_text_size(text, False, wrap).y + 0.5 * size
     f.pc.w.values["view.fixed.unavailable"] = sentence
+    f.pc.w.values["view.fixed.unavailable_why"] = f.pc.ui.tr("fixed_no_context")
 
 
 def mark_pixel(f: ViewsFrame, dl, pos, iw, ih, p: Pixel, pointed: bool) -> None:
