@@ -474,13 +474,13 @@ class FrameTimes:
 # --- Writing it out ------------------------------------------------------------------------------
 
 
-def write_csv(rows: list[dict], path: Path) -> None:
+def write_csv(rows: list[dict], path: Path, overwrite: bool = True) -> None:
     text = io.StringIO(newline="")
     w = csv.DictWriter(text, fieldnames=FIELDS)
     w.writeheader()
     for r in rows:
         w.writerow({k: _csv_value(r[k]) for k in FIELDS})
-    atomic_write_text(path, text.getvalue())
+    atomic_write_text(path, text.getvalue(), overwrite)
 
 
 def _csv_value(v):
@@ -505,7 +505,7 @@ _COLORS = {"flat": "#7f7f7f", "gouraud": "#1f77b4", "phong": "#d62728"}
 _MARKERS = {"gpu": "o", "cpu": "s", "cpu-float16": "v", "cpu-float32": "^", "cpu-float64": "D"}
 
 
-def plot_pareto(rows: list[dict], path: Path) -> None:
+def plot_pareto(rows: list[dict], path: Path, overwrite: bool = True) -> None:
     import matplotlib  # noqa: PLC0415  (0.8 s, for the report's plots only)
 
     matplotlib.use("Agg")  # the window choice: none, before pyplot loads
@@ -559,11 +559,11 @@ def plot_pareto(rows: list[dict], path: Path) -> None:
     fig.suptitle("Error against run time, log-log (numbers: sphere segments / teapot "
                  "tessellation)")
     fig.tight_layout(rect=(0, 0.04, 1, 0.97))
-    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), overwrite)
     plt.close(fig)
 
 
-def plot_stepping(rows: list[dict], path: Path) -> None:
+def plot_stepping(rows: list[dict], path: Path, overwrite: bool = True) -> None:
     import matplotlib  # noqa: PLC0415  (0.8 s, for the report's plots only)
 
     matplotlib.use("Agg")  # the window choice: none, before pyplot loads
@@ -587,7 +587,7 @@ def plot_stepping(rows: list[dict], path: Path) -> None:
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
+    atomic_write(path, lambda fh: fig.savefig(fh, format="png", dpi=110), overwrite)
     plt.close(fig)
 
 
@@ -1117,11 +1117,13 @@ def report_files(out_dir: str | Path) -> list[Path]:
     return [out / "report.csv", out / "report.md", out / "report.png", out / "stepping.png"]
 
 
-def write_report(report: Report, out_dir: str | Path) -> list[Path]:
+def write_report(report: Report, out_dir: str | Path, overwrite: bool = True) -> list[Path]:
+    """overwrite=False (no --force): a file someone made there during the run is kept, a
+    FileExistsError (the command claimed the names before it, not the files after)."""
     paths = report_files(out_dir)
     Path(out_dir).mkdir(parents=True, exist_ok=True)
-    write_csv(report.rows, paths[0])
-    atomic_write_text(paths[1], markdown(report))
-    plot_pareto(report.rows, paths[2])
-    plot_stepping(report.rows, paths[3])
+    write_csv(report.rows, paths[0], overwrite)
+    atomic_write_text(paths[1], markdown(report), overwrite)
+    plot_pareto(report.rows, paths[2], overwrite)
+    plot_stepping(report.rows, paths[3], overwrite)
     return paths

@@ -15,7 +15,7 @@ def cmd_report(args) -> int:
     if args.size:
         config = replace(config, size=args.size)
     report = run_report(config, progress=not args.quiet)
-    paths = write_report(report, args.output)
+    paths = write_report(report, args.output, overwrite=args.force)
     for note in report.notes:
         say(f"note: {note}", err=True)
     say(f"{len(report.rows)} rows in {report.seconds:.0f} s: "

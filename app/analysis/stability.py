@@ -915,7 +915,7 @@ CSV_FIELDS = ("case", "form", "renderer", "applies", "finite", "nan_px", "inf_px
               "error_max", "error_rms", "error_float_max", "pixels", "centre", "note")
 
 
-def write_csv(results: list[CaseResult], path: Path) -> None:
+def write_csv(results: list[CaseResult], path: Path, overwrite: bool = True) -> None:
     text = io.StringIO(newline="")
     w = csv.writer(text)
     w.writerow(CSV_FIELDS)
@@ -926,7 +926,7 @@ def write_csv(results: list[CaseResult], path: Path) -> None:
                             f"{o.error_max:.4g}", f"{o.error_rms:.4g}",
                             f"{o.error_float_max:.4g}", o.pixels,
                             " ".join(map(str, o.centre)), o.why_not or o.error or o.note])
-    atomic_write_text(path, text.getvalue())
+    atomic_write_text(path, text.getvalue(), overwrite)
 
 
 def case_image(result: CaseResult, scale: int = 4) -> np.ndarray:
@@ -1119,14 +1119,17 @@ def stability_files(out_dir: str | Path, keys) -> list[Path]:
 
 
 def write_stability(results: list[CaseResult], out_dir: str | Path, seconds: float = 0.0,
-                    machine: str = "") -> list[Path]:
+                    machine: str = "", overwrite: bool = True) -> list[Path]:
+    """overwrite=False (no --force): a file someone made there during the run is kept, a
+    FileExistsError."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = stability_files(out, [])
-    atomic_write_text(paths[0], markdown(results, seconds, machine))
-    write_csv(results, paths[1])
+    atomic_write_text(paths[0], markdown(results, seconds, machine), overwrite)
+    write_csv(results, paths[1], overwrite)
     for r in results:
         if r.reference is not None:
             with np.errstate(all="ignore"):
-                paths.append(write_png_atomic(out / f"{r.case.key}.png", case_image(r)))
+                paths.append(write_png_atomic(out / f"{r.case.key}.png", case_image(r),
+                                              overwrite=overwrite))
     return paths

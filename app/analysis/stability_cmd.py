@@ -21,7 +21,8 @@ def cmd_stability(args) -> int:
     kinds = tuple(k for k in ("cpu", "gpu", "fixed") if k not in (args.skip or ()))
     results = run_stability(kinds, only=tuple(args.case or ()), progress=not args.quiet)
     seconds = time.perf_counter() - t0
-    paths = write_stability(results, args.output, seconds, machine_description())
+    paths = write_stability(results, args.output, seconds, machine_description(),
+                            overwrite=args.force)
     bad = [(r.case.key, k) for r in results for k, o in r.outcomes.items()
            if o.applies and k != "fixed" and not o.finite]
     say(f"{len(results)} cases in {seconds:.0f} s: {shown(paths[0])}, {shown(paths[1])} and "

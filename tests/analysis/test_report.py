@@ -153,3 +153,15 @@ def test_cpu_renderer_reshades_with_the_new_material():
 def test_the_cli_writes_a_quick_report(tmp_path):
     assert main(["report", "--quick", "--quiet", "-o", str(tmp_path)]) == 0
     assert (tmp_path / "report.md").exists() and (tmp_path / "report.png").exists()
+
+
+def test_without_force_a_file_made_during_the_run_is_kept(quick, tmp_path):
+    """The command claims the names before its minutes of work; a file someone puts there
+    meanwhile is not overwritten at the end (a FileExistsError, one line), with --force it is."""
+    made = tmp_path / "report.md"
+    made.write_text("mine")
+    with pytest.raises(FileExistsError, match="report.md"):
+        rp.write_report(quick, tmp_path, overwrite=False)
+    assert made.read_text() == "mine"
+    rp.write_report(quick, tmp_path, overwrite=True)
+    assert "## Conclusions" in made.read_text()

@@ -99,3 +99,11 @@ def test_outputs_are_written(results, tmp_path):
     assert paths[1].read_text().startswith("case,form,renderer")
     pngs = [p for p in paths if p.suffix == ".png"]
     assert len(pngs) == len(results)
+
+
+def test_without_force_a_file_made_during_the_run_is_kept(results, tmp_path):
+    made = tmp_path / "stability.csv"
+    made.write_text("mine")
+    with pytest.raises(FileExistsError, match="stability.csv"):
+        stb.write_stability(list(results.values()), tmp_path, 1.0, "m", overwrite=False)
+    assert made.read_text() == "mine"
