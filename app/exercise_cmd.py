@@ -36,6 +36,7 @@ LATEX = [  # the lessons' LaTeX as a terminal shows it
     (r"\\mathrm\{([^}]*)\}", r"\1"), (r"\\otimes", "⊗"), (r"\\cdot", "·"),
     (r"\\approx", "≈"), (r"\\leq", "≤"), (r"\\geq", "≥"), (r"\\lVert|\\rVert|\\\|", "‖"),
     (r"\\lambda", "λ"), (r"\\phi", "φ"), (r"\\sigma", "σ"), (r"\\delta", "δ"),
+    (r"\\alpha", "α"), (r"\\theta", "θ"), (r"\\gamma", "γ"), (r"\\pi", "π"),
     (r"\\Delta", "Δ"), (r"\\times", "×"), (r"\\pm", "±"), (r"\\circ", "°"),
     (r"\\infty", "∞"), (r"\\ldots", "…"), (r"\\arccos", "arccos"), (r"\\ln", "ln"),
     (r"\\cos", "cos"), (r"\\max", "max"), (r"\\sqrt\{([^{}]*)\}", r"√(\1)"), (r"\\to", "→"),

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -11,6 +12,8 @@ from pathlib import Path
 import pytest
 
 from app.cli import main
+from app.exercise_cmd import plain
+from tests.exercises.test_generated import ALL
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -118,3 +121,18 @@ def test_exit_status_through_the_installed_command():
                             "--set", "objects[1].blend.dst=ONE"], cwd=ROOT,
                            capture_output=True, text=True, timeout=120)
     assert (wrong.returncode, right.returncode) == (1, 0), (wrong.stderr, right.stderr)
+
+
+def test_the_terminal_shows_no_latex_command_of_any_exercise():
+    """Every task, hint, explanation and option as `argitasuna exercise` prints it: the
+    lecture's symbols (α, σ, ‖n‖), never a backslash command a terminal cannot typeset."""
+    left = []
+    for slug, ex in ALL:
+        texts = [ex.task, ex.task_en, ex.explanation, ex.explanation_en, *ex.hints,
+                 *ex.hints_en]
+        for o in getattr(ex, "options", ()):
+            texts += [o.label, o.label_en, o.explanation, o.explanation_en]
+        for text in texts:
+            for command in re.findall(r"\\[A-Za-z]+", plain(text)):
+                left.append(f"{slug} {ex.number}: {command}")
+    assert not left, left
