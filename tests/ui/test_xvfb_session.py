@@ -199,7 +199,9 @@ IN_WINDOW = textwrap.dedent(r"""
         def paste(*args):
             p = subprocess.Popen(["xclip", "-o", "-selection", "clipboard", *args],
                                  stdout=subprocess.PIPE)
-            steps.wait(app, lambda: p.poll() is not None, 10)
+            # the app answers xclip from its own frame loop: under load (a full suite beside
+            # benchmarks) 10 s once cut the PNG short; it returns as soon as xclip ends
+            steps.wait(app, lambda: p.poll() is not None, 45)
             if p.poll() is None:
                 p.kill()
             return p.communicate()[0]
