@@ -632,7 +632,8 @@ class ViewerApp:
         sources = info.InfoFrame(pc, self.views, self.shown_scene, self.render_size, s.deck,
                                  s.lesson, s.lesson_error, self.md, self.formula,
                                  self.glcode, self.gui.mono, self.picture,
-                                 (self.accuracy_panel, self.accuracy_status))
+                                 (self.accuracy_panel, self.accuracy_status),
+                                 edited=s.scene)
         if ui.big_view is not None:  # the big picture: the view alone
             pass
         elif self._layout.side is not None:  # presentation: the formula over the lesson

@@ -10,11 +10,12 @@ import time
 
 import numpy as np
 import pytest
+from pyglet.window import key
 
 from app.analysis import exercises as judge
 from app.core.model import Blend
 from app.ui.exercise import ExerciseBox, Progress
-from tests.ui.conftest import center, click, inspector_of, wait_cpu, wait_until
+from tests.ui.conftest import center, click, inspector_of, press_key, wait_cpu, wait_until
 
 ANSWER_15 = Blend("ONE_MINUS_DST_COLOR", "ONE")
 
@@ -319,6 +320,30 @@ def test_in_presentation_the_box_starts_folded_at_the_top_and_opens_in_one_click
     reach(app, "exercise.answer")  # the answer field, the panel scrolled to it
     app.ui.presentation = False
     assert not app.views.exercise.folded  # normal mode keeps its own: open
+
+
+def test_in_presentation_a_match_is_judged_on_the_edited_scene_not_the_fitted_one(box_app):
+    """Presentation's pictures have their own shape, so the views draw the scene with a
+    widened camera; the box judges and shows the session's scene (at 1920x1080 it said
+    "comparing..." for ever, asking for the verdict of the fitted one)."""
+    app = box_app
+
+    def resize(w, h):  # as tests/ui/test_presentation.py's `sized` (headless: announced)
+        app.window._width, app.window._height = w, h
+        app.window.dispatch_event("on_resize", w, h)
+        app.step(force=True)
+
+    app.views.exercise.folded_in[True] = False
+    goto(app, "07-ispilu-isla-phong")
+    resize(1920, 1080)
+    press_key(app, key.F5)
+    try:
+        settle(app)
+        assert app.shown_scene.camera != app.session.scene.camera  # fitted: the case at hand
+        assert state(app) == "above"
+    finally:
+        press_key(app, key.F5)
+        resize(1280, 720)
 
 
 def test_one_click_on_its_header_folds_the_box_away_and_back(box_app):

@@ -36,6 +36,13 @@ class InfoFrame:
     picture: lesson.LessonPicture | None = None  # the lesson's reference picture
     accuracy: tuple | None = None  # (AccuracyPanel, its run's Status): the accuracy panel
     actions: list[tuple] = field(default_factory=list)
+    # the session's Scene, where `scene` is it fitted to presentation's pictures (another
+    # camera): what an exercise judges and a lesson's variant is compared with
+    edited: Scene | None = None
+
+    @property
+    def session_scene(self) -> Scene:
+        return self.edited if self.edited is not None else self.scene
 
     def inspector_data(self):
         ui = self.pc.ui
@@ -126,8 +133,9 @@ def panel(f: InfoFrame, name: str) -> None:
             titles.append(f"{number} " + (lesson.lesson_title(le, ui.lang) if le else
                                           path.stem))
         action = lesson.draw(pc, f.lesson, titles, f.deck.index, f.lesson_error, f.md,
-                             lesson.exercise_view(f.vs, f.lesson, f.scene),
-                             f.picture.get(f.lesson) if f.picture else None, f.scene)
+                             lesson.exercise_view(f.vs, f.lesson, f.session_scene),
+                             f.picture.get(f.lesson) if f.picture else None,
+                             f.session_scene)
         if action is not None:
             f.actions.append(tuple(action))
     elif name == "formula":
