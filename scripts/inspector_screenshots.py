@@ -73,6 +73,8 @@ def main(argv: list[str] | None = None) -> int:
                     print(f"{name}: {app.session.lesson_error}", file=sys.stderr)
                     continue
                 app.ui.open_panels = set(app.ui.open_panels) | {"inspector", "formula"}
+                # the exercise box folded: open on 03's predict, it withholds the rows shown here
+                app.views.exercise.folded = True
                 shot = take(app, fx, fy)
                 suffix = "" if args.lang == "eu" else f"-{args.lang}"
                 dest = out / f"{app.session.lesson.slug}{suffix}.png"
