@@ -93,35 +93,11 @@ SCRIPT = textwrap.dedent(r"""
 """)
 
 
-@pytest.fixture(scope="module")
-def display():
-    """A fresh Xvfb on a display number it picks itself (-displayfd)."""
-    exe = shutil.which("Xvfb")
-    if exe is None:
-        pytest.skip("Xvfb is not installed (apt-get install xvfb); .ci/run installs it")
-    read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([exe, "-displayfd", str(write_fd), "-screen", "0", "1920x1080x24",
-                             "-nolisten", "tcp"], pass_fds=(write_fd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(write_fd)
-    with os.fdopen(read_fd) as f:
-        number = f.readline().strip()
-    if not number:
-        proc.kill()
-        pytest.fail("Xvfb started but did not say which display it took")
-    yield f":{number}"
-    proc.terminate()
-    try:
-        proc.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-
-
 def test_dragging_the_spots_glyph_moves_the_cone_the_cpu_follows_and_ctrl_z_restores(
-        display, tmp_path):
+        xvfb_display, tmp_path):
     if shutil.which("xdotool") is None:
         pytest.skip("xdotool is not installed; setup.sh --test installs it")
-    env = dict(os.environ, DISPLAY=display)
+    env = dict(os.environ, DISPLAY=xvfb_display)
     env.pop("PYOPENGL_PLATFORM", None)  # GLX under X
     done = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path)], cwd=ROOT, env=env,
                           capture_output=True, text=True, timeout=300, check=False)

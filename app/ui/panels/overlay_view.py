@@ -247,14 +247,19 @@ class Overlays:
         ui = f.pc.ui
         if "lights" not in ui.overlays.get(name, set()) or name not in OVERLAID_VIEWS:
             return None
+        return self.nearest(f, "anchor", pos, image, mouse, PICK_RADIUS)
+
+    def nearest(self, f, point: str, pos, image, mouse, radius: float) -> int | None:
+        """The light whose glyph's `point` ("anchor": the bulb, "aim": a spot's aim point)
+        is nearest `mouse` on screen, within `radius` px; None if none is."""
         rw, rh = f.size
         iw, ih = image
-        best, best_d = None, PICK_RADIUS
+        best, best_d = None, radius
         for g in self.glyphs(f.scene, (rw, rh)):
-            if g.anchor is None:
+            xy = getattr(g, point)
+            if xy is None:
                 continue
-            d = math.hypot(pos.x + g.anchor[0] * iw / rw - mouse.x,
-                           pos.y + g.anchor[1] * ih / rh - mouse.y)
+            d = math.hypot(pos.x + xy[0] * iw / rw - mouse.x, pos.y + xy[1] * ih / rh - mouse.y)
             if d <= best_d:
                 best, best_d = g.index, d
         return best
@@ -313,17 +318,11 @@ class Overlays:
             if not (imgui.is_mouse_clicked(0) and imgui.is_window_hovered()
                     and "lights" in ui.overlays.get(name, set()) and name in OVERLAID_VIEWS):
                 return False
-            for g in self.glyphs(f.scene, (rw, rh)):
-                if g.aim is None:
-                    continue
-                d = math.hypot(pos.x + g.aim[0] * iw / rw - mouse.x,
-                               pos.y + g.aim[1] * ih / rh - mouse.y)
-                if d <= AIM_RADIUS:
-                    self.aiming = (name, g.index)
-                    ui.selected_light = g.index
-                    break
-            if self.aiming is None:
+            index = self.nearest(f, "aim", pos, image, mouse, AIM_RADIUS)
+            if index is None:
                 return False
+            self.aiming = (name, index)
+            ui.selected_light = index
         if self.aiming[0] != name:
             return False
         index = self.aiming[1]
