@@ -95,6 +95,27 @@ def test_f5_in_the_viewer_covers_80_percent_with_sharp_pictures(sized, size):  #
     press_key(app, key.F5)
 
 
+@pytest.mark.parametrize("size", [(1920, 1080), (1280, 720)])
+def test_presentations_buttons_never_cover_the_first_pictures_caption(sized, size):  # noqa: F811
+    """At 1280x720 the five number buttons, Tab and the overlays ran over 'GPU (GLSL)'; where
+    they do not fit beside the caption they go under it."""
+    app = sized(*size)
+    index = next(i for i, p in enumerate(app.session.deck.paths) if p.stem.startswith("11"))
+    app.do("goto", index)
+    app.ui.open_panels.update({"lesson", "formula"})
+    press_key(app, key.F5)
+    for _ in range(3):
+        app.step(force=True)
+    cx0, cy0, cx1, cy1 = app.widgets.rects["view.gpu.caption"]
+    buttons = [app.widgets.rects[w] for w in ("views.variant.0", "views.variant.4",
+                                              "views.panels")]
+    for bx0, by0, bx1, by1 in buttons:
+        assert bx1 <= cx0 or bx0 >= cx1 or by1 <= cy0 or by0 >= cy1, (buttons, cx1)
+    gx0, gy0, gx1, gy1 = app.widgets.rects["view.gpu"]
+    assert all(gx0 <= b[0] and b[2] <= gx1 for b in buttons)  # still over the picture
+    press_key(app, key.F5)
+
+
 def test_a_double_click_fills_the_window_with_a_view_and_another_brings_them_back(app):
     show(app, spot_scene(), {"lights"})
     x0, y0, x1, y1 = app.widgets.rects["view.cpu"]

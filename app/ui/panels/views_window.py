@@ -342,7 +342,7 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
     label_y = pos.y
     if overlaid:  # the caption over the picture's top left corner
         colour = (1.0, 0.8, 0.4, 1.0) if coarse else (1.0, 1.0, 1.0, 1.0)
-        label(dl, pos.x, pos.y, title, colour)
+        f.pc.w.rects[f"view.{name}.caption"] = label(dl, pos.x, pos.y, title, colour)
         label_y = pos.y + line + 8
     if overlay:
         label(dl, pos.x, label_y, overlay, (1.0, 0.85, 0.3, 1.0))
@@ -359,15 +359,16 @@ def view(f: ViewsFrame, name: str, iw: float, ih: float, caption_h: float = 0.0)
         imgui.pop_text_wrap_pos()
 
 
-def label(dl, x: float, y: float, text: str, colour) -> None:
-    """A line of text on a dark box, over a picture."""
+def label(dl, x: float, y: float, text: str, colour) -> tuple[float, float, float, float]:
+    """A line of text on a dark box, over a picture; the box's rectangle."""
     pad = 4
-    dl.add_rect_filled(imgui.ImVec2(x, y),
-                       imgui.ImVec2(x + imgui.calc_text_size(text).x + 2 * pad,
-                                    y + imgui.get_text_line_height() + 2 * pad),
+    x1 = x + imgui.calc_text_size(text).x + 2 * pad
+    y1 = y + imgui.get_text_line_height() + 2 * pad
+    dl.add_rect_filled(imgui.ImVec2(x, y), imgui.ImVec2(x1, y1),
                        imgui.get_color_u32(imgui.ImVec4(0.0, 0.0, 0.0, 0.7)))
     dl.add_text(imgui.ImVec2(x + pad, y + pad), imgui.get_color_u32(imgui.ImVec4(*colour)),
                 text)
+    return (x, y, x1, y1)
 
 
 def _gizmo_view(f: ViewsFrame, name: str, p0, p1) -> bool:
