@@ -30,7 +30,7 @@ from imgui_bundle import imgui
 from ...analysis import exercises as judge
 from ..i18n import strings
 from ..state import PanelContext
-from .inspector import rgba8, term_lines
+from .inspector import draw_rows, rgba8, term_lines
 
 GREEN = (0.45, 0.9, 0.45, 1.0)
 AMBER = (1.0, 0.7, 0.35, 1.0)
@@ -199,36 +199,6 @@ def _mark(rect, size, pixel, colour=(1.0, 0.9, 0.2, 1.0)) -> None:
                     1.5)
 
 
-def _rows_table(rows, wid: str) -> None:
-    """The inspector's (name, value) rows; a row without a value is a heading."""
-    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
-    open_ = False
-    table = 0
-    for name, value in rows:
-        if value == "":
-            if open_:
-                imgui.end_table()
-                open_ = False
-            imgui.text(name)
-            continue
-        if not open_:
-            open_ = imgui.begin_table(f"{wid}.{table}", 2, flags)
-            table += 1
-            if not open_:
-                continue
-            width = max(imgui.calc_text_size(n).x for n, v in rows if v) + 12.0
-            imgui.table_setup_column("name", imgui.TableColumnFlags_.width_fixed,
-                                     min(width, imgui.get_font_size() * 12.0))
-            imgui.table_setup_column("value", imgui.TableColumnFlags_.width_stretch)
-        imgui.table_next_row()
-        imgui.table_next_column()
-        imgui.text(name)
-        imgui.table_next_column()
-        imgui.text(value)
-    if open_:
-        imgui.end_table()
-
-
 def _pixel_tooltip(pc, which: str, f, ex, pixel, picture: np.ndarray | None,
                    rows: bool) -> None:
     """The hovered pixel's value and (rows) the record's rows, in a tooltip; recorded in
@@ -247,7 +217,7 @@ def _pixel_tooltip(pc, which: str, f, ex, pixel, picture: np.ndarray | None,
             lines = term_lines(rec, pc.tr)
             shown["rows"] = lines
             shown["record_rgba8"] = tuple(int(c) for c in rec.rgba8)
-            _rows_table(lines, f"exercise.hover.{which}")
+            draw_rows(lines, f"exercise.hover.{which}", wrap=False)
     imgui.end_tooltip()
     pc.w.values[f"exercise.hover.{which}"] = shown
 
@@ -282,12 +252,7 @@ def _match(pc, f: ExerciseFrame, ex, md) -> tuple | None:
         coloured(t(pc, "judging") + "  " + t(pc, "error_line", error="…",
                                                tol=_tol(ex.tolerance)), GREY)
     else:
-        state = "solved" if v.correct else "above"
-        lines = v.lines(ui.lang)  # the first says the error and the tolerance
-        (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
-        _record(w, "exercise.verdict")
-        for line in lines[1:]:  # where, which term; once solved, the explanation
-            md.render(line)
+        state = _verdict(pc, v, md)
     w.values["exercise.state"] = state
     w.values["exercise.error"] = None if v is None else v.error
     label = t(pc, "hide_target") if ui.show_target else t(pc, "show_target")
@@ -320,6 +285,18 @@ def _match(pc, f: ExerciseFrame, ex, md) -> tuple | None:
     return action
 
 
+def _verdict(pc, v, md) -> str:
+    """A verdict's lines: the first (the error and the tolerance, or the option) as a badge
+    when right, amber when not; then where, which term and, once solved, the explanation.
+    Its state for the tests."""
+    lines = v.lines(pc.ui.lang)
+    (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
+    _record(pc.w, "exercise.verdict")
+    for line in lines[1:]:
+        md.render(line)
+    return "solved" if v.correct else "above"
+
+
 def _record(w, wid: str) -> None:
     mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     w.rects[wid] = (mn.x, mn.y, mx.x, mx.y)
@@ -334,7 +311,7 @@ def _tol(x: float) -> str:
 
 def _predict(pc, f: ExerciseFrame, ex, md) -> None:
 
-    w, ui, box, lesson = pc.w, pc.ui, f.box, f.lesson
+    w, box, lesson = pc.w, f.box, f.lesson
     box.want_picture(ex)
     x, y = ex.pixel
     imgui.text_disabled(t(pc, "pixel_is", x=x, y=y))
@@ -354,7 +331,7 @@ def _predict(pc, f: ExerciseFrame, ex, md) -> None:
                 given = judge.given_values(ex)
             except ValueError as e:
                 given = [("?", str(e))]
-            _rows_table([(f"  {s}", v) for s, v in given], "exercise.given")
+            draw_rows([(f"  {s}", v) for s, v in given], "exercise.given", wrap=False)
             w.values["exercise.given"] = given
     k = box.key(lesson, ex)
     what = t(pc, "one_number") if ex.quantity.shape == "scalar" else t(pc, "three_numbers")
@@ -385,12 +362,7 @@ def _predict(pc, f: ExerciseFrame, ex, md) -> None:
         coloured(t(pc, "computing"), GREY)
         state = "computing"
     elif v is not None:
-        state = "solved" if v.correct else "above"
-        lines = v.lines(ui.lang)
-        (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
-        _record(w, "exercise.verdict")
-        for line in lines[1:]:
-            md.render(line)
+        state = _verdict(pc, v, md)
     w.values["exercise.state"] = state
     done = box.progress.get(lesson.slug, ex.number)
     if (v is not None and v.correct) or done.revealed:
@@ -399,7 +371,7 @@ def _predict(pc, f: ExerciseFrame, ex, md) -> None:
                                                        imgui.TreeNodeFlags_.default_open):
             rows = term_lines(rec, pc.tr)
             top = imgui.get_cursor_screen_pos()
-            _rows_table(rows, "exercise.computation")
+            draw_rows(rows, "exercise.computation", wrap=False)
             end = imgui.get_cursor_screen_pos()
             w.rects["exercise.computation.rows"] = (top.x, top.y, top.x + 10, end.y)
             w.values["exercise.computation"] = rows
@@ -437,12 +409,7 @@ def _choose(pc, f: ExerciseFrame, ex, md) -> None:
     state = "none"
     v = box.verdict(lesson, ex)
     if v is not None:
-        state = "solved" if v.correct else "above"
-        lines = v.lines(ui.lang)
-        (badge if v.correct else lambda s: coloured(s, AMBER))(lines[0])
-        _record(w, "exercise.verdict")
-        for line in lines[1:]:
-            md.render(line)
+        state = _verdict(pc, v, md)
     w.values["exercise.state"] = state
 
 

@@ -248,7 +248,7 @@ def draw(pc: PanelContext, data: InspectorData) -> bool:
     if top is not None and top.scanline is not None:
         draw_diagram(top.scanline, max(min(imgui.get_content_region_avail().x, 320.0), 120.0))
     if frags:
-        _draw_rows(term_lines(data.terms, tr))
+        draw_rows(term_lines(data.terms, tr))
     return unpin
 
 
@@ -269,12 +269,15 @@ def draw_withheld(pc: PanelContext, data: InspectorData, number: int) -> tuple[b
     return bool(unpin), pc.w.small_button("inspector.show_anyway", tr("insp_show_anyway"))
 
 
-def _draw_rows(rows: list[tuple[str, str]]) -> None:
-    """Name and value in a two-column table, both wrapped in their column (a vector breaks
-    between its numbers: nothing is cut, the panel never scrolls sideways); a row without
-    a value is a heading, wrapped across the panel between tables."""
+def draw_rows(rows: list[tuple[str, str]], wid: str = "inspector.terms",
+              wrap: bool = True) -> None:
+    """The record's (name, value) rows in two-column tables; a row without a value is a
+    heading between them. wrap: both columns wrap in a panel (a vector breaks between its
+    numbers: nothing is cut, the panel never scrolls sideways), the name column at most 42 %
+    of it; else the lines stay whole and the name column takes its widest name, as a tooltip
+    needs (it sizes itself to its content, and wrapped text would fold it up)."""
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.borders_inner_v
-    width = min(imgui.get_font_size() * 9.0, imgui.get_content_region_avail().x * 0.42)
+    text = imgui.text_wrapped if wrap else imgui.text
     table = 0
     open_ = False
     for name, value in rows:
@@ -282,19 +285,25 @@ def _draw_rows(rows: list[tuple[str, str]]) -> None:
             if open_:
                 imgui.end_table()
                 open_ = False
-            imgui.text_wrapped(name)
+            text(name)
             continue
         if not open_:
-            open_ = imgui.begin_table(f"inspector.terms.{table}", 2, flags)
+            open_ = imgui.begin_table(f"{wid}.{table}", 2, flags)
             table += 1
             if not open_:
                 continue
+            if wrap:
+                width = min(imgui.get_font_size() * 9.0,
+                            imgui.get_content_region_avail().x * 0.42)
+            else:
+                width = min(max(imgui.calc_text_size(n).x for n, v in rows if v) + 12.0,
+                            imgui.get_font_size() * 12.0)
             imgui.table_setup_column("name", imgui.TableColumnFlags_.width_fixed, width)
             imgui.table_setup_column("value", imgui.TableColumnFlags_.width_stretch)
         imgui.table_next_row()
         imgui.table_next_column()
-        imgui.text_wrapped(name)
+        text(name)
         imgui.table_next_column()
-        imgui.text_wrapped(value)
+        text(value)
     if open_:
         imgui.end_table()
