@@ -128,6 +128,17 @@ def test_a_click_on_a_point_puts_it_in_the_views_and_ctrl_z_takes_it_back(app):
     app.step()
     assert app.accuracy_status.own == keys[0]
 
+    # every point can be pointed at: none lies under the legend (inside the plot, in the
+    # south-west, it covered 02's fast Phong points and took their clicks)
+    missed = []
+    for k, (x, y) in dict(app.widgets.values["accuracy.points"]).items():
+        app.window.dispatch_event("on_mouse_motion", x, app.window.height - y, 0, 0)
+        app.step(force=True)
+        app.step(force=True)
+        if app.widgets.values.get("accuracy.hovered") is None:
+            missed.append(k)
+    assert not missed, missed
+
 
 def test_the_panel_says_when_there_is_no_exact_surface_and_what_it_uses_instead():
     from app.ui.panels.accuracy import reference_line  # noqa: PLC0415

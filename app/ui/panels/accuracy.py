@@ -9,6 +9,7 @@ background run (app/ui/accuracy_worker.py); the panel only draws them.
 
 What a test or a script can read (pc.w): values["accuracy.state"] (the run's state and
 counts), values["accuracy.points"] ({key: (x, y) of its marker in the window}),
+values["accuracy.hovered"] (the key of the point under the mouse, or None),
 rects["accuracy.plot"]; pc.w.inject["accuracy.pick"] = key clicks a point.
 """
 
@@ -108,6 +109,7 @@ class AccuracyPanel:
         hovered = self._plot(pc, points, status.own, imgui.ImVec2(-1, height))
         mn, mx = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         w.rects["accuracy.plot"] = (mn.x, mn.y, mx.x, mx.y)
+        w.values["accuracy.hovered"] = None if hovered is None else hovered.key
         if hovered is not None:
             # above the point, towards the plot's middle: the points that matter, the front's
             # low errors, are below and to the side of any point
@@ -175,8 +177,10 @@ class AccuracyPanel:
             xs, ys = zip(*map(xy, have), strict=True)
             implot.setup_axes_limits(min(xs) / 1.4, max(xs) * 1.4, min(ys) / 1.6,
                                      max(ys) * 1.6, implot.Cond_.always)
-        # fast and accurate at once is where no point can be: the legend goes there
-        implot.setup_legend(implot.Location_.south_west)
+        # the legend above the plot, outside it: inside, in any corner, it lay over points
+        # (in 02 the fast Phong ones near the front, south-west) and took their clicks
+        implot.setup_legend(implot.Location_.north,
+                            implot.LegendFlags_.outside | implot.LegendFlags_.horizontal)
         fr = accuracy.front(have, renderer, error)
         if len(fr) > 1:
             spec = implot.Spec()
